@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages photonmap needs to build, test and benchmark.
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config git
+  libembree-dev libtbb-dev nlohmann-json3-dev libcli11-dev libtinyobjloader-dev
+  libopenexr-dev libstb-dev libgtest-dev libgmock-dev libbenchmark-dev libnanoflann-dev libfmt-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  SUDO=""
+  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

@@ -1,0 +1,47 @@
+// PCG32 (O'Neill 2014): small, fast, and seekable into independent streams, so that every
+// photon and pixel sample derives its random numbers from (seed, stream) and not from a thread.
+#pragma once
+
+#include <cstdint>
+
+namespace pm {
+
+class Rng {
+public:
+    Rng() : Rng(0, 0) {}
+    /// Stream `stream` of generator `seed`: distinct streams are statistically independent.
+    Rng(uint64_t seed, uint64_t stream) {
+        inc_ = (stream << 1u) | 1u;
+        state_ = 0;
+        nextU32();
+        state_ += seed;
+        nextU32();
+    }
+
+    uint32_t nextU32() {
+        uint64_t old = state_;
+        state_ = old * 6364136223846793005ULL + inc_;
+        auto xorshifted = static_cast<uint32_t>(((old >> 18u) ^ old) >> 27u);
+        auto rot = static_cast<uint32_t>(old >> 59u);
+        return (xorshifted >> rot) | (xorshifted << ((-rot) & 31u));
+    }
+    /// Uniform float in [0, 1): 24 random mantissa bits, never 1.
+    float uniform() { return static_cast<float>(nextU32() >> 8) * 0x1p-24f; }
+
+private:
+    uint64_t state_;
+    uint64_t inc_;
+};
+
+/// Mixes several integers into one well-spread 64-bit stream id (splitmix64 finaliser).
+constexpr uint64_t mixBits(uint64_t v) {
+    v ^= v >> 31;
+    v *= 0x7fb5d329728ea185ULL;
+    v ^= v >> 27;
+    v *= 0x81dadef397d4ab9dULL;
+    v ^= v >> 33;
+    return v;
+}
+constexpr uint64_t streamId(uint64_t a, uint64_t b) { return mixBits(a * 0x9E3779B97F4A7C15ULL + b); }
+
+}  // namespace pm

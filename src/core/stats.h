@@ -1,0 +1,37 @@
+// Statistics as data: each stage fills its part; --stats writes them as JSON, tests read them.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "core/rgb.h"
+
+namespace pm {
+
+/// Emission figures of one light for one photon map's pass.
+struct EmissionStats {
+    int64_t photonsEmitted = 0;  ///< n_e: every photon shot, hit or miss (eq. 1)
+    RGB photonPower;             ///< power of each emitted photon, W per channel (eq. 2)
+    int cellsTotal = 0;          ///< projection-map cells (0 without projection map)
+    int cellsOccupied = 0;       ///< cells through which photons were shot
+};
+
+struct LightStats {
+    EmissionStats global;   ///< photons for the global map
+    EmissionStats caustic;  ///< photons for the caustic map
+};
+
+struct Stats {
+    std::vector<LightStats> lights;
+    int64_t globalMapPhotons = 0;
+    int64_t causticMapPhotons = 0;
+    int64_t photonsDepthLimited = 0;
+    double photonTracingSeconds = 0;
+    double mapBuildSeconds = 0;
+    double cameraSeconds = 0;
+    double totalSeconds = 0;
+    size_t peakMemoryBytes = 0;
+};
+
+}  // namespace pm

@@ -1,0 +1,34 @@
+// Pinhole camera. World space is right-handed: looking along +y with up +z puts +x on the
+// right of the image. Pixel (0, 0) is the top-left corner of the image.
+#pragma once
+
+#include "core/ray.h"
+#include "core/vec3.h"
+
+namespace pm {
+
+struct CameraDesc {
+    Vec3 position{0, 0, 0};
+    Vec3 lookAt{0, 0, -1};
+    Vec3 up{0, 1, 0};
+    float fovDeg = 40.0f;  ///< field of view across the shorter image axis (as pbrt), degrees
+    int width = 512;
+    int height = 512;
+};
+
+class Camera {
+public:
+    explicit Camera(const CameraDesc& desc);
+    const CameraDesc& desc() const { return desc_; }
+    int width() const { return desc_.width; }
+    int height() const { return desc_.height; }
+    /// Primary ray through film position (x, y) in pixels, x right and y down.
+    Ray generateRay(float x, float y) const;
+
+private:
+    CameraDesc desc_;
+    Vec3 forward_, right_, up_;
+    float tanHalfX_, tanHalfY_;
+};
+
+}  // namespace pm

@@ -1,0 +1,71 @@
+// The immutable scene: geometry in Embree 3, materials, lights and camera. Built once from a
+// SceneDescription; read-only afterwards, so every later stage shares it across threads.
+#pragma once
+
+#include <embree3/rtcore.h>
+
+#include <memory>
+#include <vector>
+
+#include "core/bounds.h"
+#include "core/ray.h"
+#include "scene/camera.h"
+#include "scene/light.h"
+#include "scene/material.h"
+#include "scene/render_settings.h"
+#include "scene/scene_description.h"
+
+namespace pm {
+
+/// What a ray hit.
+struct SurfaceHit {
+    float t = 0;
+    Vec3 p;        ///< hit point
+    Vec3 ng;       ///< unit geometric normal, as the primitive is wound (not flipped)
+    Vec3 ns;       ///< unit shading normal, on the same side as ng
+    int material = -1;
+    int emitter = -1;  ///< area light index when the surface is a light, else -1
+};
+
+/// Where a shape of the scene came from, per Embree geometry id.
+struct GeometryInfo {
+    int material = -1;
+    int emitter = -1;
+    int mesh = -1;    ///< index into meshes(), or -1
+    int sphere = -1;  ///< index into spheres(), or -1
+};
+
+class Scene {
+public:
+    explicit Scene(SceneDescription desc);
+    ~Scene();
+    Scene(const Scene&) = delete;
+    Scene& operator=(const Scene&) = delete;
+
+    /// Closest hit along the ray within [tnear, tfar].
+    bool intersect(const Ray& ray, SurfaceHit& hit) const;
+    /// True if anything blocks the ray within [tnear, tfar].
+    bool occluded(const Ray& ray) const;
+
+    const Bounds3& bounds() const { return bounds_; }
+    const Camera& camera() const { return camera_; }
+    const RenderSettings& settings() const { return desc_.render; }
+    const std::vector<Material>& materials() const { return desc_.materials; }
+    const std::vector<Light>& lights() const { return desc_.lights; }
+    const std::vector<TriangleMesh>& meshes() const { return desc_.meshes; }
+    const std::vector<Sphere>& spheres() const { return desc_.spheres; }
+    const std::string& source() const { return desc_.source; }
+    /// Scale for ray offsets against self-intersection, from the scene's extent.
+    float epsilon() const { return epsilon_; }
+
+private:
+    SceneDescription desc_;
+    Camera camera_;
+    Bounds3 bounds_;
+    float epsilon_ = 1e-4f;
+    std::vector<GeometryInfo> geometry_;
+    RTCDevice device_ = nullptr;
+    RTCScene scene_ = nullptr;
+};
+
+}  // namespace pm

@@ -1,0 +1,33 @@
+// Geometry as the scene file describes it, before it is handed to Embree.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/vec3.h"
+
+namespace pm {
+
+/// A triangle mesh (quads and OBJ files become these). Surfaces are two-sided.
+struct TriangleMesh {
+    std::vector<Vec3> positions;
+    std::vector<std::array<uint32_t, 3>> triangles;
+    std::vector<Vec3> normals;  ///< per-vertex shading normals, or empty for flat shading
+    int material = -1;          ///< index into SceneDescription::materials
+    int emitter = -1;           ///< index of the area light this mesh is, or -1
+};
+
+/// An exact sphere (Embree user geometry).
+struct Sphere {
+    Vec3 center;
+    float radius = 1.0f;
+    int material = -1;
+};
+
+/// Appends the two triangles of the parallelogram corner + [0,1]·edge1 + [0,1]·edge2,
+/// wound so that their normal is edge1 × edge2.
+TriangleMesh makeQuad(Vec3 corner, Vec3 edge1, Vec3 edge2, int material);
+
+}  // namespace pm
