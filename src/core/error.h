@@ -1,6 +1,7 @@
 // The one error type: a message with the place it refers to (file, line, column).
 #pragma once
 
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -13,15 +14,16 @@ struct FileLoc {
 
     /// "file:line:col", "file:line" or "file", as much as is known.
     std::string str() const {
-        std::string s = file;
-        if (line > 0) s += ":" + std::to_string(line);
-        if (line > 0 && column > 0) s += ":" + std::to_string(column);
-        return s;
+        std::ostringstream s;
+        s << file;
+        if (line > 0) s << ':' << line;
+        if (line > 0 && column > 0) s << ':' << column;
+        return s.str();
     }
 };
 
 class Error : public std::runtime_error {
-public:
+  public:
     Error(FileLoc loc, const std::string& message)
         : std::runtime_error(format(loc, message)), loc_(std::move(loc)), message_(message) {}
     explicit Error(const std::string& message) : Error(FileLoc{}, message) {}
@@ -30,7 +32,7 @@ public:
     /// The message without the place.
     const std::string& message() const { return message_; }
 
-private:
+  private:
     static std::string format(const FileLoc& loc, const std::string& message) {
         std::string where = loc.str();
         return where.empty() ? message : where + ": " + message;

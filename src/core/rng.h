@@ -7,7 +7,7 @@
 namespace pm {
 
 class Rng {
-public:
+  public:
     Rng() : Rng(0, 0) {}
     /// Stream `stream` of generator `seed`: distinct streams are statistically independent.
     Rng(uint64_t seed, uint64_t stream) {
@@ -28,7 +28,7 @@ public:
     /// Uniform float in [0, 1): 24 random mantissa bits, never 1.
     float uniform() { return static_cast<float>(nextU32() >> 8) * 0x1p-24f; }
 
-private:
+  private:
     uint64_t state_;
     uint64_t inc_;
 };
@@ -42,6 +42,8 @@ constexpr uint64_t mixBits(uint64_t v) {
     v ^= v >> 33;
     return v;
 }
-constexpr uint64_t streamId(uint64_t a, uint64_t b) { return mixBits(a * 0x9E3779B97F4A7C15ULL + b); }
+constexpr uint64_t streamId(uint64_t a, uint64_t b) {
+    return mixBits(a * 0x9E3779B97F4A7C15ULL + b);
+}
 
 }  // namespace pm

@@ -17,7 +17,7 @@ struct CameraDesc {
 };
 
 class Camera {
-public:
+  public:
     explicit Camera(const CameraDesc& desc);
     const CameraDesc& desc() const { return desc_; }
     int width() const { return desc_.width; }
@@ -25,7 +25,7 @@ public:
     /// Primary ray through film position (x, y) in pixels, x right and y down.
     Ray generateRay(float x, float y) const;
 
-private:
+  private:
     CameraDesc desc_;
     Vec3 forward_, right_, up_;
     float tanHalfX_, tanHalfY_;

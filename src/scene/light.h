@@ -19,13 +19,13 @@ struct EmittedPhoton {
 
 /// Incident light at a point from one light sample.
 struct LightSample {
-    Vec3 wi;        ///< unit direction from the point toward the light
-    float dist;     ///< distance to the sampled light point (infinity for directional)
-    RGB radiance;   ///< incident radiance divided by the solid-angle pdf of wi
+    Vec3 wi;       ///< unit direction from the point toward the light
+    float dist;    ///< distance to the sampled light point (infinity for directional)
+    RGB radiance;  ///< incident radiance divided by the solid-angle pdf of wi
 };
 
 class Light {
-public:
+  public:
     static Light point(Vec3 position, RGB power);
     /// halfAngleDeg in (0, 180]: `power` is what leaves through the cone.
     static Light spot(Vec3 position, Vec3 direction, float halfAngleDeg, RGB power);
@@ -69,7 +69,7 @@ public:
     Vec3 projectionCenter() const;
     float projectionSpread() const;
 
-private:
+  private:
     LightType type_ = LightType::Point;
     RGB power_;
     RGB irradiance_;

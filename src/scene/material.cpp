@@ -58,10 +58,14 @@ Scatter Material::choose(const RouletteProbabilities& p, float xi) {
 RGB Material::survivorScale(const LocalCoefficients& c, const RouletteProbabilities& p,
                             Scatter event) {
     switch (event) {
-        case Scatter::Diffuse: return c.d / p.pd;
-        case Scatter::Specular: return c.s / p.ps;
-        case Scatter::Transmission: return c.t / p.pt;
-        case Scatter::Absorbed: break;
+        case Scatter::Diffuse:
+            return c.d / p.pd;
+        case Scatter::Specular:
+            return c.s / p.ps;
+        case Scatter::Transmission:
+            return c.t / p.pt;
+        case Scatter::Absorbed:
+            break;
     }
     return RGB(0.0f);
 }

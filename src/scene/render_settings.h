@@ -22,7 +22,7 @@ struct RenderSettings {
     int projectionResolution = 64;  ///< cells per side of each projection map
     int maxDepth = 64;              ///< guard on path length; kills are counted
     uint64_t seed = 0;
-    float exposure = 0.0f;  ///< stops applied before PNG encoding
+    float exposure = 0.0f;    ///< stops applied before PNG encoding
     bool coneFilter = false;  ///< cone filter (Jensen) on the caustic estimate
 };
 

@@ -20,9 +20,9 @@ namespace pm {
 /// What a ray hit.
 struct SurfaceHit {
     float t = 0;
-    Vec3 p;        ///< hit point
-    Vec3 ng;       ///< unit geometric normal, as the primitive is wound (not flipped)
-    Vec3 ns;       ///< unit shading normal, on the same side as ng
+    Vec3 p;   ///< hit point
+    Vec3 ng;  ///< unit geometric normal, as the primitive is wound (not flipped)
+    Vec3 ns;  ///< unit shading normal, on the same side as ng
     int material = -1;
     int emitter = -1;  ///< area light index when the surface is a light, else -1
 };
@@ -36,7 +36,7 @@ struct GeometryInfo {
 };
 
 class Scene {
-public:
+  public:
     explicit Scene(SceneDescription desc);
     ~Scene();
     Scene(const Scene&) = delete;
@@ -58,7 +58,7 @@ public:
     /// Scale for ray offsets against self-intersection, from the scene's extent.
     float epsilon() const { return epsilon_; }
 
-private:
+  private:
     SceneDescription desc_;
     Camera camera_;
     Bounds3 bounds_;

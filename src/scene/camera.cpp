@@ -1,0 +1,32 @@
+#include "scene/camera.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/sampling.h"
+
+namespace pm {
+
+Camera::Camera(const CameraDesc& desc) : desc_(desc) {
+    forward_ = normalize(desc.lookAt - desc.position);
+    // Right-handed: right = forward x up, so looking along +y with up +z puts +x on the right.
+    right_ = normalize(cross(forward_, desc.up));
+    up_ = cross(right_, forward_);
+    // The field of view spans the shorter image axis (pbrt's convention).
+    float tanHalf = std::tan(0.5f * desc.fovDeg * kPi / 180.0f);
+    float w = static_cast<float>(desc.width), h = static_cast<float>(desc.height);
+    float shorter = std::min(w, h);
+    tanHalfX_ = tanHalf * w / shorter;
+    tanHalfY_ = tanHalf * h / shorter;
+}
+
+Ray Camera::generateRay(float x, float y) const {
+    float sx = (2.0f * x / static_cast<float>(desc_.width) - 1.0f) * tanHalfX_;
+    float sy = (1.0f - 2.0f * y / static_cast<float>(desc_.height)) * tanHalfY_;
+    Ray ray;
+    ray.o = desc_.position;
+    ray.d = normalize(forward_ + right_ * sx + up_ * sy);
+    return ray;
+}
+
+}  // namespace pm

@@ -1,0 +1,254 @@
+#include "scene/scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "core/error.h"
+
+namespace pm {
+namespace {
+
+// ---- Exact spheres as Embree user geometry ------------------------------------------------
+
+/// Nearest root of |o + t d - c|² = r² in (tnear, tfar), or -1. Uses the numerically stable
+/// form of the quadratic (pbrt-v4 / Ray Tracing Gems ch. 7) so large, distant spheres stay
+/// exact.
+float intersectSphere(const Sphere& s, Vec3 o, Vec3 d, float tnear, float tfar) {
+    Vec3 f = o - s.center;
+    float a = dot(d, d);
+    float b = -dot(f, d);
+    Vec3 l = f + d * (b / a);
+    float disc = s.radius * s.radius - lengthSquared(l);
+    if (disc < 0) return -1.0f;
+    float q = b + std::copysign(std::sqrt(a * disc), b);
+    float t0 = q / a, t1 = (dot(f, f) - s.radius * s.radius) / q;
+    if (t0 > t1) std::swap(t0, t1);
+    if (t0 > tnear && t0 < tfar) return t0;
+    if (t1 > tnear && t1 < tfar) return t1;
+    return -1.0f;
+}
+
+void sphereBounds(const RTCBoundsFunctionArguments* args) {
+    const auto* spheres = static_cast<const std::vector<Sphere>*>(args->geometryUserPtr);
+    const Sphere& s = (*spheres)[args->primID];
+    *args->bounds_o = {s.center.x - s.radius, s.center.y - s.radius, s.center.z - s.radius, 0,
+                       s.center.x + s.radius, s.center.y + s.radius, s.center.z + s.radius, 0};
+}
+
+void sphereIntersect(const RTCIntersectFunctionNArguments* args) {
+    const auto* spheres = static_cast<const std::vector<Sphere>*>(args->geometryUserPtr);
+    const Sphere& s = (*spheres)[args->primID];
+    RTCRayHitN* rh = args->rayhit;
+    RTCRayN* ray = RTCRayHitN_RayN(rh, args->N);
+    RTCHitN* hit = RTCRayHitN_HitN(rh, args->N);
+    for (unsigned i = 0; i < args->N; ++i) {
+        if (args->valid[i] != -1) continue;
+        Vec3 o{RTCRayN_org_x(ray, args->N, i), RTCRayN_org_y(ray, args->N, i),
+               RTCRayN_org_z(ray, args->N, i)};
+        Vec3 d{RTCRayN_dir_x(ray, args->N, i), RTCRayN_dir_y(ray, args->N, i),
+               RTCRayN_dir_z(ray, args->N, i)};
+        float& tfar = RTCRayN_tfar(ray, args->N, i);
+        float t = intersectSphere(s, o, d, RTCRayN_tnear(ray, args->N, i), tfar);
+        if (t < 0) continue;
+        tfar = t;
+        Vec3 n = o + d * t - s.center;
+        RTCHitN_Ng_x(hit, args->N, i) = n.x;
+        RTCHitN_Ng_y(hit, args->N, i) = n.y;
+        RTCHitN_Ng_z(hit, args->N, i) = n.z;
+        RTCHitN_u(hit, args->N, i) = 0;
+        RTCHitN_v(hit, args->N, i) = 0;
+        RTCHitN_primID(hit, args->N, i) = args->primID;
+        RTCHitN_geomID(hit, args->N, i) = args->geomID;
+        RTCHitN_instID(hit, args->N, i, 0) = args->context->instID[0];
+    }
+}
+
+void sphereOccluded(const RTCOccludedFunctionNArguments* args) {
+    const auto* spheres = static_cast<const std::vector<Sphere>*>(args->geometryUserPtr);
+    const Sphere& s = (*spheres)[args->primID];
+    RTCRayN* ray = args->ray;
+    for (unsigned i = 0; i < args->N; ++i) {
+        if (args->valid[i] != -1) continue;
+        Vec3 o{RTCRayN_org_x(ray, args->N, i), RTCRayN_org_y(ray, args->N, i),
+               RTCRayN_org_z(ray, args->N, i)};
+        Vec3 d{RTCRayN_dir_x(ray, args->N, i), RTCRayN_dir_y(ray, args->N, i),
+               RTCRayN_dir_z(ray, args->N, i)};
+        float& tfar = RTCRayN_tfar(ray, args->N, i);
+        if (intersectSphere(s, o, d, RTCRayN_tnear(ray, args->N, i), tfar) >= 0)
+            tfar = -std::numeric_limits<float>::infinity();
+    }
+}
+
+void embreeError(void*, RTCError code, const char* message) {
+    // Embree reports through this callback; the constructor checks rtcGetDeviceError after
+    // each stage and throws there, so only remember nothing here.
+    (void)code;
+    (void)message;
+}
+
+RTCRay toEmbree(const Ray& r) {
+    RTCRay ray;
+    ray.org_x = r.o.x;
+    ray.org_y = r.o.y;
+    ray.org_z = r.o.z;
+    ray.dir_x = r.d.x;
+    ray.dir_y = r.d.y;
+    ray.dir_z = r.d.z;
+    ray.tnear = r.tnear;
+    ray.tfar = r.tfar;
+    ray.time = 0;
+    ray.mask = 0xFFFFFFFFu;
+    ray.id = 0;
+    ray.flags = 0;
+    return ray;
+}
+
+void checkDevice(RTCDevice device, const char* stage) {
+    RTCError err = rtcGetDeviceError(device);
+    if (err != RTC_ERROR_NONE)
+        throw Error("Embree failed while " + std::string(stage) + " (error " +
+                    std::to_string(static_cast<int>(err)) + ")");
+}
+
+}  // namespace
+
+Scene::Scene(SceneDescription desc) : desc_(std::move(desc)), camera_(desc_.camera) {
+    // Area lights are geometry too: the camera sees them; photons that hit them are absorbed.
+    int black = -1;
+    for (size_t i = 0; i < desc_.lights.size(); ++i) {
+        const Light& l = desc_.lights[i];
+        if (l.type() != LightType::Area) continue;
+        if (black < 0) {
+            black = static_cast<int>(desc_.materials.size());
+            Material absorber;
+            absorber.name = "<light>";
+            desc_.materials.push_back(absorber);
+        }
+        TriangleMesh quad = makeQuad(l.corner(), l.edge1(), l.edge2(), black);
+        quad.emitter = static_cast<int>(i);
+        desc_.meshes.push_back(std::move(quad));
+    }
+
+    for (const TriangleMesh& m : desc_.meshes)
+        for (Vec3 p : m.positions) bounds_.extend(p);
+    for (const Sphere& s : desc_.spheres) {
+        bounds_.extend(s.center - Vec3(s.radius, s.radius, s.radius));
+        bounds_.extend(s.center + Vec3(s.radius, s.radius, s.radius));
+    }
+    for (const Light& l : desc_.lights)
+        if (l.type() == LightType::Point || l.type() == LightType::Spot)
+            bounds_.extend(l.position());
+    if (bounds_.empty()) bounds_.extend(Vec3{0, 0, 0});
+    // Offsets scale with the scene so that both millimetre and kilometre scenes work.
+    float extent = std::max({std::abs(bounds_.lo.x), std::abs(bounds_.lo.y), std::abs(bounds_.lo.z),
+                             std::abs(bounds_.hi.x), std::abs(bounds_.hi.y), std::abs(bounds_.hi.z),
+                             length(bounds_.diagonal())});
+    epsilon_ = std::max(1e-5f * extent, 1e-6f);
+    for (Light& l : desc_.lights) l.setSceneBounds(bounds_);
+
+    device_ = rtcNewDevice(nullptr);
+    if (!device_) throw Error("Embree: cannot create a device");
+    rtcSetDeviceErrorFunction(device_, embreeError, nullptr);
+    scene_ = rtcNewScene(device_);
+    rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+    rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
+
+    for (size_t mi = 0; mi < desc_.meshes.size(); ++mi) {
+        const TriangleMesh& m = desc_.meshes[mi];
+        if (m.triangles.empty()) continue;
+        RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+        // Embree gets its own copy of vertices and indices (it pads them as it needs).
+        auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                               RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                               m.positions.size()));
+        for (size_t i = 0; i < m.positions.size(); ++i) {
+            vb[3 * i] = m.positions[i].x;
+            vb[3 * i + 1] = m.positions[i].y;
+            vb[3 * i + 2] = m.positions[i].z;
+        }
+        auto* ib = static_cast<uint32_t*>(
+            rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                    3 * sizeof(uint32_t), m.triangles.size()));
+        for (size_t i = 0; i < m.triangles.size(); ++i)
+            for (int k = 0; k < 3; ++k) ib[3 * i + k] = m.triangles[i][k];
+        rtcCommitGeometry(g);
+        unsigned id = rtcAttachGeometry(scene_, g);
+        rtcReleaseGeometry(g);
+        if (geometry_.size() <= id) geometry_.resize(id + 1);
+        geometry_[id] = {m.material, m.emitter, static_cast<int>(mi), -1};
+    }
+    if (!desc_.spheres.empty()) {
+        RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_USER);
+        rtcSetGeometryUserPrimitiveCount(g, static_cast<unsigned>(desc_.spheres.size()));
+        rtcSetGeometryUserData(g, &desc_.spheres);
+        rtcSetGeometryBoundsFunction(g, sphereBounds, nullptr);
+        rtcSetGeometryIntersectFunction(g, sphereIntersect);
+        rtcSetGeometryOccludedFunction(g, sphereOccluded);
+        rtcCommitGeometry(g);
+        unsigned id = rtcAttachGeometry(scene_, g);
+        rtcReleaseGeometry(g);
+        if (geometry_.size() <= id) geometry_.resize(id + 1);
+        geometry_[id] = {-1, -1, -1, 0};
+    }
+    rtcCommitScene(scene_);
+    checkDevice(device_, "building the scene");
+}
+
+Scene::~Scene() {
+    if (scene_) rtcReleaseScene(scene_);
+    if (device_) rtcReleaseDevice(device_);
+}
+
+bool Scene::intersect(const Ray& r, SurfaceHit& hit) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    RTCRayHit rh;
+    rh.ray = toEmbree(r);
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(scene_, &ctx, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+
+    const GeometryInfo& info = geometry_[rh.hit.geomID];
+    hit.t = rh.ray.tfar;
+    hit.p = r.o + r.d * hit.t;
+    if (info.sphere >= 0) {
+        const Sphere& s = desc_.spheres[rh.hit.primID];
+        hit.ng = normalize(hit.p - s.center);
+        // Re-project onto the surface: keeps secondary rays from starting inside the sphere.
+        hit.p = s.center + hit.ng * s.radius;
+        hit.ns = hit.ng;
+        hit.material = s.material;
+        hit.emitter = -1;
+        return true;
+    }
+    const TriangleMesh& m = desc_.meshes[info.mesh];
+    const auto& tri = m.triangles[rh.hit.primID];
+    Vec3 p0 = m.positions[tri[0]], p1 = m.positions[tri[1]], p2 = m.positions[tri[2]];
+    hit.ng = normalize(cross(p1 - p0, p2 - p0));
+    hit.ns = hit.ng;
+    if (!m.normals.empty()) {
+        float u = rh.hit.u, v = rh.hit.v;
+        Vec3 n = m.normals[tri[0]] * (1 - u - v) + m.normals[tri[1]] * u + m.normals[tri[2]] * v;
+        float len = length(n);
+        if (len > 0) {
+            n = n / len;
+            hit.ns = dot(n, hit.ng) < 0 ? -n : n;
+        }
+    }
+    hit.material = info.material;
+    hit.emitter = info.emitter;
+    return true;
+}
+
+bool Scene::occluded(const Ray& r) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    RTCRay ray = toEmbree(r);
+    rtcOccluded1(scene_, &ctx, &ray);
+    return ray.tfar < 0;
+}
+
+}  // namespace pm
