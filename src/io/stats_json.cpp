@@ -1,0 +1,47 @@
+#include "io/stats_json.h"
+
+#include "io/atomic_file.h"
+
+namespace pm {
+
+namespace {
+
+nlohmann::json emissionToJson(const EmissionStats& e) {
+    return {
+        {"photons_emitted", e.photonsEmitted},
+        {"photon_power", {e.photonPower.r, e.photonPower.g, e.photonPower.b}},
+        {"projection_cells_total", e.cellsTotal},
+        {"projection_cells_occupied", e.cellsOccupied},
+    };
+}
+
+}  // namespace
+
+nlohmann::json statsToJson(const Stats& stats) {
+    nlohmann::json lights = nlohmann::json::array();
+    for (const LightStats& light : stats.lights) {
+        nlohmann::json entry = emissionToJson(light.global);
+        entry["caustic"] = emissionToJson(light.caustic);
+        lights.push_back(std::move(entry));
+    }
+    return {
+        {"lights", std::move(lights)},
+        {"global_map", {{"photons", stats.globalMapPhotons}}},
+        {"caustic_map", {{"photons", stats.causticMapPhotons}}},
+        {"photons_depth_limited", stats.photonsDepthLimited},
+        {"times_s",
+         {
+             {"photon_tracing", stats.photonTracingSeconds},
+             {"map_build", stats.mapBuildSeconds},
+             {"camera", stats.cameraSeconds},
+             {"total", stats.totalSeconds},
+         }},
+        {"peak_memory_bytes", stats.peakMemoryBytes},
+    };
+}
+
+void writeStatsJson(const std::filesystem::path& path, const Stats& stats) {
+    writeFileAtomically(path, statsToJson(stats).dump(2) + "\n");
+}
+
+}  // namespace pm
