@@ -1,0 +1,59 @@
+#include "photon/photon_map.h"
+
+#include <tbb/parallel_invoke.h>
+
+#include <algorithm>
+
+#include "core/bounds.h"
+
+namespace pm {
+
+namespace {
+
+/// Ranges larger than this build their two subtrees in parallel.
+constexpr uint32_t kParallelGrain = 1u << 15;
+
+}  // namespace
+
+void PhotonMap::build() {
+    if (photons_.size() > std::numeric_limits<uint32_t>::max())
+        throw std::length_error("PhotonMap holds at most 2^32 - 1 photons");
+    const auto n = static_cast<uint32_t>(photons_.size());
+    // Halve until every leaf range holds at most kLeafSize photons: 2^depth - 1 inner nodes.
+    int depth = 0;
+    while ((static_cast<uint64_t>(n) + (1ull << depth) - 1) >> depth > kLeafSize) ++depth;
+    nodes_.assign((size_t{1} << depth) - 1, Node{});
+    if (!nodes_.empty()) buildNode(0, 0, n);
+    built_ = true;
+}
+
+void PhotonMap::buildNode(uint32_t node, uint32_t begin, uint32_t end) {
+    // Split at the median along the axis of largest extent of the photons in the range.
+    Bounds3 bounds;
+    for (uint32_t i = begin; i < end; ++i) bounds.extend(photons_[i].position);
+    const Vec3 extent = bounds.diagonal();
+    const int axis =
+        extent.x >= extent.y ? (extent.x >= extent.z ? 0 : 2) : (extent.y >= extent.z ? 1 : 2);
+    const uint32_t mid = begin + (end - begin) / 2;
+    std::nth_element(
+        photons_.begin() + begin, photons_.begin() + mid, photons_.begin() + end,
+        [axis](const Photon& a, const Photon& b) { return a.position[axis] < b.position[axis]; });
+    nodes_[node] = {photons_[mid].position[axis], static_cast<uint32_t>(axis)};
+
+    const uint32_t left = 2 * node + 1, right = 2 * node + 2;
+    if (left >= nodes_.size()) return;  // both children are leaves (the tree is complete)
+    if (end - begin > kParallelGrain) {
+        tbb::parallel_invoke([&] { buildNode(left, begin, mid); },
+                             [&] { buildNode(right, mid, end); });
+    } else {
+        buildNode(left, begin, mid);
+        buildNode(right, mid, end);
+    }
+}
+
+KNearestResult PhotonMap::kNearest(Vec3 x, uint32_t k, float maxRadius,
+                                   std::span<PhotonNeighbor> buffer) const {
+    return kNearest(x, k, maxRadius, buffer, [](const Photon&) { return true; });
+}
+
+}  // namespace pm
