@@ -1,0 +1,35 @@
+// The photon-tracing pass: emission (eqs. 1, 2), Russian roulette at every hit (seed), storage
+// at diffuse hits into the global and caustic photon lists.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/stats.h"
+#include "photon/photon.h"
+
+namespace pm {
+
+class Scene;
+
+struct PhotonTracingOptions {
+    int64_t globalPhotons = 0;   ///< photons emitted for the global map (all lights together)
+    int64_t causticPhotons = 0;  ///< photons emitted toward specular objects, caustic map
+    bool projectionMaps = true;
+    int projectionResolution = 64;
+    int maxDepth = 64;
+    uint64_t seed = 0;
+};
+
+struct PhotonTracingResult {
+    std::vector<Photon> global;   ///< every diffuse hit of the global pass
+    std::vector<Photon> caustic;  ///< diffuse hits after one or more specular bounces only
+    std::vector<LightStats> lights;
+    int64_t depthLimited = 0;  ///< paths the depth guard ended
+};
+
+/// Traces both passes on all cores. The result depends on the seed only, not on the number of
+/// threads: each photon draws from its own random stream and blocks are joined in order.
+PhotonTracingResult tracePhotons(const Scene& scene, const PhotonTracingOptions& options);
+
+}  // namespace pm

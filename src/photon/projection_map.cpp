@@ -1,0 +1,121 @@
+#include "photon/projection_map.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/bounds.h"
+#include "core/sampling.h"
+#include "scene/scene.h"
+
+namespace pm {
+namespace {
+
+constexpr size_t kTrianglesPerChunk = 64;
+constexpr int kSamplesPerEdge = 8;
+
+float angleBetween(Vec3 a, Vec3 b) { return std::acos(std::clamp(dot(a, b), -1.0f, 1.0f)); }
+
+/// The points of a cell's boundary in sample space, walked around its four edges.
+std::vector<std::pair<float, float>> cellBoundary(int x, int y, int res) {
+    std::vector<std::pair<float, float>> pts;
+    float x0 = static_cast<float>(x) / res, x1 = static_cast<float>(x + 1) / res;
+    float y0 = static_cast<float>(y) / res, y1 = static_cast<float>(y + 1) / res;
+    // Keep samples strictly inside [0,1) so that every warp is evaluated in its domain.
+    auto clamp01 = [](float v) { return std::min(v, 1.0f - 1e-6f); };
+    for (int i = 0; i < kSamplesPerEdge; ++i) {
+        float f = static_cast<float>(i) / kSamplesPerEdge;
+        pts.emplace_back(x0 + f * (x1 - x0), y0);
+        pts.emplace_back(clamp01(x1), y0 + f * (y1 - y0));
+        pts.emplace_back(x1 - f * (x1 - x0), clamp01(y1));
+        pts.emplace_back(x0, y1 - f * (y1 - y0));
+    }
+    for (auto& p : pts) p = {clamp01(p.first), clamp01(p.second)};
+    return pts;
+}
+
+}  // namespace
+
+std::vector<BoundingSphere> projectionTargets(const Scene& scene, bool specularOnly) {
+    std::vector<BoundingSphere> targets;
+    auto wanted = [&](int material) {
+        return !specularOnly || scene.materials()[static_cast<size_t>(material)].hasSpecular();
+    };
+    for (const TriangleMesh& m : scene.meshes()) {
+        if (m.emitter >= 0 || !wanted(m.material)) continue;
+        for (size_t start = 0; start < m.triangles.size(); start += kTrianglesPerChunk) {
+            Bounds3 b;
+            size_t end = std::min(m.triangles.size(), start + kTrianglesPerChunk);
+            for (size_t t = start; t < end; ++t)
+                for (uint32_t v : m.triangles[t]) b.extend(m.positions[v]);
+            targets.push_back({b.center(), b.boundingRadius()});
+        }
+    }
+    for (const Sphere& s : scene.spheres())
+        if (wanted(s.material)) targets.push_back({s.center, s.radius});
+    return targets;
+}
+
+ProjectionMap ProjectionMap::all() { return ProjectionMap(); }
+
+ProjectionMap::ProjectionMap(const Light& light, const std::vector<BoundingSphere>& targets,
+                             int resolution)
+    : resolution_(resolution) {
+    occupied_.clear();
+    const bool directional = light.type() == LightType::Directional;
+    const Vec3 center = light.projectionCenter();
+    const float spread = light.projectionSpread();
+    for (int y = 0; y < resolution; ++y) {
+        for (int x = 0; x < resolution; ++x) {
+            // Bound the cell: a cone of directions, or a disc of origins for directional light.
+            auto warp = [&](float u, float v) {
+                EmittedPhoton e = light.emit(u, v, 0.5f, 0.5f);
+                return directional ? e.origin : e.direction;
+            };
+            auto distance = [&](Vec3 a, Vec3 b) {
+                return directional ? length(a - b) : angleBetween(a, b);
+            };
+            EmittedPhoton mid =
+                light.emit((x + 0.5f) / resolution, (y + 0.5f) / resolution, 0.5f, 0.5f);
+            Vec3 midPoint = directional ? mid.origin : mid.direction;
+            std::vector<Vec3> boundary;
+            for (auto [u, v] : cellBoundary(x, y, resolution)) boundary.push_back(warp(u, v));
+            float extent = 0, step = 0;
+            for (size_t i = 0; i < boundary.size(); ++i) {
+                extent = std::max(extent, distance(boundary[i], midPoint));
+                step = std::max(step, distance(boundary[i], boundary[(i + 1) % boundary.size()]));
+            }
+            // The boundary between two samples lies within one sample spacing of them.
+            extent += step;
+
+            bool seen = false;
+            for (const BoundingSphere& t : targets) {
+                if (directional) {
+                    // Distance from the sphere's centre to the cell's tube of parallel rays.
+                    Vec3 rel = t.center - mid.origin;
+                    Vec3 perp = rel - mid.direction * dot(rel, mid.direction);
+                    seen = length(perp) <= t.radius + extent;
+                } else {
+                    // The target seen from the light's centre, grown by the light's own size.
+                    Vec3 rel = t.center - center;
+                    float dist = length(rel);
+                    float r = t.radius + spread;
+                    seen = dist <= r ||
+                           angleBetween(rel / dist, mid.direction) <= extent + std::asin(r / dist);
+                }
+                if (seen) break;
+            }
+            if (seen) occupied_.push_back(static_cast<uint32_t>(y * resolution + x));
+        }
+    }
+}
+
+void ProjectionMap::sample(float u0, float u1, float u2, float& s1, float& s2) const {
+    size_t n = occupied_.size();
+    size_t i = std::min(n - 1, static_cast<size_t>(u0 * static_cast<float>(n)));
+    uint32_t cell = occupied_[i];
+    float inv = 1.0f / static_cast<float>(resolution_);
+    s1 = std::min((static_cast<float>(cell % resolution_) + u1) * inv, 1.0f - 0x1p-24f);
+    s2 = std::min((static_cast<float>(cell / resolution_) + u2) * inv, 1.0f - 0x1p-24f);
+}
+
+}  // namespace pm

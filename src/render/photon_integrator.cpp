@@ -1,0 +1,86 @@
+#include "render/photon_integrator.h"
+
+#include "core/sampling.h"
+#include "render/final_gather.h"
+#include "scene/scene.h"
+#include "scene/shading_point.h"
+
+namespace pm {
+namespace {
+
+/// Depth up to which the camera pass follows both reflection and refraction of a dielectric;
+/// deeper, one branch is chosen at random (keeps glass from branching exponentially).
+constexpr int kSplitDepth = 3;
+
+}  // namespace
+
+PhotonIntegrator::PhotonIntegrator(const Scene& scene, const PhotonMap& global,
+                                   const PhotonMap& caustic, const RenderSettings& settings)
+    : scene_(scene), global_(global), caustic_(caustic), settings_(settings) {
+    globalOptions_.photonCount = static_cast<uint32_t>(settings.k);
+    globalOptions_.maxRadius = settings.maxRadius;
+    causticOptions_ = globalOptions_;
+    causticOptions_.coneFilter = settings.coneFilter;
+}
+
+RGB PhotonIntegrator::Li(const Ray& ray, Rng& rng, EstimateScratch& scratch) const {
+    return trace(ray, 0, rng, scratch);
+}
+
+RGB PhotonIntegrator::trace(const Ray& ray, int depth, Rng& rng, EstimateScratch& scratch) const {
+    if (depth >= settings_.maxDepth) return RGB(0.0f);
+    SurfaceHit hit;
+    if (!scene_.intersect(ray, hit)) return RGB(0.0f);
+    ShadingPoint sp(scene_, hit, -ray.d);
+    RGB L;
+    // Light sources seen directly or through mirrors and glass (never after a diffuse bounce:
+    // that light is in the direct, caustic and gathered terms).
+    if (hit.emitter >= 0)
+        L += scene_.lights()[static_cast<size_t>(hit.emitter)].emittedRadiance(sp.wo);
+    if (sp.material().hasDiffuse()) L += sp.coefficients().d * diffuse(sp, rng, scratch);
+
+    // Specular reflection and refraction by recursion.
+    if (!sp.material().hasSpecular()) return L;
+    if (depth < kSplitDepth) {
+        for (const SpecularBranch& b : {sp.reflection(), sp.refraction()})
+            if (!b.weight.isBlack())
+                L += b.weight * trace(sp.spawn(b.direction), depth + 1, rng, scratch);
+    } else {
+        SpecularBranch b = sp.sampleSpecular(rng.uniform());
+        if (!b.weight.isBlack())
+            L += b.weight * trace(sp.spawn(b.direction), depth + 1, rng, scratch);
+    }
+    return L;
+}
+
+RGB PhotonIntegrator::diffuse(const ShadingPoint& sp, Rng& rng, EstimateScratch& scratch) const {
+    // Every term below is radiance per unit albedo: the caller multiplies by d.
+    auto perAlbedo = [](Vec3) { return RGB(kInvPi); };
+    if (settings_.mode == RenderMode::Photons)
+        return estimateRadiance(global_, sp.p, sp.ns, globalOptions_, scratch, perAlbedo);
+    RGB L = directLight(sp, rng);
+    if (!caustic_.empty())
+        L += estimateRadiance(caustic_, sp.p, sp.ns, causticOptions_, scratch, perAlbedo);
+    L += finalGather(scene_, global_, globalOptions_, sp.p, sp.ng, sp.ns, settings_.gatherRays,
+                     settings_.maxDepth, rng, scratch);
+    return L;
+}
+
+RGB PhotonIntegrator::directLight(const ShadingPoint& sp, Rng& rng) const {
+    RGB L;
+    const float eps = scene_.epsilon();
+    for (const Light& light : scene_.lights()) {
+        LightSample ls;
+        float u1 = rng.uniform(), u2 = rng.uniform();
+        if (!light.sampleLi(sp.p, u1, u2, ls)) continue;
+        float cosTheta = dot(ls.wi, sp.ns);
+        if (cosTheta <= 0 || dot(ls.wi, sp.ng) <= 0) continue;
+        // Stop short of the light's own surface, which is geometry too.
+        Ray shadow{sp.p + sp.ng * eps, ls.wi, 0.0f, ls.dist - 2 * eps};
+        if (scene_.occluded(shadow)) continue;
+        L += ls.radiance * (cosTheta * kInvPi);
+    }
+    return L;
+}
+
+}  // namespace pm

@@ -1,0 +1,41 @@
+// The camera pass of the photon mapper: radiance along camera rays from the two photon maps.
+#pragma once
+
+#include "core/ray.h"
+#include "core/rgb.h"
+#include "core/rng.h"
+#include "photon/photon_map.h"
+#include "photon/radiance_estimate.h"
+#include "scene/render_settings.h"
+
+namespace pm {
+
+class Scene;
+class ShadingPoint;
+
+class PhotonIntegrator {
+  public:
+    /// The maps must be built and outlive the integrator.
+    PhotonIntegrator(const Scene& scene, const PhotonMap& global, const PhotonMap& caustic,
+                     const RenderSettings& settings);
+
+    /// Radiance arriving along a camera ray. `scratch` is the calling thread's own.
+    RGB Li(const Ray& ray, Rng& rng, EstimateScratch& scratch) const;
+
+  private:
+    RGB trace(const Ray& ray, int depth, Rng& rng, EstimateScratch& scratch) const;
+    /// Diffuse reflection at a surface: the global map alone (mode photons), or direct light +
+    /// caustic map + final gathering (mode full).
+    RGB diffuse(const ShadingPoint& sp, Rng& rng, EstimateScratch& scratch) const;
+    /// Direct light by one shadow-ray sample per light.
+    RGB directLight(const ShadingPoint& sp, Rng& rng) const;
+
+    const Scene& scene_;
+    const PhotonMap& global_;
+    const PhotonMap& caustic_;
+    RenderSettings settings_;
+    EstimateOptions globalOptions_;
+    EstimateOptions causticOptions_;
+};
+
+}  // namespace pm

@@ -1,0 +1,110 @@
+#include "render/renderer.h"
+
+#include <tbb/blocked_range2d.h>
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "core/peak_memory.h"
+#include "core/rng.h"
+#include "photon/photon_tracer.h"
+#include "render/photon_integrator.h"
+#include "scene/scene.h"
+
+namespace pm {
+namespace {
+
+constexpr int kTileSize = 16;
+constexpr uint64_t kCameraStream = 3;
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+PhotonMaps buildPhotonMaps(const Scene& scene, Stats& stats) {
+    const RenderSettings& s = scene.settings();
+    PhotonTracingOptions opt;
+    opt.globalPhotons = s.photons;
+    // Photons mode reads the global map only.
+    opt.causticPhotons = s.mode == RenderMode::Full ? s.causticPhotons : 0;
+    opt.projectionMaps = s.projectionMaps;
+    opt.projectionResolution = s.projectionResolution;
+    opt.maxDepth = s.maxDepth;
+    opt.seed = s.seed;
+
+    auto t0 = std::chrono::steady_clock::now();
+    PhotonTracingResult traced = tracePhotons(scene, opt);
+    stats.photonTracingSeconds = secondsSince(t0);
+    stats.lights = traced.lights;
+    stats.photonsDepthLimited = traced.depthLimited;
+
+    auto t1 = std::chrono::steady_clock::now();
+    PhotonMaps maps;
+    maps.global.append(traced.global);
+    std::vector<Photon>().swap(traced.global);
+    maps.caustic.append(traced.caustic);
+    std::vector<Photon>().swap(traced.caustic);
+    maps.global.build();
+    maps.caustic.build();
+    stats.mapBuildSeconds = secondsSince(t1);
+    stats.globalMapPhotons = static_cast<int64_t>(maps.global.size());
+    stats.causticMapPhotons = static_cast<int64_t>(maps.caustic.size());
+    return maps;
+}
+
+Image renderImage(const Scene& scene, const PhotonMaps& maps, Progress::Style progressStyle) {
+    const RenderSettings& s = scene.settings();
+    const Camera& camera = scene.camera();
+    const int w = camera.width(), h = camera.height();
+    Image image(w, h);
+    PhotonIntegrator integrator(scene, maps.global, maps.caustic, s);
+    Progress progress(progressStyle, "camera pass", static_cast<int64_t>(w) * h);
+    const int side = static_cast<int>(std::sqrt(static_cast<float>(s.spp)));
+
+    tbb::parallel_for(
+        tbb::blocked_range2d<int>(0, h, kTileSize, 0, w, kTileSize),
+        [&](const tbb::blocked_range2d<int>& tile) {
+            EstimateScratch scratch;
+            for (int y = tile.rows().begin(); y < tile.rows().end(); ++y) {
+                for (int x = tile.cols().begin(); x < tile.cols().end(); ++x) {
+                    // Each pixel has its own stream: the image does not depend on scheduling.
+                    uint64_t pixel = static_cast<uint64_t>(y) * static_cast<uint64_t>(w) + x;
+                    Rng rng(s.seed, streamId(kCameraStream, pixel));
+                    RGB sum;
+                    for (int i = 0; i < s.spp; ++i) {
+                        // Jittered: the first ⌊√spp⌋² samples are stratified over the pixel.
+                        float jx = rng.uniform(), jy = rng.uniform();
+                        if (i < side * side) {
+                            jx = (static_cast<float>(i % side) + jx) / static_cast<float>(side);
+                            jy = (static_cast<float>(i / side) + jy) / static_cast<float>(side);
+                        }
+                        Ray ray = camera.generateRay(static_cast<float>(x) + jx,
+                                                     static_cast<float>(y) + jy);
+                        sum += integrator.Li(ray, rng, scratch);
+                    }
+                    image.at(x, y) = sum / static_cast<float>(s.spp);
+                }
+            }
+            progress.advance(static_cast<int64_t>(tile.rows().size()) * tile.cols().size());
+        },
+        tbb::simple_partitioner());
+    progress.finish();
+    return image;
+}
+
+RenderResult render(const Scene& scene, Progress::Style progress) {
+    auto t0 = std::chrono::steady_clock::now();
+    RenderResult result;
+    PhotonMaps maps = buildPhotonMaps(scene, result.stats);
+    auto t1 = std::chrono::steady_clock::now();
+    result.image = renderImage(scene, maps, progress);
+    result.stats.cameraSeconds = secondsSince(t1);
+    result.stats.totalSeconds = secondsSince(t0);
+    result.stats.peakMemoryBytes = peakMemoryBytes();
+    return result;
+}
+
+}  // namespace pm

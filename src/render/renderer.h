@@ -1,0 +1,35 @@
+// The whole pipeline, as the CLI, tests and benchmarks run it:
+// scene → photon tracing → photon maps → camera pass → image.
+#pragma once
+
+#include "core/image.h"
+#include "core/stats.h"
+#include "photon/photon_map.h"
+#include "render/progress.h"
+
+namespace pm {
+
+class Scene;
+
+struct PhotonMaps {
+    PhotonMap global;
+    PhotonMap caustic;
+};
+
+/// Traces the photons of scene.settings() and builds both maps; fills the tracing and map
+/// parts of `stats`.
+PhotonMaps buildPhotonMaps(const Scene& scene, Stats& stats);
+
+/// The camera pass over built maps: `spp` jittered samples per pixel, tiles in parallel. The
+/// image depends on the seed only, not on the number of threads.
+Image renderImage(const Scene& scene, const PhotonMaps& maps, Progress::Style progress);
+
+struct RenderResult {
+    Image image;
+    Stats stats;
+};
+
+/// Everything: photon maps, then the camera pass, with timings and peak memory in the stats.
+RenderResult render(const Scene& scene, Progress::Style progress);
+
+}  // namespace pm

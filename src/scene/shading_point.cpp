@@ -1,0 +1,39 @@
+#include "scene/shading_point.h"
+
+#include <algorithm>
+
+namespace pm {
+
+ShadingPoint::ShadingPoint(const Scene& scene, const SurfaceHit& hit, Vec3 wo_)
+    : p(hit.p), wo(wo_), scene_(&scene) {
+    front = dot(wo, hit.ng) > 0;
+    ng = front ? hit.ng : -hit.ng;
+    ns = front ? hit.ns : -hit.ns;
+    material_ = &scene.materials()[static_cast<size_t>(hit.material)];
+    coef_ = material_->local(std::max(dot(wo, ns), 0.0f), front);
+}
+
+SpecularBranch ShadingPoint::reflection() const { return {reflect(wo, ns), coef_.s}; }
+
+SpecularBranch ShadingPoint::refraction() const {
+    Vec3 wt;
+    if (coef_.t.isBlack() || !refract(wo, ns, front ? material_->ior : 1.0f / material_->ior, wt))
+        return {Vec3{}, RGB(0.0f)};
+    return {normalize(wt), coef_.t};
+}
+
+SpecularBranch ShadingPoint::sampleSpecular(float u) const {
+    float ps = coef_.s.average(), pt = coef_.t.average();
+    if (ps + pt <= 0) return {Vec3{}, RGB(0.0f)};
+    float probReflect = ps / (ps + pt);
+    SpecularBranch b = u < probReflect ? reflection() : refraction();
+    b.weight = b.weight / (u < probReflect ? probReflect : 1.0f - probReflect);
+    return b;
+}
+
+Ray ShadingPoint::spawn(Vec3 dir) const {
+    float eps = scene_->epsilon();
+    return Ray{p + ng * (dot(dir, ng) > 0 ? eps : -eps), dir, 0.0f};
+}
+
+}  // namespace pm

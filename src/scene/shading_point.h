@@ -1,0 +1,47 @@
+// A surface hit seen from one direction: normals turned toward the viewer, the material, and
+// the specular branches (Fresnel-weighted) shared by the camera pass and final gathering.
+#pragma once
+
+#include "core/ray.h"
+#include "core/rgb.h"
+#include "scene/material.h"
+#include "scene/scene.h"
+
+namespace pm {
+
+/// One specular continuation: the direction and the factor on the radiance it brings back.
+struct SpecularBranch {
+    Vec3 direction;
+    RGB weight;  ///< s (+ F t) for reflection, (1 − F) t for refraction, divided by any pdf
+};
+
+class ShadingPoint {
+  public:
+    /// wo: unit direction from the surface toward the viewer.
+    ShadingPoint(const Scene& scene, const SurfaceHit& hit, Vec3 wo);
+
+    const Material& material() const { return *material_; }
+    const LocalCoefficients& coefficients() const { return coef_; }
+
+    /// Mirror reflection and refraction with their weights (weight 0 when absent).
+    SpecularBranch reflection() const;
+    SpecularBranch refraction() const;
+    /// One of the two, chosen with probability proportional to its mean weight.
+    SpecularBranch sampleSpecular(float u) const;
+
+    /// A ray leaving the surface in direction dir, offset to the side it points to.
+    Ray spawn(Vec3 dir) const;
+
+    Vec3 p;
+    Vec3 wo;
+    Vec3 ng;     ///< geometric normal on the viewer's side
+    Vec3 ns;     ///< shading normal on the viewer's side
+    bool front;  ///< the viewer is on the side the geometric normal points to (outside)
+
+  private:
+    const Scene* scene_;
+    const Material* material_;
+    LocalCoefficients coef_;
+};
+
+}  // namespace pm
