@@ -1,0 +1,156 @@
+#include "io/obj_loader.h"
+
+#include <tiny_obj_loader.h>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <sstream>
+#include <unordered_map>
+
+#include "core/error.h"
+
+namespace pm {
+namespace {
+
+RGB toRgb(const tinyobj::real_t* c) { return {c[0], c[1], c[2]}; }
+
+/// Jensen's coefficients from the MTL fields this renderer understands (see obj_loader.h).
+Material toMaterial(const tinyobj::material_t& m) {
+    Material out;
+    out.name = m.name;
+    out.diffuse = toRgb(m.diffuse);
+    out.specular = toRgb(m.specular);
+    RGB filter = toRgb(m.transmittance);
+    if (filter.isBlack()) filter = RGB(1.0f);
+    out.transmission = filter * (1.0f - m.dissolve);
+    out.ior = (m.ior > 0 && m.ior != 1.0f) ? m.ior : 1.5f;
+    return out;
+}
+
+void addWarnings(const std::string& text, const std::string& file,
+                 std::vector<std::string>* warnings) {
+    if (!warnings) return;
+    std::istringstream lines(text);
+    for (std::string line; std::getline(lines, line);)
+        if (!line.empty()) warnings->push_back(file + ": " + line);
+}
+
+/// Builds one mesh from the faces of one material group, sharing a vertex only where both the
+/// position and the normal index agree.
+struct MeshBuilder {
+    TriangleMesh mesh;
+    std::unordered_map<uint64_t, uint32_t> vertexOf;
+    bool allNormals = true;
+    std::vector<std::array<tinyobj::index_t, 3>> faces;
+};
+
+}  // namespace
+
+ObjModel loadObj(const std::filesystem::path& file, std::vector<std::string>* warnings) {
+    const std::string name = file.string();
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(file, ec))
+        throw Error(FileLoc{name}, "cannot open OBJ file (no such file)");
+
+    tinyobj::ObjReaderConfig config;
+    config.triangulate = false;  // triangulated below, after the indices are validated
+    config.vertex_color = false;
+    tinyobj::ObjReader reader;
+    if (!reader.ParseFromFile(name, config)) {
+        std::string err = reader.Error();
+        while (!err.empty() && (err.back() == '\n' || err.back() == '\r')) err.pop_back();
+        throw Error(FileLoc{name}, "cannot parse OBJ file: " + err);
+    }
+    addWarnings(reader.Warning(), name, warnings);
+
+    const tinyobj::attrib_t& attrib = reader.GetAttrib();
+    const auto numPositions = static_cast<int>(attrib.vertices.size() / 3);
+    const auto numNormals = static_cast<int>(attrib.normals.size() / 3);
+    for (tinyobj::real_t v : attrib.vertices)
+        if (!std::isfinite(v)) throw Error(FileLoc{name}, "vertex coordinate is not finite");
+
+    // Group the fan-triangulated faces by material.
+    const auto& mtls = reader.GetMaterials();
+    std::map<int, MeshBuilder> groups;
+    size_t skipped = 0;
+    for (const tinyobj::shape_t& shape : reader.GetShapes()) {
+        const tinyobj::mesh_t& m = shape.mesh;
+        size_t offset = 0;
+        for (size_t f = 0; f < m.num_face_vertices.size(); ++f) {
+            const size_t n = m.num_face_vertices[f];
+            const auto* idx = &m.indices[offset];
+            offset += n;
+            for (size_t i = 0; i < n; ++i) {
+                const std::string face =
+                    "face " + std::to_string(f + 1) + " of '" + shape.name + "'";
+                if (idx[i].vertex_index < 0 || idx[i].vertex_index >= numPositions)
+                    throw Error(FileLoc{name}, face + " refers to vertex " +
+                                                   std::to_string(idx[i].vertex_index + 1) +
+                                                   ", but the file has " +
+                                                   std::to_string(numPositions) + " vertices");
+                if (idx[i].normal_index >= numNormals)
+                    throw Error(FileLoc{name}, face + " refers to normal " +
+                                                   std::to_string(idx[i].normal_index + 1) +
+                                                   ", but the file has " +
+                                                   std::to_string(numNormals) + " normals");
+            }
+            if (n < 3) {
+                ++skipped;
+                continue;
+            }
+            int mat = m.material_ids[f];
+            if (mat < 0 || mat >= static_cast<int>(mtls.size())) mat = -1;
+            MeshBuilder& g = groups[mat];
+            for (size_t i = 1; i + 1 < n; ++i) g.faces.push_back({idx[0], idx[i], idx[i + 1]});
+        }
+    }
+    if (skipped > 0 && warnings)
+        warnings->push_back(name + ": " + std::to_string(skipped) +
+                            " faces with fewer than 3 vertices skipped");
+
+    ObjModel model;
+    for (auto& [mat, g] : groups) {
+        for (const auto& tri : g.faces)
+            for (const auto& v : tri) g.allNormals = g.allNormals && v.normal_index >= 0;
+        for (const auto& tri : g.faces) {
+            std::array<uint32_t, 3> out;
+            for (int k = 0; k < 3; ++k) {
+                const int vi = tri[k].vertex_index, ni = g.allNormals ? tri[k].normal_index : 0;
+                const uint64_t key = (uint64_t(uint32_t(vi)) << 32) | uint32_t(ni);
+                auto [it, added] =
+                    g.vertexOf.try_emplace(key, static_cast<uint32_t>(g.mesh.positions.size()));
+                if (added) {
+                    const tinyobj::real_t* p = &attrib.vertices[3 * vi];
+                    g.mesh.positions.push_back({p[0], p[1], p[2]});
+                    if (g.allNormals) {
+                        const tinyobj::real_t* nn = &attrib.normals[3 * ni];
+                        Vec3 normal{nn[0], nn[1], nn[2]};
+                        if (!isFinite(normal) || lengthSquared(normal) == 0)
+                            throw Error(FileLoc{name}, "normal " + std::to_string(ni + 1) +
+                                                           " is zero or not finite");
+                        g.mesh.normals.push_back(normalize(normal));
+                    }
+                }
+                out[k] = it->second;
+            }
+            g.mesh.triangles.push_back(out);
+        }
+        if (!g.allNormals && warnings && !attrib.normals.empty())
+            warnings->push_back(name + ": some faces have no normals: their group is flat-shaded");
+        if (mat >= 0) {
+            const tinyobj::material_t& src = mtls[mat];
+            if (!src.diffuse_texname.empty() && warnings)
+                warnings->push_back(name + ": texture maps of material '" + src.name +
+                                    "' are ignored");
+            g.mesh.material = static_cast<int>(model.materials.size());
+            model.materials.push_back(toMaterial(src));
+        }
+        model.meshes.push_back(std::move(g.mesh));
+    }
+    if (model.meshes.empty()) throw Error(FileLoc{name}, "OBJ file has no triangles");
+    return model;
+}
+
+}  // namespace pm

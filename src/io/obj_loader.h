@@ -1,0 +1,29 @@
+// Wavefront OBJ/MTL meshes via tinyobjloader: polygons fan-triangulated, per-vertex normals
+// when every face of a material group has them, indices validated.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "scene/material.h"
+#include "scene/shape.h"
+
+namespace pm {
+
+struct ObjModel {
+    /// One mesh per material used by the faces; mesh.material indexes `materials`, or is -1
+    /// for faces without a (known) `usemtl`.
+    std::vector<TriangleMesh> meshes;
+    /// The MTL materials the faces use, named as in the MTL file. Kd -> diffuse,
+    /// Ks -> specular, (1 - d) · Tf -> transmission (Tf taken as white when absent),
+    /// Ni -> ior (1.5 when absent or 1). Not validated: the caller checks d + s + t <= 1.
+    std::vector<Material> materials;
+};
+
+/// Loads `file` (an MTL it names is looked up beside it). Throws pm::Error naming the file for
+/// a missing or unparsable file, an out-of-range index, a non-finite coordinate, or a file
+/// without triangles. Warnings (missing MTL, ignored texture maps, ...) go to `warnings`.
+ObjModel loadObj(const std::filesystem::path& file, std::vector<std::string>* warnings);
+
+}  // namespace pm

@@ -1,0 +1,450 @@
+#include "io/scene_json.h"
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string_view>
+#include <utility>
+
+#include "core/error.h"
+#include "core/sampling.h"
+#include "io/json_locations.h"
+#include "io/json_reader.h"
+#include "io/obj_loader.h"
+
+namespace pm {
+namespace {
+
+using nlohmann::json;
+
+// ---- Syntax check: nlohmann's SAX parser reports the byte offset of every error -------------
+
+/// Accepts everything and remembers the first error with its offset. Run before building the
+/// tree because json::parse reports number overflow (1e999) without a position.
+struct SyntaxChecker : json::json_sax_t {
+    size_t position = 0;
+    std::string message;
+    bool overflow = false;
+
+    bool null() override { return true; }
+    bool boolean(bool) override { return true; }
+    bool number_integer(number_integer_t) override { return true; }
+    bool number_unsigned(number_unsigned_t) override { return true; }
+    bool number_float(number_float_t, const string_t&) override { return true; }
+    bool string(string_t&) override { return true; }
+    bool binary(binary_t&) override { return true; }
+    bool start_object(std::size_t) override { return true; }
+    bool key(string_t&) override { return true; }
+    bool end_object() override { return true; }
+    bool start_array(std::size_t) override { return true; }
+    bool end_array() override { return true; }
+    bool parse_error(std::size_t pos, const std::string&,
+                     const nlohmann::detail::exception& e) override {
+        position = pos;
+        overflow = e.id == 406;
+        // Drop nlohmann's "[json.exception.parse_error.101] parse error at line 1, column 2: "
+        // prefix: the place is reported in our own format.
+        std::string what = e.what();
+        size_t start = what.find("] ");
+        start = start == std::string::npos ? 0 : start + 2;
+        if (what.compare(start, 14, "parse error at") == 0) {
+            size_t colon = what.find(": ", start);
+            if (colon != std::string::npos) start = colon + 2;
+        }
+        message = what.substr(start);
+        return false;
+    }
+};
+
+void checkSyntax(std::string_view text, const std::string& fileName) {
+    SyntaxChecker checker;
+    if (json::sax_parse(text, &checker)) return;
+    // `position` counts the characters read: the last one read is at position - 1. Point at
+    // the last non-blank character read, or at the start of an overflowing number.
+    size_t at = std::min(checker.position > 0 ? checker.position - 1 : 0, text.size());
+    auto blank = [&](size_t i) { return i >= text.size() || std::isspace((unsigned char)text[i]); };
+    while (at > 0 && blank(at)) --at;
+    if (checker.overflow)
+        while (at > 0 && std::strchr("0123456789+-.eE", text[at - 1])) --at;
+    TextPosition p = JsonLocations(text).position(at);  // stops indexing at the error
+    throw Error(FileLoc{fileName, p.line, p.column}, "invalid JSON: " + checker.message);
+}
+
+// ---- Checks shared by several kinds ---------------------------------------------------------
+
+/// A parallelogram with (numerically) zero area: parallel or zero edges.
+bool degenerate(Vec3 e1, Vec3 e2) {
+    return !(length(cross(e1, e2)) > 1e-6f * length(e1) * length(e2));
+}
+
+Vec3 unitDirection(const JsonValue& v) {
+    Vec3 d = v.vec3();
+    if (!(lengthSquared(d) > 0)) v.fail("direction must not be zero");
+    return normalize(d);
+}
+
+/// A reflectance coefficient: three numbers in [0, 1].
+RGB coefficient(const JsonValue& v) {
+    Vec3 c = v.vec3();
+    for (int i = 0; i < 3; ++i)
+        if (c[i] < 0 || c[i] > 1) v[i].fail("must be in [0, 1], got " + v[i].node.dump());
+    return {c.x, c.y, c.z};
+}
+
+float positive(const JsonValue& v) {
+    float x = v.number();
+    if (!(x > 0)) v.fail("must be > 0, got " + v.node.dump());
+    return x;
+}
+
+/// The names in a table, for "(known: a, b, c)".
+template <typename Table>
+std::string known(const Table& table) {
+    std::string out;
+    for (const auto& [name, fn] : table) out += (out.empty() ? "" : ", ") + std::string(name);
+    return out;
+}
+
+// ---- The parser ----------------------------------------------------------------------------
+
+class SceneParser {
+  public:
+    SceneParser(std::filesystem::path baseDir, std::vector<std::string>* warnings)
+        : baseDir_(std::move(baseDir)), warnings_(warnings) {}
+
+    SceneDescription parse(const JsonValue& rootValue);
+
+  private:
+    void camera(const JsonObject& o);
+    void render(const JsonObject& o);
+    void material(const JsonObject& o, const std::string& name);
+    void quad(const JsonObject& o);
+    void sphere(const JsonObject& o);
+    void mesh(const JsonObject& o);
+    void obj(const JsonObject& o);
+    void pointLight(const JsonObject& o);
+    void spotLight(const JsonObject& o);
+    void areaLight(const JsonObject& o);
+    void directionalLight(const JsonObject& o);
+
+    /// Index of the material the shape names; throws if it is not defined.
+    int materialOf(const JsonObject& shape) const;
+    /// Checks d + s + t <= 1 per channel and adds the material.
+    int addMaterial(Material m, const FileLoc& loc, const std::string& title);
+    void warnIfDark(const JsonObject& o, RGB power, const char* what) const;
+
+    using Reader = void (SceneParser::*)(const JsonObject&);
+    /// One explicit table per family (design.md): type name -> reader.
+    static const std::pair<std::string_view, Reader> kShapes[4], kLights[4];
+    template <typename Table>
+    void dispatch(const JsonValue& list, const char* family, const Table& table);
+
+    std::filesystem::path baseDir_;
+    std::vector<std::string>* warnings_;
+    SceneDescription desc_;
+    std::map<std::string, int> materialIndex_;
+};
+
+const std::pair<std::string_view, SceneParser::Reader> SceneParser::kShapes[4] = {
+    {"quad", &SceneParser::quad},
+    {"sphere", &SceneParser::sphere},
+    {"mesh", &SceneParser::mesh},
+    {"obj", &SceneParser::obj}};
+const std::pair<std::string_view, SceneParser::Reader> SceneParser::kLights[4] = {
+    {"point", &SceneParser::pointLight},
+    {"spot", &SceneParser::spotLight},
+    {"area", &SceneParser::areaLight},
+    {"directional", &SceneParser::directionalLight}};
+
+SceneDescription SceneParser::parse(const JsonValue& rootValue) {
+    JsonObject root(rootValue, "the scene");
+    camera(JsonObject(root["camera"]));
+    if (root.has("render")) render(JsonObject(root["render"]));
+    if (root.has("materials")) {
+        JsonObject materials(root["materials"]);
+        for (const std::string& name : materials.keys()) {
+            JsonValue v = materials[name];
+            material(JsonObject(v, "material '" + name + "'"), name);
+        }
+    }
+    dispatch(root["shapes"], "shapes", kShapes);
+    if (desc_.meshes.empty() && desc_.spheres.empty())
+        root.fail("no shapes: there is nothing for the light to fall on");
+    dispatch(root["lights"], "lights", kLights);
+    if (desc_.lights.empty()) root.fail("no lights: there is nothing to render");
+    root.warnUnknownKeys();
+    return std::move(desc_);
+}
+
+template <typename Table>
+void SceneParser::dispatch(const JsonValue& list, const char* family, const Table& table) {
+    const size_t n = list.arraySize(-1);
+    for (size_t i = 0; i < n; ++i) {
+        JsonObject o(list[i]);
+        std::string type = o["type"].string();
+        o.setTitle(o.title() + " (" + type + ")");
+        auto it = std::find_if(std::begin(table), std::end(table),
+                               [&](const auto& entry) { return entry.first == type; });
+        if (it == std::end(table))
+            o["type"].fail("unknown " + std::string(family).substr(0, std::strlen(family) - 1) +
+                           " type '" + type + "' (known: " + known(table) + ")");
+        (this->*(it->second))(o);
+        o.warnUnknownKeys();
+    }
+}
+
+void SceneParser::camera(const JsonObject& o) {
+    CameraDesc& c = desc_.camera;
+    c.position = o["position"].vec3();
+    c.lookAt = o["look_at"].vec3();
+    Vec3 view = c.lookAt - c.position;
+    if (!(lengthSquared(view) > 0)) o["look_at"].fail("must differ from camera.position");
+    if (o.has("up")) c.up = o["up"].vec3();
+    if (!(length(cross(normalize(view), c.up)) > 1e-4f * length(c.up)))
+        (o.has("up") ? o["up"] : o["look_at"])
+            .fail("'up' must not be zero or parallel to the view direction");
+    if (o.has("fov")) {
+        c.fovDeg = o["fov"].number();
+        if (!(c.fovDeg > 0 && c.fovDeg < 180))
+            o["fov"].fail("must be in (0, 180) degrees, got " + o["fov"].node.dump());
+    }
+    c.width = static_cast<int>(o.integer("width", c.width, 1, 16384));
+    c.height = static_cast<int>(o.integer("height", c.height, 1, 16384));
+    o.warnUnknownKeys();
+}
+
+void SceneParser::render(const JsonObject& o) {
+    RenderSettings& r = desc_.render;
+    constexpr int64_t kMaxPhotons = int64_t(1) << 31;
+    r.photons = o.integer("photons", r.photons, 0, kMaxPhotons);
+    r.causticPhotons = o.integer("caustic_photons", r.causticPhotons, 0, kMaxPhotons);
+    r.k = static_cast<int>(o.integer("k", r.k, 1, 100000));
+    if (o.has("max_radius")) r.maxRadius = positive(o["max_radius"]);
+    r.spp = static_cast<int>(o.integer("spp", r.spp, 1, 1 << 20));
+    r.gatherRays = static_cast<int>(o.integer("gather_rays", r.gatherRays, 0, 1 << 20));
+    if (o.has("mode")) {
+        std::string mode = o["mode"].string();
+        if (mode == "full")
+            r.mode = RenderMode::Full;
+        else if (mode == "photons")
+            r.mode = RenderMode::Photons;
+        else
+            o["mode"].fail("unknown mode '" + mode + "' (known: full, photons)");
+    }
+    r.projectionMaps = o.boolean("projection_maps", r.projectionMaps);
+    r.projectionResolution =
+        static_cast<int>(o.integer("projection_resolution", r.projectionResolution, 1, 4096));
+    r.maxDepth = static_cast<int>(o.integer("max_depth", r.maxDepth, 1, 1 << 16));
+    r.seed = static_cast<uint64_t>(
+        o.integer("seed", static_cast<int64_t>(r.seed), 0, std::numeric_limits<int64_t>::max()));
+    r.exposure = o.number("exposure", r.exposure);
+    r.coneFilter = o.boolean("cone_filter", r.coneFilter);
+    o.warnUnknownKeys();
+}
+
+void SceneParser::material(const JsonObject& o, const std::string& name) {
+    if (name.empty()) o.fail("a material name must not be empty");
+    Material m;
+    m.name = name;
+    if (o.has("diffuse")) m.diffuse = coefficient(o["diffuse"]);
+    if (o.has("specular")) m.specular = coefficient(o["specular"]);
+    if (o.has("transmission")) m.transmission = coefficient(o["transmission"]);
+    m.ior = o.has("ior") ? positive(o["ior"]) : 1.5f;
+    o.warnUnknownKeys();
+    addMaterial(std::move(m), o.loc(), o.title());
+}
+
+int SceneParser::addMaterial(Material m, const FileLoc& loc, const std::string& title) {
+    static const char* kChannels[] = {"red", "green", "blue"};
+    for (int c = 0; c < 3; ++c) {
+        float sum = m.diffuse[c] + m.specular[c] + m.transmission[c];
+        // A little slack so that e.g. 0.7 + 0.3 written in decimal is accepted.
+        if (sum > 1.0f + 1e-5f) {
+            std::ostringstream msg;
+            msg << title << ": diffuse + specular + transmission = " << sum << " > 1 in the "
+                << kChannels[c] << " channel (a surface cannot reflect more than it receives)";
+            throw Error(loc, msg.str());
+        }
+    }
+    int index = static_cast<int>(desc_.materials.size());
+    materialIndex_[m.name] = index;
+    desc_.materials.push_back(std::move(m));
+    return index;
+}
+
+int SceneParser::materialOf(const JsonObject& shape) const {
+    JsonValue v = shape["material"];
+    std::string name = v.string();
+    auto it = materialIndex_.find(name);
+    if (it == materialIndex_.end()) {
+        std::string defined;
+        for (const auto& [n, i] : materialIndex_) defined += (defined.empty() ? "" : ", ") + n;
+        v.fail("undefined material '" + name + "'" +
+               (defined.empty() ? " (no materials are defined)" : " (defined: " + defined + ")"));
+    }
+    return it->second;
+}
+
+// ---- Shapes --------------------------------------------------------------------------------
+
+void SceneParser::quad(const JsonObject& o) {
+    Vec3 corner = o["corner"].vec3(), e1 = o["edge1"].vec3(), e2 = o["edge2"].vec3();
+    int mat = materialOf(o);
+    if (degenerate(e1, e2)) o.fail("degenerate quad: edge1 and edge2 span zero area");
+    desc_.meshes.push_back(makeQuad(corner, e1, e2, mat));
+}
+
+void SceneParser::sphere(const JsonObject& o) {
+    Sphere s;
+    s.center = o["center"].vec3();
+    s.radius = positive(o["radius"]);
+    s.material = materialOf(o);
+    desc_.spheres.push_back(s);
+}
+
+void SceneParser::mesh(const JsonObject& o) {
+    TriangleMesh m;
+    JsonValue vertices = o["vertices"];
+    const size_t nv = vertices.arraySize(-1);
+    if (nv < 3) vertices.fail("a mesh needs at least 3 vertices, got " + std::to_string(nv));
+    for (size_t i = 0; i < nv; ++i) m.positions.push_back(vertices[i].vec3());
+    JsonValue triangles = o["triangles"];
+    const size_t nt = triangles.arraySize(-1);
+    if (nt == 0) triangles.fail("a mesh needs at least one triangle");
+    for (size_t t = 0; t < nt; ++t) {
+        JsonValue tri = triangles[t];
+        tri.arraySize(3);
+        std::array<uint32_t, 3> idx;
+        for (int k = 0; k < 3; ++k) {
+            int64_t i = tri[k].integer(0, std::numeric_limits<int32_t>::max());
+            if (i >= static_cast<int64_t>(nv))
+                tri[k].fail("vertex index " + std::to_string(i) + " out of range (the mesh has " +
+                            std::to_string(nv) + " vertices)");
+            idx[k] = static_cast<uint32_t>(i);
+        }
+        m.triangles.push_back(idx);
+    }
+    if (o.has("normals")) {
+        JsonValue normals = o["normals"];
+        if (normals.arraySize(-1) != nv)
+            normals.fail("expected one normal per vertex (" + std::to_string(nv) + "), got " +
+                         std::to_string(normals.node.size()));
+        for (size_t i = 0; i < nv; ++i) m.normals.push_back(unitDirection(normals[i]));
+    }
+    m.material = materialOf(o);
+    desc_.meshes.push_back(std::move(m));
+}
+
+void SceneParser::obj(const JsonObject& o) {
+    JsonValue fileValue = o["file"];
+    const std::string file = fileValue.string();
+    const int chosen = o.has("material") ? materialOf(o) : -1;
+    ObjModel model;
+    try {
+        model = loadObj(baseDir_ / file, warnings_);
+    } catch (const Error& e) {
+        fileValue.fail(e.what());
+    }
+    for (TriangleMesh& mesh : model.meshes) {
+        if (chosen >= 0) {
+            mesh.material = chosen;
+        } else if (mesh.material < 0) {
+            o.fail("'" + file + "' has faces without an MTL material: set \"material\"");
+        } else {
+            // MTL materials become "<file>:<name>", shared by every shape loading the file.
+            Material m = model.materials[mesh.material];
+            m.name = file + ":" + m.name;
+            auto it = materialIndex_.find(m.name);
+            mesh.material = it != materialIndex_.end()
+                                ? it->second
+                                : addMaterial(m, fileValue.ctx.loc(fileValue.pointer),
+                                              o.title() + ": material '" + m.name +
+                                                  "' from the MTL file (set \"material\" to "
+                                                  "override it)");
+        }
+        desc_.meshes.push_back(std::move(mesh));
+    }
+}
+
+// ---- Lights --------------------------------------------------------------------------------
+
+void SceneParser::warnIfDark(const JsonObject& o, RGB power, const char* what) const {
+    if (power.isBlack() && warnings_)
+        o.self().ctx.warn(o.loc(), o.title() + ": " + what + " is zero: the light emits nothing");
+}
+
+void SceneParser::pointLight(const JsonObject& o) {
+    RGB power = o["power"].nonNegativeRgb();
+    warnIfDark(o, power, "power");
+    desc_.lights.push_back(Light::point(o["position"].vec3(), power));
+}
+
+void SceneParser::spotLight(const JsonObject& o) {
+    Vec3 position = o["position"].vec3();
+    Vec3 direction = unitDirection(o["direction"]);
+    float angle = o["angle"].number();
+    if (!(angle > 0 && angle <= 180))
+        o["angle"].fail("the half-angle must be in (0, 180] degrees, got " +
+                        o["angle"].node.dump());
+    RGB power = o["power"].nonNegativeRgb();
+    warnIfDark(o, power, "power");
+    desc_.lights.push_back(Light::spot(position, direction, angle, power));
+}
+
+void SceneParser::areaLight(const JsonObject& o) {
+    Vec3 corner = o["corner"].vec3(), e1 = o["edge1"].vec3(), e2 = o["edge2"].vec3();
+    if (degenerate(e1, e2)) o.fail("zero-area light: edge1 and edge2 span zero area");
+    if (o.has("power") == o.has("radiance"))
+        o.fail("needs exactly one of 'power' (W) or 'radiance' (W/(m² sr))");
+    RGB power;
+    if (o.has("power")) {
+        power = o["power"].nonNegativeRgb();
+    } else {
+        // A one-sided Lambertian emitter: Φ = π · A · L.
+        power = o["radiance"].nonNegativeRgb() * (kPi * length(cross(e1, e2)));
+    }
+    warnIfDark(o, power, "power");
+    desc_.lights.push_back(Light::area(corner, e1, e2, power));
+}
+
+void SceneParser::directionalLight(const JsonObject& o) {
+    Vec3 direction = unitDirection(o["direction"]);
+    RGB irradiance = o["irradiance"].nonNegativeRgb();
+    warnIfDark(o, irradiance, "irradiance");
+    desc_.lights.push_back(Light::directional(direction, irradiance));
+}
+
+}  // namespace
+
+SceneDescription parseScene(std::string_view text, const std::string& fileName,
+                            const std::filesystem::path& baseDir,
+                            std::vector<std::string>* warnings) {
+    checkSyntax(text, fileName);
+    const json doc = json::parse(text);
+    const JsonLocations locations(text);
+    const JsonContext ctx(fileName, locations, warnings);
+    SceneDescription desc = SceneParser(baseDir, warnings).parse(JsonValue{ctx, doc, "", ""});
+    desc.source = fileName;
+    return desc;
+}
+
+SceneDescription loadScene(const std::filesystem::path& file, std::vector<std::string>* warnings) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in)
+        throw Error(FileLoc{file.string()},
+                    "cannot open scene file: " + std::string(std::strerror(errno)));
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad()) throw Error(FileLoc{file.string()}, "cannot read scene file");
+    std::filesystem::path dir = file.parent_path();
+    return parseScene(text.str(), file.string(), dir.empty() ? "." : dir, warnings);
+}
+
+}  // namespace pm

@@ -1,0 +1,134 @@
+#include "io/obj_loader.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <utility>
+
+#include "core/error.h"
+
+namespace pm {
+namespace {
+
+const std::filesystem::path kData = std::filesystem::path(PM_SOURCE_DIR) / "tests" / "data";
+
+/// Runs `fn`, expecting a pm::Error whose text contains every one of `parts`.
+template <typename Fn>
+void expectError(Fn fn, std::initializer_list<std::string> parts) {
+    try {
+        fn();
+        ADD_FAILURE() << "no error thrown";
+    } catch (const Error& e) {
+        for (const std::string& part : parts)
+            EXPECT_NE(std::string(e.what()).find(part), std::string::npos)
+                << "'" << part << "' not in: " << e.what();
+    }
+}
+
+TEST(ObjLoader, PolygonWithoutNormalsIsFanTriangulatedAndFlat) {
+    ObjModel m = loadObj(kData / "obj" / "quad_flat.obj", nullptr);
+    ASSERT_EQ(m.meshes.size(), 1u);
+    const TriangleMesh& mesh = m.meshes[0];
+    EXPECT_EQ(mesh.positions.size(), 4u);
+    ASSERT_EQ(mesh.triangles.size(), 2u);
+    EXPECT_TRUE(mesh.normals.empty());
+    EXPECT_EQ(mesh.material, -1);
+    EXPECT_TRUE(m.materials.empty());
+    // The fan keeps the polygon's winding: both triangles face +z.
+    for (const auto& t : mesh.triangles) {
+        Vec3 n = cross(mesh.positions[t[1]] - mesh.positions[t[0]],
+                       mesh.positions[t[2]] - mesh.positions[t[0]]);
+        EXPECT_GT(n.z, 0);
+    }
+}
+
+TEST(ObjLoader, NormalsAreUnitAndSplitVerticesWhereTheyDiffer) {
+    ObjModel m = loadObj(kData / "obj" / "tri_normals.obj", nullptr);
+    ASSERT_EQ(m.meshes.size(), 1u);
+    const TriangleMesh& mesh = m.meshes[0];
+    EXPECT_EQ(mesh.triangles.size(), 2u);
+    ASSERT_EQ(mesh.positions.size(), 5u);  // vertex 3 appears with two different normals
+    ASSERT_EQ(mesh.normals.size(), mesh.positions.size());
+    int tilted = 0;
+    for (Vec3 n : mesh.normals) {
+        EXPECT_NEAR(length(n), 1.0f, 1e-6f);
+        if (std::abs(n.y - std::sqrt(0.5f)) < 1e-6f) ++tilted;
+    }
+    EXPECT_EQ(tilted, 1);
+}
+
+TEST(ObjLoader, MtlMaterialsMapToJensenCoefficients) {
+    ObjModel m = loadObj(kData / "obj" / "two_materials.obj", nullptr);
+    ASSERT_EQ(m.meshes.size(), 2u);
+    ASSERT_EQ(m.materials.size(), 2u);
+    std::map<std::string, std::pair<const Material*, const TriangleMesh*>> byName;
+    for (const TriangleMesh& mesh : m.meshes) {
+        ASSERT_GE(mesh.material, 0);
+        byName[m.materials[mesh.material].name] = {&m.materials[mesh.material], &mesh};
+    }
+    const Material& red = *byName.at("red").first;
+    EXPECT_EQ(byName.at("red").second->triangles.size(), 2u);
+    EXPECT_EQ(red.diffuse, RGB(0.6f, 0.1f, 0.1f));
+    EXPECT_EQ(red.specular, RGB(0.2f, 0.2f, 0.2f));
+    EXPECT_TRUE(red.transmission.isBlack());  // opaque (d = 1) despite no Tf
+    const Material& glass = *byName.at("glass").first;
+    EXPECT_EQ(byName.at("glass").second->triangles.size(), 1u);
+    // (1 - d) · Tf with d = 0.1, Tf = (1, 0.5, 1).
+    EXPECT_NEAR(glass.transmission.r, 0.9f, 1e-6f);
+    EXPECT_NEAR(glass.transmission.g, 0.45f, 1e-6f);
+    EXPECT_NEAR(glass.transmission.b, 0.9f, 1e-6f);
+    EXPECT_FLOAT_EQ(glass.ior, 1.33f);
+}
+
+TEST(ObjLoader, ShippedBunnyIsClosedAndWoundOutward) {
+    ObjModel m = loadObj(std::filesystem::path(PM_SOURCE_DIR) / "scenes/meshes/bunny.obj", nullptr);
+    ASSERT_EQ(m.meshes.size(), 1u);
+    const TriangleMesh& mesh = m.meshes[0];
+    EXPECT_EQ(mesh.triangles.size(), 320u);
+    EXPECT_EQ(mesh.normals.size(), mesh.positions.size());
+    // Closed: every undirected edge is shared by exactly two triangles, once in each direction.
+    std::map<std::pair<uint32_t, uint32_t>, int> edges;
+    float volume = 0;  // signed volume by the divergence theorem: > 0 if wound outward
+    for (const auto& t : mesh.triangles) {
+        for (int k = 0; k < 3; ++k) ++edges[{t[k], t[(k + 1) % 3]}];
+        volume +=
+            dot(mesh.positions[t[0]], cross(mesh.positions[t[1]], mesh.positions[t[2]])) / 6.0f;
+    }
+    for (const auto& [e, count] : edges) {
+        EXPECT_EQ(count, 1);
+        EXPECT_EQ(edges.count({e.second, e.first}), 1u);
+    }
+    EXPECT_GT(volume, 0.0f);
+}
+
+TEST(ObjLoader, MissingFileIsAnErrorNamingIt) {
+    expectError([] { loadObj(kData / "obj" / "nope.obj", nullptr); },
+                {"nope.obj", "cannot open OBJ file"});
+}
+
+TEST(ObjLoader, OutOfRangeIndexIsAnError) {
+    expectError([] { loadObj(kData / "obj" / "bad_index.obj", nullptr); },
+                {"bad_index.obj", "vertex 9", "3 vertices"});
+}
+
+TEST(ObjLoader, UnparsableFaceIsAnError) {
+    expectError([] { loadObj(kData / "obj" / "zero_index.obj", nullptr); },
+                {"zero_index.obj", "cannot parse OBJ file"});
+}
+
+TEST(ObjLoader, FileWithoutTrianglesIsAnError) {
+    expectError([] { loadObj(kData / "obj" / "no_faces.obj", nullptr); },
+                {"no_faces.obj", "no triangles"});
+}
+
+TEST(ObjLoader, MissingMtlIsAWarningAndFacesHaveNoMaterial) {
+    std::vector<std::string> warnings;
+    ObjModel m = loadObj(kData / "obj" / "missing_mtl.obj", &warnings);
+    ASSERT_EQ(m.meshes.size(), 1u);
+    EXPECT_EQ(m.meshes[0].material, -1);
+    ASSERT_FALSE(warnings.empty());
+    EXPECT_NE(warnings[0].find("missing_mtl.obj"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace pm
