@@ -39,7 +39,7 @@ struct RenderOptions {
 
 void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
     cmd.add_option("scene", o.scene, "Scene file (JSON); the built-in Cornell box if omitted")
-        ->check(CLI::ExistingFile);
+;
     cmd.add_option("-o,--output", o.output, "Output image: .png, .exr or .pfm")->required();
     cmd.add_option("--width", o.width, "Image width in pixels")->check(CLI::Range(1, 16384));
     cmd.add_option("--height", o.height, "Image height in pixels")->check(CLI::Range(1, 16384));

@@ -38,7 +38,8 @@ bool tracePhoton(const Scene& scene, const LightPass& lp, Pass pass, int maxDept
     float s1, s2;
     lp.map->sample(u0, u1, u2, s1, s2);
     EmittedPhoton e = lp.light->emit(s1, s2, v1, v2);
-    Ray ray{e.origin, e.direction, 0.0f};
+    // tnear: an area light's photons start on its own (absorbing) quad.
+    Ray ray{e.origin, e.direction, scene.epsilon()};
     RGB power = lp.power;
     bool specularPath = false;  // light followed by specular bounces only (L S+)
 

@@ -43,7 +43,7 @@ void Progress::draw(int64_t done, bool final) {
     if (style_ == Style::Lines) {
         // One line per 10%, and the final one, so logs stay short.
         int decile = static_cast<int>(fraction * 10);
-        if (!final && decile <= lastPercentLine_) return;
+        if (!final && (decile <= lastPercentLine_ || decile >= 10)) return;
         lastPercentLine_ = decile;
         std::fprintf(stderr, "%s: %3d%% (%.1f s)\n", label_.c_str(),
                      static_cast<int>(fraction * 100), elapsed);
