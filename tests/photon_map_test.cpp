@@ -127,7 +127,8 @@ TEST(PhotonMapTest, BuildKeepsEveryPhoton) {
         batch.push_back(Photon(randomPoint(rng), {0, 0, 1}, RGB(static_cast<float>(i))));
         total += batch.back().power;
     }
-    map.append(batch);
+    map.append(std::vector<Photon>(batch.begin(), batch.begin() + 100));  // moved in
+    map.append(std::span<const Photon>(batch).subspan(100));              // copied
     map.push_back(Photon({0.5f, 0.5f, 0.5f}, {0, 0, 1}, RGB(1.0f)));
     total += RGB(1.0f);
     map.build();

@@ -7,6 +7,7 @@
 #include <limits>
 #include <span>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "photon/photon.h"
@@ -41,7 +42,7 @@ struct KNearestResult {
 class PhotonMap {
   public:
     /// Largest leaf: ranges of up to this many photons are scanned instead of split further.
-    static constexpr uint32_t kLeafSize = 12;
+    static constexpr uint32_t kLeafSize = 16;
 
     void reserve(size_t n) { photons_.reserve(n); }
     void push_back(const Photon& p) {
@@ -50,6 +51,15 @@ class PhotonMap {
     }
     void append(std::span<const Photon> photons) {
         photons_.insert(photons_.end(), photons.begin(), photons.end());
+        invalidate();
+    }
+    /// Takes the vector's photons without copying them when the map is empty (saves a second
+    /// copy of a large traced photon array at peak memory).
+    void append(std::vector<Photon>&& photons) {
+        if (photons_.empty())
+            photons_ = std::move(photons);
+        else
+            append(std::span<const Photon>(photons));
         invalidate();
     }
     void clear() {
