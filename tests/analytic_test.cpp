@@ -1,0 +1,95 @@
+// Closed-form scenes: the renderer against their analytic radiance.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/sampling.h"
+#include "render/photon_integrator.h"
+#include "render/renderer.h"
+#include "scene/scene.h"
+#include "test_scenes.h"
+
+namespace pm {
+namespace {
+
+// Jensen's estimate (eq. 7) divides the n photons found by the area of the disc through the
+// farthest one. For photons of uniform density that photon sits on the boundary, so the mean
+// estimate is n / (n - 1) times the density (the n-th nearest of a Poisson process: E[1/r²] =
+// πλ / (n - 1)). The tests allow that known bias explicitly on top of the noise.
+double knownBias(int k) { return 1.0 / (k - 1); }
+
+/// Furnace: a point light of power Φ at the centre of a closed diffuse sphere of radius R and
+/// albedo ρ has radiance L = ρΦ / (4π²R²(1 − ρ)) everywhere on it; scenes/furnace.json has
+/// Φ = 4π², R = 1, ρ = 0.5, so L = 1.
+class Furnace : public ::testing::TestWithParam<RenderMode> {};
+
+TEST_P(Furnace, RadianceMatchesClosedForm) {
+    SceneDescription desc = test::shippedScene("furnace.json");
+    desc.render.mode = GetParam();
+    Scene scene(std::move(desc));
+    RenderResult r = render(scene, Progress::Style::Quiet);
+    const double expected = 1.0;
+    const int k = scene.settings().k;
+    // Noise: 1M paths store ~2M photons (1 + ρ + ρ² ...), ~8% of them in view, so the image
+    // mean averages ~1.6e5 photons of equal power: σ ≈ 0.25%; the 2% tolerance is the known
+    // bias (mode photons: 1/(k-1); mode full: half of it, only the gathered half is estimated)
+    // plus 4σ. A 16×16 block sees 1/16 of that: σ ≈ 1%, and the 5% tolerance allows 4σ.
+    double bias = GetParam() == RenderMode::Photons ? knownBias(k) : 0.5 * knownBias(k);
+    EXPECT_NEAR(test::imageMean(r.image), expected * (1 + bias), 0.02 - bias);
+    for (int by = 0; by < r.image.height / 16; ++by)
+        for (int bx = 0; bx < r.image.width / 16; ++bx)
+            EXPECT_NEAR(test::blockMean(r.image, bx, by), expected, 0.05)
+                << "block (" << bx << ", " << by << ")";
+}
+
+INSTANTIATE_TEST_SUITE_P(BothModes, Furnace,
+                         ::testing::Values(RenderMode::Photons, RenderMode::Full),
+                         [](const auto& info) {
+                             return info.param == RenderMode::Photons ? "Photons" : "Full";
+                         });
+
+/// A point light of power Φ at height h over a diffuse plane of albedo ρ: L = ρΦh / (4π²d³),
+/// d the distance from the point to the light (scenes/point-light-plane.json: Φ = 100, h = 1,
+/// ρ = 0.6). The profile is sampled along rings around the foot of the light, so that each
+/// profile value averages estimates over disjoint sets of photons.
+class PointLightPlane : public ::testing::TestWithParam<RenderMode> {};
+
+TEST_P(PointLightPlane, ProfileMatchesClosedForm) {
+    SceneDescription desc = test::shippedScene("point-light-plane.json");
+    desc.render.mode = GetParam();
+    Scene scene(std::move(desc));
+    Stats stats;
+    PhotonMaps maps = buildPhotonMaps(scene, stats);
+    PhotonIntegrator integrator(scene, maps.global, maps.caustic, scene.settings());
+    const float phi = 100, h = 1, rho = 0.6f;
+    const int k = scene.settings().k;
+    const int ringPoints = 128;
+    Rng rng(5, 5);
+    EstimateScratch scratch;
+    for (float x = 0.0f; x <= 2.0f; x += 0.25f) {
+        double sum = 0;
+        for (int i = 0; i < ringPoints; ++i) {
+            float a = 2 * kPi * (i + 0.5f) / ringPoints;
+            Vec3 target{x * std::cos(a), x * std::sin(a), 0};
+            Ray ray{target + Vec3{0, 0, 0.5f}, Vec3{0, 0, -1}, 0.0f};
+            sum += integrator.Li(ray, rng, scratch).average();
+        }
+        double d = std::sqrt(x * x + h * h);
+        double expected = rho * phi * h / (4 * kPi * kPi * d * d * d);
+        double mean = sum / ringPoints;
+        // One estimate of k = 100 photons has relative σ ≈ 1/√k = 10%; 128 disjoint ones on a
+        // ring give σ ≈ 0.9%. The 5% tolerance of the issue is the known bias (photons mode)
+        // plus 4σ; full mode computes this light exactly by shadow rays.
+        double bias = GetParam() == RenderMode::Photons ? knownBias(k) : 0.0;
+        EXPECT_NEAR(mean / expected, 1.0 + bias, 0.05 - bias) << "at distance " << x;
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(BothModes, PointLightPlane,
+                         ::testing::Values(RenderMode::Photons, RenderMode::Full),
+                         [](const auto& info) {
+                             return info.param == RenderMode::Photons ? "Photons" : "Full";
+                         });
+
+}  // namespace
+}  // namespace pm
