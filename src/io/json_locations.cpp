@@ -58,7 +58,6 @@ void JsonLocations::scanValue(const std::string& pointer, size_t keyOffset) {
                 if (text_[pos_] != '"') break;
                 childKey = scanString();
                 std::string_view literal = text_.substr(childKey, pos_ - childKey);
-                // Keys with escapes are rare: let nlohmann decode them exactly as it did.
                 if (!ok_) break;
                 std::string key(literal.substr(1, literal.size() - 2));
                 if (key.find('\\') != std::string::npos) {

@@ -7,17 +7,17 @@ namespace pm {
 namespace {
 
 /// "a string", "an array", ... for "expected X, got Y" messages.
-std::string describe(const nlohmann::json& v) {
+std::string describe(const nlohmann::ordered_json& v) {
     switch (v.type()) {
-        case nlohmann::json::value_t::object:
+        case nlohmann::ordered_json::value_t::object:
             return "an object";
-        case nlohmann::json::value_t::array:
+        case nlohmann::ordered_json::value_t::array:
             return "an array";
-        case nlohmann::json::value_t::string:
+        case nlohmann::ordered_json::value_t::string:
             return "a string";
-        case nlohmann::json::value_t::boolean:
+        case nlohmann::ordered_json::value_t::boolean:
             return "a boolean";
-        case nlohmann::json::value_t::null:
+        case nlohmann::ordered_json::value_t::null:
             return "null";
         default:
             return v.is_number() ? "the number " + v.dump() : "a binary value";

@@ -37,7 +37,7 @@ class JsonContext {
 /// One JSON value with its pointer and a human-readable path for messages ("shapes[2].radius").
 struct JsonValue {
     const JsonContext& ctx;
-    const nlohmann::json& node;
+    const nlohmann::ordered_json& node;
     std::string pointer;
     std::string path;
 

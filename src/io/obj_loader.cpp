@@ -84,7 +84,8 @@ ObjModel loadObj(const std::filesystem::path& file, std::vector<std::string>* wa
             offset += n;
             for (size_t i = 0; i < n; ++i) {
                 const std::string face =
-                    "face " + std::to_string(f + 1) + " of '" + shape.name + "'";
+                    "face " + std::to_string(f + 1) +
+                    (shape.name.empty() ? std::string() : " of '" + shape.name + "'");
                 if (idx[i].vertex_index < 0 || idx[i].vertex_index >= numPositions)
                     throw Error(FileLoc{name}, face + " refers to vertex " +
                                                    std::to_string(idx[i].vertex_index + 1) +

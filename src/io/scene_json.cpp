@@ -22,7 +22,7 @@
 namespace pm {
 namespace {
 
-using nlohmann::json;
+using json = nlohmann::ordered_json;
 
 // ---- Syntax check: nlohmann's SAX parser reports the byte offset of every error -------------
 

@@ -1,0 +1,532 @@
+#include "io/scene_json.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/error.h"
+#include "core/sampling.h"
+#include "default_scene.h"
+#include "io/json_locations.h"
+
+namespace pm {
+namespace {
+
+const std::filesystem::path kData = std::filesystem::path(PM_SOURCE_DIR) / "tests" / "data";
+
+// ---- JsonLocations ---------------------------------------------------------------------------
+
+TEST(JsonLocations, IndexesValuesAndKeysByPointer) {
+    const std::string text =
+        "{\n"
+        "  \"a\": [1, {\"b\": true}],\n"
+        "  \"c/d\": {\"e~f\": \"x\\\"y\"},\n"
+        "  \"\\u0067\": null\n"
+        "}";
+    JsonLocations loc(text);
+    auto eq = [](TextPosition p, int line, int column) {
+        return p.line == line && p.column == column;
+    };
+    EXPECT_TRUE(eq(loc.value(""), 1, 1));
+    EXPECT_TRUE(eq(loc.key("/a"), 2, 3));
+    EXPECT_TRUE(eq(loc.value("/a"), 2, 8));
+    EXPECT_TRUE(eq(loc.value("/a/0"), 2, 9));
+    EXPECT_TRUE(eq(loc.value("/a/1"), 2, 12));
+    EXPECT_TRUE(eq(loc.key("/a/1/b"), 2, 13));
+    EXPECT_TRUE(eq(loc.value("/a/1/b"), 2, 18));
+    EXPECT_TRUE(eq(loc.value("/c~1d/e~0f"), 3, 18));  // RFC 6901 escapes in the pointer
+    EXPECT_TRUE(eq(loc.value("/g"), 4, 13));          // key written as "\u0067"
+    EXPECT_TRUE(eq(loc.value("/nope"), 0, 0));
+}
+
+TEST(JsonLocations, ColumnsCountUtf8Characters) {
+    const std::string text = "{\"\xC3\xA9t\xC3\xA9\": 5}";  // {"été": 5}
+    JsonLocations loc(text);
+    EXPECT_EQ(loc.value("/\xC3\xA9t\xC3\xA9").column, 9);
+}
+
+// ---- The issue's example ---------------------------------------------------------------------
+
+TEST(SceneJson, IssueExampleLoadsUnchanged) {
+    std::vector<std::string> warnings;
+    SceneDescription d = loadScene(kData / "issue-example.json", &warnings);
+    EXPECT_TRUE(warnings.empty()) << warnings.front();
+    EXPECT_EQ(d.camera.position, Vec3(0, 1, 3.5f));
+    EXPECT_EQ(d.camera.lookAt, Vec3(0, 1, 0));
+    EXPECT_FLOAT_EQ(d.camera.fovDeg, 40);
+    EXPECT_EQ(d.camera.width, 512);
+    EXPECT_EQ(d.render.photons, 200000);
+    EXPECT_EQ(d.render.causticPhotons, 100000);
+    EXPECT_EQ(d.render.k, 100);
+    EXPECT_FLOAT_EQ(d.render.maxRadius, 0.1f);
+    EXPECT_EQ(d.render.spp, 4);
+    EXPECT_EQ(d.render.gatherRays, 64);
+
+    ASSERT_EQ(d.materials.size(), 3u);
+    EXPECT_EQ(d.materials[0].name, "white");
+    EXPECT_EQ(d.materials[0].diffuse, RGB(0.75f));
+    EXPECT_TRUE(d.materials[0].specular.isBlack());
+    EXPECT_EQ(d.materials[1].specular, RGB(0.95f));
+    EXPECT_EQ(d.materials[2].transmission, RGB(1.0f));
+    EXPECT_FLOAT_EQ(d.materials[2].ior, 1.5f);
+
+    // quad + inline mesh + the bunny; the area light's quad is added by Scene, not here.
+    ASSERT_EQ(d.meshes.size(), 3u);
+    EXPECT_EQ(d.meshes[0].triangles.size(), 2u);
+    EXPECT_EQ(d.meshes[1].triangles.size(), 1u);
+    EXPECT_EQ(d.meshes[2].triangles.size(), 320u);
+    for (const TriangleMesh& m : d.meshes) EXPECT_EQ(m.material, 0);
+    ASSERT_EQ(d.spheres.size(), 1u);
+    EXPECT_FLOAT_EQ(d.spheres[0].radius, 0.3f);
+    EXPECT_EQ(d.spheres[0].material, 1);
+
+    ASSERT_EQ(d.lights.size(), 4u);
+    EXPECT_EQ(d.lights[0].type(), LightType::Point);
+    EXPECT_EQ(d.lights[0].power(), RGB(50.0f));
+    EXPECT_EQ(d.lights[1].type(), LightType::Spot);
+    EXPECT_EQ(d.lights[1].power(), RGB(50.0f));
+    EXPECT_NEAR(d.lights[1].cosHalfAngle(), std::cos(30 * kPi / 180), 1e-6f);
+    EXPECT_EQ(d.lights[2].type(), LightType::Area);
+    EXPECT_EQ(d.lights[2].power(), RGB(30.0f));
+    EXPECT_FLOAT_EQ(d.lights[2].area(), 0.25f);
+    EXPECT_EQ(d.lights[2].normal(), Vec3(0, -1, 0));  // edge1 × edge2 points down
+    EXPECT_EQ(d.lights[3].type(), LightType::Directional);
+    EXPECT_EQ(d.lights[3].direction(), Vec3(0, -1, 0));
+    EXPECT_NE(d.source.find("issue-example.json"), std::string::npos);
+}
+
+TEST(SceneJson, DefaultSceneParsesWithoutWarnings) {
+    std::vector<std::string> warnings;
+    SceneDescription d = parseScene(kDefaultSceneJson, "<built-in>", ".", &warnings);
+    EXPECT_TRUE(warnings.empty());
+    EXPECT_EQ(d.source, "<built-in>");
+    EXPECT_EQ(d.meshes.size(), 5u);
+    EXPECT_EQ(d.spheres.size(), 2u);
+    EXPECT_EQ(d.lights.size(), 1u);
+}
+
+// A valid scene assembled from parts, one part per line (line 2 camera ... line 6 lights).
+struct Parts {
+    std::string camera = R"({"position": [0, 1, 3], "look_at": [0, 1, 0]})";
+    std::string render = "{}";
+    std::string materials = R"({"white": {"diffuse": [0.5, 0.5, 0.5]}})";
+    std::string shapes =
+        R"([{"type": "sphere", "center": [0, 1, 0], "radius": 0.5, "material": "white"}])";
+    std::string lights = R"([{"type": "point", "position": [0, 2, 0], "power": [10, 10, 10]}])";
+
+    std::string text() const {
+        return "{\n\"camera\": " + camera + ",\n\"render\": " + render +
+               ",\n\"materials\": " + materials + ",\n\"shapes\": " + shapes +
+               ",\n\"lights\": " + lights + "\n}\n";
+    }
+};
+
+SceneDescription parse(const std::string& text, std::vector<std::string>* warnings = nullptr) {
+    return parseScene(text, "bad.json", kData, warnings);
+}
+
+/// "bad.json:line:col" of `text[offset]`.
+std::string placeOf(const std::string& text, size_t offset) {
+    int line = 1, col = 1;
+    for (size_t i = 0; i < offset; ++i) {
+        if (text[i] == '\n') {
+            ++line;
+            col = 1;
+        } else {
+            ++col;
+        }
+    }
+    return "bad.json:" + std::to_string(line) + ":" + std::to_string(col) + ": ";
+}
+
+TEST(SceneJson, RenderBlockReadsEverySetting) {
+    Parts p;
+    p.render = R"({"photons": 5, "caustic_photons": 0, "k": 7, "max_radius": 0.25, "spp": 2,
+        "gather_rays": 0, "mode": "photons", "projection_maps": false, "max_depth": 9,
+        "seed": 1234567890123, "exposure": -1.5, "projection_resolution": 32, "cone_filter": true})";
+    p.camera = R"({"position": [0, 1, 3], "look_at": [0, 1, 0], "up": [0, 0, 1], "fov": 30,
+        "width": 64, "height": 2e1})";
+    p.camera = R"({"position": [1, 1, 3], "look_at": [0, 1, 0], "up": [0, 1, 0], "fov": 30,
+        "width": 64, "height": 2e1})";
+    SceneDescription d = parse(p.text());
+    EXPECT_EQ(d.render.photons, 5);
+    EXPECT_EQ(d.render.causticPhotons, 0);
+    EXPECT_EQ(d.render.k, 7);
+    EXPECT_FLOAT_EQ(d.render.maxRadius, 0.25f);
+    EXPECT_EQ(d.render.spp, 2);
+    EXPECT_EQ(d.render.gatherRays, 0);
+    EXPECT_EQ(d.render.mode, RenderMode::Photons);
+    EXPECT_FALSE(d.render.projectionMaps);
+    EXPECT_EQ(d.render.maxDepth, 9);
+    EXPECT_EQ(d.render.seed, 1234567890123u);
+    EXPECT_FLOAT_EQ(d.render.exposure, -1.5f);
+    EXPECT_EQ(d.render.projectionResolution, 32);
+    EXPECT_TRUE(d.render.coneFilter);
+    EXPECT_EQ(d.camera.width, 64);
+    EXPECT_EQ(d.camera.height, 20);  // an integral float is an integer
+    EXPECT_FLOAT_EQ(d.camera.fovDeg, 30);
+}
+
+TEST(SceneJson, DefaultsApplyWhenOptionalKeysAreAbsent) {
+    SceneDescription d = parse(Parts{}.text());
+    const RenderSettings defaults;
+    EXPECT_EQ(d.render.photons, defaults.photons);
+    EXPECT_EQ(d.render.k, defaults.k);
+    EXPECT_EQ(d.render.mode, defaults.mode);
+    EXPECT_EQ(d.camera.up, Vec3(0, 1, 0));
+    EXPECT_FLOAT_EQ(d.camera.fovDeg, CameraDesc{}.fovDeg);
+    EXPECT_EQ(d.camera.width, CameraDesc{}.width);
+}
+
+TEST(SceneJson, AreaLightPowerFromRadianceIsPiAL) {
+    Parts p;
+    p.lights = R"([{"type": "area", "corner": [0, 2, 0], "edge1": [0, 0, 0.5], "edge2": [0.4, 0, 0],
+        "radiance": [1, 2, 3]}])";
+    SceneDescription d = parse(p.text());
+    ASSERT_EQ(d.lights.size(), 1u);
+    const float a = 0.5f * 0.4f;
+    EXPECT_NEAR(d.lights[0].power().r, kPi * a * 1, 1e-5f);
+    EXPECT_NEAR(d.lights[0].power().g, kPi * a * 2, 1e-5f);
+    EXPECT_NEAR(d.lights[0].power().b, kPi * a * 3, 1e-5f);
+    EXPECT_EQ(d.lights[0].normal(), Vec3(0, 1, 0));
+}
+
+TEST(SceneJson, InlineMeshKeepsNormalizedNormals) {
+    Parts p;
+    p.shapes = R"([{"type": "mesh", "vertices": [[0, 0, 0], [1, 0, 0], [0, 1, 0]],
+        "triangles": [[0, 1, 2]], "normals": [[0, 0, 2], [0, 0, 1], [0, 3, 4]], "material": "white"}])";
+    SceneDescription d = parse(p.text());
+    ASSERT_EQ(d.meshes.size(), 1u);
+    ASSERT_EQ(d.meshes[0].normals.size(), 3u);
+    EXPECT_EQ(d.meshes[0].normals[0], Vec3(0, 0, 1));
+    EXPECT_NEAR(d.meshes[0].normals[2].y, 0.6f, 1e-6f);
+}
+
+TEST(SceneJson, UnknownKeysWarnWithTheirPlace) {
+    Parts p;
+    p.shapes =
+        R"([{"type": "sphere", "center": [0, 1, 0], "radius": 0.5, "material": "white", "colour": 1}])";
+    p.render = R"({"photon": 10})";
+    std::vector<std::string> warnings;
+    const std::string text = p.text();
+    parse(text, &warnings);
+    ASSERT_EQ(warnings.size(), 2u);
+    EXPECT_EQ(warnings[0],
+              placeOf(text, text.find("\"photon\"")) + "unknown key 'photon' in render (ignored)");
+    EXPECT_EQ(warnings[1], placeOf(text, text.find("\"colour\"")) +
+                               "unknown key 'colour' in shapes[0] (sphere) (ignored)");
+}
+
+TEST(SceneJson, ZeroPowerLightWarns) {
+    Parts p;
+    p.lights = R"([{"type": "point", "position": [0, 2, 0], "power": [10, 10, 10]},
+        {"type": "point", "position": [0, 2, 0], "power": [0, 0, 0]}])";
+    std::vector<std::string> warnings;
+    SceneDescription d = parse(p.text(), &warnings);
+    EXPECT_EQ(d.lights.size(), 2u);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("bad.json:7:"), std::string::npos);
+    EXPECT_NE(warnings[0].find("lights[1] (point): power is zero"), std::string::npos);
+}
+
+TEST(SceneJson, ObjWithoutMaterialUsesItsMtlMaterialsOnce) {
+    Parts p;
+    p.shapes = R"([{"type": "obj", "file": "obj/two_materials.obj"},
+        {"type": "obj", "file": "obj/two_materials.obj"}])";
+    SceneDescription d = parse(p.text());
+    ASSERT_EQ(d.materials.size(), 3u);  // white + the two MTL materials, shared by both shapes
+    EXPECT_EQ(d.meshes.size(), 4u);
+    std::vector<std::string> names;
+    for (const Material& m : d.materials) names.push_back(m.name);
+    EXPECT_NE(std::find(names.begin(), names.end(), "obj/two_materials.obj:red"), names.end());
+    EXPECT_NE(std::find(names.begin(), names.end(), "obj/two_materials.obj:glass"), names.end());
+    EXPECT_EQ(d.meshes[0].material, d.meshes[2].material);
+    EXPECT_EQ(d.meshes[1].material, d.meshes[3].material);
+}
+
+TEST(SceneJson, ObjMaterialOverridesTheMtl) {
+    Parts p;
+    p.shapes = R"([{"type": "obj", "file": "obj/two_materials.obj", "material": "white"}])";
+    SceneDescription d = parse(p.text());
+    EXPECT_EQ(d.materials.size(), 1u);
+    ASSERT_EQ(d.meshes.size(), 2u);
+    EXPECT_EQ(d.meshes[0].material, 0);
+    EXPECT_EQ(d.meshes[1].material, 0);
+}
+
+TEST(SceneJson, MissingSceneFileIsAnError) {
+    try {
+        loadScene(kData / "no-such-scene.json", nullptr);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("no-such-scene.json: cannot open scene file"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
+// ---- Malformed scenes: each case, its message and its place ----------------------------------
+
+struct BadCase {
+    const char* name;
+    std::string text;
+    std::string marker;  ///< the error points at the first occurrence of this (empty: no check)
+    std::vector<std::string> parts;  ///< substrings the message must contain
+    int markerOffset = 0;
+};
+
+Parts with(std::string Parts::*part, std::string value) {
+    Parts p;
+    p.*part = std::move(value);
+    return p;
+}
+
+std::vector<BadCase> badCases() {
+    using P = Parts;
+    const std::string sphere = R"({"type": "sphere", "center": [0, 1, 0], "material": "white")";
+    return {
+        {"TrailingComma",
+         "{\"camera\": {\"position\": [0, 0, 0,]}}",
+         ",]",
+         {"invalid JSON", "unexpected ']'"},
+         1},
+        {"UnterminatedString",
+         "{\"camera\": {\"position\": \"abc\n}}",
+         "abc",
+         {"invalid JSON", "invalid string"},
+         2},
+        {"EmptyFile", "", "", {"bad.json:1:1: invalid JSON", "unexpected end of input"}},
+        {"NaNLiteral",
+         with(&P::camera, R"({"position": [NaN, 0, 0], "look_at": [0, 1, 0]})").text(),
+         "NaN",
+         {"invalid JSON", "invalid literal"}},
+        {"NumberOverflow",
+         with(&P::shapes, "[" + sphere + ", \"radius\": 1e999}]").text(),
+         "1e999",
+         {"invalid JSON", "number overflow", "1e999"}},
+        {"NumberBeyondFloat",
+         with(&P::shapes, "[" + sphere + ", \"radius\": 1e39}]").text(),
+         "1e39",
+         {"shapes[0].radius: number 1e+39 is out of range"}},
+        {"RootNotObject",
+         "[1, 2]",
+         "[",
+         {"bad.json:1:1: the scene: expected an object, got an array"}},
+        {"MissingCamera", "{\"lights\": []}", "{", {"the scene: missing 'camera'"}},
+        {"MissingCameraPosition",
+         with(&P::camera, R"({"look_at": [0, 1, 0]})").text(),
+         "{\"look_at",
+         {"camera: missing 'position'"}},
+        {"FovIsString",
+         with(&P::camera, R"({"position": [0, 1, 3], "look_at": [0, 1, 0], "fov": "wide"})").text(),
+         "\"wide\"",
+         {"camera.fov: expected a number, got a string"}},
+        {"FovTooWide",
+         with(&P::camera, R"({"position": [0, 1, 3], "look_at": [0, 1, 0], "fov": 180})").text(),
+         "180",
+         {"camera.fov: must be in (0, 180) degrees, got 180"}},
+        {"WidthZero",
+         with(&P::camera, R"({"position": [0, 1, 3], "look_at": [0, 1, 0], "width": 0})").text(),
+         "0}",
+         {"camera.width: must be an integer from 1 to 16384, got 0"}},
+        {"WidthFraction",
+         with(&P::camera, R"({"position": [0, 1, 3], "look_at": [0, 1, 0], "width": 10.5})").text(),
+         "10.5",
+         {"camera.width: expected an integer, got 10.5"}},
+        {"UpParallelToView",
+         with(&P::camera, R"({"position": [0, 3, 0], "look_at": [0, 1, 0], "up": [0, 2, 0]})")
+             .text(),
+         "[0, 2, 0]",
+         {"camera.up:", "parallel to the view direction"}},
+        {"PositionTwoNumbers",
+         with(&P::camera, R"({"position": [0, 1], "look_at": [0, 1, 0]})").text(),
+         "[0, 1]",
+         {"camera.position: expected 3 values, got 2"}},
+        {"LookAtIsPosition",
+         with(&P::camera, R"({"position": [0, 1, 0], "look_at": [0, 1, 0]})").text(),
+         "[0, 1, 0]}",
+         {"camera.look_at: must differ from camera.position"}},
+        {"KZero",
+         with(&P::render, R"({"k": 0})").text(),
+         "0}",
+         {"render.k: must be an integer from 1 to 100000, got 0"}},
+        {"PhotonsNegative",
+         with(&P::render, R"({"photons": -5})").text(),
+         "-5",
+         {"render.photons: must be an integer from 0 to 2147483648, got -5"}},
+        {"PhotonsTooMany",
+         with(&P::render, R"({"photons": 3000000000})").text(),
+         "3000000000",
+         {"render.photons: must be an integer"}},
+        {"UnknownMode",
+         with(&P::render, R"({"mode": "fast"})").text(),
+         "\"fast\"",
+         {"render.mode: unknown mode 'fast' (known: full, photons)"}},
+        {"ProjectionMapsNotBool",
+         with(&P::render, R"({"projection_maps": "yes"})").text(),
+         "\"yes\"",
+         {"render.projection_maps: expected true or false, got a string"}},
+        {"MaxRadiusNegative",
+         with(&P::render, R"({"max_radius": -0.1})").text(),
+         "-0.1",
+         {"render.max_radius: must be > 0, got -0.1"}},
+        {"EnergyNotConserved",
+         with(&P::materials,
+              R"({"shiny": {"diffuse": [0.5, 0.5, 0.5], "specular": [0.2, 0.6, 0.2]}})")
+             .text(),
+         "{\"diffuse",
+         {"material 'shiny'", "= 1.1 > 1 in the green channel"}},
+        {"CoefficientAboveOne",
+         with(&P::materials, R"({"white": {"diffuse": [1.2, 0, 0]}})").text(),
+         "1.2",
+         {"materials.white.diffuse[0]: must be in [0, 1], got 1.2"}},
+        {"IorZero",
+         with(&P::materials, R"({"white": {"transmission": [1, 1, 1], "ior": 0}})").text(),
+         "0}",
+         {"materials.white.ior: must be > 0, got 0"}},
+        {"MaterialsNotObject",
+         with(&P::materials, "[]").text(),
+         "[]",
+         {"materials: expected an object, got an array"}},
+        {"MissingRadius",
+         with(&P::shapes, "[" + sphere + "}]").text(),
+         sphere,
+         {"shapes[0] (sphere): missing 'radius'"}},
+        {"NegativeRadius",
+         with(&P::shapes, "[" + sphere + ", \"radius\": -2}]").text(),
+         "-2",
+         {"shapes[0].radius: must be > 0, got -2"}},
+        {"UnknownShapeType",
+         with(&P::shapes, R"([{"type": "cube"}])").text(),
+         "\"cube\"",
+         {"shapes[0].type: unknown shape type 'cube' (known: quad, sphere, mesh, obj)"}},
+        {"MissingShapeType",
+         with(&P::shapes, R"([{"radius": 1}])").text(),
+         "{\"radius",
+         {"shapes[0]: missing 'type'"}},
+        {"ShapeTypeNotString",
+         with(&P::shapes, R"([{"type": 5}])").text(),
+         "5}",
+         {"shapes[0].type: expected a string, got a number"}},
+        {"UndefinedMaterial",
+         with(&P::shapes,
+              R"([{"type": "sphere", "center": [0, 1, 0], "radius": 1, "material": "whte"}])")
+             .text(),
+         "\"whte\"",
+         {"shapes[0].material: undefined material 'whte' (defined: white)"}},
+        {"DegenerateQuad",
+         with(
+             &P::shapes,
+             R"([{"type": "quad", "corner": [0, 0, 0], "edge1": [1, 0, 0], "edge2": [2, 0, 0], "material": "white"}])")
+             .text(),
+         "{\"type\": \"quad\"",
+         {"shapes[0] (quad): degenerate quad"}},
+        {"MeshIndexOutOfRange",
+         with(
+             &P::shapes,
+             R"([{"type": "mesh", "vertices": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "triangles": [[0, 1, 3]], "material": "white"}])")
+             .text(),
+         "3]]",
+         {"shapes[0].triangles[0][2]: vertex index 3 out of range (the mesh has 3 vertices)"}},
+        {"MeshNormalsCount",
+         with(
+             &P::shapes,
+             R"([{"type": "mesh", "vertices": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "triangles": [[0, 1, 2]], "normals": [[0, 0, 1]], "material": "white"}])")
+             .text(),
+         "[[0, 0, 1]]",
+         {"shapes[0].normals: expected one normal per vertex (3), got 1"}},
+        {"NoShapes", with(&P::shapes, "[]").text(), "{", {"no shapes"}},
+        {"ObjMissing",
+         with(&P::shapes, R"([{"type": "obj", "file": "obj/nope.obj", "material": "white"}])")
+             .text(),
+         "\"obj/nope.obj\"",
+         {"shapes[0].file: ", "nope.obj: cannot open OBJ file"}},
+        {"ObjBroken",
+         with(&P::shapes, R"([{"type": "obj", "file": "obj/zero_index.obj", "material": "white"}])")
+             .text(),
+         "\"obj/zero_index.obj\"",
+         {"zero_index.obj: cannot parse OBJ file"}},
+        {"ObjMtlTooBright",
+         with(&P::shapes, R"([{"type": "obj", "file": "obj/too_bright.obj"}])").text(),
+         "\"obj/too_bright.obj\"",
+         {"material 'obj/too_bright.obj:shiny' from the MTL file", "1.3 > 1 in the red channel"}},
+        {"ObjWithoutAnyMaterial",
+         with(&P::shapes, R"([{"type": "obj", "file": "obj/quad_flat.obj"}])").text(),
+         "{\"type\": \"obj\"",
+         {"shapes[0] (obj): 'obj/quad_flat.obj' has faces without an MTL material"}},
+        {"NoLights", with(&P::lights, "[]").text(), "{", {"no lights: there is nothing to render"}},
+        {"LightsNotArray",
+         with(&P::lights, "{ }").text(),
+         "{ }",
+         {"lights: expected an array, got an object"}},
+        {"UnknownLightType",
+         with(&P::lights, R"([{"type": "laser"}])").text(),
+         "\"laser\"",
+         {"unknown light type 'laser' (known: point, spot, area, directional)"}},
+        {"NegativePower",
+         with(&P::lights, R"([{"type": "point", "position": [0, 2, 0], "power": [1, -1, 1]}])")
+             .text(),
+         "-1",
+         {"lights[0].power[1]: must be >= 0, got -1"}},
+        {"ZeroAreaLight",
+         with(
+             &P::lights,
+             R"([{"type": "area", "corner": [0, 2, 0], "edge1": [0, 0, 0], "edge2": [1, 0, 0], "power": [1, 1, 1]}])")
+             .text(),
+         "{\"type\": \"area\"",
+         {"lights[0] (area): zero-area light"}},
+        {"AreaPowerAndRadiance",
+         with(
+             &P::lights,
+             R"([{"type": "area", "corner": [0, 2, 0], "edge1": [0, 0, 1], "edge2": [1, 0, 0], "power": [1, 1, 1], "radiance": [1, 1, 1]}])")
+             .text(),
+         "{\"type\": \"area\"",
+         {"lights[0] (area): needs exactly one of 'power'"}},
+        {"SpotAngleTooWide",
+         with(
+             &P::lights,
+             R"([{"type": "spot", "position": [0, 2, 0], "direction": [0, -1, 0], "angle": 200, "power": [1, 1, 1]}])")
+             .text(),
+         "200",
+         {"lights[0].angle: the half-angle must be in (0, 180] degrees, got 200"}},
+        {"DirectionalZeroDirection",
+         with(&P::lights,
+              R"([{"type": "directional", "direction": [0, 0, 0], "irradiance": [1, 1, 1]}])")
+             .text(),
+         "[0, 0, 0]",
+         {"lights[0].direction: direction must not be zero"}},
+        {"MissingIrradiance",
+         with(&P::lights, R"([{"type": "directional", "direction": [0, -1, 0]}])").text(),
+         "{\"type\": \"directional\"",
+         {"lights[0] (directional): missing 'irradiance'"}},
+    };
+}
+
+class BadScene : public testing::TestWithParam<BadCase> {};
+
+TEST_P(BadScene, ThrowsItsMessageAtItsPlace) {
+    const BadCase& c = GetParam();
+    try {
+        parse(c.text);
+        FAIL() << "no error for " << c.name;
+    } catch (const Error& e) {
+        const std::string what = e.what();
+        EXPECT_EQ(e.loc().file, "bad.json");
+        for (const std::string& part : c.parts)
+            EXPECT_NE(what.find(part), std::string::npos) << "'" << part << "' not in: " << what;
+        if (!c.marker.empty()) {
+            size_t at = c.text.find(c.marker);
+            ASSERT_NE(at, std::string::npos) << "marker not in the text";
+            EXPECT_EQ(what.rfind(placeOf(c.text, at + c.markerOffset), 0), 0u)
+                << "expected at " << placeOf(c.text, at + c.markerOffset) << ", got: " << what;
+        }
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(SceneJson, BadScene, testing::ValuesIn(badCases()),
+                         [](const testing::TestParamInfo<BadCase>& info) {
+                             return std::string(info.param.name);
+                         });
+
+}  // namespace
+}  // namespace pm
