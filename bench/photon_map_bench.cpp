@@ -2,6 +2,7 @@
 // photons, k-nearest queries per second for k = 50 and 100 on 1M photons, one and two threads.
 // Photons and queries lie on the six faces of the unit cube, like a Cornell box's walls.
 #include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
 
 #include <nanoflann.hpp>
 #include <numbers>
@@ -9,6 +10,7 @@
 
 #include "core/rng.h"
 #include "photon/photon_map.h"
+#include "photon/radiance_estimate.h"
 
 namespace pm {
 namespace {
@@ -108,6 +110,12 @@ void BM_BuildOurs(benchmark::State& state) {
     state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 
+/// Our build restricted to one thread, for comparison with nanoflann's serial build.
+void BM_BuildOursOneThread(benchmark::State& state) {
+    tbb::global_control oneThread(tbb::global_control::max_allowed_parallelism, 1);
+    BM_BuildOurs(state);
+}
+
 void BM_BuildNanoflann(benchmark::State& state) {
     const PointCloud cloud(photons(static_cast<size_t>(state.range(0))));
     for (auto _ : state) {
@@ -149,6 +157,25 @@ void BM_KNearestNanoflann(benchmark::State& state) {
     state.SetItemsProcessed(state.iterations());
 }
 
+/// The camera pass's call: a Lambertian radiance estimate over k photons, backs filtered out.
+void BM_EstimateRadiance(benchmark::State& state) {
+    const PhotonMap& map = ourMap();
+    const std::vector<Vec3>& queries = queryPoints();
+    EstimateOptions options;
+    options.photonCount = static_cast<uint32_t>(state.range(0));
+    options.maxRadius = 0.1f;
+    EstimateScratch scratch;
+    size_t q = static_cast<size_t>(state.thread_index()) * 7919;
+    for (auto _ : state) {
+        const Vec3 x = queries[q++ & (queries.size() - 1)];
+        // The photons' directions are random over the sphere: the normal keeps about half.
+        RGB L = estimateRadiance(map, x, {0, 0, 1}, options, scratch,
+                                 [](Vec3) { return RGB(0.5f / std::numbers::pi_v<float>); });
+        benchmark::DoNotOptimize(L);
+    }
+    state.SetItemsProcessed(state.iterations());
+}
+
 /// Fails the run unless both trees find the same farthest neighbour for every query point.
 void BM_CheckSameAnswers(benchmark::State& state) {
     const auto k = static_cast<uint32_t>(state.range(0));
@@ -179,6 +206,12 @@ BENCHMARK(BM_BuildOurs)
     ->Iterations(3)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BuildOursOneThread)
+    ->Arg(1'000'000)
+    ->Arg(10'000'000)
+    ->Iterations(3)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BuildNanoflann)
     ->Arg(1'000'000)
     ->Arg(10'000'000)
@@ -187,6 +220,7 @@ BENCHMARK(BM_BuildNanoflann)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_KNearestOurs)->Arg(50)->Arg(100)->Threads(1)->Threads(2)->UseRealTime();
 BENCHMARK(BM_KNearestNanoflann)->Arg(50)->Arg(100)->Threads(1)->Threads(2)->UseRealTime();
+BENCHMARK(BM_EstimateRadiance)->Arg(50)->Arg(100)->Threads(1)->Threads(2)->UseRealTime();
 
 }  // namespace
 }  // namespace pm

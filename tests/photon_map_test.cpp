@@ -65,6 +65,8 @@ TEST(PhotonTest, DirectionRoundTripsWithinOctahedralQuantisation) {
         Photon p({1, 2, 3}, d * 3.0f, RGB(1, 2, 3));
         Vec3 back = p.direction();
         EXPECT_NEAR(length(back), 1.0f, 1e-6f);
+        Vec3 n = randomDirection(rng);
+        EXPECT_EQ(p.arrivedFromSideOf(n), dot(back, n) > 0) << dot(back, n);
         // The chord length equals the angle to first order (acos near 1 is too coarse in float).
         worst = std::max(worst, length(back - d));
     }

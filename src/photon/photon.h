@@ -28,7 +28,13 @@ struct Photon {
     }
 
     /// Unit vector from the surface back toward where the photon came from (w_p in eq. 6).
-    Vec3 direction() const {
+    Vec3 direction() const { return normalize(octahedralDirection()); }
+    /// dot(direction(), n) > 0 without the normalisation: the photon arrived on n's side.
+    bool arrivedFromSideOf(Vec3 n) const { return dot(octahedralDirection(), n) > 0; }
+
+  private:
+    /// The direction on the octahedron |x|+|y|+|z| = 1: direction() up to its length.
+    Vec3 octahedralDirection() const {
         float x = decodeSnorm(dirU_), y = decodeSnorm(dirV_);
         float z = 1.0f - std::abs(x) - std::abs(y);
         if (z < 0) {
@@ -36,10 +42,8 @@ struct Photon {
             x = (1.0f - std::abs(y)) * signNotZero(fx);
             y = (1.0f - std::abs(fx)) * signNotZero(y);
         }
-        return normalize(Vec3(x, y, z));
+        return {x, y, z};
     }
-
-  private:
     static float signNotZero(float v) { return v < 0 ? -1.0f : 1.0f; }
     static uint16_t encodeSnorm(float v) {
         float c = std::fmin(std::fmax(v, -1.0f), 1.0f);

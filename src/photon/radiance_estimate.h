@@ -45,7 +45,7 @@ RGB estimateRadiance(const PhotonMap& map, Vec3 x, Vec3 n, const EstimateOptions
         scratch.neighbors.resize(options.photonCount);
     const KNearestResult found =
         map.kNearest(x, options.photonCount, options.maxRadius, scratch.neighbors,
-                     [n](const Photon& p) { return dot(p.direction(), n) > 0; });
+                     [n](const Photon& p) { return p.arrivedFromSideOf(n); });
     if (found.empty() || found.maxDistance2 <= 0) return RGB(0.0f);
 
     RGB sum;
