@@ -265,6 +265,19 @@ TEST(SceneJson, MissingSceneFileIsAnError) {
     }
 }
 
+TEST(SceneJson, SyntaxErrorInAFileNamesTheFileLineAndColumn) {
+    const std::filesystem::path file = kData / "bad-trailing-comma.json";
+    try {
+        loadScene(file, nullptr);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.loc().file, file.string());
+        EXPECT_EQ(e.loc().line, 5);  // the ']' after the trailing comma
+        EXPECT_EQ(e.loc().column, 3);
+        EXPECT_NE(e.message().find("invalid JSON"), std::string::npos) << e.what();
+    }
+}
+
 // ---- Malformed scenes: each case, its message and its place ----------------------------------
 
 struct BadCase {
