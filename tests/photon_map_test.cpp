@@ -186,6 +186,13 @@ TEST(PhotonMapTest, AllPhotonsAtOnePoint) {
     EXPECT_EQ(inRadius, 1000u);
 }
 
+TEST(PhotonMapTest, RejectsNonFinitePositions) {
+    PhotonMap map = randomMap(100, 11);
+    map.push_back(Photon({0, std::nanf(""), 0}, {0, 0, 1}, RGB()));
+    EXPECT_THROW(map.build(), std::invalid_argument);
+    EXPECT_FALSE(map.built());
+}
+
 TEST(PhotonMapTest, FillingAgainNeedsANewBuild) {
     PhotonMap map = randomMap(100, 8);
     EXPECT_TRUE(map.built());

@@ -3,6 +3,7 @@
 #include <tbb/parallel_invoke.h>
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "core/bounds.h"
 
@@ -18,6 +19,10 @@ constexpr uint32_t kParallelGrain = 1u << 15;
 void PhotonMap::build() {
     if (photons_.size() > std::numeric_limits<uint32_t>::max())
         throw std::length_error("PhotonMap holds at most 2^32 - 1 photons");
+    // A NaN coordinate would break the strict weak ordering that nth_element relies on.
+    for (const Photon& p : photons_)
+        if (!isFinite(p.position))
+            throw std::invalid_argument("PhotonMap::build: photon with a non-finite position");
     const auto n = static_cast<uint32_t>(photons_.size());
     // Halve until every leaf range holds at most kLeafSize photons: 2^depth - 1 inner nodes.
     int depth = 0;
