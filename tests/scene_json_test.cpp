@@ -49,7 +49,8 @@ TEST(JsonLocations, ColumnsCountUtf8Characters) {
 
 TEST(SceneJson, IssueExampleLoadsUnchanged) {
     std::vector<std::string> warnings;
-    SceneDescription d = loadScene(kData / "issue-example.json", &warnings);
+    SceneDescription d =
+        loadScene(std::filesystem::path(PM_SOURCE_DIR) / "scenes" / "example.json", &warnings);
     EXPECT_TRUE(warnings.empty()) << warnings.front();
     EXPECT_EQ(d.camera.position, Vec3(0, 1, 3.5f));
     EXPECT_EQ(d.camera.lookAt, Vec3(0, 1, 0));
@@ -92,7 +93,7 @@ TEST(SceneJson, IssueExampleLoadsUnchanged) {
     EXPECT_EQ(d.lights[2].normal(), Vec3(0, -1, 0));  // edge1 × edge2 points down
     EXPECT_EQ(d.lights[3].type(), LightType::Directional);
     EXPECT_EQ(d.lights[3].direction(), Vec3(0, -1, 0));
-    EXPECT_NE(d.source.find("issue-example.json"), std::string::npos);
+    EXPECT_NE(d.source.find("example.json"), std::string::npos);
 }
 
 TEST(SceneJson, DefaultSceneParsesWithoutWarnings) {
