@@ -516,6 +516,9 @@ std::vector<BadCase> badCases() {
     };
 }
 
+// gtest prints a parameter's bytes unless told otherwise: name the case instead.
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
+
 class BadScene : public testing::TestWithParam<BadCase> {};
 
 TEST_P(BadScene, ThrowsItsMessageAtItsPlace) {
