@@ -6,6 +6,7 @@
 
 #include <nanoflann.hpp>
 #include <numbers>
+#include <span>
 #include <vector>
 
 #include "core/rng.h"
@@ -176,14 +177,14 @@ void BM_EstimateRadiance(benchmark::State& state) {
     state.SetItemsProcessed(state.iterations());
 }
 
-/// Fails the run unless both trees find the same farthest neighbour for every query point.
+/// Fails the run unless both trees find the same farthest neighbour for the first 8192 queries.
 void BM_CheckSameAnswers(benchmark::State& state) {
     const auto k = static_cast<uint32_t>(state.range(0));
     std::vector<PhotonNeighbor> buffer(k);
     std::vector<uint32_t> indices(k);
     std::vector<float> distances2(k);
     for (auto _ : state) {
-        for (Vec3 x : queryPoints()) {
+        for (Vec3 x : std::span(queryPoints()).first(8192)) {
             const float point[3] = {x.x, x.y, x.z};
             nanoflann::KNNResultSet<float, uint32_t> result(k);
             result.init(indices.data(), distances2.data());

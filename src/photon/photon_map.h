@@ -35,7 +35,7 @@ struct KNearestResult {
 /// [b, e) is always b + (e - b) / 2, so a node's range follows from its parent's and only the
 /// split planes are stored, in a separate heap-ordered node array (children of i: 2i+1, 2i+2).
 /// Leaves are contiguous runs of photons, scanned linearly. Memory: 28 B per photon plus
-/// 8 B per inner node (about 0.7 B per photon).
+/// 8 B per inner node (0.5 to 1 B per photon with leaves of 9-16).
 ///
 /// Queries after build() are const and thread-safe; filling again (push_back, append) discards
 /// the tree until the next build().
