@@ -60,7 +60,8 @@ TEST_P(PointLightPlane, ProfileMatchesClosedForm) {
     Scene scene(std::move(desc));
     Stats stats;
     PhotonMaps maps = buildPhotonMaps(scene, stats);
-    PhotonIntegrator integrator(scene, maps.global, maps.caustic, scene.settings());
+    PhotonIntegrator integrator(scene, maps.global, maps.caustic, maps.irradiance,
+                                scene.settings());
     const float phi = 100, h = 1, rho = 0.6f;
     const int k = scene.settings().k;
     const int ringPoints = 128;

@@ -3,8 +3,12 @@
 #include <tbb/global_control.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <iostream>
 #include <optional>
 #include <string>
 
@@ -33,14 +37,46 @@ struct RenderOptions {
     std::optional<std::string> mode;
     bool noProjectionMaps = false;
     bool coneFilter = false;
+    bool noPrecompute = false;
     std::string stats;
     bool quiet = false;
 };
 
+// Validators for what CLI11 lets through: an unknown output extension, NaN, infinities and
+// negative seeds are command-line misuse (exit 2), not errors found after loading the scene.
+const CLI::Validator kImageExtension(
+    [](const std::string& path) {
+        std::string ext = std::filesystem::path(path).extension().string();
+        std::transform(ext.begin(), ext.end(), ext.begin(),
+                       [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+        const std::vector<std::string>& known = pm::supportedImageExtensions();
+        if (std::find(known.begin(), known.end(), ext) != known.end()) return std::string();
+        return "'" + path + "' has " + (ext.empty() ? "no extension" : "extension '" + ext + "'") +
+               ": use .png, .exr or .pfm";
+    },
+    "", "IMAGE");
+const CLI::Validator kFinite(
+    [](const std::string& s) {
+        double x = 0;
+        return CLI::detail::lexical_cast(s, x) && std::isfinite(x)
+                   ? std::string()
+                   : "'" + s + "' is not a finite number";
+    },
+    "FINITE", "FINITE");
+const CLI::Validator kFinitePositive(
+    [](const std::string& s) {
+        double x = 0;
+        return CLI::detail::lexical_cast(s, x) && std::isfinite(x) && x > 0
+                   ? std::string()
+                   : "'" + s + "' is not a finite number > 0";
+    },
+    "> 0", "FINITE_POSITIVE");
+
 void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
-    cmd.add_option("scene", o.scene, "Scene file (JSON); the built-in Cornell box if omitted")
-;
-    cmd.add_option("-o,--output", o.output, "Output image: .png, .exr or .pfm")->required();
+    cmd.add_option("scene", o.scene, "Scene file (JSON); the built-in Cornell box if omitted");
+    cmd.add_option("-o,--output", o.output, "Output image: .png, .exr or .pfm")
+        ->required()
+        ->check(kImageExtension);
     cmd.add_option("--width", o.width, "Image width in pixels")->check(CLI::Range(1, 16384));
     cmd.add_option("--height", o.height, "Image height in pixels")->check(CLI::Range(1, 16384));
     cmd.add_option("--spp", o.spp, "Jittered camera samples per pixel")
@@ -52,7 +88,7 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
         ->check(CLI::Range(int64_t{0}, int64_t{1} << 31));
     cmd.add_option("--k", o.k, "Photons per radiance estimate")->check(CLI::Range(1, 10000));
     cmd.add_option("--max-radius", o.maxRadius, "Largest radius of a radiance estimate")
-        ->check(CLI::PositiveNumber);
+        ->check(kFinitePositive);
     cmd.add_option("--gather-rays", o.gatherRays, "Final-gathering rays per diffuse hit")
         ->check(CLI::Range(0, 1 << 16));
     cmd.add_option("--mode", o.mode,
@@ -61,10 +97,13 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
     cmd.add_flag("--no-projection-maps", o.noProjectionMaps,
                  "Emit photons in every direction instead of only toward geometry");
     cmd.add_flag("--cone-filter", o.coneFilter, "Cone filter on the caustic estimate");
+    cmd.add_flag("--no-precompute", o.noPrecompute,
+                 "Final gathering estimates from the photons at every gather ray instead of "
+                 "looking up irradiance precomputed at every 4th photon (Christensen)");
     cmd.add_option("--threads", o.threads, "Worker threads (default: all cores)")
         ->check(CLI::Range(1, 4096));
-    cmd.add_option("--seed", o.seed, "Random seed");
-    cmd.add_option("--exposure", o.exposure, "Exposure in stops for .png output");
+    cmd.add_option("--seed", o.seed, "Random seed")->check(CLI::NonNegativeNumber);
+    cmd.add_option("--exposure", o.exposure, "Exposure in stops for .png output")->check(kFinite);
     cmd.add_option("--stats", o.stats, "Write statistics as JSON to this file");
     cmd.add_flag("-q,--quiet", o.quiet, "No progress output");
 }
@@ -83,6 +122,7 @@ void applyOverrides(const RenderOptions& o, pm::SceneDescription& desc) {
     if (o.mode) r.mode = *o.mode == "photons" ? pm::RenderMode::Photons : pm::RenderMode::Full;
     if (o.noProjectionMaps) r.projectionMaps = false;
     if (o.coneFilter) r.coneFilter = true;
+    if (o.noPrecompute) r.precomputeIrradiance = false;
     if (o.seed) r.seed = *o.seed;
     if (o.exposure) r.exposure = *o.exposure;
 }
@@ -92,12 +132,25 @@ int runRender(const RenderOptions& o) {
     pm::checkImageWritable(o.output);
     if (!o.stats.empty()) pm::checkWritable(o.stats);
 
+    // A directory opens as an empty stream and would read as "invalid JSON".
+    if (!o.scene.empty() && std::filesystem::is_directory(o.scene))
+        throw pm::Error(pm::FileLoc{o.scene}, "is a directory, not a scene file");
     std::vector<std::string> warnings;
-    pm::SceneDescription desc =
-        o.scene.empty() ? pm::parseScene(pm::kDefaultSceneJson, "<built-in cornell-box.json>",
-                                         std::filesystem::current_path(), &warnings)
-                        : pm::loadScene(o.scene, &warnings);
-    for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    // Warnings are printed also when loading fails: a misspelled key often explains the error.
+    auto printWarnings = [&] {
+        for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    };
+    pm::SceneDescription desc;
+    try {
+        desc = o.scene.empty()
+                   ? pm::parseScene(pm::kDefaultSceneJson, "<built-in cornell-box.json>",
+                                    std::filesystem::current_path(), &warnings)
+                   : pm::loadScene(o.scene, &warnings);
+    } catch (...) {
+        printWarnings();
+        throw;
+    }
+    printWarnings();
     applyOverrides(o, desc);
 
     std::optional<tbb::global_control> threads;
@@ -127,6 +180,11 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
+        // `photonmap --help` shows every subcommand's options, not only the subcommand names.
+        if (app.get_subcommands().empty()) {
+            std::cout << app.help("", CLI::AppFormatMode::All);
+            return 0;
+        }
         return app.exit(e);
     } catch (const CLI::CallForAllHelp& e) {
         return app.exit(e);

@@ -29,6 +29,8 @@ struct Stats {
     int64_t photonsDepthLimited = 0;
     double photonTracingSeconds = 0;
     double mapBuildSeconds = 0;
+    double irradianceSeconds = 0;  ///< precomputing irradiance (Christensen)
+    int64_t irradiancePoints = 0;  ///< sites with precomputed irradiance
     double cameraSeconds = 0;
     double totalSeconds = 0;
     size_t peakMemoryBytes = 0;

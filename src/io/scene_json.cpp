@@ -246,6 +246,7 @@ void SceneParser::render(const JsonObject& o) {
         o.integer("seed", static_cast<int64_t>(r.seed), 0, std::numeric_limits<int64_t>::max()));
     r.exposure = o.number("exposure", r.exposure);
     r.coneFilter = o.boolean("cone_filter", r.coneFilter);
+    r.precomputeIrradiance = o.boolean("precompute_irradiance", r.precomputeIrradiance);
     o.warnUnknownKeys();
 }
 

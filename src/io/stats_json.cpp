@@ -28,11 +28,13 @@ nlohmann::json statsToJson(const Stats& stats) {
         {"lights", std::move(lights)},
         {"global_map", {{"photons", stats.globalMapPhotons}}},
         {"caustic_map", {{"photons", stats.causticMapPhotons}}},
+        {"irradiance_points", stats.irradiancePoints},
         {"photons_depth_limited", stats.photonsDepthLimited},
         {"times_s",
          {
              {"photon_tracing", stats.photonTracingSeconds},
              {"map_build", stats.mapBuildSeconds},
+             {"precompute_irradiance", stats.irradianceSeconds},
              {"camera", stats.cameraSeconds},
              {"total", stats.totalSeconds},
          }},

@@ -28,10 +28,16 @@ struct LightPass {
     uint64_t stream;
 };
 
-/// Follows one photon through the scene. Stores into `out`; returns true if the depth guard
-/// ended the path.
-bool tracePhoton(const Scene& scene, const LightPass& lp, Pass pass, int maxDepth, Rng& rng,
-                 std::vector<Photon>& out) {
+/// Where one block of photons is stored.
+struct PassOutput {
+    std::vector<Photon> photons;
+    std::vector<SurfacePoint> sites;
+};
+
+/// Follows one photon through the scene. Stores into `out` (and every `stride`-th stored photon
+/// of the global pass into out.sites); returns true if the depth guard ended the path.
+bool tracePhoton(const Scene& scene, const LightPass& lp, Pass pass, int maxDepth, int stride,
+                 Rng& rng, PassOutput& out) {
     // Declarations are sequenced: the random numbers are drawn in this order on any compiler.
     float u0 = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
     float v1 = rng.uniform(), v2 = rng.uniform();
@@ -52,8 +58,11 @@ bool tracePhoton(const Scene& scene, const LightPass& lp, Pass pass, int maxDept
         const Material& mat = sp.material();
 
         // Photons are stored at diffuse surfaces only; the caustic map keeps L S+ D paths.
-        if (mat.hasDiffuse() && (pass == Pass::Global || specularPath))
-            out.emplace_back(hit.p, sp.wo, power);
+        if (mat.hasDiffuse() && (pass == Pass::Global || specularPath)) {
+            if (pass == Pass::Global && stride > 0 && out.photons.size() % stride == 0)
+                out.sites.push_back({hit.p, sp.ns});
+            out.photons.emplace_back(hit.p, sp.wo, power);
+        }
 
         const LocalCoefficients& c = sp.coefficients();
         RouletteProbabilities p = Material::roulette(c);
@@ -77,9 +86,27 @@ bool tracePhoton(const Scene& scene, const LightPass& lp, Pass pass, int maxDept
     }
 }
 
+/// Joins the blocks' outputs in block order, freeing each as it goes.
+PassOutput concatenate(std::vector<PassOutput>& blocks) {
+    size_t photons = 0, sites = 0;
+    for (const PassOutput& b : blocks) {
+        photons += b.photons.size();
+        sites += b.sites.size();
+    }
+    PassOutput all;
+    all.photons.reserve(photons);
+    all.sites.reserve(sites);
+    for (PassOutput& b : blocks) {
+        all.photons.insert(all.photons.end(), b.photons.begin(), b.photons.end());
+        all.sites.insert(all.sites.end(), b.sites.begin(), b.sites.end());
+        b = PassOutput();
+    }
+    return all;
+}
+
 /// Traces every photon of a pass, in parallel blocks joined in a fixed order.
-std::vector<Photon> tracePass(const Scene& scene, const std::vector<LightPass>& lights, Pass pass,
-                              int maxDepth, uint64_t seed, std::atomic<int64_t>& depthLimited) {
+PassOutput tracePass(const Scene& scene, const std::vector<LightPass>& lights, Pass pass,
+                     const PhotonTracingOptions& opt, std::atomic<int64_t>& depthLimited) {
     struct Block {
         size_t light;
         int64_t begin, end;
@@ -89,29 +116,21 @@ std::vector<Photon> tracePass(const Scene& scene, const std::vector<LightPass>& 
         for (int64_t b = 0; b < lights[l].count; b += kBlock)
             blocks.push_back({l, b, std::min(lights[l].count, b + kBlock)});
 
-    std::vector<std::vector<Photon>> stored(blocks.size());
+    std::vector<PassOutput> stored(blocks.size());
     tbb::parallel_for(size_t{0}, blocks.size(), [&](size_t bi) {
         const Block& b = blocks[bi];
         const LightPass& lp = lights[b.light];
-        std::vector<Photon>& out = stored[bi];
-        out.reserve(static_cast<size_t>(b.end - b.begin));
+        PassOutput& out = stored[bi];
+        out.photons.reserve(static_cast<size_t>(b.end - b.begin));
         int64_t limited = 0;
         for (int64_t i = b.begin; i < b.end; ++i) {
-            Rng rng(seed, streamId(lp.stream, static_cast<uint64_t>(i)));
-            limited += tracePhoton(scene, lp, pass, maxDepth, rng, out);
+            Rng rng(opt.seed, streamId(lp.stream, static_cast<uint64_t>(i)));
+            limited += tracePhoton(scene, lp, pass, opt.maxDepth, opt.irradianceStride, rng, out);
         }
         depthLimited += limited;
     });
 
-    size_t total = 0;
-    for (const auto& s : stored) total += s.size();
-    std::vector<Photon> photons;
-    photons.reserve(total);
-    for (auto& s : stored) {
-        photons.insert(photons.end(), s.begin(), s.end());
-        std::vector<Photon>().swap(s);
-    }
-    return photons;
+    return concatenate(stored);
 }
 
 /// Builds the per-light shares of one pass: projection maps, budget split by the power each
@@ -159,8 +178,13 @@ PhotonTracingResult tracePhotons(const Scene& scene, const PhotonTracingOptions&
     std::vector<ProjectionMap> maps;
     for (Pass pass : {Pass::Global, Pass::Caustic}) {
         std::vector<LightPass> plan = planPass(scene, opt, pass, maps, result.lights);
-        auto& out = pass == Pass::Global ? result.global : result.caustic;
-        out = tracePass(scene, plan, pass, opt.maxDepth, opt.seed, depthLimited);
+        PassOutput out = tracePass(scene, plan, pass, opt, depthLimited);
+        if (pass == Pass::Global) {
+            result.global = std::move(out.photons);
+            result.irradianceSites = std::move(out.sites);
+        } else {
+            result.caustic = std::move(out.photons);
+        }
     }
     result.depthLimited = depthLimited;
     return result;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/stats.h"
+#include "photon/irradiance_map.h"
 #include "photon/photon.h"
 
 namespace pm {
@@ -19,11 +20,15 @@ struct PhotonTracingOptions {
     int projectionResolution = 64;
     int maxDepth = 64;
     uint64_t seed = 0;
+    /// Every n-th photon stored in the global map also becomes a site for precomputed
+    /// irradiance (Christensen: n = 4); 0 for none.
+    int irradianceStride = 0;
 };
 
 struct PhotonTracingResult {
     std::vector<Photon> global;   ///< every diffuse hit of the global pass
     std::vector<Photon> caustic;  ///< diffuse hits after one or more specular bounces only
+    std::vector<SurfacePoint> irradianceSites;  ///< every irradianceStride-th global photon
     std::vector<LightStats> lights;
     int64_t depthLimited = 0;  ///< paths the depth guard ended
 };

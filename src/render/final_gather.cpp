@@ -9,18 +9,28 @@
 
 namespace pm {
 
-RGB gatherRadiance(const Scene& scene, const PhotonMap& global, const EstimateOptions& options,
-                   Ray ray, int maxDepth, Rng& rng, EstimateScratch& scratch) {
+FinalGather::FinalGather(const Scene& scene, const PhotonMap& global,
+                         const IrradianceMap& irradiance, const EstimateOptions& options,
+                         int maxDepth)
+    : scene_(scene),
+      global_(global),
+      irradiance_(irradiance),
+      options_(options),
+      maxDepth_(maxDepth) {}
+
+RGB FinalGather::radiance(Ray ray, Rng& rng, EstimateScratch& scratch) const {
     RGB throughput(1.0f);
-    for (int depth = 0; depth < maxDepth; ++depth) {
+    for (int depth = 0; depth < maxDepth_; ++depth) {
         SurfaceHit hit;
-        if (!scene.intersect(ray, hit)) return RGB(0.0f);
-        ShadingPoint sp(scene, hit, -ray.d);
+        if (!scene_.intersect(ray, hit)) return RGB(0.0f);
+        ShadingPoint sp(scene_, hit, -ray.d);
         const Material& mat = sp.material();
         if (mat.hasDiffuse()) {
             RGB f = mat.diffuseBrdf();
-            return throughput *
-                   estimateRadiance(global, sp.p, sp.ns, options, scratch, [f](Vec3) { return f; });
+            RGB e;
+            if (irradiance_.lookup(sp.p, sp.ns, options_.maxRadius, e)) return throughput * f * e;
+            return throughput * estimateRadiance(global_, sp.p, sp.ns, options_, scratch,
+                                                 [f](Vec3) { return f; });
         }
         // A purely specular surface: follow one of its branches.
         SpecularBranch branch = sp.sampleSpecular(rng.uniform());
@@ -31,8 +41,8 @@ RGB gatherRadiance(const Scene& scene, const PhotonMap& global, const EstimateOp
     return RGB(0.0f);
 }
 
-RGB finalGather(const Scene& scene, const PhotonMap& global, const EstimateOptions& options, Vec3 p,
-                Vec3 ng, Vec3 n, int rays, int maxDepth, Rng& rng, EstimateScratch& scratch) {
+RGB FinalGather::gather(Vec3 p, Vec3 ng, Vec3 n, int rays, Rng& rng,
+                        EstimateScratch& scratch) const {
     if (rays <= 0) return RGB(0.0f);
     Frame frame(n);
     // Stratify the first ⌊√M⌋² rays on a grid; any remaining ones are uniform.
@@ -46,8 +56,7 @@ RGB finalGather(const Scene& scene, const PhotonMap& global, const EstimateOptio
         }
         Vec3 dir = frame.toWorld(sampleCosineHemisphere(u1, u2));
         if (dot(dir, ng) <= 0) continue;  // below the true surface (shading normal differs)
-        Ray ray{p + ng * scene.epsilon(), dir, 0.0f};
-        sum += gatherRadiance(scene, global, options, ray, maxDepth, rng, scratch);
+        sum += radiance(Ray{p + ng * scene_.epsilon(), dir, 0.0f}, rng, scratch);
     }
     return sum / static_cast<float>(rays);
 }

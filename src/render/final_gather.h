@@ -1,27 +1,40 @@
 // Final gathering (Jensen): the indirect diffuse light at a point, from rays that look up the
-// global photon map where they land.
+// global photon map (or the precomputed irradiance, Christensen 1999) where they land.
 #pragma once
 
 #include "core/ray.h"
 #include "core/rgb.h"
 #include "core/rng.h"
 #include "core/vec3.h"
+#include "photon/irradiance_map.h"
 #include "photon/radiance_estimate.h"
 
 namespace pm {
 
 class Scene;
 
-/// The global map's radiance leaving the first diffuse surface along `ray`, following mirrors
-/// and glass (one branch chosen by Russian roulette) up to `maxDepth` bounces. Light sources
-/// seen directly count nothing: direct light and caustics are computed apart.
-RGB gatherRadiance(const Scene& scene, const PhotonMap& global, const EstimateOptions& options,
-                   Ray ray, int maxDepth, Rng& rng, EstimateScratch& scratch);
+class FinalGather {
+  public:
+    /// `irradiance` may be empty: gather rays then estimate from the global map itself.
+    FinalGather(const Scene& scene, const PhotonMap& global, const IrradianceMap& irradiance,
+                const EstimateOptions& options, int maxDepth);
 
-/// Mean incident radiance over the hemisphere around n weighted by cos θ / π, from `rays`
-/// stratified cosine-distributed gather rays leaving p (offset along ng). Multiplied by the
-/// diffuse albedo d it is the reflected indirect radiance (f = d/π, pdf = cos θ / π).
-RGB finalGather(const Scene& scene, const PhotonMap& global, const EstimateOptions& options, Vec3 p,
-                Vec3 ng, Vec3 n, int rays, int maxDepth, Rng& rng, EstimateScratch& scratch);
+    /// Mean incident radiance over the hemisphere around n weighted by cos θ / π, from `rays`
+    /// stratified cosine-distributed rays leaving p (offset along ng). Times the diffuse
+    /// albedo d it is the reflected indirect radiance (f = d/π, pdf = cos θ / π).
+    RGB gather(Vec3 p, Vec3 ng, Vec3 n, int rays, Rng& rng, EstimateScratch& scratch) const;
+
+    /// Radiance leaving the first diffuse surface along `ray` toward its origin, following
+    /// mirrors and glass (one branch chosen by Russian roulette). Light sources seen directly
+    /// count nothing: direct light and caustics are computed apart.
+    RGB radiance(Ray ray, Rng& rng, EstimateScratch& scratch) const;
+
+  private:
+    const Scene& scene_;
+    const PhotonMap& global_;
+    const IrradianceMap& irradiance_;
+    EstimateOptions options_;
+    int maxDepth_;
+};
 
 }  // namespace pm

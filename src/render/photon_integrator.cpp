@@ -14,12 +14,23 @@ constexpr int kSplitDepth = 3;
 
 }  // namespace
 
+EstimateOptions globalEstimateOptions(const RenderSettings& s) {
+    EstimateOptions o;
+    o.photonCount = static_cast<uint32_t>(s.k);
+    o.maxRadius = s.maxRadius;
+    return o;
+}
+
 PhotonIntegrator::PhotonIntegrator(const Scene& scene, const PhotonMap& global,
-                                   const PhotonMap& caustic, const RenderSettings& settings)
-    : scene_(scene), global_(global), caustic_(caustic), settings_(settings) {
-    globalOptions_.photonCount = static_cast<uint32_t>(settings.k);
-    globalOptions_.maxRadius = settings.maxRadius;
-    causticOptions_ = globalOptions_;
+                                   const PhotonMap& caustic, const IrradianceMap& irradiance,
+                                   const RenderSettings& settings)
+    : scene_(scene),
+      global_(global),
+      caustic_(caustic),
+      settings_(settings),
+      globalOptions_(globalEstimateOptions(settings)),
+      causticOptions_(globalOptions_),
+      gather_(scene, global, irradiance, globalOptions_, settings.maxDepth) {
     causticOptions_.coneFilter = settings.coneFilter;
 }
 
@@ -61,8 +72,7 @@ RGB PhotonIntegrator::diffuse(const ShadingPoint& sp, Rng& rng, EstimateScratch&
     RGB L = directLight(sp, rng);
     if (!caustic_.empty())
         L += estimateRadiance(caustic_, sp.p, sp.ns, causticOptions_, scratch, perAlbedo);
-    L += finalGather(scene_, global_, globalOptions_, sp.p, sp.ng, sp.ns, settings_.gatherRays,
-                     settings_.maxDepth, rng, scratch);
+    L += gather_.gather(sp.p, sp.ng, sp.ns, settings_.gatherRays, rng, scratch);
     return L;
 }
 

@@ -6,6 +6,7 @@
 #include "core/rng.h"
 #include "photon/photon_map.h"
 #include "photon/radiance_estimate.h"
+#include "render/final_gather.h"
 #include "scene/render_settings.h"
 
 namespace pm {
@@ -13,11 +14,14 @@ namespace pm {
 class Scene;
 class ShadingPoint;
 
+/// The global map's estimate as the settings ask for it: k photons within max_radius.
+EstimateOptions globalEstimateOptions(const RenderSettings& settings);
+
 class PhotonIntegrator {
   public:
     /// The maps must be built and outlive the integrator.
     PhotonIntegrator(const Scene& scene, const PhotonMap& global, const PhotonMap& caustic,
-                     const RenderSettings& settings);
+                     const IrradianceMap& irradiance, const RenderSettings& settings);
 
     /// Radiance arriving along a camera ray. `scratch` is the calling thread's own.
     RGB Li(const Ray& ray, Rng& rng, EstimateScratch& scratch) const;
@@ -36,6 +40,7 @@ class PhotonIntegrator {
     RenderSettings settings_;
     EstimateOptions globalOptions_;
     EstimateOptions causticOptions_;
+    FinalGather gather_;
 };
 
 }  // namespace pm

@@ -17,6 +17,7 @@ namespace {
 
 constexpr int kTileSize = 16;
 constexpr uint64_t kCameraStream = 3;
+constexpr int kIrradianceStride = 4;  ///< Christensen: irradiance at every 4th global photon
 
 double secondsSince(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -34,6 +35,9 @@ PhotonMaps buildPhotonMaps(const Scene& scene, Stats& stats) {
     opt.projectionResolution = s.projectionResolution;
     opt.maxDepth = s.maxDepth;
     opt.seed = s.seed;
+    const bool precompute =
+        s.mode == RenderMode::Full && s.gatherRays > 0 && s.precomputeIrradiance;
+    opt.irradianceStride = precompute ? kIrradianceStride : 0;
 
     auto t0 = std::chrono::steady_clock::now();
     PhotonTracingResult traced = tracePhotons(scene, opt);
@@ -50,6 +54,13 @@ PhotonMaps buildPhotonMaps(const Scene& scene, Stats& stats) {
     maps.global.build();
     maps.caustic.build();
     stats.mapBuildSeconds = secondsSince(t1);
+    if (!traced.irradianceSites.empty()) {
+        auto t2 = std::chrono::steady_clock::now();
+        maps.irradiance =
+            IrradianceMap(maps.global, traced.irradianceSites, globalEstimateOptions(s));
+        stats.irradianceSeconds = secondsSince(t2);
+        stats.irradiancePoints = static_cast<int64_t>(maps.irradiance.size());
+    }
     stats.globalMapPhotons = static_cast<int64_t>(maps.global.size());
     stats.causticMapPhotons = static_cast<int64_t>(maps.caustic.size());
     return maps;
@@ -60,7 +71,7 @@ Image renderImage(const Scene& scene, const PhotonMaps& maps, Progress::Style pr
     const Camera& camera = scene.camera();
     const int w = camera.width(), h = camera.height();
     Image image(w, h);
-    PhotonIntegrator integrator(scene, maps.global, maps.caustic, s);
+    PhotonIntegrator integrator(scene, maps.global, maps.caustic, maps.irradiance, s);
     Progress progress(progressStyle, "camera pass", static_cast<int64_t>(w) * h);
     const int side = static_cast<int>(std::sqrt(static_cast<float>(s.spp)));
 

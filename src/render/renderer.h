@@ -4,6 +4,7 @@
 
 #include "core/image.h"
 #include "core/stats.h"
+#include "photon/irradiance_map.h"
 #include "photon/photon_map.h"
 #include "render/progress.h"
 
@@ -14,6 +15,7 @@ class Scene;
 struct PhotonMaps {
     PhotonMap global;
     PhotonMap caustic;
+    IrradianceMap irradiance;  ///< empty unless final gathering uses precomputed irradiance
 };
 
 /// Traces the photons of scene.settings() and builds both maps; fills the tracing and map

@@ -24,6 +24,9 @@ struct RenderSettings {
     uint64_t seed = 0;
     float exposure = 0.0f;    ///< stops applied before PNG encoding
     bool coneFilter = false;  ///< cone filter (Jensen) on the caustic estimate
+    /// Final gathering looks up irradiance precomputed at every 4th global photon
+    /// (Christensen 1999) instead of estimating at each gather ray.
+    bool precomputeIrradiance = true;
 };
 
 }  // namespace pm

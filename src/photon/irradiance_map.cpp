@@ -1,0 +1,43 @@
+#include "photon/irradiance_map.h"
+
+#include <tbb/parallel_for.h>
+
+#include <vector>
+
+namespace pm {
+namespace {
+
+/// Sites whose normals differ more than this (cos 25°) are not interchangeable.
+constexpr float kMinNormalCosine = 0.9f;
+
+}  // namespace
+
+IrradianceMap::IrradianceMap(const PhotonMap& global, std::span<const SurfacePoint> sites,
+                             const EstimateOptions& options) {
+    std::vector<Photon> points(sites.size());
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, sites.size(), 1024),
+                      [&](const tbb::blocked_range<size_t>& range) {
+                          EstimateScratch scratch;
+                          for (size_t i = range.begin(); i < range.end(); ++i) {
+                              const SurfacePoint& s = sites[i];
+                              RGB e = estimateRadiance(global, s.position, s.normal, options,
+                                                       scratch, [](Vec3) { return RGB(1.0f); });
+                              points[i] = Photon(s.position, s.normal, e);
+                          }
+                      });
+    points_.append(points);
+    points_.build();
+}
+
+bool IrradianceMap::lookup(Vec3 x, Vec3 n, float maxRadius, RGB& irradiance) const {
+    if (points_.empty()) return false;
+    PhotonNeighbor nearest[1];
+    KNearestResult found = points_.kNearest(x, 1, maxRadius, nearest, [n](const Photon& p) {
+        return dot(p.direction(), n) > kMinNormalCosine;
+    });
+    if (found.empty()) return false;
+    irradiance = points_[found.neighbors[0].index].power;
+    return true;
+}
+
+}  // namespace pm
