@@ -40,9 +40,25 @@ void PhotonMap::buildNode(uint32_t node, uint32_t begin, uint32_t end) {
     const int axis =
         extent.x >= extent.y ? (extent.x >= extent.z ? 0 : 2) : (extent.y >= extent.z ? 1 : 2);
     const uint32_t mid = begin + (end - begin) / 2;
-    std::nth_element(
-        photons_.begin() + begin, photons_.begin() + mid, photons_.begin() + end,
-        [axis](const Photon& a, const Photon& b) { return a.position[axis] < b.position[axis]; });
+    // One comparator per axis: a member access, not a branch on the axis, in the inner loop.
+    const auto first = photons_.begin() + begin, nth = photons_.begin() + mid,
+               last = photons_.begin() + end;
+    switch (axis) {
+        case 0:
+            std::nth_element(first, nth, last, [](const Photon& a, const Photon& b) {
+                return a.position.x < b.position.x;
+            });
+            break;
+        case 1:
+            std::nth_element(first, nth, last, [](const Photon& a, const Photon& b) {
+                return a.position.y < b.position.y;
+            });
+            break;
+        default:
+            std::nth_element(first, nth, last, [](const Photon& a, const Photon& b) {
+                return a.position.z < b.position.z;
+            });
+    }
     nodes_[node] = {photons_[mid].position[axis], static_cast<uint32_t>(axis)};
 
     const uint32_t left = 2 * node + 1, right = 2 * node + 2;

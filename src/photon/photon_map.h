@@ -135,13 +135,14 @@ void PhotonMap::traverse(Vec3 x, float& maxDistance2, Leaf&& leaf) const {
     };
     Entry stack[kMaxDepth];
     int top = 0;
+    const float point[3] = {x.x, x.y, x.z};  // indexed by axis without branches
     const auto innerCount = static_cast<uint32_t>(nodes_.size());
     uint32_t node = 0, begin = 0, end = static_cast<uint32_t>(photons_.size());
     for (;;) {
         // Descend to the leaf holding x, remembering each far side worth a later visit.
         while (node < innerCount) {
             const Node n = nodes_[node];
-            const float delta = x[static_cast<int>(n.axis)] - n.split;
+            const float delta = point[n.axis] - n.split;
             const uint32_t mid = begin + (end - begin) / 2;
             const float plane2 = delta * delta;
             if (delta < 0) {
