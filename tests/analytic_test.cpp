@@ -18,14 +18,27 @@ namespace {
 // πλ / (n - 1)). The tests allow that known bias explicitly on top of the noise.
 double knownBias(int k) { return 1.0 / (k - 1); }
 
+/// The variants of the renderer the analytic scenes are checked in.
+struct Variant {
+    const char* name;
+    RenderMode mode;
+    bool precompute;  ///< final gathering from precomputed irradiance (Christensen)
+};
+void PrintTo(const Variant& v, std::ostream* os) { *os << v.name; }
+const Variant kVariants[] = {{"Photons", RenderMode::Photons, false},
+                             {"Full", RenderMode::Full, true},
+                             {"FullExactGather", RenderMode::Full, false}};
+std::string variantName(const ::testing::TestParamInfo<Variant>& info) { return info.param.name; }
+
 /// Furnace: a point light of power Φ at the centre of a closed diffuse sphere of radius R and
 /// albedo ρ has radiance L = ρΦ / (4π²R²(1 − ρ)) everywhere on it; scenes/furnace.json has
 /// Φ = 4π², R = 1, ρ = 0.5, so L = 1.
-class Furnace : public ::testing::TestWithParam<RenderMode> {};
+class Furnace : public ::testing::TestWithParam<Variant> {};
 
 TEST_P(Furnace, RadianceMatchesClosedForm) {
     SceneDescription desc = test::shippedScene("furnace.json");
-    desc.render.mode = GetParam();
+    desc.render.mode = GetParam().mode;
+    desc.render.precomputeIrradiance = GetParam().precompute;
     Scene scene(std::move(desc));
     RenderResult r = render(scene, Progress::Style::Quiet);
     const double expected = 1.0;
@@ -34,7 +47,7 @@ TEST_P(Furnace, RadianceMatchesClosedForm) {
     // mean averages ~1.6e5 photons of equal power: σ ≈ 0.25%; the 2% tolerance is the known
     // bias (mode photons: 1/(k-1); mode full: half of it, only the gathered half is estimated)
     // plus 4σ. A 16×16 block sees 1/16 of that: σ ≈ 1%, and the 5% tolerance allows 4σ.
-    double bias = GetParam() == RenderMode::Photons ? knownBias(k) : 0.5 * knownBias(k);
+    double bias = GetParam().mode == RenderMode::Photons ? knownBias(k) : 0.5 * knownBias(k);
     EXPECT_NEAR(test::imageMean(r.image), expected * (1 + bias), 0.02 - bias);
     for (int by = 0; by < r.image.height / 16; ++by)
         for (int bx = 0; bx < r.image.width / 16; ++bx)
@@ -42,21 +55,18 @@ TEST_P(Furnace, RadianceMatchesClosedForm) {
                 << "block (" << bx << ", " << by << ")";
 }
 
-INSTANTIATE_TEST_SUITE_P(BothModes, Furnace,
-                         ::testing::Values(RenderMode::Photons, RenderMode::Full),
-                         [](const auto& info) {
-                             return info.param == RenderMode::Photons ? "Photons" : "Full";
-                         });
+INSTANTIATE_TEST_SUITE_P(Variants, Furnace, ::testing::ValuesIn(kVariants), variantName);
 
 /// A point light of power Φ at height h over a diffuse plane of albedo ρ: L = ρΦh / (4π²d³),
 /// d the distance from the point to the light (scenes/point-light-plane.json: Φ = 100, h = 1,
 /// ρ = 0.6). The profile is sampled along rings around the foot of the light, so that each
 /// profile value averages estimates over disjoint sets of photons.
-class PointLightPlane : public ::testing::TestWithParam<RenderMode> {};
+class PointLightPlane : public ::testing::TestWithParam<Variant> {};
 
 TEST_P(PointLightPlane, ProfileMatchesClosedForm) {
     SceneDescription desc = test::shippedScene("point-light-plane.json");
-    desc.render.mode = GetParam();
+    desc.render.mode = GetParam().mode;
+    desc.render.precomputeIrradiance = GetParam().precompute;
     Scene scene(std::move(desc));
     Stats stats;
     PhotonMaps maps = buildPhotonMaps(scene, stats);
@@ -81,16 +91,12 @@ TEST_P(PointLightPlane, ProfileMatchesClosedForm) {
         // One estimate of k = 100 photons has relative σ ≈ 1/√k = 10%; 128 disjoint ones on a
         // ring give σ ≈ 0.9%. The 5% tolerance of the issue is the known bias (photons mode)
         // plus 4σ; full mode computes this light exactly by shadow rays.
-        double bias = GetParam() == RenderMode::Photons ? knownBias(k) : 0.0;
+        double bias = GetParam().mode == RenderMode::Photons ? knownBias(k) : 0.0;
         EXPECT_NEAR(mean / expected, 1.0 + bias, 0.05 - bias) << "at distance " << x;
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(BothModes, PointLightPlane,
-                         ::testing::Values(RenderMode::Photons, RenderMode::Full),
-                         [](const auto& info) {
-                             return info.param == RenderMode::Photons ? "Photons" : "Full";
-                         });
+INSTANTIATE_TEST_SUITE_P(Variants, PointLightPlane, ::testing::ValuesIn(kVariants), variantName);
 
 }  // namespace
 }  // namespace pm
