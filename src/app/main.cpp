@@ -71,6 +71,14 @@ const CLI::Validator kFinitePositive(
                    : "'" + s + "' is not a finite number > 0";
     },
     "> 0", "FINITE_POSITIVE");
+const CLI::Validator kNonNegativeInteger(
+    [](const std::string& s) {
+        return !s.empty() && std::all_of(s.begin(), s.end(),
+                                         [](unsigned char c) { return std::isdigit(c) != 0; })
+                   ? std::string()
+                   : "'" + s + "' is not an integer >= 0";
+    },
+    ">= 0", "NON_NEGATIVE_INTEGER");
 
 void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
     cmd.add_option("scene", o.scene, "Scene file (JSON); the built-in Cornell box if omitted");
@@ -102,7 +110,7 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
                  "looking up irradiance precomputed at every 4th photon (Christensen)");
     cmd.add_option("--threads", o.threads, "Worker threads (default: all cores)")
         ->check(CLI::Range(1, 4096));
-    cmd.add_option("--seed", o.seed, "Random seed")->check(CLI::NonNegativeNumber);
+    cmd.add_option("--seed", o.seed, "Random seed")->check(kNonNegativeInteger);
     cmd.add_option("--exposure", o.exposure, "Exposure in stops for .png output")->check(kFinite);
     cmd.add_option("--stats", o.stats, "Write statistics as JSON to this file");
     cmd.add_flag("-q,--quiet", o.quiet, "No progress output");
