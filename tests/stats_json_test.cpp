@@ -28,6 +28,8 @@ Stats exampleStats() {
     s.photonsDepthLimited = 12;
     s.photonTracingSeconds = 1.5;
     s.mapBuildSeconds = 0.25;
+    s.irradianceSeconds = 0.5;
+    s.irradiancePoints = 2468;
     s.cameraSeconds = 7.75;
     s.totalSeconds = 9.625;
     s.peakMemoryBytes = size_t(3) << 32;  // does not fit in 32 bits
@@ -63,10 +65,12 @@ TEST(StatsJson, HasEveryKeyWithTheGivenValues) {
     const json& t = j.at("times_s");
     EXPECT_EQ(t.at("photon_tracing").get<double>(), 1.5);
     EXPECT_EQ(t.at("map_build").get<double>(), 0.25);
+    EXPECT_EQ(t.at("precompute_irradiance").get<double>(), 0.5);
+    EXPECT_EQ(j.at("irradiance_points").get<int64_t>(), 2468);
     EXPECT_EQ(t.at("camera").get<double>(), 7.75);
     EXPECT_EQ(t.at("total").get<double>(), 9.625);
     EXPECT_EQ(j.at("peak_memory_bytes").get<uint64_t>(), uint64_t(3) << 32);
-    EXPECT_EQ(j.size(), 6u);
+    EXPECT_EQ(j.size(), 7u);
 }
 
 TEST(StatsJson, NoLightsIsAnEmptyList) {
