@@ -47,10 +47,8 @@ PhotonMaps buildPhotonMaps(const Scene& scene, Stats& stats) {
 
     auto t1 = std::chrono::steady_clock::now();
     PhotonMaps maps;
-    maps.global.append(traced.global);
-    std::vector<Photon>().swap(traced.global);
-    maps.caustic.append(traced.caustic);
-    std::vector<Photon>().swap(traced.caustic);
+    maps.global.append(std::move(traced.global));
+    maps.caustic.append(std::move(traced.caustic));
     maps.global.build();
     maps.caustic.build();
     stats.mapBuildSeconds = secondsSince(t1);
