@@ -224,6 +224,7 @@ INSTANTIATE_TEST_SUITE_P(
                       Misuse{"render -o out.png --exposure inf", "--exposure: 'inf'"},
                       Misuse{"render -o out.png --seed -1", "--seed: '-1' is not an integer >= 0"},
                       Misuse{"render -o out.png --threads 0", "--threads"},
+                      Misuse{"render -o out.png --stats ./out.png", "is also the output image"},
                       Misuse{"--width 16", "A subcommand is required"}));
 
 TEST_F(Cli, NoArgumentsAtAllIsMisuse) {

@@ -114,6 +114,12 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
     cmd.add_option("--exposure", o.exposure, "Exposure in stops for .png output")->check(kFinite);
     cmd.add_option("--stats", o.stats, "Write statistics as JSON to this file");
     cmd.add_flag("-q,--quiet", o.quiet, "No progress output");
+    // The statistics written over the image would lose the render silently.
+    cmd.callback([&o] {
+        namespace fs = std::filesystem;
+        if (!o.stats.empty() && fs::weakly_canonical(o.stats) == fs::weakly_canonical(o.output))
+            throw CLI::ValidationError("--stats", "'" + o.stats + "' is also the output image");
+    });
 }
 
 /// Command-line values override the scene's "render" block and camera size.
