@@ -13,8 +13,10 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/image_compare.h"
 #include "default_scene.h"
 #include "io/atomic_file.h"
+#include "io/comparison_report.h"
 #include "io/image_io.h"
 #include "io/scene_json.h"
 #include "io/stats_json.h"
@@ -183,6 +185,52 @@ int runRender(const RenderOptions& o) {
     return 0;
 }
 
+/// Options of `photonmap compare`.
+struct CompareOptions {
+    std::string a, b;
+    std::string errorImage, json;
+    std::optional<double> errorMax;
+};
+
+void addCompareOptions(CLI::App& cmd, CompareOptions& o) {
+    cmd.add_option("A", o.a, "Image to check (.pfm or .exr)")->required();
+    cmd.add_option("B", o.b, "Reference image (.pfm or .exr)")->required();
+    cmd.add_option("--error-image", o.errorImage,
+                   "Write the per-pixel relative error in false colour (viridis) to this image")
+        ->check(kImageExtension);
+    cmd.add_option("--error-max", o.errorMax,
+                   "Relative error at the top of the error image's ramp (default: the largest)")
+        ->check(kFinitePositive);
+    cmd.add_option("--json", o.json, "Write the numbers as JSON to this file");
+}
+
+int runCompare(const CompareOptions& o) {
+    if (!o.errorImage.empty()) pm::checkImageWritable(o.errorImage);
+    if (!o.json.empty()) pm::checkWritable(o.json);
+    const pm::Image a = pm::readImage(o.a), b = pm::readImage(o.b);
+    auto size = [](const pm::Image& i) {
+        return std::to_string(i.width) + "x" + std::to_string(i.height);
+    };
+    if (a.width != b.width || a.height != b.height)
+        throw pm::Error(o.a + " is " + size(a) + " but " + o.b + " is " + size(b) +
+                        ": compare needs images of one size");
+    const pm::ImageComparison c = pm::compareImages(a, b);
+    std::string text = pm::comparisonText(c, o.a, o.b);
+    nlohmann::json json = pm::comparisonToJson(c, o.a, o.b);
+    if (!o.errorImage.empty()) {
+        const double max = o.errorMax.value_or(c.maxPixelRelativeError);
+        pm::writeImage(o.errorImage, pm::falseColour(pm::relativeErrorImage(a, b), max));
+        char scale[64];
+        std::snprintf(scale, sizeof scale, "%.6g", max);
+        text += "error image: " + o.errorImage + ", relative error 0 (violet) to " + scale +
+                " (yellow)\n";
+        json["error_image"] = {{"path", o.errorImage}, {"max", max}};
+    }
+    if (!o.json.empty()) pm::writeFileAtomically(o.json, json.dump(2) + "\n");
+    std::fputs(text.c_str(), stdout);
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -191,6 +239,10 @@ int main(int argc, char** argv) {
     RenderOptions renderOptions;
     CLI::App* render = app.add_subcommand("render", "Render a scene to an image");
     addRenderOptions(*render, renderOptions);
+    CompareOptions compareOptions;
+    CLI::App* compare =
+        app.add_subcommand("compare", "Compare image A with a reference image B (.pfm, .exr)");
+    addCompareOptions(*compare, compareOptions);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -210,6 +262,7 @@ int main(int argc, char** argv) {
     }
     try {
         if (render->parsed()) return runRender(renderOptions);
+        if (compare->parsed()) return runCompare(compareOptions);
     } catch (const pm::Error& e) {
         std::fprintf(stderr, "photonmap: error: %s\n", e.what());
         return kExitError;
