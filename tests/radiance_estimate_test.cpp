@@ -97,7 +97,7 @@ TEST(RadianceEstimateTest, ConeFilterIsUnbiasedOnUniformDensity) {
     const PhotonMap map = planeMap();
     EstimateOptions options;
     options.photonCount = 50;
-    options.coneFilter = true;
+    options.filter = EstimateFilter::Cone;
     options.coneK = 1.0f;
     Moments m = estimateMoments(map, options, [](Vec3) { return kBrdf; });
     const double expected = kBrdf.g * kFlux.g;
@@ -156,7 +156,7 @@ TEST(RadianceEstimateTest, ExactSumOverAFewPhotons) {
     EXPECT_NEAR(plain.g, 1.0f * 4 / area, 1e-4f);
     EXPECT_NEAR(plain.b, 2.0f * 6 / area, 1e-4f);
 
-    options.coneFilter = true;
+    options.filter = EstimateFilter::Cone;
     options.coneK = 2.0f;
     RGB cone =
         estimateRadiance(map, {0, 0, 0}, {0, 0, 1}, options, scratch, [&](Vec3) { return f; });

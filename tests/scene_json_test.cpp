@@ -144,7 +144,8 @@ TEST(SceneJson, RenderBlockReadsEverySetting) {
     Parts p;
     p.render = R"({"photons": 5, "caustic_photons": 0, "k": 7, "max_radius": 0.25, "spp": 2,
         "gather_rays": 0, "mode": "photons", "projection_maps": false, "max_depth": 9,
-        "seed": 1234567890123, "exposure": -1.5, "projection_resolution": 32, "cone_filter": true})";
+        "seed": 1234567890123, "exposure": -1.5, "projection_resolution": 32,
+        "caustic_filter": "gaussian", "caustic_k": 11, "caustic_max_radius": 0.05})";
     p.camera = R"({"position": [0, 1, 3], "look_at": [0, 1, 0], "up": [0, 0, 1], "fov": 30,
         "width": 64, "height": 2e1})";
     p.camera = R"({"position": [1, 1, 3], "look_at": [0, 1, 0], "up": [0, 1, 0], "fov": 30,
@@ -162,7 +163,9 @@ TEST(SceneJson, RenderBlockReadsEverySetting) {
     EXPECT_EQ(d.render.seed, 1234567890123u);
     EXPECT_FLOAT_EQ(d.render.exposure, -1.5f);
     EXPECT_EQ(d.render.projectionResolution, 32);
-    EXPECT_TRUE(d.render.coneFilter);
+    EXPECT_EQ(d.render.causticFilter, EstimateFilter::Gaussian);
+    EXPECT_EQ(d.render.causticK, 11);
+    EXPECT_FLOAT_EQ(d.render.causticMaxRadius.value(), 0.05f);
     EXPECT_EQ(d.camera.width, 64);
     EXPECT_EQ(d.camera.height, 20);  // an integral float is an integer
     EXPECT_FLOAT_EQ(d.camera.fovDeg, 30);

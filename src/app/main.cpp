@@ -36,9 +36,11 @@ struct RenderOptions {
     std::optional<int64_t> photons, causticPhotons;
     std::optional<float> maxRadius, exposure;
     std::optional<uint64_t> seed;
-    std::optional<std::string> mode;
+    std::optional<std::string> integrator, mode;
     bool noProjectionMaps = false;
-    bool coneFilter = false;
+    std::optional<std::string> causticFilter;
+    std::optional<int> causticK;
+    std::optional<float> causticMaxRadius;
     bool noPrecompute = false;
     std::string stats;
     bool quiet = false;
@@ -101,12 +103,22 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
         ->check(kFinitePositive);
     cmd.add_option("--gather-rays", o.gatherRays, "Final-gathering rays per diffuse hit")
         ->check(CLI::Range(0, 1 << 16));
+    cmd.add_option("--integrator", o.integrator,
+                   "photonmap: Jensen's photon mapper (default); path: unbiased reference path "
+                   "tracer (no photons)")
+        ->check(CLI::IsMember({"photonmap", "path"}));
     cmd.add_option("--mode", o.mode,
                    "full: direct + caustics + final gathering; photons: global map seen directly")
         ->check(CLI::IsMember({"full", "photons"}));
     cmd.add_flag("--no-projection-maps", o.noProjectionMaps,
                  "Emit photons in every direction instead of only toward geometry");
-    cmd.add_flag("--cone-filter", o.coneFilter, "Cone filter on the caustic estimate");
+    cmd.add_option("--caustic-k", o.causticK, "Photons per caustic estimate (default k / 2)")
+        ->check(CLI::Range(1, 100000));
+    cmd.add_option("--caustic-max-radius", o.causticMaxRadius,
+                   "Largest radius of a caustic estimate (default max-radius / 2)")
+        ->check(CLI::PositiveNumber);
+    cmd.add_option("--caustic-filter", o.causticFilter, "Caustic estimate filter (default cone)")
+        ->check(CLI::IsMember({"box", "cone", "gaussian"}));
     cmd.add_flag("--no-precompute", o.noPrecompute,
                  "Final gathering estimates from the photons at every gather ray instead of "
                  "looking up irradiance precomputed at every 4th photon (Christensen)");
@@ -135,9 +147,16 @@ void applyOverrides(const RenderOptions& o, pm::SceneDescription& desc) {
     if (o.k) r.k = *o.k;
     if (o.maxRadius) r.maxRadius = *o.maxRadius;
     if (o.gatherRays) r.gatherRays = *o.gatherRays;
+    if (o.integrator)
+        r.integrator = *o.integrator == "path" ? pm::Integrator::Path : pm::Integrator::PhotonMap;
     if (o.mode) r.mode = *o.mode == "photons" ? pm::RenderMode::Photons : pm::RenderMode::Full;
     if (o.noProjectionMaps) r.projectionMaps = false;
-    if (o.coneFilter) r.coneFilter = true;
+    if (o.causticK) r.causticK = *o.causticK;
+    if (o.causticMaxRadius) r.causticMaxRadius = *o.causticMaxRadius;
+    if (o.causticFilter)
+        r.causticFilter = *o.causticFilter == "box"    ? pm::EstimateFilter::Box
+                          : *o.causticFilter == "cone" ? pm::EstimateFilter::Cone
+                                                       : pm::EstimateFilter::Gaussian;
     if (o.noPrecompute) r.precomputeIrradiance = false;
     if (o.seed) r.seed = *o.seed;
     if (o.exposure) r.exposure = *o.exposure;

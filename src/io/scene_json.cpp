@@ -227,8 +227,31 @@ void SceneParser::render(const JsonObject& o) {
     r.causticPhotons = o.integer("caustic_photons", r.causticPhotons, 0, kMaxPhotons);
     r.k = static_cast<int>(o.integer("k", r.k, 1, 100000));
     if (o.has("max_radius")) r.maxRadius = positive(o["max_radius"]);
+    if (o.has("caustic_k")) r.causticK = static_cast<int>(o["caustic_k"].integer(1, 100000));
+    if (o.has("caustic_max_radius")) r.causticMaxRadius = positive(o["caustic_max_radius"]);
+    if (o.has("caustic_filter")) {
+        std::string filter = o["caustic_filter"].string();
+        if (filter == "box")
+            r.causticFilter = EstimateFilter::Box;
+        else if (filter == "cone")
+            r.causticFilter = EstimateFilter::Cone;
+        else if (filter == "gaussian")
+            r.causticFilter = EstimateFilter::Gaussian;
+        else
+            o["caustic_filter"].fail("unknown filter '" + filter +
+                                     "' (known: box, cone, gaussian)");
+    }
     r.spp = static_cast<int>(o.integer("spp", r.spp, 1, 1 << 20));
     r.gatherRays = static_cast<int>(o.integer("gather_rays", r.gatherRays, 0, 1 << 20));
+    if (o.has("integrator")) {
+        std::string name = o["integrator"].string();
+        if (name == "photonmap")
+            r.integrator = Integrator::PhotonMap;
+        else if (name == "path")
+            r.integrator = Integrator::Path;
+        else
+            o["integrator"].fail("unknown integrator '" + name + "' (known: photonmap, path)");
+    }
     if (o.has("mode")) {
         std::string mode = o["mode"].string();
         if (mode == "full")
@@ -245,7 +268,6 @@ void SceneParser::render(const JsonObject& o) {
     r.seed = static_cast<uint64_t>(
         o.integer("seed", static_cast<int64_t>(r.seed), 0, std::numeric_limits<int64_t>::max()));
     r.exposure = o.number("exposure", r.exposure);
-    r.coneFilter = o.boolean("cone_filter", r.coneFilter);
     r.precomputeIrradiance = o.boolean("precompute_irradiance", r.precomputeIrradiance);
     o.warnUnknownKeys();
 }

@@ -10,16 +10,30 @@
 #include "core/rgb.h"
 #include "core/vec3.h"
 #include "photon/photon_map.h"
+#include "scene/render_settings.h"
 
 namespace pm {
 
 struct EstimateOptions {
     uint32_t photonCount = 50;                                 ///< n: the nearest photons gathered
     float maxRadius = std::numeric_limits<float>::infinity();  ///< search limit, scene units
-    /// Jensen's cone filter: photon p at distance d_p weighs w_p = 1 - d_p / (k r).
-    bool coneFilter = false;
+    /// Photons farther than this from the tangent plane at x are not used: near corners and
+    /// contact shadows they lie on another surface (no light leaks). Scene units.
+    float maxPlaneDistance = std::numeric_limits<float>::infinity();
+    EstimateFilter filter = EstimateFilter::Box;
     float coneK = 1.0f;  ///< k >= 1; 1 gives zero weight at the boundary
 };
+
+/// The Gaussian filter's constants. Jensen prints α = 0.918 with β = 1.953, which integrates to
+/// 0.531 over the disc and so underestimates radiance by 46.9% (García et al. 2014); α here is
+/// the constant that integrates to 1, so a uniform density is estimated unchanged.
+inline constexpr float kGaussianBeta = 1.953f;
+inline const float kGaussianAlpha = [] {
+    // ∫₀¹ [1 − (1 − e^{−βu/2}) / (1 − e^{−β})] du, u = d²/r².
+    double b = kGaussianBeta;
+    double inner = 1.0 - 2.0 / b * (1.0 - std::exp(-b / 2.0));
+    return static_cast<float>(1.0 / (1.0 - inner / (1.0 - std::exp(-b))));
+}();
 
 /// Per-thread working memory for estimateRadiance(): grows to the largest photonCount once, so
 /// calls do not allocate. One per thread; never shared between concurrent calls.
@@ -43,30 +57,38 @@ RGB estimateRadiance(const PhotonMap& map, Vec3 x, Vec3 n, const EstimateOptions
                      EstimateScratch& scratch, F&& f) {
     if (scratch.neighbors.size() < options.photonCount)
         scratch.neighbors.resize(options.photonCount);
-    const KNearestResult found =
-        map.kNearest(x, options.photonCount, options.maxRadius, scratch.neighbors,
-                     [n](const Photon& p) { return p.arrivedFromSideOf(n); });
+    const float thickness = options.maxPlaneDistance;
+    const KNearestResult found = map.kNearest(
+        x, options.photonCount, options.maxRadius, scratch.neighbors,
+        [n, x, thickness](const Photon& p) {
+            return p.arrivedFromSideOf(n) && std::abs(dot(p.position - x, n)) <= thickness;
+        });
     if (found.empty() || found.maxDistance2 <= 0) return RGB(0.0f);
 
-    RGB sum;
-    if (!options.coneFilter) {
-        for (const PhotonNeighbor& nb : found.neighbors) {
-            const Photon& p = map[nb.index];
-            sum += f(p.direction()) * p.power;
+    // Σ_p f_r ΔΦ_p w_p / (N π r²): N the filter's normalisation, so that a uniform density is
+    // estimated unchanged (eq. 7 for the box filter).
+    const float r2 = found.maxDistance2;
+    float normalisation = 1.0f;
+    auto weight = [&](float d2) -> float {
+        switch (options.filter) {
+            case EstimateFilter::Box:
+                return 1.0f;
+            case EstimateFilter::Cone:
+                return 1.0f - std::sqrt(d2 / r2) / options.coneK;
+            case EstimateFilter::Gaussian:
+                return kGaussianAlpha * (1.0f - (1.0f - std::exp(-kGaussianBeta * d2 / (2 * r2))) /
+                                                    (1.0f - std::exp(-kGaussianBeta)));
         }
-        return sum * (1.0f / (std::numbers::pi_v<float> * found.maxDistance2));  // eq. 7
-    }
-    // Cone filter: the weights integrate to (1 - 2 / (3k)) pi r^2 over the disc, so dividing by
-    // that keeps a uniform density's estimate unchanged.
-    const float r = std::sqrt(found.maxDistance2);
-    const float invKr = 1.0f / (options.coneK * r);
+        return 1.0f;
+    };
+    if (options.filter == EstimateFilter::Cone)
+        normalisation = 1.0f - 2.0f / (3.0f * options.coneK);
+    RGB sum;
     for (const PhotonNeighbor& nb : found.neighbors) {
         const Photon& p = map[nb.index];
-        const float w = 1.0f - std::sqrt(nb.distance2) * invKr;
-        sum += f(p.direction()) * p.power * w;
+        sum += f(p.direction()) * p.power * weight(nb.distance2);
     }
-    const float normalisation = 1.0f - 2.0f / (3.0f * options.coneK);
-    return sum * (1.0f / (normalisation * std::numbers::pi_v<float> * found.maxDistance2));
+    return sum * (1.0f / (normalisation * std::numbers::pi_v<float> * r2));  // eqs. 6, 7
 }
 
 }  // namespace pm

@@ -1,5 +1,7 @@
 #include "render/photon_integrator.h"
 
+#include <algorithm>
+
 #include "core/sampling.h"
 #include "render/final_gather.h"
 #include "scene/scene.h"
@@ -12,12 +14,26 @@ namespace {
 /// deeper, one branch is chosen at random (keeps glass from branching exponentially).
 constexpr int kSplitDepth = 3;
 
+/// Photons farther from the tangent plane than this fraction of the search radius belong to
+/// another surface (a wall meeting the floor, an object resting on it): not used.
+constexpr float kPlaneDistanceFraction = 0.2f;
+
 }  // namespace
 
 EstimateOptions globalEstimateOptions(const RenderSettings& s) {
     EstimateOptions o;
     o.photonCount = static_cast<uint32_t>(s.k);
     o.maxRadius = s.maxRadius;
+    o.maxPlaneDistance = kPlaneDistanceFraction * s.maxRadius;
+    return o;
+}
+
+EstimateOptions causticEstimateOptions(const RenderSettings& s) {
+    EstimateOptions o;
+    o.photonCount = static_cast<uint32_t>(s.causticK.value_or(std::max(1, s.k / 2)));
+    o.maxRadius = s.causticMaxRadius.value_or(0.5f * s.maxRadius);
+    o.maxPlaneDistance = kPlaneDistanceFraction * o.maxRadius;
+    o.filter = s.causticFilter;
     return o;
 }
 
@@ -29,10 +45,8 @@ PhotonIntegrator::PhotonIntegrator(const Scene& scene, const PhotonMap& global,
       caustic_(caustic),
       settings_(settings),
       globalOptions_(globalEstimateOptions(settings)),
-      causticOptions_(globalOptions_),
-      gather_(scene, global, irradiance, globalOptions_, settings.maxDepth) {
-    causticOptions_.coneFilter = settings.coneFilter;
-}
+      causticOptions_(causticEstimateOptions(settings)),
+      gather_(scene, global, irradiance, globalOptions_, settings.maxDepth) {}
 
 RGB PhotonIntegrator::Li(const Ray& ray, Rng& rng, EstimateScratch& scratch) const {
     return trace(ray, 0, rng, scratch);

@@ -16,6 +16,8 @@ class ShadingPoint;
 
 /// The global map's estimate as the settings ask for it: k photons within max_radius.
 EstimateOptions globalEstimateOptions(const RenderSettings& settings);
+/// The caustic map's estimate: its own k and radius, and its filter.
+EstimateOptions causticEstimateOptions(const RenderSettings& settings);
 
 class PhotonIntegrator {
   public:

@@ -2,12 +2,27 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 
 namespace pm {
+
+/// How a radiance estimate weighs photons by their distance within the disc (photon/
+/// radiance_estimate.h).
+enum class EstimateFilter {
+    Box,   ///< every photon weighs 1 (eq. 7 as it stands)
+    Cone,  ///< Jensen: w_p = 1 − d_p / (k r), normalised by 1 − 2/(3k)
+    Gaussian,  ///< Jensen (after Pavicic): w_p = α [1 − (1 − e^{−β d²/2r²}) / (1 − e^{−β})]
+};
 
 enum class RenderMode {
     Photons,  ///< global map seen directly at the first diffuse hit
     Full,     ///< Jensen's two passes: direct + specular + caustic map + final gathering
+};
+
+/// The camera pass's estimator of radiance (render/renderer.h).
+enum class Integrator {
+    PhotonMap,  ///< Jensen's photon mapper (the maps, then `mode`)
+    Path,       ///< the unbiased reference path tracer; traces no photons
 };
 
 struct RenderSettings {
@@ -17,13 +32,18 @@ struct RenderSettings {
     float maxRadius = 0.1f;           ///< largest search radius of an estimate (scene units)
     int spp = 4;                      ///< jittered camera samples per pixel
     int gatherRays = 64;              ///< final-gathering rays per diffuse camera hit
+    Integrator integrator = Integrator::PhotonMap;
     RenderMode mode = RenderMode::Full;
     bool projectionMaps = true;
     int projectionResolution = 64;  ///< cells per side of each projection map
     int maxDepth = 64;              ///< guard on path length; kills are counted
     uint64_t seed = 0;
-    float exposure = 0.0f;    ///< stops applied before PNG encoding
-    bool coneFilter = false;  ///< cone filter (Jensen) on the caustic estimate
+    float exposure = 0.0f;  ///< stops applied before PNG encoding
+    /// The caustic map's own estimate, sharper than the global one: its photon count and
+    /// search radius (unset: half of k and of max_radius) and its filter.
+    std::optional<int> causticK;
+    std::optional<float> causticMaxRadius;
+    EstimateFilter causticFilter = EstimateFilter::Cone;
     /// Final gathering looks up irradiance precomputed at every 4th global photon
     /// (Christensen 1999) instead of estimating at each gather ray.
     bool precomputeIrradiance = true;
