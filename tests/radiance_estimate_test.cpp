@@ -104,6 +104,52 @@ TEST(RadianceEstimateTest, ConeFilterIsUnbiasedOnUniformDensity) {
     EXPECT_NEAR(m.mean / expected, 1.0, 4 * m.stddev / m.mean / std::sqrt(2500.0));
 }
 
+TEST(RadianceEstimateTest, GaussianFilterKeepsAUniformDensity) {
+    // With α normalised so the weights integrate to 1 over the disc, the n - 1 photons inside
+    // average f E; the n-th, on the boundary, adds its weight w(r) = 0.473 / (n - 1) of it.
+    // Tolerance: 4 sigma of the mean from the sample spread of the 2500 independent estimates.
+    const PhotonMap map = planeMap();
+    EstimateOptions options;
+    options.photonCount = 50;
+    options.filter = EstimateFilter::Gaussian;
+    Moments m = estimateMoments(map, options, [](Vec3) { return kBrdf; });
+    const double wr =
+        kGaussianAlpha * (1 - (1 - std::exp(-kGaussianBeta / 2)) / (1 - std::exp(-kGaussianBeta)));
+    const double expected = kBrdf.g * kFlux.g * (1 + wr / (options.photonCount - 1));
+    EXPECT_NEAR(m.mean / expected, 1.0, 4 * m.stddev / m.mean / std::sqrt(2500.0));
+}
+
+TEST(RadianceEstimateTest, PhotonsOffTheTangentPlaneAreNotUsed) {
+    // A floor (z = 0) meeting a wall (x = 0.5, photons at heights 0.001..1) that is 20 times
+    // brighter: at a floor point 0.01 from the wall the estimate must not borrow wall photons
+    // (a light leak) once they lie farther than maxPlaneDistance from the floor's plane.
+    std::vector<Photon> floor = planePhotons(100000, kFlux, 1.0f, 4);
+    Rng rng(9, 9);
+    std::vector<Photon> wall;
+    for (int i = 0; i < 100000; ++i)
+        wall.push_back(Photon({0.5f, rng.uniform(), 0.001f + 0.999f * rng.uniform()}, {-1, 0, 0.2f},
+                              kFlux * (20.0f / 100000)));
+    PhotonMap floorOnly, both;
+    floorOnly.append(floor);
+    both.append(floor);
+    both.append(wall);
+    floorOnly.build();
+    both.build();
+    EstimateOptions options;
+    options.photonCount = 50;
+    options.maxRadius = 0.1f;
+    options.maxPlaneDistance = 1e-4f;
+    EstimateScratch scratch;
+    auto f = [](Vec3) { return RGB(1.0f); };
+    const Vec3 x{0.49f, 0.5f, 0.0f}, n{0, 0, 1};
+    // The same photons either way; only the order of the sum may differ.
+    RGB without = estimateRadiance(floorOnly, x, n, options, scratch, f);
+    EXPECT_NEAR(estimateRadiance(both, x, n, options, scratch, f).g, without.g, 1e-5f * without.g);
+    options.maxPlaneDistance = std::numeric_limits<float>::infinity();
+    EXPECT_GT(estimateRadiance(both, x, n, options, scratch, f).g,
+              1.5f * estimateRadiance(floorOnly, x, n, options, scratch, f).g);
+}
+
 TEST(RadianceEstimateTest, BackFacingPhotonsAreIgnored) {
     std::vector<Photon> front = planePhotons(100000, kFlux, 1.0f, 2);
     std::vector<Photon> back = planePhotons(100000, kFlux * 5.0f, -1.0f, 3);
