@@ -9,6 +9,7 @@
 #include "core/peak_memory.h"
 #include "core/rng.h"
 #include "photon/photon_tracer.h"
+#include "render/path_integrator.h"
 #include "render/photon_integrator.h"
 #include "scene/scene.h"
 
@@ -64,19 +65,23 @@ PhotonMaps buildPhotonMaps(const Scene& scene, Stats& stats) {
     return maps;
 }
 
-Image renderImage(const Scene& scene, const PhotonMaps& maps, Progress::Style progressStyle) {
+namespace {
+
+/// The camera loop both integrators share. `makeTileLi()` is called once per tile and returns
+/// a callable RGB(const Ray&, Rng&) holding that tile's own scratch memory.
+template <typename MakeTileLi>
+Image cameraPass(const Scene& scene, Progress::Style progressStyle, const MakeTileLi& makeTileLi) {
     const RenderSettings& s = scene.settings();
     const Camera& camera = scene.camera();
     const int w = camera.width(), h = camera.height();
     Image image(w, h);
-    PhotonIntegrator integrator(scene, maps.global, maps.caustic, maps.irradiance, s);
     Progress progress(progressStyle, "camera pass", static_cast<int64_t>(w) * h);
     const int side = static_cast<int>(std::sqrt(static_cast<float>(s.spp)));
 
     tbb::parallel_for(
         tbb::blocked_range2d<int>(0, h, kTileSize, 0, w, kTileSize),
         [&](const tbb::blocked_range2d<int>& tile) {
-            EstimateScratch scratch;
+            auto Li = makeTileLi();
             for (int y = tile.rows().begin(); y < tile.rows().end(); ++y) {
                 for (int x = tile.cols().begin(); x < tile.cols().end(); ++x) {
                     // Each pixel has its own stream: the image does not depend on scheduling.
@@ -92,7 +97,7 @@ Image renderImage(const Scene& scene, const PhotonMaps& maps, Progress::Style pr
                         }
                         Ray ray = camera.generateRay(static_cast<float>(x) + jx,
                                                      static_cast<float>(y) + jy);
-                        sum += integrator.Li(ray, rng, scratch);
+                        sum += Li(ray, rng);
                     }
                     image.at(x, y) = sum / static_cast<float>(s.spp);
                 }
@@ -104,10 +109,31 @@ Image renderImage(const Scene& scene, const PhotonMaps& maps, Progress::Style pr
     return image;
 }
 
+}  // namespace
+
+Image renderImage(const Scene& scene, const PhotonMaps& maps, Progress::Style progress) {
+    const RenderSettings& s = scene.settings();
+    if (s.integrator == Integrator::Path) {
+        PathIntegrator path(scene, s);
+        return cameraPass(scene, progress, [&path] {
+            return [&path](const Ray& ray, Rng& rng) { return path.Li(ray, rng); };
+        });
+    }
+    PhotonIntegrator photon(scene, maps.global, maps.caustic, maps.irradiance, s);
+    return cameraPass(scene, progress, [&photon] {
+        return [&photon, scratch = EstimateScratch()](const Ray& ray, Rng& rng) mutable {
+            return photon.Li(ray, rng, scratch);
+        };
+    });
+}
+
 RenderResult render(const Scene& scene, Progress::Style progress) {
     auto t0 = std::chrono::steady_clock::now();
     RenderResult result;
-    PhotonMaps maps = buildPhotonMaps(scene, result.stats);
+    // The path tracer traces no photons: its maps stay empty.
+    PhotonMaps maps = scene.settings().integrator == Integrator::PhotonMap
+                          ? buildPhotonMaps(scene, result.stats)
+                          : PhotonMaps{};
     auto t1 = std::chrono::steady_clock::now();
     result.image = renderImage(scene, maps, progress);
     result.stats.cameraSeconds = secondsSince(t1);

@@ -122,6 +122,16 @@ bool Light::sampleLi(Vec3 x, float u1, float u2, LightSample& out) const {
     return false;
 }
 
+float Light::pdfLi(Vec3 x, Vec3 lightPoint) const {
+    if (type_ != LightType::Area) return 0.0f;
+    // Uniform by area, 1/A, turned into solid angle at x: d² / (cos θ_l · A).
+    Vec3 d = lightPoint - x;
+    float dist2 = lengthSquared(d);
+    float cosL = -dot(d, normal_) / std::sqrt(dist2);
+    if (!(cosL > 0)) return 0.0f;
+    return dist2 / (cosL * area_);
+}
+
 RGB Light::emittedRadiance(Vec3 w) const {
     if (type_ != LightType::Area || dot(w, normal_) <= 0) return RGB(0.0f);
     return power_ / (kPi * area_);

@@ -60,6 +60,9 @@ class Light {
 
     /// Samples direct light arriving at x. Returns false if x receives nothing.
     bool sampleLi(Vec3 x, float u1, float u2, LightSample& out) const;
+    /// Solid-angle density with which sampleLi(x, ...) picks the direction toward lightPoint,
+    /// a point on an area light (for multiple importance sampling); 0 for the delta lights.
+    float pdfLi(Vec3 x, Vec3 lightPoint) const;
 
     /// Radiance an area light emits toward direction w leaving its surface (0 behind it).
     RGB emittedRadiance(Vec3 w) const;

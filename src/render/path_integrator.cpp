@@ -1,0 +1,131 @@
+#include "render/path_integrator.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/frame.h"
+#include "core/sampling.h"
+#include "scene/scene.h"
+#include "scene/shading_point.h"
+
+namespace pm {
+namespace {
+
+/// Bounces after which Russian roulette may end a path: short paths, which carry most of the
+/// light, are never cut.
+constexpr int kRouletteDepth = 3;
+
+/// Veach's power heuristic (β = 2) for strategy a against strategy b, one sample each.
+float powerHeuristic(float pa, float pb) {
+    if (!(pa > 0)) return 0.0f;
+    float r = pb / pa;  // as a ratio: pa² would overflow for near-grazing light samples
+    return 1.0f / (1.0f + r * r);
+}
+
+/// The shadow ray toward a light sample, from the point offset along the geometric normal to the
+/// light point, stopping eps short of it. (Aimed from the offset origin, not along the sampled
+/// direction: that ray would cross an area light's plane before its end when it arrives at a
+/// grazing angle, and the light's own quad would shadow it.)
+Ray shadowRay(const ShadingPoint& sp, const LightSample& ls, float eps) {
+    Vec3 o = sp.p + sp.ng * eps;
+    if (!std::isfinite(ls.dist)) return Ray{o, ls.wi, 0.0f};  // directional light
+    Vec3 d = sp.p + ls.wi * ls.dist - o;
+    float len = length(d);
+    return Ray{o, d / len, 0.0f, len - eps};
+}
+
+}  // namespace
+
+PathIntegrator::PathIntegrator(const Scene& scene, const RenderSettings& settings,
+                               DirectLighting direct)
+    : scene_(scene), maxDepth_(settings.maxDepth), direct_(direct) {}
+
+RGB PathIntegrator::Li(const Ray& ray, Rng& rng) const {
+    RGB L = trace(ray, rng);
+    return L.isFinite() ? L : RGB(0.0f);
+}
+
+RGB PathIntegrator::trace(Ray ray, Rng& rng) const {
+    RGB L;
+    RGB beta(1.0f);  // path throughput: product of f_r cos θ / pdf over the bounces so far
+    // The vertex the ray left, if it left by a diffuse (cosine-sampled) bounce: its position
+    // and the solid-angle pdf of the direction, for the MIS weight of an emitter hit.
+    bool afterDiffuse = false;
+    Vec3 prevP;
+    float prevPdf = 0;
+    for (int depth = 0; depth < maxDepth_; ++depth) {
+        SurfaceHit hit;
+        if (!scene_.intersect(ray, hit)) break;
+        ShadingPoint sp(scene_, hit, -ray.d);
+
+        // Emitted light: in full on camera rays and after mirrors and glass (no light sample
+        // can find those paths); after a diffuse bounce as the BSDF strategy's share.
+        if (hit.emitter >= 0) {
+            const Light& light = scene_.lights()[static_cast<size_t>(hit.emitter)];
+            float w = 1.0f;
+            if (afterDiffuse && direct_ == DirectLighting::Mis)
+                w = powerHeuristic(prevPdf, light.pdfLi(prevP, sp.p));
+            else if (afterDiffuse && direct_ == DirectLighting::LightSampling)
+                w = 0.0f;
+            if (w > 0) L += beta * light.emittedRadiance(sp.wo) * w;
+        }
+
+        // Choose the diffuse, specular or transmission lobe by its mean weight.
+        const LocalCoefficients& c = sp.coefficients();
+        const float wd = c.d.average(), ws = c.s.average(), wt = c.t.average();
+        const float total = wd + ws + wt;
+        if (!(total > 0)) break;
+        const float u = rng.uniform() * total;
+        Vec3 dir;
+        if (u < wd) {
+            beta *= total / wd;
+            L += beta * c.d * directLight(sp, rng);
+            // Cosine sampling: f_r cos θ / pdf = (d/π) cos θ / (cos θ/π) = d.
+            dir = Frame(sp.ns).toWorld(sampleCosineHemisphere(rng.uniform(), rng.uniform()));
+            if (dot(dir, sp.ng) <= 0) break;  // below the true surface (shading normal differs)
+            beta *= c.d;
+            afterDiffuse = true;
+            prevP = sp.p;
+            prevPdf = dot(dir, sp.ns) * kInvPi;
+        } else {
+            const bool reflects = u < wd + ws;
+            SpecularBranch b = reflects ? sp.reflection() : sp.refraction();
+            if (b.weight.isBlack()) break;
+            beta *= b.weight * (total / (reflects ? ws : wt));
+            dir = b.direction;
+            afterDiffuse = false;
+        }
+        ray = sp.spawn(dir);
+
+        // Russian roulette on the throughput: survivors carry 1/q more.
+        if (depth >= kRouletteDepth) {
+            float q = std::min(1.0f, beta.maxComponent());
+            if (!(rng.uniform() < q)) break;
+            beta = beta / q;
+        }
+    }
+    return L;
+}
+
+RGB PathIntegrator::directLight(const ShadingPoint& sp, Rng& rng) const {
+    // Radiance per unit albedo, L cos θ / (π p): the caller multiplies by d.
+    RGB L;
+    const float eps = scene_.epsilon();
+    for (const Light& light : scene_.lights()) {
+        const bool area = light.type() == LightType::Area;
+        if (area && direct_ == DirectLighting::BsdfSampling) continue;
+        LightSample ls;
+        float u1 = rng.uniform(), u2 = rng.uniform();
+        if (!light.sampleLi(sp.p, u1, u2, ls)) continue;
+        float cosTheta = dot(ls.wi, sp.ns);
+        if (cosTheta <= 0 || dot(ls.wi, sp.ng) <= 0) continue;
+        if (scene_.occluded(shadowRay(sp, ls, eps))) continue;
+        float w = 1.0f;
+        if (area && direct_ == DirectLighting::Mis)
+            w = powerHeuristic(light.pdfLi(sp.p, sp.p + ls.wi * ls.dist), cosTheta * kInvPi);
+        L += ls.radiance * (cosTheta * kInvPi * w);
+    }
+    return L;
+}
+
+}  // namespace pm

@@ -1,0 +1,44 @@
+// The reference integrator: an unbiased path tracer on the photon mapper's scenes, materials and
+// lights, with next-event estimation, multiple importance sampling for area lights and Russian
+// roulette. It needs no photon maps; it is the oracle the photon mapper is measured against.
+#pragma once
+
+#include "core/ray.h"
+#include "core/rgb.h"
+#include "core/rng.h"
+#include "scene/render_settings.h"
+
+namespace pm {
+
+class Scene;
+class ShadingPoint;
+
+/// How direct light from area lights is estimated at diffuse hits. Delta lights (point, spot,
+/// directional) can only be reached by light sampling, whatever the choice.
+enum class DirectLighting {
+    Mis,            ///< light and cosine sampling, combined by the power heuristic (default)
+    LightSampling,  ///< one shadow ray per light; emitters hit after a diffuse bounce count 0
+    BsdfSampling,   ///< no shadow rays to area lights; emitters found by cosine sampling count
+};
+
+class PathIntegrator {
+  public:
+    PathIntegrator(const Scene& scene, const RenderSettings& settings,
+                   DirectLighting direct = DirectLighting::Mis);
+
+    /// Radiance arriving along a camera ray, one path. Samples that came out NaN or infinite
+    /// return 0 (they are dropped rather than spoil the pixel).
+    RGB Li(const Ray& ray, Rng& rng) const;
+
+  private:
+    RGB trace(Ray ray, Rng& rng) const;
+    /// Next-event estimation at a diffuse hit: one shadow-ray sample per light, f_r cos θ L / p,
+    /// area lights weighted by the power heuristic under DirectLighting::Mis.
+    RGB directLight(const ShadingPoint& sp, Rng& rng) const;
+
+    const Scene& scene_;
+    int maxDepth_;
+    DirectLighting direct_;
+};
+
+}  // namespace pm
