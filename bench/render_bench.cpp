@@ -1,5 +1,7 @@
 // Photon tracing, the Embree ceiling it runs under, and the camera pass, all on the built-in
 // default scene (scenes/cornell-box.json). Figures and commands: docs/performance.md.
+// Rates are per wall-clock second; the CPU column is the whole process's CPU time, which shows
+// when other work on the machine took cores away from a run.
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
@@ -35,8 +37,9 @@ std::unique_ptr<tbb::global_control> threadLimit(const benchmark::State& state, 
     return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, 1);
 }
 
-/// tracePhotons as the renderer calls it: args are the global and caustic photon counts and
-/// 1 for one thread (0: all cores). Items are photon paths (emitted photons, both passes).
+/// tracePhotons as buildPhotonMaps calls it in full mode: args are the global and caustic photon
+/// counts and 1 for one thread (0: all cores). Items are photon paths (emitted photons, both
+/// passes).
 void BM_TracePhotons(benchmark::State& state) {
     const Scene& scene = defaultScene();
     auto limit = threadLimit(state, 2);
@@ -47,6 +50,7 @@ void BM_TracePhotons(benchmark::State& state) {
     opt.projectionMaps = s.projectionMaps;
     opt.projectionResolution = s.projectionResolution;
     opt.maxDepth = s.maxDepth;
+    opt.irradianceStride = 4;  // the renderer's, with precomputed irradiance (full mode)
     size_t stored = 0;
     for (auto _ : state) {
         PhotonTracingResult r = tracePhotons(scene, opt);
@@ -103,15 +107,34 @@ void BM_EmbreeRays(benchmark::State& state) {
     state.SetLabel(occlusion ? "occluded" : "intersect");
 }
 
-/// The camera pass alone (maps built once, untimed) at 128x128, spp 1. range(0): 0 photons
-/// mode, else full mode with that many gather rays. Items are pixels; "gather rays" is the
-/// nominal count pixels x spp x gather_rays (one final gather per camera sample).
+/// Everything before the camera pass at the default settings (full mode): tracing, both
+/// kd-tree builds and the precomputed irradiance.
+void BM_BuildPhotonMaps(benchmark::State& state) {
+    const Scene& scene = defaultScene();
+    for (auto _ : state) {
+        Stats stats;
+        PhotonMaps maps = buildPhotonMaps(scene, stats);
+        benchmark::DoNotOptimize(maps.global.size());
+        state.counters["tracing_s"] = stats.photonTracingSeconds;
+        state.counters["kd_build_s"] = stats.mapBuildSeconds;
+        state.counters["irradiance_s"] = stats.irradianceSeconds;
+    }
+    const RenderSettings& s = scene.settings();
+    state.SetItemsProcessed(state.iterations() * (s.photons + s.causticPhotons));
+}
+
+/// The camera pass alone (maps built once, untimed) at 128x128, spp 1. range(0): 0 for photons
+/// mode, else full mode with that many gather rays; range(1): precomputed irradiance on (1) or
+/// off (0). Items are pixels; "gather_rays" is the nominal count pixels x spp x gather_rays
+/// (one final gather per camera sample; glass splits and escaping rays are not counted).
 void BM_CameraPass(benchmark::State& state) {
+    const bool photonsMode = state.range(0) == 0;
     SceneDescription desc = defaultDescription();
     desc.camera.width = desc.camera.height = 128;
     desc.render.spp = 1;
-    desc.render.mode = state.range(0) == 0 ? RenderMode::Photons : RenderMode::Full;
+    desc.render.mode = photonsMode ? RenderMode::Photons : RenderMode::Full;
     desc.render.gatherRays = static_cast<int>(state.range(0));
+    desc.render.precomputeIrradiance = state.range(1) == 1;
     const Scene scene(std::move(desc));
     Stats stats;
     const PhotonMaps maps = buildPhotonMaps(scene, stats);
@@ -121,11 +144,11 @@ void BM_CameraPass(benchmark::State& state) {
     }
     const int64_t pixels = 128 * 128;
     state.SetItemsProcessed(state.iterations() * pixels);
-    if (state.range(0) > 0)
+    if (!photonsMode)
         state.counters["gather_rays"] =
             benchmark::Counter(static_cast<double>(state.iterations() * pixels * state.range(0)),
                                benchmark::Counter::kIsRate);
-    state.SetLabel(state.range(0) == 0 ? "photons" : "full");
+    state.SetLabel(photonsMode ? "photons" : "full");
 }
 
 BENCHMARK(BM_TracePhotons)
@@ -135,6 +158,7 @@ BENCHMARK(BM_TracePhotons)
     ->Args({0, 100'000, 0})
     ->Args({1'000'000, 500'000, 0})
     ->Args({200'000, 100'000, 1})
+    ->MeasureProcessCPUTime()
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EmbreeRays)
@@ -143,13 +167,21 @@ BENCHMARK(BM_EmbreeRays)
     ->Args({1, 0})
     ->Args({0, 1})
     ->Args({1, 1})
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BuildPhotonMaps)
+    ->MeasureProcessCPUTime()
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CameraPass)
-    ->ArgName("gather_rays")
-    ->Arg(0)
-    ->Arg(16)
-    ->Arg(64)
+    ->ArgNames({"gather_rays", "precompute"})
+    ->Args({0, 0})
+    ->Args({16, 1})
+    ->Args({64, 1})
+    ->Args({16, 0})
+    ->Args({64, 0})
+    ->MeasureProcessCPUTime()
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
