@@ -131,7 +131,8 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
     // The statistics written over the image would lose the render silently.
     cmd.callback([&o] {
         namespace fs = std::filesystem;
-        if (!o.stats.empty() && fs::weakly_canonical(o.stats) == fs::weakly_canonical(o.output))
+        auto where = [](const std::string& p) { return fs::weakly_canonical(fs::absolute(p)); };
+        if (!o.stats.empty() && where(o.stats) == where(o.output))
             throw CLI::ValidationError("--stats", "'" + o.stats + "' is also the output image");
     });
 }
