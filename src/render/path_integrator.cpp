@@ -22,18 +22,6 @@ float powerHeuristic(float pa, float pb) {
     return 1.0f / (1.0f + r * r);
 }
 
-/// The shadow ray toward a light sample, from the point offset along the geometric normal to the
-/// light point, stopping eps short of it. (Aimed from the offset origin, not along the sampled
-/// direction: that ray would cross an area light's plane before its end when it arrives at a
-/// grazing angle, and the light's own quad would shadow it.)
-Ray shadowRay(const ShadingPoint& sp, const LightSample& ls, float eps) {
-    Vec3 o = sp.p + sp.ng * eps;
-    if (!std::isfinite(ls.dist)) return Ray{o, ls.wi, 0.0f};  // directional light
-    Vec3 d = sp.p + ls.wi * ls.dist - o;
-    float len = length(d);
-    return Ray{o, d / len, 0.0f, len - eps};
-}
-
 }  // namespace
 
 PathIntegrator::PathIntegrator(const Scene& scene, const RenderSettings& settings,
@@ -110,7 +98,6 @@ RGB PathIntegrator::trace(Ray ray, Rng& rng) const {
 RGB PathIntegrator::directLight(const ShadingPoint& sp, Rng& rng) const {
     // Radiance per unit albedo, L cos θ / (π p): the caller multiplies by d.
     RGB L;
-    const float eps = scene_.epsilon();
     for (const Light& light : scene_.lights()) {
         const bool area = light.type() == LightType::Area;
         if (area && direct_ == DirectLighting::BsdfSampling) continue;
@@ -119,7 +106,7 @@ RGB PathIntegrator::directLight(const ShadingPoint& sp, Rng& rng) const {
         if (!light.sampleLi(sp.p, u1, u2, ls)) continue;
         float cosTheta = dot(ls.wi, sp.ns);
         if (cosTheta <= 0 || dot(ls.wi, sp.ng) <= 0) continue;
-        if (scene_.occluded(shadowRay(sp, ls, eps))) continue;
+        if (scene_.occluded(sp.shadowRay(ls))) continue;
         float w = 1.0f;
         if (area && direct_ == DirectLighting::Mis)
             w = powerHeuristic(light.pdfLi(sp.p, sp.p + ls.wi * ls.dist), cosTheta * kInvPi);

@@ -92,16 +92,13 @@ RGB PhotonIntegrator::diffuse(const ShadingPoint& sp, Rng& rng, EstimateScratch&
 
 RGB PhotonIntegrator::directLight(const ShadingPoint& sp, Rng& rng) const {
     RGB L;
-    const float eps = scene_.epsilon();
     for (const Light& light : scene_.lights()) {
         LightSample ls;
         float u1 = rng.uniform(), u2 = rng.uniform();
         if (!light.sampleLi(sp.p, u1, u2, ls)) continue;
         float cosTheta = dot(ls.wi, sp.ns);
         if (cosTheta <= 0 || dot(ls.wi, sp.ng) <= 0) continue;
-        // Stop short of the light's own surface, which is geometry too.
-        Ray shadow{sp.p + sp.ng * eps, ls.wi, 0.0f, ls.dist - 2 * eps};
-        if (scene_.occluded(shadow)) continue;
+        if (scene_.occluded(sp.shadowRay(ls))) continue;
         L += ls.radiance * (cosTheta * kInvPi);
     }
     return L;

@@ -1,6 +1,7 @@
 #include "scene/shading_point.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace pm {
 
@@ -34,6 +35,15 @@ SpecularBranch ShadingPoint::sampleSpecular(float u) const {
 Ray ShadingPoint::spawn(Vec3 dir) const {
     float eps = scene_->epsilon();
     return Ray{p + ng * (dot(dir, ng) > 0 ? eps : -eps), dir, 0.0f};
+}
+
+Ray ShadingPoint::shadowRay(const LightSample& ls) const {
+    float eps = scene_->epsilon();
+    Vec3 o = p + ng * eps;
+    if (!std::isfinite(ls.dist)) return Ray{o, ls.wi, 0.0f};  // directional light
+    Vec3 d = p + ls.wi * ls.dist - o;
+    float len = length(d);
+    return Ray{o, d / len, 0.0f, len - eps};
 }
 
 }  // namespace pm

@@ -4,6 +4,7 @@
 
 #include "core/ray.h"
 #include "core/rgb.h"
+#include "scene/light.h"
 #include "scene/material.h"
 #include "scene/scene.h"
 
@@ -31,6 +32,11 @@ class ShadingPoint {
 
     /// A ray leaving the surface in direction dir, offset to the side it points to.
     Ray spawn(Vec3 dir) const;
+    /// The shadow ray toward a light sample: from the offset origin to the light point, ending
+    /// just short of it. (Aimed from the offset origin, not along the sampled direction: at a
+    /// grazing angle that ray would cross an area light's plane before its end, and the
+    /// light's own quad would shadow it.)
+    Ray shadowRay(const LightSample& ls) const;
 
     Vec3 p;
     Vec3 wo;
