@@ -1,5 +1,6 @@
 #include "io/json_reader.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -115,8 +116,37 @@ void JsonObject::fail(const std::string& problem) const {
     throw Error(loc(), title_ + ": " + problem);
 }
 
+namespace {
+
+/// Levenshtein distance, to spot a misspelled key.
+size_t editDistance(const std::string& a, const std::string& b) {
+    std::vector<size_t> row(b.size() + 1);
+    for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (size_t i = 1; i <= a.size(); ++i) {
+        size_t diagonal = row[0];
+        row[0] = i;
+        for (size_t j = 1; j <= b.size(); ++j) {
+            size_t above = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+            diagonal = above;
+        }
+    }
+    return row[b.size()];
+}
+
+}  // namespace
+
 JsonValue JsonObject::operator[](const std::string& key) const {
-    if (!has(key)) fail("missing '" + key + "'");
+    if (!has(key)) {
+        // A key the object has but nobody reads, close to the one wanted, is likely its typo.
+        for (const auto& item : value_.node.items()) {
+            if (used_.count(item.key()) || editDistance(item.key(), key) > 2) continue;
+            FileLoc at = value_.ctx.loc(value_.pointer + "/" + jsonPointerToken(item.key()), true);
+            fail("missing '" + key + "' (is '" + item.key() + "' at " + std::to_string(at.line) +
+                 ":" + std::to_string(at.column) + " a misspelling of it?)");
+        }
+        fail("missing '" + key + "'");
+    }
     used_.insert(key);
     return {value_.ctx, value_.node[key], value_.pointer + "/" + jsonPointerToken(key),
             value_.path.empty() ? key : value_.path + "." + key};
