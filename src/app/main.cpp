@@ -196,12 +196,15 @@ int runRender(const RenderOptions& o) {
     pm::RenderResult result = pm::render(scene, pm::Progress::defaultStyle(o.quiet));
     pm::writeImage(o.output, result.image, scene.settings().exposure);
     if (!o.stats.empty()) pm::writeStatsJson(o.stats, result.stats);
-    if (!o.quiet)
-        std::fprintf(stderr, "wrote %s (%dx%d) in %.2f s: %lld global, %lld caustic photons\n",
-                     o.output.c_str(), result.image.width, result.image.height,
-                     result.stats.totalSeconds,
-                     static_cast<long long>(result.stats.globalMapPhotons),
-                     static_cast<long long>(result.stats.causticMapPhotons));
+    if (!o.quiet) {
+        std::fprintf(stderr, "wrote %s (%dx%d) in %.2f s", o.output.c_str(), result.image.width,
+                     result.image.height, result.stats.totalSeconds);
+        if (scene.settings().integrator == pm::Integrator::PhotonMap)
+            std::fprintf(stderr, ": %lld global, %lld caustic photons",
+                         static_cast<long long>(result.stats.globalMapPhotons),
+                         static_cast<long long>(result.stats.causticMapPhotons));
+        std::fprintf(stderr, "\n");
+    }
     return 0;
 }
 
