@@ -102,11 +102,8 @@ RGB PathIntegrator::directLight(const ShadingPoint& sp, Rng& rng) const {
         const bool area = light.type() == LightType::Area;
         if (area && direct_ == DirectLighting::BsdfSampling) continue;
         LightSample ls;
-        float u1 = rng.uniform(), u2 = rng.uniform();
-        if (!light.sampleLi(sp.p, u1, u2, ls)) continue;
-        float cosTheta = dot(ls.wi, sp.ns);
-        if (cosTheta <= 0 || dot(ls.wi, sp.ng) <= 0) continue;
-        if (scene_.occluded(sp.shadowRay(ls))) continue;
+        float cosTheta = sp.sampleVisibleLight(light, rng, ls);
+        if (cosTheta <= 0) continue;
         float w = 1.0f;
         if (area && direct_ == DirectLighting::Mis)
             w = powerHeuristic(light.pdfLi(sp.p, sp.p + ls.wi * ls.dist), cosTheta * kInvPi);

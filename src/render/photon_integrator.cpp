@@ -94,12 +94,8 @@ RGB PhotonIntegrator::directLight(const ShadingPoint& sp, Rng& rng) const {
     RGB L;
     for (const Light& light : scene_.lights()) {
         LightSample ls;
-        float u1 = rng.uniform(), u2 = rng.uniform();
-        if (!light.sampleLi(sp.p, u1, u2, ls)) continue;
-        float cosTheta = dot(ls.wi, sp.ns);
-        if (cosTheta <= 0 || dot(ls.wi, sp.ng) <= 0) continue;
-        if (scene_.occluded(sp.shadowRay(ls))) continue;
-        L += ls.radiance * (cosTheta * kInvPi);
+        float cosTheta = sp.sampleVisibleLight(light, rng, ls);
+        if (cosTheta > 0) L += ls.radiance * (cosTheta * kInvPi);
     }
     return L;
 }

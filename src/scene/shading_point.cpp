@@ -46,4 +46,12 @@ Ray ShadingPoint::shadowRay(const LightSample& ls) const {
     return Ray{o, d / len, 0.0f, len - eps};
 }
 
+float ShadingPoint::sampleVisibleLight(const Light& light, Rng& rng, LightSample& ls) const {
+    float u1 = rng.uniform(), u2 = rng.uniform();
+    if (!light.sampleLi(p, u1, u2, ls)) return 0.0f;
+    float cosTheta = dot(ls.wi, ns);
+    if (cosTheta <= 0 || dot(ls.wi, ng) <= 0) return 0.0f;
+    return scene_->occluded(shadowRay(ls)) ? 0.0f : cosTheta;
+}
+
 }  // namespace pm

@@ -4,6 +4,7 @@
 
 #include "core/ray.h"
 #include "core/rgb.h"
+#include "core/rng.h"
 #include "scene/light.h"
 #include "scene/material.h"
 #include "scene/scene.h"
@@ -37,6 +38,9 @@ class ShadingPoint {
     /// grazing angle that ray would cross an area light's plane before its end, and the
     /// light's own quad would shadow it.)
     Ray shadowRay(const LightSample& ls) const;
+    /// Samples direct light from `light` (two uniform numbers from rng) into ls. Returns cos θ
+    /// at the shading normal, or 0 when the sample lies behind the surface or is occluded.
+    float sampleVisibleLight(const Light& light, Rng& rng, LightSample& ls) const;
 
     Vec3 p;
     Vec3 wo;
