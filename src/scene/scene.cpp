@@ -37,6 +37,12 @@ void sphereBounds(const RTCBoundsFunctionArguments* args) {
                        s.center.x + s.radius, s.center.y + s.radius, s.center.z + s.radius, 0};
 }
 
+/// Origin and direction of ray i of a packet of n.
+void rayOf(RTCRayN* ray, unsigned n, unsigned i, Vec3& o, Vec3& d) {
+    o = {RTCRayN_org_x(ray, n, i), RTCRayN_org_y(ray, n, i), RTCRayN_org_z(ray, n, i)};
+    d = {RTCRayN_dir_x(ray, n, i), RTCRayN_dir_y(ray, n, i), RTCRayN_dir_z(ray, n, i)};
+}
+
 void sphereIntersect(const RTCIntersectFunctionNArguments* args) {
     const auto* spheres = static_cast<const std::vector<Sphere>*>(args->geometryUserPtr);
     const Sphere& s = (*spheres)[args->primID];
@@ -45,10 +51,8 @@ void sphereIntersect(const RTCIntersectFunctionNArguments* args) {
     RTCHitN* hit = RTCRayHitN_HitN(rh, args->N);
     for (unsigned i = 0; i < args->N; ++i) {
         if (args->valid[i] != -1) continue;
-        Vec3 o{RTCRayN_org_x(ray, args->N, i), RTCRayN_org_y(ray, args->N, i),
-               RTCRayN_org_z(ray, args->N, i)};
-        Vec3 d{RTCRayN_dir_x(ray, args->N, i), RTCRayN_dir_y(ray, args->N, i),
-               RTCRayN_dir_z(ray, args->N, i)};
+        Vec3 o, d;
+        rayOf(ray, args->N, i, o, d);
         float& tfar = RTCRayN_tfar(ray, args->N, i);
         float t = intersectSphere(s, o, d, RTCRayN_tnear(ray, args->N, i), tfar);
         if (t < 0) continue;
@@ -71,10 +75,8 @@ void sphereOccluded(const RTCOccludedFunctionNArguments* args) {
     RTCRayN* ray = args->ray;
     for (unsigned i = 0; i < args->N; ++i) {
         if (args->valid[i] != -1) continue;
-        Vec3 o{RTCRayN_org_x(ray, args->N, i), RTCRayN_org_y(ray, args->N, i),
-               RTCRayN_org_z(ray, args->N, i)};
-        Vec3 d{RTCRayN_dir_x(ray, args->N, i), RTCRayN_dir_y(ray, args->N, i),
-               RTCRayN_dir_z(ray, args->N, i)};
+        Vec3 o, d;
+        rayOf(ray, args->N, i, o, d);
         float& tfar = RTCRayN_tfar(ray, args->N, i);
         if (intersectSphere(s, o, d, RTCRayN_tnear(ray, args->N, i), tfar) >= 0)
             tfar = -std::numeric_limits<float>::infinity();
