@@ -1,5 +1,7 @@
 #include "photon/projection_map.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -64,49 +66,52 @@ ProjectionMap::ProjectionMap(const Light& light, const std::vector<BoundingSpher
     const bool directional = light.type() == LightType::Directional;
     const Vec3 center = light.projectionCenter();
     const float spread = light.projectionSpread();
-    for (int y = 0; y < resolution; ++y) {
-        for (int x = 0; x < resolution; ++x) {
-            // Bound the cell: a cone of directions, or a disc of origins for directional light.
-            auto warp = [&](float u, float v) {
-                EmittedPhoton e = light.emit(u, v, 0.5f, 0.5f);
-                return directional ? e.origin : e.direction;
-            };
-            auto distance = [&](Vec3 a, Vec3 b) {
-                return directional ? length(a - b) : angleBetween(a, b);
-            };
-            EmittedPhoton mid =
-                light.emit((x + 0.5f) / resolution, (y + 0.5f) / resolution, 0.5f, 0.5f);
-            Vec3 midPoint = directional ? mid.origin : mid.direction;
-            std::vector<Vec3> boundary;
-            for (auto [u, v] : cellBoundary(x, y, resolution)) boundary.push_back(warp(u, v));
-            float extent = 0, step = 0;
-            for (size_t i = 0; i < boundary.size(); ++i) {
-                extent = std::max(extent, distance(boundary[i], midPoint));
-                step = std::max(step, distance(boundary[i], boundary[(i + 1) % boundary.size()]));
-            }
-            // The boundary between two samples lies within one sample spacing of them.
-            extent += step;
-
-            bool seen = false;
-            for (const BoundingSphere& t : targets) {
-                if (directional) {
-                    // Distance from the sphere's centre to the cell's tube of parallel rays.
-                    Vec3 rel = t.center - mid.origin;
-                    Vec3 perp = rel - mid.direction * dot(rel, mid.direction);
-                    seen = length(perp) <= t.radius + extent;
-                } else {
-                    // The target seen from the light's centre, grown by the light's own size.
-                    Vec3 rel = t.center - center;
-                    float dist = length(rel);
-                    float r = t.radius + spread;
-                    seen = dist <= r ||
-                           angleBetween(rel / dist, mid.direction) <= extent + std::asin(r / dist);
-                }
-                if (seen) break;
-            }
-            if (seen) occupied_.push_back(static_cast<uint32_t>(y * resolution + x));
+    // Cells are independent: mark them in parallel, then list the occupied ones in order.
+    std::vector<uint8_t> marked(static_cast<size_t>(resolution) * resolution, 0);
+    tbb::parallel_for(0, resolution * resolution, [&](int cell) {
+        const int x = cell % resolution, y = cell / resolution;
+        // Bound the cell: a cone of directions, or a disc of origins for directional light.
+        auto warp = [&](float u, float v) {
+            EmittedPhoton e = light.emit(u, v, 0.5f, 0.5f);
+            return directional ? e.origin : e.direction;
+        };
+        auto distance = [&](Vec3 a, Vec3 b) {
+            return directional ? length(a - b) : angleBetween(a, b);
+        };
+        EmittedPhoton mid =
+            light.emit((x + 0.5f) / resolution, (y + 0.5f) / resolution, 0.5f, 0.5f);
+        Vec3 midPoint = directional ? mid.origin : mid.direction;
+        std::vector<Vec3> boundary;
+        for (auto [u, v] : cellBoundary(x, y, resolution)) boundary.push_back(warp(u, v));
+        float extent = 0, step = 0;
+        for (size_t i = 0; i < boundary.size(); ++i) {
+            extent = std::max(extent, distance(boundary[i], midPoint));
+            step = std::max(step, distance(boundary[i], boundary[(i + 1) % boundary.size()]));
         }
-    }
+        // The boundary between two samples lies within one sample spacing of them.
+        extent += step;
+
+        bool seen = false;
+        for (const BoundingSphere& t : targets) {
+            if (directional) {
+                // Distance from the sphere's centre to the cell's tube of parallel rays.
+                Vec3 rel = t.center - mid.origin;
+                Vec3 perp = rel - mid.direction * dot(rel, mid.direction);
+                seen = length(perp) <= t.radius + extent;
+            } else {
+                // The target seen from the light's centre, grown by the light's own size.
+                Vec3 rel = t.center - center;
+                float dist = length(rel);
+                float r = t.radius + spread;
+                seen = dist <= r ||
+                       angleBetween(rel / dist, mid.direction) <= extent + std::asin(r / dist);
+            }
+            if (seen) break;
+        }
+        marked[static_cast<size_t>(cell)] = seen;
+    });
+    for (size_t cell = 0; cell < marked.size(); ++cell)
+        if (marked[cell]) occupied_.push_back(static_cast<uint32_t>(cell));
 }
 
 void ProjectionMap::sample(float u0, float u1, float u2, float& s1, float& s2) const {
