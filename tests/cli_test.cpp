@@ -132,7 +132,7 @@ INSTANTIATE_TEST_SUITE_P(
                  R"(undefined_material\.json:6:74: .*undefined material 'chalk')"},
         BadScene{"too_bright_material.json",
                  R"(too_bright_material\.json:3:26: material 'white': diffuse \+ specular \+ )"
-                 R"(transmission = 1\.1 > 1 in the green channel)"},
+                 R"(transmission \+ glossy = 1\.1 > 1 in the green channel)"},
         BadScene{"negative_radius.json",
                  R"(negative_radius\.json:6:57: shapes\[1\]\.radius: must be > 0, got -0\.5)"},
         BadScene{"nan_radius.json", R"(nan_radius\.json:6:57: invalid JSON)"},

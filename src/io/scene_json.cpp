@@ -280,6 +280,8 @@ void SceneParser::material(const JsonObject& o, const std::string& name) {
     if (o.has("specular")) m.specular = coefficient(o["specular"]);
     if (o.has("transmission")) m.transmission = coefficient(o["transmission"]);
     m.ior = o.has("ior") ? positive(o["ior"]) : 1.5f;
+    if (o.has("glossy")) m.glossy = coefficient(o["glossy"]);
+    if (o.has("exponent")) m.exponent = positive(o["exponent"]);
     o.warnUnknownKeys();
     addMaterial(std::move(m), o.loc(), o.title());
 }
@@ -287,12 +289,13 @@ void SceneParser::material(const JsonObject& o, const std::string& name) {
 int SceneParser::addMaterial(Material m, const FileLoc& loc, const std::string& title) {
     static const char* kChannels[] = {"red", "green", "blue"};
     for (int c = 0; c < 3; ++c) {
-        float sum = m.diffuse[c] + m.specular[c] + m.transmission[c];
+        float sum = m.diffuse[c] + m.specular[c] + m.transmission[c] + m.glossy[c];
         // A little slack so that e.g. 0.7 + 0.3 written in decimal is accepted.
         if (sum > 1.0f + 1e-5f) {
             std::ostringstream msg;
-            msg << title << ": diffuse + specular + transmission = " << sum << " > 1 in the "
-                << kChannels[c] << " channel (a surface cannot reflect more than it receives)";
+            msg << title << ": diffuse + specular + transmission + glossy = " << sum
+                << " > 1 in the " << kChannels[c]
+                << " channel (a surface cannot reflect more than it receives)";
             throw Error(loc, msg.str());
         }
     }

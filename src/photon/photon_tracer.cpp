@@ -57,8 +57,10 @@ bool tracePhoton(const Scene& scene, const LightPass& lp, Pass pass, int maxDept
         ShadingPoint sp(scene, hit, -ray.d);
         const Material& mat = sp.material();
 
-        // Photons are stored at diffuse surfaces only; the caustic map keeps L S+ D paths.
-        if (mat.hasDiffuse() && (pass == Pass::Global || specularPath)) {
+        // Photons are stored at diffuse and glossy surfaces; the caustic map keeps L S+ D paths
+        // with D diffuse or glossy (Jensen's path notation; the glossy lobe is not a delta, so
+        // the camera pass cannot find those paths by tracing toward the light).
+        if (mat.hasDiffuseOrGlossy() && (pass == Pass::Global || specularPath)) {
             if (pass == Pass::Global && stride > 0 && out.photons.size() % stride == 0)
                 out.sites.push_back({hit.p, sp.ns});
             out.photons.emplace_back(hit.p, sp.wo, power);
@@ -76,6 +78,16 @@ bool tracePhoton(const Scene& scene, const LightPass& lp, Pass pass, int maxDept
             if (pass == Pass::Caustic) return false;
             float d1 = rng.uniform(), d2 = rng.uniform();
             dir = Frame(sp.ns).toWorld(sampleCosineHemisphere(d1, d2));
+            specularPath = false;
+        } else if (event == Scatter::Glossy) {
+            // Glossy ends a caustic path like diffuse (treated as the D of L S+ D).
+            if (pass == Pass::Caustic) return false;
+            float g1 = rng.uniform(), g2 = rng.uniform();
+            LobeSample ls = sp.sampleGlossy(g1, g2);
+            // f cos θ / pdf per unit g; 0 below the surface (the lobe's grazing energy loss).
+            if (ls.weight.isBlack()) return false;
+            power *= ls.weight;
+            dir = ls.direction;
             specularPath = false;
         } else {
             // Fresnel set t to 0 under total internal reflection, so refraction exists here.

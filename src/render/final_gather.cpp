@@ -25,12 +25,14 @@ RGB FinalGather::radiance(Ray ray, Rng& rng, EstimateScratch& scratch) const {
         if (!scene_.intersect(ray, hit)) return RGB(0.0f);
         ShadingPoint sp(scene_, hit, -ray.d);
         const Material& mat = sp.material();
-        if (mat.hasDiffuse()) {
-            RGB f = mat.diffuseBrdf();
+        if (mat.hasDiffuseOrGlossy()) {
+            // Precomputed irradiance serves a Lambertian surface only; a glossy one takes the
+            // estimate with the full BRDF toward the ray's origin (eq. 6).
             RGB e;
-            if (irradiance_.lookup(sp.p, sp.ns, options_.maxRadius, e)) return throughput * f * e;
+            if (!mat.hasGlossy() && irradiance_.lookup(sp.p, sp.ns, options_.maxRadius, e))
+                return throughput * mat.diffuseBrdf() * e;
             return throughput * estimateRadiance(global_, sp.p, sp.ns, options_, scratch,
-                                                 [f](Vec3) { return f; });
+                                                 [&sp](Vec3 wp) { return sp.f(wp); });
         }
         // A purely specular surface: follow one of its branches.
         SpecularBranch branch = sp.sampleSpecular(rng.uniform());

@@ -24,9 +24,9 @@ class FinalGather {
     /// albedo d it is the reflected indirect radiance (f = d/π, pdf = cos θ / π).
     RGB gather(Vec3 p, Vec3 ng, Vec3 n, int rays, Rng& rng, EstimateScratch& scratch) const;
 
-    /// Radiance leaving the first diffuse surface along `ray` toward its origin, following
-    /// mirrors and glass (one branch chosen by Russian roulette). Light sources seen directly
-    /// count nothing: direct light and caustics are computed apart.
+    /// Radiance leaving the first diffuse or glossy surface along `ray` toward its origin,
+    /// following mirrors and glass (one branch chosen by Russian roulette). Light sources seen
+    /// directly count nothing: direct light and caustics are computed apart.
     RGB radiance(Ray ray, Rng& rng, EstimateScratch& scratch) const;
 
   private:

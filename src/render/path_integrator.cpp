@@ -36,7 +36,7 @@ RGB PathIntegrator::Li(const Ray& ray, Rng& rng) const {
 RGB PathIntegrator::trace(Ray ray, Rng& rng) const {
     RGB L;
     RGB beta(1.0f);  // path throughput: product of f_r cos θ / pdf over the bounces so far
-    // The vertex the ray left, if it left by a diffuse (cosine-sampled) bounce: its position
+    // The vertex the ray left, if it left by a diffuse or glossy bounce: its position
     // and the solid-angle pdf of the direction, for the MIS weight of an emitter hit.
     bool afterDiffuse = false;
     Vec3 prevP;
@@ -58,23 +58,26 @@ RGB PathIntegrator::trace(Ray ray, Rng& rng) const {
             if (w > 0) L += beta * light.emittedRadiance(sp.wo) * w;
         }
 
-        // Choose the diffuse, specular or transmission lobe by its mean weight.
+        // Choose the diffuse + glossy, specular or transmission lobe by its mean weight.
         const LocalCoefficients& c = sp.coefficients();
-        const float wd = c.d.average(), ws = c.s.average(), wt = c.t.average();
+        const float wd = c.d.average() + c.g.average(), ws = c.s.average(), wt = c.t.average();
         const float total = wd + ws + wt;
         if (!(total > 0)) break;
         const float u = rng.uniform() * total;
         Vec3 dir;
         if (u < wd) {
             beta *= total / wd;
-            L += beta * c.d * directLight(sp, rng);
-            // Cosine sampling: f_r cos θ / pdf = (d/π) cos θ / (cos θ/π) = d.
-            dir = Frame(sp.ns).toWorld(sampleCosineHemisphere(rng.uniform(), rng.uniform()));
-            if (dot(dir, sp.ng) <= 0) break;  // below the true surface (shading normal differs)
-            beta *= c.d;
+            L += beta * directLight(sp, rng);
+            // Diffuse or glossy by the mixture sampler (u / wd is again uniform): the MIS weight
+            // of an emitter hit needs the mixture's pdf.
+            float u1 = rng.uniform(), u2 = rng.uniform();
+            LobeSample ls = sp.sampleDiffuseGlossy(u / wd, u1, u2);
+            if (ls.weight.isBlack()) break;  // below the surface (glossy lobe, shading normal)
+            beta *= ls.weight;
+            dir = ls.direction;
             afterDiffuse = true;
             prevP = sp.p;
-            prevPdf = dot(dir, sp.ns) * kInvPi;
+            prevPdf = ls.pdf;
         } else {
             const bool reflects = u < wd + ws;
             SpecularBranch b = reflects ? sp.reflection() : sp.refraction();
@@ -96,7 +99,7 @@ RGB PathIntegrator::trace(Ray ray, Rng& rng) const {
 }
 
 RGB PathIntegrator::directLight(const ShadingPoint& sp, Rng& rng) const {
-    // Radiance per unit albedo, L cos θ / (π p): the caller multiplies by d.
+    // Reflected radiance through the diffuse + glossy BRDF, L f cos θ / p.
     RGB L;
     for (const Light& light : scene_.lights()) {
         const bool area = light.type() == LightType::Area;
@@ -106,8 +109,8 @@ RGB PathIntegrator::directLight(const ShadingPoint& sp, Rng& rng) const {
         if (cosTheta <= 0) continue;
         float w = 1.0f;
         if (area && direct_ == DirectLighting::Mis)
-            w = powerHeuristic(light.pdfLi(sp.p, sp.p + ls.wi * ls.dist), cosTheta * kInvPi);
-        L += ls.radiance * (cosTheta * kInvPi * w);
+            w = powerHeuristic(light.pdfLi(sp.p, sp.p + ls.wi * ls.dist), sp.pdf(ls.wi));
+        L += ls.radiance * sp.f(ls.wi) * (cosTheta * w);
     }
     return L;
 }

@@ -32,7 +32,8 @@ class PathIntegrator {
 
   private:
     RGB trace(Ray ray, Rng& rng) const;
-    /// Next-event estimation at a diffuse hit: one shadow-ray sample per light, f_r cos θ L / p,
+    /// Next-event estimation at a diffuse or glossy hit: one shadow-ray sample per light,
+    /// f_r cos θ L / p (f_r = d/π + glossy),
     /// area lights weighted by the power heuristic under DirectLighting::Mis.
     RGB directLight(const ShadingPoint& sp, Rng& rng) const;
 

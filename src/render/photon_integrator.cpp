@@ -18,6 +18,13 @@ constexpr int kSplitDepth = 3;
 /// another surface (a wall meeting the floor, an object resting on it): not used.
 constexpr float kPlaneDistanceFraction = 0.2f;
 
+/// Glossy indirect light is Monte Carlo ray traced (Jensen's choice for glossy: a density
+/// estimate would blur the lobe) up to this depth of the camera path; deeper, the glossy rays
+/// look up the global map at their next hit, as final-gather rays do.
+constexpr int kGlossyTraceDepth = 2;
+/// Glossy rays at the first hit of a camera ray; one at deeper hits.
+constexpr int kGlossyRays = 4;
+
 }  // namespace
 
 EstimateOptions globalEstimateOptions(const RenderSettings& s) {
@@ -49,10 +56,11 @@ PhotonIntegrator::PhotonIntegrator(const Scene& scene, const PhotonMap& global,
       gather_(scene, global, irradiance, globalOptions_, settings.maxDepth) {}
 
 RGB PhotonIntegrator::Li(const Ray& ray, Rng& rng, EstimateScratch& scratch) const {
-    return trace(ray, 0, rng, scratch);
+    return trace(ray, 0, true, rng, scratch);
 }
 
-RGB PhotonIntegrator::trace(const Ray& ray, int depth, Rng& rng, EstimateScratch& scratch) const {
+RGB PhotonIntegrator::trace(const Ray& ray, int depth, bool emission, Rng& rng,
+                            EstimateScratch& scratch) const {
     if (depth >= settings_.maxDepth) return RGB(0.0f);
     SurfaceHit hit;
     if (!scene_.intersect(ray, hit)) return RGB(0.0f);
@@ -60,34 +68,56 @@ RGB PhotonIntegrator::trace(const Ray& ray, int depth, Rng& rng, EstimateScratch
     RGB L;
     // Light sources seen directly or through mirrors and glass (never after a diffuse bounce:
     // that light is in the direct, caustic and gathered terms).
-    if (hit.emitter >= 0)
+    if (emission && hit.emitter >= 0)
         L += scene_.lights()[static_cast<size_t>(hit.emitter)].emittedRadiance(sp.wo);
-    if (sp.material().hasDiffuse()) L += sp.coefficients().d * diffuse(sp, rng, scratch);
+    if (sp.material().hasDiffuseOrGlossy()) L += reflected(sp, depth, rng, scratch);
 
     // Specular reflection and refraction by recursion.
     if (!sp.material().hasSpecular()) return L;
     if (depth < kSplitDepth) {
         for (const SpecularBranch& b : {sp.reflection(), sp.refraction()})
             if (!b.weight.isBlack())
-                L += b.weight * trace(sp.spawn(b.direction), depth + 1, rng, scratch);
+                L += b.weight * trace(sp.spawn(b.direction), depth + 1, emission, rng, scratch);
     } else {
         SpecularBranch b = sp.sampleSpecular(rng.uniform());
         if (!b.weight.isBlack())
-            L += b.weight * trace(sp.spawn(b.direction), depth + 1, rng, scratch);
+            L += b.weight * trace(sp.spawn(b.direction), depth + 1, emission, rng, scratch);
     }
     return L;
 }
 
-RGB PhotonIntegrator::diffuse(const ShadingPoint& sp, Rng& rng, EstimateScratch& scratch) const {
-    // Every term below is radiance per unit albedo: the caller multiplies by d.
-    auto perAlbedo = [](Vec3) { return RGB(kInvPi); };
+RGB PhotonIntegrator::reflected(const ShadingPoint& sp, int depth, Rng& rng,
+                                EstimateScratch& scratch) const {
+    // The estimates evaluate f_r(x, w_p, w) per photon (Jensen eq. 6): diffuse + glossy.
+    auto brdf = [&sp](Vec3 wp) { return sp.f(wp); };
     if (settings_.mode == RenderMode::Photons)
-        return estimateRadiance(global_, sp.p, sp.ns, globalOptions_, scratch, perAlbedo);
+        return estimateRadiance(global_, sp.p, sp.ns, globalOptions_, scratch, brdf);
     RGB L = directLight(sp, rng);
     if (!caustic_.empty())
-        L += estimateRadiance(caustic_, sp.p, sp.ns, causticOptions_, scratch, perAlbedo);
-    L += gather_.gather(sp.p, sp.ng, sp.ns, settings_.gatherRays, rng, scratch);
+        L += estimateRadiance(caustic_, sp.p, sp.ns, causticOptions_, scratch, brdf);
+    if (sp.material().hasDiffuse())
+        L += sp.coefficients().d *
+             gather_.gather(sp.p, sp.ng, sp.ns, settings_.gatherRays, rng, scratch);
+    if (sp.material().hasGlossy()) L += glossyIndirect(sp, depth, rng, scratch);
     return L;
+}
+
+RGB PhotonIntegrator::glossyIndirect(const ShadingPoint& sp, int depth, Rng& rng,
+                                     EstimateScratch& scratch) const {
+    // Light sources seen along glossy rays count nothing (the direct term has them), and light
+    // arriving by L S+ is in the caustic estimate: trace(emission = false).
+    const int rays = depth == 0 ? kGlossyRays : 1;
+    RGB sum;
+    for (int i = 0; i < rays; ++i) {
+        float u1 = rng.uniform(), u2 = rng.uniform();
+        LobeSample ls = sp.sampleGlossy(u1, u2);
+        if (ls.weight.isBlack()) continue;
+        Ray ray = sp.spawn(ls.direction);
+        RGB Li = depth + 1 < kGlossyTraceDepth ? trace(ray, depth + 1, false, rng, scratch)
+                                               : gather_.radiance(ray, rng, scratch);
+        sum += ls.weight * Li;
+    }
+    return sp.coefficients().g * sum / static_cast<float>(rays);
 }
 
 RGB PhotonIntegrator::directLight(const ShadingPoint& sp, Rng& rng) const {
@@ -95,7 +125,7 @@ RGB PhotonIntegrator::directLight(const ShadingPoint& sp, Rng& rng) const {
     for (const Light& light : scene_.lights()) {
         LightSample ls;
         float cosTheta = sp.sampleVisibleLight(light, rng, ls);
-        if (cosTheta > 0) L += ls.radiance * (cosTheta * kInvPi);
+        if (cosTheta > 0) L += ls.radiance * sp.f(ls.wi) * cosTheta;
     }
     return L;
 }

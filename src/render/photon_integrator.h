@@ -29,11 +29,15 @@ class PhotonIntegrator {
     RGB Li(const Ray& ray, Rng& rng, EstimateScratch& scratch) const;
 
   private:
-    RGB trace(const Ray& ray, int depth, Rng& rng, EstimateScratch& scratch) const;
-    /// Diffuse reflection at a surface: the global map alone (mode photons), or direct light +
-    /// caustic map + final gathering (mode full).
-    RGB diffuse(const ShadingPoint& sp, Rng& rng, EstimateScratch& scratch) const;
-    /// Direct light by one shadow-ray sample per light.
+    /// `emission`: count light sources hit (false after a glossy bounce: the direct term has
+    /// them).
+    RGB trace(const Ray& ray, int depth, bool emission, Rng& rng, EstimateScratch& scratch) const;
+    /// Diffuse and glossy reflection at a surface: the global map alone (mode photons), or direct
+    /// light + caustic map + final gathering (diffuse) + traced glossy rays (mode full).
+    RGB reflected(const ShadingPoint& sp, int depth, Rng& rng, EstimateScratch& scratch) const;
+    /// Indirect light reflected by the glossy lobe, from rays sampled from it.
+    RGB glossyIndirect(const ShadingPoint& sp, int depth, Rng& rng, EstimateScratch& scratch) const;
+    /// Direct light by one shadow-ray sample per light, through the full BRDF (d/π + glossy).
     RGB directLight(const ShadingPoint& sp, Rng& rng) const;
 
     const Scene& scene_;

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/frame.h"
+#include "core/sampling.h"
+
 namespace pm {
 
 ShadingPoint::ShadingPoint(const Scene& scene, const SurfaceHit& hit, Vec3 wo_)
@@ -30,6 +33,42 @@ SpecularBranch ShadingPoint::sampleSpecular(float u) const {
     SpecularBranch b = u < probReflect ? reflection() : refraction();
     b.weight = b.weight / (u < probReflect ? probReflect : 1.0f - probReflect);
     return b;
+}
+
+RGB ShadingPoint::f(Vec3 wi) const {
+    if (dot(wi, ns) <= 0) return RGB(0.0f);
+    return coef_.d * kInvPi + material_->glossyBrdf(wi, wo, ns);
+}
+
+LobeSample ShadingPoint::sampleGlossy(float u1, float u2) const {
+    LobeSample ls;
+    ls.direction = material_->samplePhong(wo, ns, u1, u2);
+    ls.pdf = material_->phongPdf(ls.direction, wo, ns);
+    // Below the true surface too (shading normal differs): weight 0.
+    float w = dot(ls.direction, ng) > 0 ? material_->phongWeight(ls.direction, ns) : 0.0f;
+    ls.weight = RGB(w);
+    return ls;
+}
+
+float ShadingPoint::pdf(Vec3 wi) const {
+    float wd = coef_.d.average(), wg = coef_.g.average();
+    if (!(wd + wg > 0)) return 0.0f;
+    float pd = std::max(dot(wi, ns), 0.0f) * kInvPi;
+    float pg = wg > 0 ? material_->phongPdf(wi, wo, ns) : 0.0f;
+    return (wd * pd + wg * pg) / (wd + wg);
+}
+
+LobeSample ShadingPoint::sampleDiffuseGlossy(float u, float u1, float u2) const {
+    float wd = coef_.d.average(), wg = coef_.g.average();
+    LobeSample ls;
+    if (!(wd + wg > 0)) return ls;
+    ls.direction = u * (wd + wg) < wd ? Frame(ns).toWorld(sampleCosineHemisphere(u1, u2))
+                                      : material_->samplePhong(wo, ns, u1, u2);
+    ls.pdf = pdf(ls.direction);
+    float cosTheta = dot(ls.direction, ns);
+    if (cosTheta <= 0 || dot(ls.direction, ng) <= 0 || !(ls.pdf > 0)) return ls;
+    ls.weight = f(ls.direction) * (cosTheta / ls.pdf);
+    return ls;
 }
 
 Ray ShadingPoint::spawn(Vec3 dir) const {

@@ -1,5 +1,6 @@
-// A surface hit seen from one direction: normals turned toward the viewer, the material, and
-// the specular branches (Fresnel-weighted) shared by the camera pass and final gathering.
+// A surface hit seen from one direction: normals turned toward the viewer, the material, the
+// specular branches (Fresnel-weighted) and the non-delta BRDF (diffuse + glossy) with its
+// samplers, shared by the photon tracer, the camera pass, final gathering and the path tracer.
 #pragma once
 
 #include "core/ray.h"
@@ -17,6 +18,13 @@ struct SpecularBranch {
     RGB weight;  ///< s (+ F t) for reflection, (1 − F) t for refraction, divided by any pdf
 };
 
+/// A sampled direction of a non-delta lobe.
+struct LobeSample {
+    Vec3 direction;
+    RGB weight;  ///< f cos θ / pdf; 0 below the surface
+    float pdf = 0;
+};
+
 class ShadingPoint {
   public:
     /// wo: unit direction from the surface toward the viewer.
@@ -30,6 +38,18 @@ class ShadingPoint {
     SpecularBranch refraction() const;
     /// One of the two, chosen with probability proportional to its mean weight.
     SpecularBranch sampleSpecular(float u) const;
+
+    /// The non-delta BRDF toward wo: d / π + f_glossy(wi, wo) (0 for wi below the surface).
+    RGB f(Vec3 wi) const;
+    /// The glossy lobe alone, sampled about the mirror direction; weight per unit g (multiply by
+    /// g): (n + 2) / (n + 1) cos θ.
+    LobeSample sampleGlossy(float u1, float u2) const;
+    /// The diffuse + glossy mixture: lobe chosen by u with probability proportional to its mean
+    /// coefficient, then cosine or Phong sampled; pdf is the mixture's (pdf(dir)), weight
+    /// f(dir) cos θ / pdf.
+    LobeSample sampleDiffuseGlossy(float u, float u1, float u2) const;
+    /// The mixture pdf of sampleDiffuseGlossy (solid angle).
+    float pdf(Vec3 wi) const;
 
     /// A ray leaving the surface in direction dir, offset to the side it points to.
     Ray spawn(Vec3 dir) const;
