@@ -22,8 +22,6 @@ constexpr float kPlaneDistanceFraction = 0.2f;
 /// estimate would blur the lobe) up to this depth of the camera path; deeper, the glossy rays
 /// look up the global map at their next hit, as final-gather rays do.
 constexpr int kGlossyTraceDepth = 2;
-/// Glossy rays at the first hit of a camera ray; one at deeper hits.
-constexpr int kGlossyRays = 4;
 
 }  // namespace
 
@@ -106,18 +104,15 @@ RGB PhotonIntegrator::glossyIndirect(const ShadingPoint& sp, int depth, Rng& rng
                                      EstimateScratch& scratch) const {
     // Light sources seen along glossy rays count nothing (the direct term has them), and light
     // arriving by L S+ is in the caustic estimate: trace(emission = false).
-    const int rays = depth == 0 ? kGlossyRays : 1;
-    RGB sum;
-    for (int i = 0; i < rays; ++i) {
-        float u1 = rng.uniform(), u2 = rng.uniform();
-        LobeSample ls = sp.sampleGlossy(u1, u2);
-        if (ls.weight.isBlack()) continue;
-        Ray ray = sp.spawn(ls.direction);
-        RGB Li = depth + 1 < kGlossyTraceDepth ? trace(ray, depth + 1, false, rng, scratch)
-                                               : gather_.radiance(ray, rng, scratch);
-        sum += ls.weight * Li;
-    }
-    return sp.coefficients().g * sum / static_cast<float>(rays);
+    // One ray per hit: camera samples per pixel average it (a final gather at its next hit
+    // already costs as much as the gather here).
+    float u1 = rng.uniform(), u2 = rng.uniform();
+    LobeSample ls = sp.sampleGlossy(u1, u2);
+    if (ls.weight.isBlack()) return RGB(0.0f);
+    Ray ray = sp.spawn(ls.direction);
+    RGB Li = depth + 1 < kGlossyTraceDepth ? trace(ray, depth + 1, false, rng, scratch)
+                                           : gather_.radiance(ray, rng, scratch);
+    return sp.coefficients().g * ls.weight * Li;
 }
 
 RGB PhotonIntegrator::directLight(const ShadingPoint& sp, Rng& rng) const {

@@ -35,7 +35,7 @@ class PhotonIntegrator {
     /// Diffuse and glossy reflection at a surface: the global map alone (mode photons), or direct
     /// light + caustic map + final gathering (diffuse) + traced glossy rays (mode full).
     RGB reflected(const ShadingPoint& sp, int depth, Rng& rng, EstimateScratch& scratch) const;
-    /// Indirect light reflected by the glossy lobe, from rays sampled from it.
+    /// Indirect light reflected by the glossy lobe, from one ray sampled from it.
     RGB glossyIndirect(const ShadingPoint& sp, int depth, Rng& rng, EstimateScratch& scratch) const;
     /// Direct light by one shadow-ray sample per light, through the full BRDF (d/π + glossy).
     RGB directLight(const ShadingPoint& sp, Rng& rng) const;

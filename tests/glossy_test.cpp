@@ -1,0 +1,137 @@
+// Glossy surfaces (normalised modified Phong): energy in a furnace across the photon mapper's
+// modes and the path tracer, and a glossy floor under a point light against its closed form.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/sampling.h"
+#include "render/path_integrator.h"
+#include "render/photon_integrator.h"
+#include "render/renderer.h"
+#include "scene/scene.h"
+#include "test_scenes.h"
+
+namespace pm {
+namespace {
+
+/// scenes/furnace.json with a diffuse + glossy sphere: d 0.3, g 0.2, n 20.
+SceneDescription glossyFurnace(Integrator integrator, RenderMode mode, int spp) {
+    SceneDescription desc = test::shippedScene("furnace.json");
+    Material& m = desc.materials.at(0);
+    m.diffuse = RGB(0.3f);
+    m.glossy = RGB(0.2f);
+    m.exponent = 20.0f;
+    desc.render.integrator = integrator;
+    desc.render.mode = mode;
+    desc.render.spp = spp;
+    return desc;
+}
+
+double furnaceMean(SceneDescription desc) {
+    Scene scene(std::move(desc));
+    return test::imageMean(render(scene, Progress::Style::Quiet).image);
+}
+
+/// Camera and light at the centre of the sphere: every pixel sees its point at normal
+/// incidence, and by symmetry every pixel has the same expectation, the outgoing radiance along
+/// the normal with all orders of interreflection through the angle-dependent albedo of the
+/// glossy lobe. There is no closed form for that (the albedo is not constant), but the image
+/// mean is exactly the quantity whose energy any error in the glossy roulette, weights, stored
+/// photons or per-photon BRDF would change; the unbiased path tracer is the reference.
+TEST(Glossy, FurnaceEnergyAgreesAcrossIntegrators) {
+    // Path tracer: measured pixel σ 0.135 over 64² × 16 paths, σ of the mean 0.07%.
+    const double path = furnaceMean(glossyFurnace(Integrator::Path, RenderMode::Full, 16));
+    // Photons mode, the furnace's 1M photons, k = 100: the box estimate's known bias 1/(k − 1)
+    // plus noise, measured σ 0.3% of the mean over seeds 1-4; 2% = bias + 3σ.
+    const double photons =
+        furnaceMean(glossyFurnace(Integrator::PhotonMap, RenderMode::Photons, 1));
+    // Full mode estimates only the indirect part (less bias). To stay fast (glossy hits cannot
+    // use precomputed irradiance, and each glossy ray gathers again): 250k photons, 16 gather
+    // rays, 32² pixels; pixel σ 0.16 (measured), σ of the mean 0.16 / 32 / 3.18 = 0.16%.
+    SceneDescription fullDesc = glossyFurnace(Integrator::PhotonMap, RenderMode::Full, 1);
+    fullDesc.render.photons = 250000;
+    fullDesc.render.gatherRays = 16;
+    fullDesc.camera.width = fullDesc.camera.height = 32;
+    const double full = furnaceMean(std::move(fullDesc));
+    const double bias = 1.0 / (100 - 1);
+    EXPECT_NEAR(photons / path, 1.0 + bias, 0.02 - bias);
+    EXPECT_NEAR(full / path, 1.0, 0.02);
+}
+
+/// A glossy floor (d 0.3, g 0.5, n 10) under a point light of power Φ = 100 at height 1
+/// (scenes/point-light-plane.json): nothing else to reflect, so the radiance is direct light
+/// alone, L(x, wo) = Φ / (4π |x − l|²) · cos θ_i · (d/π + g (n + 2)/(2π) cos^n α). Seen from an
+/// eye at (0, −2, 1), the highlight is at y = −1.
+class GlossyFloor : public ::testing::Test {
+  protected:
+    static SceneDescription floorScene(Integrator integrator, RenderMode mode) {
+        SceneDescription desc = test::shippedScene("point-light-plane.json");
+        Material& m = desc.materials.at(0);
+        m.diffuse = RGB(0.3f);
+        m.glossy = RGB(0.5f);
+        m.exponent = 10.0f;
+        desc.render.integrator = integrator;
+        desc.render.mode = mode;
+        return desc;
+    }
+    static double closedForm(const Material& m, Vec3 eye, Vec3 x) {
+        const Vec3 light{0, 0, 1}, n{0, 0, 1};
+        Vec3 wi = normalize(light - x), wo = normalize(eye - x);
+        double d2 = dot(light - x, light - x);
+        double f = m.diffuse.g * kInvPi + m.glossyBrdf(wi, wo, n).g;
+        return 100.0 / (4 * kPi * d2) * wi.z * f;
+    }
+    const Vec3 eye{0, -2, 1};
+};
+
+TEST_F(GlossyFloor, FullModeAndPathTracerMatchClosedForm) {
+    // Both compute this light exactly by a shadow ray, and every other ray escapes: no variance,
+    // so they must match the closed form (and each other) to float precision.
+    SceneDescription fullDesc = floorScene(Integrator::PhotonMap, RenderMode::Full);
+    fullDesc.render.photons = 10000;  // unused: every estimate would be of escaping rays
+    Scene full(std::move(fullDesc));
+    Scene path(floorScene(Integrator::Path, RenderMode::Full));
+    Stats stats;
+    PhotonMaps maps = buildPhotonMaps(full, stats);
+    PhotonIntegrator photonmap(full, maps.global, maps.caustic, maps.irradiance, full.settings());
+    PathIntegrator tracer(path, path.settings());
+    Rng rng(5, 6);
+    EstimateScratch scratch;
+    const Material& m = full.materials()[0];
+    for (float y = -1.75f; y <= 1.0f; y += 0.125f) {
+        Vec3 x{0.1f, y, 0};
+        Ray ray{eye, normalize(x - eye), 0.0f};
+        double expected = closedForm(m, eye, x);
+        EXPECT_NEAR(photonmap.Li(ray, rng, scratch).g / expected, 1.0, 1e-3) << "y " << y;
+        EXPECT_NEAR(tracer.Li(ray, rng).g / expected, 1.0, 1e-3) << "y " << y;
+    }
+}
+
+TEST_F(GlossyFloor, PhotonsModeEstimateWithGlossyBrdfMatchesClosedForm) {
+    // Mode photons evaluates f_r(x, w_p, w) per photon (eq. 6). One estimate of k = 100 photons
+    // has relative σ ≈ 1/√k = 10%; the profile value at each y averages 128 estimates 0.03
+    // apart across the profile (each against its own closed form), farther apart than their
+    // radius (~0.015): σ ≈ 0.9%. Tolerance: the known bias 1/(k − 1) plus 4σ, 5% in all.
+    Scene scene(floorScene(Integrator::PhotonMap, RenderMode::Photons));
+    Stats stats;
+    PhotonMaps maps = buildPhotonMaps(scene, stats);
+    PhotonIntegrator integrator(scene, maps.global, maps.caustic, maps.irradiance,
+                                scene.settings());
+    Rng rng(5, 7);
+    EstimateScratch scratch;
+    const Material& m = scene.materials()[0];
+    const double bias = 1.0 / (scene.settings().k - 1);
+    const int points = 128;
+    for (float y = -1.75f; y <= 1.0f; y += 0.25f) {
+        double sum = 0;
+        for (int i = 0; i < points; ++i) {
+            Vec3 x{0.03f * (static_cast<float>(i) - 0.5f * points), y, 0};
+            Ray ray{eye, normalize(x - eye), 0.0f};
+            sum += integrator.Li(ray, rng, scratch).g / closedForm(m, eye, x);
+        }
+        EXPECT_NEAR(sum / points, 1.0 + bias, 0.05 - bias) << "y " << y;
+    }
+}
+
+}  // namespace
+}  // namespace pm
