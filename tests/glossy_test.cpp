@@ -4,7 +4,9 @@
 
 #include <cmath>
 
+#include "core/error.h"
 #include "core/sampling.h"
+#include "io/scene_json.h"
 #include "render/path_integrator.h"
 #include "render/photon_integrator.h"
 #include "render/renderer.h"
@@ -131,6 +133,84 @@ TEST_F(GlossyFloor, PhotonsModeEstimateWithGlossyBrdfMatchesClosedForm) {
         }
         EXPECT_NEAR(sum / points, 1.0 + bias, 0.05 - bias) << "y " << y;
     }
+}
+
+/// A glossy plane (d 0.2, g 0.5, n 20) under a small bright and a large dim area light, facing
+/// down; nothing else, so the radiance is direct light alone. Light sampling is unbiased
+/// whatever the BSDF pdf, and BSDF sampling is unbiased whatever the light pdf; MIS is
+/// unbiased only if it weighs by the true pdf of the diffuse + glossy mixture. So MIS must
+/// agree with each single strategy.
+constexpr const char* kGlossyTwoLights = R"({
+  "camera": {"position": [0, -4, 3], "look_at": [0, 0, 0], "up": [0, 0, 1], "width": 16,
+             "height": 16},
+  "materials": {"shiny": {"diffuse": [0.2, 0.2, 0.2], "glossy": [0.5, 0.5, 0.5], "exponent": 20}},
+  "shapes": [{"type": "quad", "corner": [-10, -10, 0], "edge1": [20, 0, 0], "edge2": [0, 20, 0],
+              "material": "shiny"}],
+  "lights": [
+    {"type": "area", "corner": [-1.1, -0.1, 1], "edge1": [0, 0.2, 0], "edge2": [0.2, 0, 0],
+     "radiance": [25, 25, 25]},
+    {"type": "area", "corner": [0, -1, 0.5], "edge1": [0, 2, 0], "edge2": [2, 0, 0],
+     "radiance": [1, 1, 1]}
+  ]
+})";
+
+TEST(Glossy, PathTracerMisAgreesWithEachStrategy) {
+    Scene scene(parseScene(kGlossyTwoLights, "glossy-two-lights", ".", nullptr));
+    const PathIntegrator mis(scene, scene.settings(), DirectLighting::Mis);
+    const PathIntegrator light(scene, scene.settings(), DirectLighting::LightSampling);
+    const PathIntegrator bsdf(scene, scene.settings(), DirectLighting::BsdfSampling);
+    const int n = 16384;
+    Rng rng(13, 4);
+    auto estimate = [&](const PathIntegrator& integrator, const Ray& ray, double& sigma) {
+        double sum = 0, sum2 = 0;
+        for (int i = 0; i < n; ++i) {
+            double v = integrator.Li(ray, rng).average();
+            sum += v;
+            sum2 += v * v;
+        }
+        double mean = sum / n;
+        sigma = std::sqrt(std::max(0.0, sum2 / n - mean * mean) / n);
+        return mean;
+    };
+    const Vec3 smallLight{-1, 0, 1};
+    for (float px : {-1.6f, -0.6f, 0.3f, 1.0f}) {
+        Vec3 x{px, 0.2f, 0};
+        // Viewed along the mirror direction of the small light (its highlight) and obliquely.
+        Vec3 toLight = normalize(smallLight - x);
+        for (Vec3 wo : {Vec3{-toLight.x, -toLight.y, toLight.z}, normalize(Vec3{0, -1, 1})}) {
+            Ray ray{x + wo * 0.05f, -wo, 0.0f};
+            double sm, sl, sb;
+            double m = estimate(mis, ray, sm), l = estimate(light, ray, sl),
+                   b = estimate(bsdf, ray, sb);
+            // Independent estimates: their difference has σ = √(σ_a² + σ_b²); 4 of them, and
+            // a float-rounding term.
+            EXPECT_NEAR(m, l, 4 * std::sqrt(sm * sm + sl * sl) + 1e-4 * l) << "x " << px;
+            EXPECT_NEAR(m, b, 4 * std::sqrt(sm * sm + sb * sb) + 1e-4 * b) << "x " << px;
+            EXPECT_LT(sm, 0.02 * m) << "x " << px;  // tight enough to mean something
+        }
+    }
+}
+
+TEST(Glossy, SceneKeysAndEnergyRule) {
+    auto scene = [](const std::string& material) {
+        return std::string(R"({"camera": {"position": [0, 0, 1], "look_at": [0, 0, 0]},
+          "materials": {"m": )") +
+               material + R"(},
+          "shapes": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "m"}],
+          "lights": [{"type": "point", "position": [0, 0, 0], "power": [1, 1, 1]}]})";
+    };
+    SceneDescription desc = parseScene(
+        scene(R"({"diffuse": [0.3, 0.3, 0.3], "glossy": [0.2, 0.5, 0.7], "exponent": 40})"), "ok",
+        ".", nullptr);
+    EXPECT_FLOAT_EQ(desc.materials.at(0).glossy.b, 0.7f);
+    EXPECT_FLOAT_EQ(desc.materials.at(0).exponent, 40.0f);
+    // d + g = 1.1 in the blue channel; an exponent must be > 0.
+    EXPECT_THROW(parseScene(scene(R"({"diffuse": [0.3, 0.3, 0.4], "glossy": [0.2, 0.5, 0.7]})"),
+                            "bright", ".", nullptr),
+                 Error);
+    EXPECT_THROW(
+        parseScene(scene(R"({"glossy": [0.2, 0.2, 0.2], "exponent": 0})"), "zero", ".", nullptr),
+        Error);
 }
 
 }  // namespace
