@@ -22,12 +22,14 @@ double knownBias(int k) { return 1.0 / (k - 1); }
 struct Variant {
     const char* name;
     RenderMode mode;
-    bool precompute;  ///< final gathering from precomputed irradiance (Christensen)
+    bool precompute;      ///< final gathering from precomputed irradiance (Christensen)
+    bool guided = false;  ///< final-gather rays importance-sampled from the photons
 };
 void PrintTo(const Variant& v, std::ostream* os) { *os << v.name; }
 const Variant kVariants[] = {{"Photons", RenderMode::Photons, false},
                              {"Full", RenderMode::Full, true},
-                             {"FullExactGather", RenderMode::Full, false}};
+                             {"FullExactGather", RenderMode::Full, false},
+                             {"FullGuidedGather", RenderMode::Full, true, true}};
 std::string variantName(const ::testing::TestParamInfo<Variant>& info) { return info.param.name; }
 
 /// Furnace: a point light of power Φ at the centre of a closed diffuse sphere of radius R and
@@ -39,6 +41,7 @@ TEST_P(Furnace, RadianceMatchesClosedForm) {
     SceneDescription desc = test::shippedScene("furnace.json");
     desc.render.mode = GetParam().mode;
     desc.render.precomputeIrradiance = GetParam().precompute;
+    desc.render.gatherImportance = GetParam().guided;
     Scene scene(std::move(desc));
     RenderResult r = render(scene, Progress::Style::Quiet);
     const double expected = 1.0;

@@ -154,14 +154,18 @@ TEST(Material, GlossyRouletteKeepsMeanPowerAtCoefficientTimesAlbedo) {
             sum += Material::survivorScale(c, p, Scatter::Glossy) * m.phongWeight(wi, n);
         }
         const double albedo = lobeAlbedo(m, wo, n);
-        if (wo.z == 1) EXPECT_NEAR(albedo, 1.0, 1e-3);  // the quadrature itself
+        if (wo.z == 1) {
+            EXPECT_NEAR(albedo, 1.0, 1e-3);  // the quadrature itself
+        }
         for (int ch = 0; ch < 3; ++ch) {
             double expected = m.glossy[ch] * albedo;
             double maxX = m.glossy[ch] / p.pg * (22.0 / 21.0);
             double sigma = std::sqrt(maxX * expected / count);
             EXPECT_NEAR(sum[ch] / count, expected, 5 * sigma) << "wo.z " << wo.z << " ch " << ch;
         }
-        if (wo.z < 1) EXPECT_LT(albedo, 0.95);  // the grazing-angle loss is real
+        if (wo.z < 1) {
+            EXPECT_LT(albedo, 0.95);  // the grazing-angle loss is real
+        }
     }
 }
 

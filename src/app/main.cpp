@@ -42,6 +42,7 @@ struct RenderOptions {
     std::optional<int> causticK;
     std::optional<float> causticMaxRadius;
     bool noPrecompute = false;
+    bool gatherImportance = false;
     std::string stats;
     bool quiet = false;
 };
@@ -105,8 +106,9 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
         ->check(CLI::Range(0, 1 << 16));
     cmd.add_option("--integrator", o.integrator,
                    "photonmap: Jensen's photon mapper (default); path: unbiased reference path "
-                   "tracer (no photons)")
-        ->check(CLI::IsMember({"photonmap", "path"}));
+                   "tracer (no photons); light: light tracer, photons splatted into the camera "
+                   "(reference for caustics)")
+        ->check(CLI::IsMember({"photonmap", "path", "light"}));
     cmd.add_option("--mode", o.mode,
                    "full: direct + caustics + final gathering; photons: global map seen directly")
         ->check(CLI::IsMember({"full", "photons"}));
@@ -122,6 +124,8 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
     cmd.add_flag("--no-precompute", o.noPrecompute,
                  "Final gathering estimates from the photons at every gather ray instead of "
                  "looking up irradiance precomputed at every 4th photon (Christensen)");
+    cmd.add_flag("--gather-importance", o.gatherImportance,
+                 "Importance-sample final-gather rays from the photons' directions (Jensen 1995)");
     cmd.add_option("--threads", o.threads, "Worker threads (default: all cores)")
         ->check(CLI::Range(1, 4096));
     cmd.add_option("--seed", o.seed, "Random seed")->check(kNonNegativeInteger);
@@ -149,7 +153,9 @@ void applyOverrides(const RenderOptions& o, pm::SceneDescription& desc) {
     if (o.maxRadius) r.maxRadius = *o.maxRadius;
     if (o.gatherRays) r.gatherRays = *o.gatherRays;
     if (o.integrator)
-        r.integrator = *o.integrator == "path" ? pm::Integrator::Path : pm::Integrator::PhotonMap;
+        r.integrator = *o.integrator == "path"    ? pm::Integrator::Path
+                       : *o.integrator == "light" ? pm::Integrator::Light
+                                                  : pm::Integrator::PhotonMap;
     if (o.mode) r.mode = *o.mode == "photons" ? pm::RenderMode::Photons : pm::RenderMode::Full;
     if (o.noProjectionMaps) r.projectionMaps = false;
     if (o.causticK) r.causticK = *o.causticK;
@@ -159,6 +165,7 @@ void applyOverrides(const RenderOptions& o, pm::SceneDescription& desc) {
                           : *o.causticFilter == "cone" ? pm::EstimateFilter::Cone
                                                        : pm::EstimateFilter::Gaussian;
     if (o.noPrecompute) r.precomputeIrradiance = false;
+    if (o.gatherImportance) r.gatherImportance = true;
     if (o.seed) r.seed = *o.seed;
     if (o.exposure) r.exposure = *o.exposure;
 }

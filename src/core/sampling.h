@@ -53,4 +53,21 @@ inline Vec3 sampleCosineHemisphere(float u1, float u2) {
     return {x, y, std::sqrt(std::max(0.0f, 1.0f - x * x - y * y))};
 }
 
+/// Cosine-weighted direction on the hemisphere around +z by the polar map (Malley): u1 = sin²θ,
+/// u2 = φ / 2π. Equal areas of the square carry equal cosine-weighted measure, and the map is
+/// simple to invert (cosineHemispherePolarInverse), which a sampling histogram needs.
+inline Vec3 sampleCosineHemispherePolar(float u1, float u2) {
+    float r = std::sqrt(u1);
+    float phi = 2.0f * kPi * u2;
+    return {r * std::cos(phi), r * std::sin(phi), std::sqrt(std::max(0.0f, 1.0f - u1))};
+}
+
+/// The square point that sampleCosineHemispherePolar maps to the unit direction d (d.z >= 0).
+inline void cosineHemispherePolarInverse(Vec3 d, float& u1, float& u2) {
+    u1 = std::min(std::max(d.x * d.x + d.y * d.y, 0.0f), 1.0f);
+    float phi = std::atan2(d.y, d.x);
+    u2 = phi < 0 ? phi / (2.0f * kPi) + 1.0f : phi / (2.0f * kPi);
+    u2 = std::min(u2, 1.0f - 0x1p-24f);
+}
+
 }  // namespace pm

@@ -249,8 +249,11 @@ void SceneParser::render(const JsonObject& o) {
             r.integrator = Integrator::PhotonMap;
         else if (name == "path")
             r.integrator = Integrator::Path;
+        else if (name == "light")
+            r.integrator = Integrator::Light;
         else
-            o["integrator"].fail("unknown integrator '" + name + "' (known: photonmap, path)");
+            o["integrator"].fail("unknown integrator '" + name +
+                                 "' (known: photonmap, path, light)");
     }
     if (o.has("mode")) {
         std::string mode = o["mode"].string();
@@ -269,6 +272,7 @@ void SceneParser::render(const JsonObject& o) {
         o.integer("seed", static_cast<int64_t>(r.seed), 0, std::numeric_limits<int64_t>::max()));
     r.exposure = o.number("exposure", r.exposure);
     r.precomputeIrradiance = o.boolean("precompute_irradiance", r.precomputeIrradiance);
+    r.gatherImportance = o.boolean("gather_importance", r.gatherImportance);
     o.warnUnknownKeys();
 }
 

@@ -16,12 +16,14 @@ class Scene;
 class FinalGather {
   public:
     /// `irradiance` may be empty: gather rays then estimate from the global map itself.
+    /// `importance`: rays follow the directions the nearby photons came from (GatherGuide).
     FinalGather(const Scene& scene, const PhotonMap& global, const IrradianceMap& irradiance,
-                const EstimateOptions& options, int maxDepth);
+                const EstimateOptions& options, int maxDepth, bool importance);
 
     /// Mean incident radiance over the hemisphere around n weighted by cos θ / π, from `rays`
-    /// stratified cosine-distributed rays leaving p (offset along ng). Times the diffuse
-    /// albedo d it is the reflected indirect radiance (f = d/π, pdf = cos θ / π).
+    /// stratified rays leaving p (offset along ng): cosine-distributed, or importance-sampled
+    /// from the photons and weighted back to that mean. Times the diffuse albedo d it is the
+    /// reflected indirect radiance (f = d/π).
     RGB gather(Vec3 p, Vec3 ng, Vec3 n, int rays, Rng& rng, EstimateScratch& scratch) const;
 
     /// Radiance leaving the first diffuse or glossy surface along `ray` toward its origin,
@@ -35,6 +37,7 @@ class FinalGather {
     const IrradianceMap& irradiance_;
     EstimateOptions options_;
     int maxDepth_;
+    bool importance_;
 };
 
 }  // namespace pm

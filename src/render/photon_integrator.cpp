@@ -51,7 +51,8 @@ PhotonIntegrator::PhotonIntegrator(const Scene& scene, const PhotonMap& global,
       settings_(settings),
       globalOptions_(globalEstimateOptions(settings)),
       causticOptions_(causticEstimateOptions(settings)),
-      gather_(scene, global, irradiance, globalOptions_, settings.maxDepth) {}
+      gather_(scene, global, irradiance, globalOptions_, settings.maxDepth,
+              settings.gatherImportance) {}
 
 RGB PhotonIntegrator::Li(const Ray& ray, Rng& rng, EstimateScratch& scratch) const {
     return trace(ray, 0, true, rng, scratch);

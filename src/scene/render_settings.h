@@ -23,6 +23,7 @@ enum class RenderMode {
 enum class Integrator {
     PhotonMap,  ///< Jensen's photon mapper (the maps, then `mode`)
     Path,       ///< the unbiased reference path tracer; traces no photons
+    Light,      ///< the light tracer: photons splatted into the camera (render/light_tracer.h)
 };
 
 struct RenderSettings {
@@ -47,6 +48,8 @@ struct RenderSettings {
     /// Final gathering looks up irradiance precomputed at every 4th global photon
     /// (Christensen 1999) instead of estimating at each gather ray.
     bool precomputeIrradiance = true;
+    /// Final-gather rays importance-sampled from the nearby photons' directions (Jensen 1995).
+    bool gatherImportance = false;
 };
 
 }  // namespace pm
