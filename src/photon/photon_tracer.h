@@ -8,6 +8,8 @@
 #include "core/stats.h"
 #include "photon/irradiance_map.h"
 #include "photon/photon.h"
+#include "photon/photon_walk.h"
+#include "photon/projection_map.h"
 
 namespace pm {
 
@@ -36,5 +38,14 @@ struct PhotonTracingResult {
 /// Traces both passes on all cores. The result depends on the seed only, not on the number of
 /// threads: each photon draws from its own random stream and blocks are joined in order.
 PhotonTracingResult tracePhotons(const Scene& scene, const PhotonTracingOptions& options);
+
+/// The per-light shares of one pass: projection maps (into `maps`, which the result points
+/// into), budget split by the power each light sends toward its targets (so that all photons
+/// carry about the same power), and the photon power of eqs. 1 and 2; fills the pass's part of
+/// `stats` (one per light). Photon i of share e draws from Rng(options.seed, streamId(e.stream,
+/// i)).
+std::vector<PhotonEmitter> planPhotonPass(const Scene& scene, const PhotonTracingOptions& options,
+                                          PhotonPass pass, std::vector<ProjectionMap>& maps,
+                                          std::vector<LightStats>& stats);
 
 }  // namespace pm

@@ -9,6 +9,7 @@
 #include "core/peak_memory.h"
 #include "core/rng.h"
 #include "photon/photon_tracer.h"
+#include "render/light_tracer.h"
 #include "render/path_integrator.h"
 #include "render/photon_integrator.h"
 #include "scene/scene.h"
@@ -113,6 +114,10 @@ Image cameraPass(const Scene& scene, Progress::Style progressStyle, const MakeTi
 
 Image renderImage(const Scene& scene, const PhotonMaps& maps, Progress::Style progress) {
     const RenderSettings& s = scene.settings();
+    if (s.integrator == Integrator::Light) {
+        Stats unused;  // render() keeps the light tracer's statistics
+        return traceLightImage(scene, progress, unused);
+    }
     if (s.integrator == Integrator::Path) {
         PathIntegrator path(scene, s);
         return cameraPass(scene, progress, [&path] {
@@ -130,12 +135,13 @@ Image renderImage(const Scene& scene, const PhotonMaps& maps, Progress::Style pr
 RenderResult render(const Scene& scene, Progress::Style progress) {
     auto t0 = std::chrono::steady_clock::now();
     RenderResult result;
-    // The path tracer traces no photons: its maps stay empty.
-    PhotonMaps maps = scene.settings().integrator == Integrator::PhotonMap
-                          ? buildPhotonMaps(scene, result.stats)
-                          : PhotonMaps{};
+    const Integrator integrator = scene.settings().integrator;
+    // The path and light tracers build no maps: theirs stay empty.
+    PhotonMaps maps =
+        integrator == Integrator::PhotonMap ? buildPhotonMaps(scene, result.stats) : PhotonMaps{};
     auto t1 = std::chrono::steady_clock::now();
-    result.image = renderImage(scene, maps, progress);
+    result.image = integrator == Integrator::Light ? traceLightImage(scene, progress, result.stats)
+                                                   : renderImage(scene, maps, progress);
     result.stats.cameraSeconds = secondsSince(t1);
     result.stats.totalSeconds = secondsSince(t0);
     result.stats.peakMemoryBytes = peakMemoryBytes();

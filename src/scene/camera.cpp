@@ -29,4 +29,22 @@ Ray Camera::generateRay(float x, float y) const {
     return ray;
 }
 
+std::optional<FilmPoint> Camera::project(Vec3 p) const {
+    Vec3 v = p - desc_.position;
+    float z = dot(v, forward_);
+    if (!(z > 0)) return std::nullopt;
+    // generateRay's screen coordinates, solved for x and y.
+    float sx = dot(v, right_) / (z * tanHalfX_), sy = dot(v, up_) / (z * tanHalfY_);
+    float w = static_cast<float>(desc_.width), h = static_cast<float>(desc_.height);
+    FilmPoint fp{0.5f * (sx + 1.0f) * w, 0.5f * (1.0f - sy) * h, z / length(v)};
+    if (!(fp.x >= 0 && fp.x < w && fp.y >= 0 && fp.y < h)) return std::nullopt;
+    return fp;
+}
+
+float Camera::pixelArea() const {
+    // The image plane at distance 1 spans 2 tan(fov_x / 2) by 2 tan(fov_y / 2).
+    return (2.0f * tanHalfX_ / static_cast<float>(desc_.width)) *
+           (2.0f * tanHalfY_ / static_cast<float>(desc_.height));
+}
+
 }  // namespace pm

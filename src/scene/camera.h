@@ -2,6 +2,8 @@
 // right of the image. Pixel (0, 0) is the top-left corner of the image.
 #pragma once
 
+#include <optional>
+
 #include "core/ray.h"
 #include "core/vec3.h"
 
@@ -16,6 +18,12 @@ struct CameraDesc {
     int height = 512;
 };
 
+/// Where a world point appears on the film.
+struct FilmPoint {
+    float x, y;      ///< film position in pixels, as generateRay takes it
+    float cosTheta;  ///< cosine between the forward axis and the ray to the point
+};
+
 class Camera {
   public:
     explicit Camera(const CameraDesc& desc);
@@ -24,6 +32,12 @@ class Camera {
     int height() const { return desc_.height; }
     /// Primary ray through film position (x, y) in pixels, x right and y down.
     Ray generateRay(float x, float y) const;
+    /// The inverse of generateRay: where p appears on the film; nullopt when p lies behind the
+    /// camera or outside the image.
+    std::optional<FilmPoint> project(Vec3 p) const;
+    /// Area of one pixel on the image plane at distance 1 along the forward axis; the pixel's
+    /// solid angle is pixelArea() · cos³θ.
+    float pixelArea() const;
 
   private:
     CameraDesc desc_;

@@ -1,0 +1,90 @@
+// The walk of one photon path, shared by the photon maps' storage (photon/photon_tracer.cpp)
+// and the light tracer's splatting (render/light_tracer.cpp): emission through the projection
+// map, then at every hit Russian roulette on RGB (seed) and the sampled scatter.
+#pragma once
+
+#include <cstdint>
+
+#include "core/frame.h"
+#include "core/rng.h"
+#include "core/sampling.h"
+#include "photon/projection_map.h"
+#include "scene/light.h"
+#include "scene/scene.h"
+#include "scene/shading_point.h"
+
+namespace pm {
+
+enum class PhotonPass {
+    Global,   ///< photons toward all geometry; paths continue through diffuse bounces
+    Caustic,  ///< photons toward specular objects; a path ends at its first diffuse bounce
+};
+
+/// One light's share of a pass.
+struct PhotonEmitter {
+    const Light* light;
+    const ProjectionMap* map;
+    int64_t count;  ///< n_e
+    RGB power;      ///< per-photon power: P_light / n_e · cells_objects / cells_total
+    uint64_t stream;
+};
+
+/// Follows one photon from `em` through the scene, drawing from rng. At every hit on a diffuse
+/// or glossy surface it calls onHit(const SurfaceHit&, const ShadingPoint&, const RGB& power,
+/// bool specularPath) with the power arriving there and whether the path so far is L S+
+/// (light, then specular bounces only). Returns true if the depth guard ended the path.
+template <typename OnHit>
+bool walkPhoton(const Scene& scene, const PhotonEmitter& em, PhotonPass pass, int maxDepth,
+                Rng& rng, OnHit&& onHit) {
+    // Declarations are sequenced: the random numbers are drawn in this order on any compiler.
+    float u0 = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
+    float v1 = rng.uniform(), v2 = rng.uniform();
+    float s1, s2;
+    em.map->sample(u0, u1, u2, s1, s2);
+    EmittedPhoton e = em.light->emit(s1, s2, v1, v2);
+    // tnear: an area light's photons start on its own (absorbing) quad.
+    Ray ray{e.origin, e.direction, scene.epsilon()};
+    RGB power = em.power;
+    bool specularPath = false;  // light followed by specular bounces only (L S+)
+
+    for (int depth = 0;; ++depth) {
+        if (depth >= maxDepth) return true;
+        SurfaceHit hit;
+        if (!scene.intersect(ray, hit)) return false;
+        // Two-sided surfaces: the shading point turns its normals toward the arriving photon.
+        ShadingPoint sp(scene, hit, -ray.d);
+        if (sp.material().hasDiffuseOrGlossy()) onHit(hit, sp, power, specularPath);
+
+        const LocalCoefficients& c = sp.coefficients();
+        RouletteProbabilities p = Material::roulette(c);
+        Scatter event = Material::choose(p, rng.uniform());
+        if (event == Scatter::Absorbed) return false;
+        power *= Material::survivorScale(c, p, event);
+
+        Vec3 dir;
+        if (event == Scatter::Diffuse) {
+            // A caustic path ends at its first diffuse bounce.
+            if (pass == PhotonPass::Caustic) return false;
+            float d1 = rng.uniform(), d2 = rng.uniform();
+            dir = Frame(sp.ns).toWorld(sampleCosineHemisphere(d1, d2));
+            specularPath = false;
+        } else if (event == Scatter::Glossy) {
+            // Glossy ends a caustic path like diffuse (treated as the D of L S+ D).
+            if (pass == PhotonPass::Caustic) return false;
+            float g1 = rng.uniform(), g2 = rng.uniform();
+            LobeSample ls = sp.sampleGlossy(g1, g2);
+            // f cos θ / pdf per unit g; 0 below the surface (the lobe's grazing energy loss).
+            if (ls.weight.isBlack()) return false;
+            power *= ls.weight;
+            dir = ls.direction;
+            specularPath = false;
+        } else {
+            // Fresnel set t to 0 under total internal reflection, so refraction exists here.
+            dir = (event == Scatter::Specular ? sp.reflection() : sp.refraction()).direction;
+            specularPath = depth == 0 || specularPath;
+        }
+        ray = sp.spawn(dir);
+    }
+}
+
+}  // namespace pm

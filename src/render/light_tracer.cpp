@@ -1,0 +1,110 @@
+#include "render/light_tracer.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "photon/photon_tracer.h"
+#include "scene/scene.h"
+
+namespace pm {
+namespace {
+
+constexpr int64_t kBlock = 4096;        ///< photons per work item
+constexpr size_t kBlocksPerGroup = 64;  ///< blocks whose splats are held at once
+
+/// One photon's contribution to one pixel.
+struct Splat {
+    int pixel;
+    RGB value;
+};
+
+/// The connection of a photon hit to the camera. The pixel's radiance is its mean over the
+/// pixel's solid angle Ω_pix = A_pix cos³θ_cam; a photon of power Φ arriving at x adds
+/// f_r(x, ω_p, ω_cam) Φ cos θ_x / d² to ∫ L dω (the radiance f Φ / dA it reflects, over the
+/// solid angle dA cos θ_x / d² its area subtends), so it adds
+/// Φ f_r cos θ_x / (d² A_pix cos³θ_cam) to the pixel.
+void connect(const Scene& scene, const ShadingPoint& sp, const RGB& power,
+             std::vector<Splat>& out) {
+    const Camera& camera = scene.camera();
+    std::optional<FilmPoint> fp = camera.project(sp.p);
+    if (!fp) return;
+    Vec3 toCamera = camera.desc().position - sp.p;
+    float d = length(toCamera);
+    Vec3 w = toCamera / d;
+    // The geometric normal faces the photon: a camera behind the surface sees none of it.
+    float cosX = dot(sp.ng, w);
+    if (!(cosX > 0)) return;
+    RGB f = sp.f(w);
+    if (f.isBlack()) return;
+    Ray shadow = sp.spawn(w);
+    shadow.tfar = d * (1.0f - 1e-4f);
+    if (scene.occluded(shadow)) return;
+    float c = fp->cosTheta;
+    RGB value = power * f * (cosX / (d * d * camera.pixelArea() * c * c * c));
+    if (!value.isFinite()) return;
+    int x = std::min(static_cast<int>(fp->x), camera.width() - 1);
+    int y = std::min(static_cast<int>(fp->y), camera.height() - 1);
+    out.push_back({y * camera.width() + x, value});
+}
+
+}  // namespace
+
+Image traceLightImage(const Scene& scene, Progress::Style progressStyle, Stats& stats) {
+    const RenderSettings& s = scene.settings();
+    PhotonTracingOptions opt;
+    opt.globalPhotons = s.photons;
+    opt.projectionMaps = s.projectionMaps;
+    opt.projectionResolution = s.projectionResolution;
+    opt.maxDepth = s.maxDepth;
+    opt.seed = s.seed;
+    std::vector<ProjectionMap> maps;
+    stats.lights.assign(scene.lights().size(), LightStats{});
+    // The global pass's emitters and streams: the light tracer follows the same photons.
+    std::vector<PhotonEmitter> emitters =
+        planPhotonPass(scene, opt, PhotonPass::Global, maps, stats.lights);
+
+    struct Block {
+        size_t emitter;
+        int64_t begin, end;
+    };
+    std::vector<Block> blocks;
+    for (size_t e = 0; e < emitters.size(); ++e)
+        for (int64_t b = 0; b < emitters[e].count; b += kBlock)
+            blocks.push_back({e, b, std::min(emitters[e].count, b + kBlock)});
+
+    Image image(scene.camera().width(), scene.camera().height());
+    Progress progress(progressStyle, "light tracing", s.photons);
+    int64_t depthLimited = 0;
+    // Blocks splat in parallel into their own lists, summed into the image in block order: the
+    // sums, and so the image, do not depend on scheduling; groups bound the memory.
+    for (size_t g = 0; g < blocks.size(); g += kBlocksPerGroup) {
+        size_t n = std::min(kBlocksPerGroup, blocks.size() - g);
+        std::vector<std::vector<Splat>> splats(n);
+        std::vector<int64_t> limited(n, 0);
+        tbb::parallel_for(size_t{0}, n, [&](size_t i) {
+            const Block& b = blocks[g + i];
+            const PhotonEmitter& em = emitters[b.emitter];
+            for (int64_t p = b.begin; p < b.end; ++p) {
+                Rng rng(opt.seed, streamId(em.stream, static_cast<uint64_t>(p)));
+                limited[i] +=
+                    walkPhoton(scene, em, PhotonPass::Global, opt.maxDepth, rng,
+                               [&](const SurfaceHit&, const ShadingPoint& sp, const RGB& power,
+                                   bool) { connect(scene, sp, power, splats[i]); });
+            }
+            progress.advance(b.end - b.begin);
+        });
+        for (size_t i = 0; i < n; ++i) {
+            for (const Splat& sp : splats[i])
+                image.pixels[static_cast<size_t>(sp.pixel)] += sp.value;
+            depthLimited += limited[i];
+        }
+    }
+    progress.finish();
+    stats.photonsDepthLimited = depthLimited;
+    return image;
+}
+
+}  // namespace pm

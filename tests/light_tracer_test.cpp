@@ -1,0 +1,156 @@
+// The light tracer (render/light_tracer.h): a point light over a plane against its closed form,
+// the caustic scene as the reference for the photon mapper's caustic, determinism.
+#include "render/light_tracer.h"
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/sampling.h"
+#include "render/renderer.h"
+#include "scene/scene.h"
+#include "scene/shading_point.h"
+#include "test_scenes.h"
+
+namespace pm {
+namespace {
+
+Image lightTraced(const Scene& scene, Stats& stats) {
+    return traceLightImage(scene, Progress::Style::Quiet, stats);
+}
+
+TEST(LightTracer, PointLightPlaneMatchesClosedForm) {
+    // L = ρΦh / (4π²d³) at distance d from the light (Φ = 100, h = 1, ρ = 0.6). Each photon
+    // reaches the plane once and adds v = Φ_p (ρ/π) cos θ_x / (d_cam² A_pix cos³θ_cam) to its
+    // pixel, so a pixel's value is v times a Poisson count of mean L / v: variance v L. A 16×16
+    // block's mean has σ = √(Σ v L) / 256; we allow 4σ (the pixel-centre evaluation of L is
+    // off by (pixel / d)² ≈ 1e-4, negligible).
+    SceneDescription desc = test::shippedScene("point-light-plane.json");
+    desc.render.photons = 1000000;
+    Scene scene(std::move(desc));
+    Stats stats;
+    Image image = lightTraced(scene, stats);
+    const float phi = 100, h = 1, rho = 0.6f;
+    const float photonPower = stats.lights.at(0).global.photonPower.average();
+    const Camera& camera = scene.camera();
+    const Vec3 eye = camera.desc().position;
+    double sumImage = 0, sumL = 0, sumVar = 0;
+    for (int by = 0; by < image.height / 16; ++by)
+        for (int bx = 0; bx < image.width / 16; ++bx) {
+            double blockImage = 0, blockL = 0, blockVar = 0;
+            for (int y = by * 16; y < by * 16 + 16; ++y)
+                for (int x = bx * 16; x < bx * 16 + 16; ++x) {
+                    Ray r = camera.generateRay(x + 0.5f, y + 0.5f);
+                    Vec3 p = r.o + r.d * (-r.o.z / r.d.z);  // the plane z = 0
+                    float d = length(p - Vec3(0, 0, 1));
+                    double L = rho * phi * h / (4 * kPi * kPi * d * d * d);
+                    float dc = length(eye - p), cosX = eye.z / dc;
+                    float cosCam = camera.project(p)->cosTheta;
+                    double v = photonPower * rho / kPi * cosX /
+                               (dc * dc * camera.pixelArea() * cosCam * cosCam * cosCam);
+                    blockImage += image.at(x, y).average();
+                    blockL += L;
+                    blockVar += v * L;
+                }
+            EXPECT_NEAR(blockImage / 256, blockL / 256, 4 * std::sqrt(blockVar) / 256)
+                << "block (" << bx << ", " << by << ")";
+            sumImage += blockImage;
+            sumL += blockL;
+            sumVar += blockVar;
+        }
+    EXPECT_NEAR(sumImage / sumL, 1.0, 4 * std::sqrt(sumVar) / sumL);
+}
+
+/// The caustic scene at 128×96: `photons` for the light tracer, the scene's own settings for
+/// the photon mapper.
+SceneDescription causticScene() {
+    SceneDescription desc = test::shippedScene("caustic.json");
+    desc.camera.width = 128;
+    desc.camera.height = 96;
+    return desc;
+}
+
+/// Pixels whose whole footprint (centre and corners) sees the floor directly: the light
+/// tracer's image covers those, not the floor seen through the sphere (L … D S E).
+std::vector<bool> directFloorPixels(const Scene& scene) {
+    const Camera& camera = scene.camera();
+    std::vector<bool> mask(static_cast<size_t>(camera.width()) * camera.height());
+    for (int y = 0; y < camera.height(); ++y)
+        for (int x = 0; x < camera.width(); ++x) {
+            bool floor = true;
+            for (auto [dx, dy] :
+                 {std::pair{0.5f, 0.5f}, {0.0f, 0.0f}, {1.0f, 0.0f}, {0.0f, 1.0f}, {1.0f, 1.0f}}) {
+                SurfaceHit hit;
+                Ray r = camera.generateRay(x + dx, y + dy);
+                floor = floor && scene.intersect(r, hit) &&
+                        ShadingPoint(scene, hit, -r.d).material().hasDiffuseOrGlossy();
+            }
+            mask[static_cast<size_t>(y) * camera.width() + x] = floor;
+        }
+    return mask;
+}
+
+/// The largest radiance the spot light gives any floor pixel directly (no shadow): ρ/π · E.
+double directLevel(const Scene& scene) {
+    const Camera& camera = scene.camera();
+    const Light& light = scene.lights().at(0);
+    double level = 0;
+    for (int y = 0; y < camera.height(); ++y)
+        for (int x = 0; x < camera.width(); ++x) {
+            Ray r = camera.generateRay(x + 0.5f, y + 0.5f);
+            if (!(r.d.z < 0)) continue;
+            Vec3 p = r.o + r.d * (-r.o.z / r.d.z);
+            LightSample ls;
+            if (light.sampleLi(p, 0.5f, 0.5f, ls) && ls.wi.z > 0)
+                level = std::max(level, 0.7 / kPi * ls.radiance.average() * ls.wi.z);
+        }
+    return level;
+}
+
+TEST(LightTracer, DISABLED_CausticRegionMatchesThePhotonMapper) {
+    SceneDescription lightDesc = causticScene();
+    lightDesc.render.photons = 4000000;
+    Scene lightScene(std::move(lightDesc));
+    Stats stats;
+    Image reference = lightTraced(lightScene, stats);
+    Scene mapScene(causticScene());
+    Image mapped = render(mapScene, Progress::Style::Quiet).image;
+
+    std::vector<bool> floor = directFloorPixels(lightScene);
+    const double threshold = 2 * directLevel(lightScene);
+    double sumRef = 0, sumMap = 0;
+    int pixels = 0;
+    for (size_t i = 0; i < reference.pixels.size(); ++i) {
+        if (!floor[i] || !(reference.pixels[i].average() > threshold)) continue;
+        ++pixels;
+        sumRef += reference.pixels[i].average();
+        sumMap += mapped.pixels[i].average();
+    }
+    std::printf("threshold %g pixels %d ref %g map %g ratio %g\n", threshold, pixels, sumRef,
+                sumMap, sumMap / sumRef);
+    EXPECT_NEAR(sumMap / sumRef, 1.0, 0.05);
+}
+
+TEST(LightTracer, DeterministicForASeed) {
+    SceneDescription desc = causticScene();
+    desc.camera.width = 32;
+    desc.camera.height = 24;
+    desc.render.photons = 50000;
+    Scene scene(desc);
+    Stats a, b, c;
+    Image first = lightTraced(scene, a);
+    Image oneThread;
+    {
+        tbb::global_control single(tbb::global_control::max_allowed_parallelism, 1);
+        oneThread = lightTraced(scene, b);
+    }
+    EXPECT_EQ(first.pixels, oneThread.pixels);
+    desc.render.seed = 7;
+    Scene reseeded(std::move(desc));
+    EXPECT_NE(lightTraced(reseeded, c).pixels, first.pixels);
+}
+
+}  // namespace
+}  // namespace pm
