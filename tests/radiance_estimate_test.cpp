@@ -183,7 +183,7 @@ TEST(RadianceEstimateTest, BackFacingPhotonsAreIgnored) {
 }
 
 TEST(RadianceEstimateTest, ExactSumOverAFewPhotons) {
-    // Three photons at distances 0.1, 0.2, 0.3 from x: r = 0.3, every photon used.
+    // Three photons at distances 0.1, 0.2, 0.3 from x, n = 3: r = 0.3, every photon used.
     PhotonMap map;
     map.push_back(Photon({0.1f, 0, 0}, {0, 0, 1}, RGB(1, 2, 3)));
     map.push_back(Photon({0, 0.2f, 0}, {0, 1, 1}, RGB(2, 2, 2)));
@@ -191,7 +191,7 @@ TEST(RadianceEstimateTest, ExactSumOverAFewPhotons) {
     map.push_back(Photon({5, 0, 0}, {0, 0, 1}, RGB(100.0f)));  // beyond maxRadius
     map.build();
     EstimateOptions options;
-    options.photonCount = 10;
+    options.photonCount = 3;
     options.maxRadius = 1.0f;
     EstimateScratch scratch;
     const RGB f(0.5f, 1.0f, 2.0f);
@@ -201,6 +201,13 @@ TEST(RadianceEstimateTest, ExactSumOverAFewPhotons) {
     EXPECT_NEAR(plain.r, 0.5f * 7 / area, 1e-4f);
     EXPECT_NEAR(plain.g, 1.0f * 4 / area, 1e-4f);
     EXPECT_NEAR(plain.b, 2.0f * 6 / area, 1e-4f);
+
+    // n = 10 but only three within maxRadius = 1: they were counted in the whole search disc.
+    options.photonCount = 10;
+    RGB limited =
+        estimateRadiance(map, {0, 0, 0}, {0, 0, 1}, options, scratch, [&](Vec3) { return f; });
+    EXPECT_NEAR(limited.g, 1.0f * 4 / kPi, 1e-4f);
+    options.photonCount = 3;
 
     options.filter = EstimateFilter::Cone;
     options.coneK = 2.0f;

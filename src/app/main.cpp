@@ -117,7 +117,7 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
     cmd.add_option("--caustic-k", o.causticK, "Photons per caustic estimate (default k / 2)")
         ->check(CLI::Range(1, 100000));
     cmd.add_option("--caustic-max-radius", o.causticMaxRadius,
-                   "Largest radius of a caustic estimate (default max-radius / 2)")
+                   "Largest radius of a caustic estimate (default max-radius / 4)")
         ->check(CLI::PositiveNumber);
     cmd.add_option("--caustic-filter", o.causticFilter, "Caustic estimate filter (default cone)")
         ->check(CLI::IsMember({"box", "cone", "gaussian"}));

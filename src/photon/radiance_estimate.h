@@ -46,8 +46,9 @@ struct EstimateScratch {
 /// (dot(w_p, n) > 0); r is the distance to the farthest of them. Photons from behind are skipped
 /// during the search, not after it, so the estimate still uses photonCount photons and r is the
 /// radius of the disc they fill. `f(Vec3 wp)` returns f_r(x, wp, w) as RGB for the fixed outgoing
-/// direction w (a Lambertian caller returns a constant). Returns black when no photon is found,
-/// or when all found photons lie exactly at x (r = 0: no disc to divide by).
+/// direction w (a Lambertian caller returns a constant). When fewer than photonCount photons lie
+/// within a finite maxRadius, r is maxRadius. Returns black when no photon is found, or when all
+/// found photons lie exactly at x (r = 0: no disc to divide by).
 ///
 /// Expectation, for photons of a uniform density E / Delta Phi on a plane: the n-th photon lies on
 /// the boundary of the disc, so the plain estimate averages f E n / (n - 1) (bias 1 / (n - 1)); the
@@ -67,7 +68,12 @@ RGB estimateRadiance(const PhotonMap& map, Vec3 x, Vec3 n, const EstimateOptions
 
     // Σ_p f_r ΔΦ_p w_p / (N π r²): N the filter's normalisation, so that a uniform density is
     // estimated unchanged (eq. 7 for the box filter).
-    const float r2 = found.maxDistance2;
+    // Fewer than n photons within maxRadius: the search disc itself is the area they were
+    // counted in. (The distance to the farthest of a few photons would bias the estimate by
+    // m / (m - 1) for m photons: twice the radiance for two, unbounded for one.)
+    const bool radiusLimited =
+        found.size() < options.photonCount && std::isfinite(options.maxRadius);
+    const float r2 = radiusLimited ? options.maxRadius * options.maxRadius : found.maxDistance2;
     float normalisation = 1.0f;
     auto weight = [&](float d2) -> float {
         switch (options.filter) {

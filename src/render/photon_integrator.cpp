@@ -36,7 +36,7 @@ EstimateOptions globalEstimateOptions(const RenderSettings& s) {
 EstimateOptions causticEstimateOptions(const RenderSettings& s) {
     EstimateOptions o;
     o.photonCount = static_cast<uint32_t>(s.causticK.value_or(std::max(1, s.k / 2)));
-    o.maxRadius = s.causticMaxRadius.value_or(0.5f * s.maxRadius);
+    o.maxRadius = s.causticMaxRadius.value_or(0.25f * s.maxRadius);
     o.maxPlaneDistance = kPlaneDistanceFraction * o.maxRadius;
     o.filter = s.causticFilter;
     return o;

@@ -41,7 +41,8 @@ struct RenderSettings {
     uint64_t seed = 0;
     float exposure = 0.0f;  ///< stops applied before PNG encoding
     /// The caustic map's own estimate, sharper than the global one: its photon count and
-    /// search radius (unset: half of k and of max_radius) and its filter.
+    /// search radius (unset: k / 2 and max_radius / 4, chosen against the path tracer on the
+    /// Cornell box: docs/accuracy.md) and its filter.
     std::optional<int> causticK;
     std::optional<float> causticMaxRadius;
     EstimateFilter causticFilter = EstimateFilter::Cone;
