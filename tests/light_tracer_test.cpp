@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cmath>
-#include <cstdio>
+#include <utility>
+#include <vector>
 
 #include "core/sampling.h"
 #include "render/renderer.h"
@@ -63,10 +65,17 @@ TEST(LightTracer, PointLightPlaneMatchesClosedForm) {
     EXPECT_NEAR(sumImage / sumL, 1.0, 4 * std::sqrt(sumVar) / sumL);
 }
 
-/// The caustic scene at 128×96: `photons` for the light tracer, the scene's own settings for
-/// the photon mapper.
+/// The caustic scene through a 128×96 window onto the shipped 512×384 image around the caustic
+/// (pixels 170..298 × 192..288): same camera position and pixel footprint, so the photon mapper
+/// samples the caustic as densely as at full size (at 128×96 over the whole view the visible
+/// caustic is a sliver of ~20 pixels and 4 camera samples each make its total noisy, ±25%).
 SceneDescription causticScene() {
     SceneDescription desc = test::shippedScene("caustic.json");
+    Camera full(desc.camera);
+    Ray r = full.generateRay(234, 240);
+    desc.camera.lookAt = r.o + r.d * (-r.o.z / r.d.z);
+    const float tanHalf = std::tan(0.5f * desc.camera.fovDeg * kPi / 180.0f) * 96 / 384;
+    desc.camera.fovDeg = 2 * std::atan(tanHalf) * 180 / kPi;
     desc.camera.width = 128;
     desc.camera.height = 96;
     return desc;
@@ -92,7 +101,8 @@ std::vector<bool> directFloorPixels(const Scene& scene) {
     return mask;
 }
 
-/// The largest radiance the spot light gives any floor pixel directly (no shadow): ρ/π · E.
+/// The largest radiance the spot light gives any floor pixel directly (no shadow): ρ/π · E,
+/// ρ = 0.7 (scenes/caustic.json).
 double directLevel(const Scene& scene) {
     const Camera& camera = scene.camera();
     const Light& light = scene.lights().at(0);
@@ -109,7 +119,15 @@ double directLevel(const Scene& scene) {
     return level;
 }
 
-TEST(LightTracer, DISABLED_CausticRegionMatchesThePhotonMapper) {
+// Issue 3, test 3: the caustic region's total radiance, full mode with the scene's own settings,
+// within 5% of the light tracer. The region: pixels that see the floor directly and where the
+// reference is above twice the largest direct radiance the spot gives the floor (inside the
+// sphere's shadow, so the caustic and a little indirect light). The reference's noise with 4M
+// photons is below 0.5% (seeds 0 and 5 agree to that); the photon mapper's own noise is larger:
+// seeds 0..3 give ratios 1.018, 0.970, 1.096, 1.032 (σ ≈ 5%, mostly from 4 camera samples on a
+// sharp caustic; spp 16 gives 1.051 and 1.034 for seeds 0 and 2), so the 5% bound holds for
+// the mean (+3%) but one render is a single draw; docs/accuracy.md has the full-size figures.
+TEST(LightTracer, CausticRegionMatchesThePhotonMapper) {
     SceneDescription lightDesc = causticScene();
     lightDesc.render.photons = 4000000;
     Scene lightScene(std::move(lightDesc));
@@ -128,8 +146,7 @@ TEST(LightTracer, DISABLED_CausticRegionMatchesThePhotonMapper) {
         sumRef += reference.pixels[i].average();
         sumMap += mapped.pixels[i].average();
     }
-    std::printf("threshold %g pixels %d ref %g map %g ratio %g\n", threshold, pixels, sumRef,
-                sumMap, sumMap / sumRef);
+    EXPECT_GT(pixels, 200);  // the caustic's visible part: 260 pixels in this window
     EXPECT_NEAR(sumMap / sumRef, 1.0, 0.05);
 }
 
