@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/sampling.h"
+#include "io/scene_json.h"
 #include "render/renderer.h"
 #include "scene/scene.h"
 #include "scene/shading_point.h"
@@ -167,6 +168,30 @@ TEST(LightTracer, DeterministicForASeed) {
     desc.render.seed = 7;
     Scene reseeded(std::move(desc));
     EXPECT_NE(lightTraced(reseeded, c).pixels, first.pixels);
+}
+
+TEST(LightTracer, SceneKeyAndRenderDispatch) {
+    // "integrator": "light" selects it, and render() returns the light tracer's image with its
+    // emission statistics.
+    SceneDescription desc = parseScene(R"({
+  "camera": {"position": [0, -3, 3], "look_at": [0, 0, 0], "up": [0, 0, 1], "width": 16,
+             "height": 16},
+  "render": {"integrator": "light", "photons": 20000},
+  "materials": {"grey": {"diffuse": [0.6, 0.6, 0.6]}},
+  "shapes": [{"type": "quad", "corner": [-10, -10, 0], "edge1": [20, 0, 0],
+              "edge2": [0, 20, 0], "material": "grey"}],
+  "lights": [{"type": "point", "position": [0, 0, 1], "power": [100, 100, 100]}]
+})",
+                                       "light.json", ".", nullptr);
+    ASSERT_EQ(desc.render.integrator, Integrator::Light);
+    Scene scene(std::move(desc));
+    Stats stats;
+    Image direct = lightTraced(scene, stats);
+    RenderResult result = render(scene, Progress::Style::Quiet);
+    EXPECT_EQ(result.image.pixels, direct.pixels);
+    ASSERT_EQ(result.stats.lights.size(), 1u);
+    EXPECT_EQ(result.stats.lights[0].global.photonsEmitted, 20000);
+    EXPECT_GT(test::imageMean(result.image), 0.0);
 }
 
 }  // namespace
