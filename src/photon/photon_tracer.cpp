@@ -12,8 +12,6 @@
 namespace pm {
 namespace {
 
-constexpr int64_t kBlock = 4096;  ///< photons per work item: joined in order for determinism
-
 /// Where one block of photons is stored.
 struct PassOutput {
     std::vector<Photon> photons;
@@ -58,19 +56,12 @@ PassOutput concatenate(std::vector<PassOutput>& blocks) {
 /// Traces every photon of a pass, in parallel blocks joined in a fixed order.
 PassOutput tracePass(const Scene& scene, const std::vector<PhotonEmitter>& lights, PhotonPass pass,
                      const PhotonTracingOptions& opt, std::atomic<int64_t>& depthLimited) {
-    struct Block {
-        size_t light;
-        int64_t begin, end;
-    };
-    std::vector<Block> blocks;
-    for (size_t l = 0; l < lights.size(); ++l)
-        for (int64_t b = 0; b < lights[l].count; b += kBlock)
-            blocks.push_back({l, b, std::min(lights[l].count, b + kBlock)});
+    std::vector<PhotonBlock> blocks = photonBlocks(lights);
 
     std::vector<PassOutput> stored(blocks.size());
     tbb::parallel_for(size_t{0}, blocks.size(), [&](size_t bi) {
-        const Block& b = blocks[bi];
-        const PhotonEmitter& lp = lights[b.light];
+        const PhotonBlock& b = blocks[bi];
+        const PhotonEmitter& lp = lights[b.emitter];
         PassOutput& out = stored[bi];
         out.photons.reserve(static_cast<size_t>(b.end - b.begin));
         int64_t limited = 0;

@@ -3,7 +3,9 @@
 // map, then at every hit Russian roulette on RGB (seed) and the sampled scatter.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
+#include <vector>
 
 #include "core/frame.h"
 #include "core/rng.h"
@@ -28,6 +30,23 @@ struct PhotonEmitter {
     RGB power;      ///< per-photon power: P_light / n_e · cells_objects / cells_total
     uint64_t stream;
 };
+
+/// A run of photons [begin, end) of one emitter: the unit of parallel work. Blocks are joined
+/// in their order, so results depend on the seed only, not on the number of threads.
+struct PhotonBlock {
+    size_t emitter;
+    int64_t begin, end;
+};
+
+/// The emitters' photons cut into blocks of 4096, emitter by emitter.
+inline std::vector<PhotonBlock> photonBlocks(const std::vector<PhotonEmitter>& emitters) {
+    constexpr int64_t kBlock = 4096;
+    std::vector<PhotonBlock> blocks;
+    for (size_t e = 0; e < emitters.size(); ++e)
+        for (int64_t b = 0; b < emitters[e].count; b += kBlock)
+            blocks.push_back({e, b, std::min(emitters[e].count, b + kBlock)});
+    return blocks;
+}
 
 /// Follows one photon from `em` through the scene, drawing from rng. At every hit on a diffuse
 /// or glossy surface it calls onHit(const SurfaceHit&, const ShadingPoint&, const RGB& power,

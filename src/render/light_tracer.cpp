@@ -12,7 +12,6 @@
 namespace pm {
 namespace {
 
-constexpr int64_t kBlock = 4096;        ///< photons per work item
 constexpr size_t kBlocksPerGroup = 64;  ///< blocks whose splats are held at once
 
 /// One photon's contribution to one pixel.
@@ -66,14 +65,7 @@ Image traceLightImage(const Scene& scene, Progress::Style progressStyle, Stats& 
     std::vector<PhotonEmitter> emitters =
         planPhotonPass(scene, opt, PhotonPass::Global, maps, stats.lights);
 
-    struct Block {
-        size_t emitter;
-        int64_t begin, end;
-    };
-    std::vector<Block> blocks;
-    for (size_t e = 0; e < emitters.size(); ++e)
-        for (int64_t b = 0; b < emitters[e].count; b += kBlock)
-            blocks.push_back({e, b, std::min(emitters[e].count, b + kBlock)});
+    std::vector<PhotonBlock> blocks = photonBlocks(emitters);
 
     Image image(scene.camera().width(), scene.camera().height());
     Progress progress(progressStyle, "light tracing", s.photons);
@@ -85,7 +77,7 @@ Image traceLightImage(const Scene& scene, Progress::Style progressStyle, Stats& 
         std::vector<std::vector<Splat>> splats(n);
         std::vector<int64_t> limited(n, 0);
         tbb::parallel_for(size_t{0}, n, [&](size_t i) {
-            const Block& b = blocks[g + i];
+            const PhotonBlock& b = blocks[g + i];
             const PhotonEmitter& em = emitters[b.emitter];
             for (int64_t p = b.begin; p < b.end; ++p) {
                 Rng rng(opt.seed, streamId(em.stream, static_cast<uint64_t>(p)));
