@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <initializer_list>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -23,6 +24,19 @@ namespace pm {
 namespace {
 
 using json = nlohmann::ordered_json;
+
+/// The enum value named by a string field: "unknown <what> 'x' (known: a, b)" otherwise.
+template <class E>
+E oneOf(const JsonValue& v, const char* what,
+        std::initializer_list<std::pair<const char*, E>> names) {
+    std::string name = v.string();
+    std::string known;
+    for (const auto& [n, e] : names) {
+        if (name == n) return e;
+        known += known.empty() ? n : std::string(", ") + n;
+    }
+    v.fail("unknown " + std::string(what) + " '" + name + "' (known: " + known + ")");
+}
 
 // ---- Syntax check: nlohmann's SAX parser reports the byte offset of every error -------------
 
@@ -229,41 +243,21 @@ void SceneParser::render(const JsonObject& o) {
     if (o.has("max_radius")) r.maxRadius = positive(o["max_radius"]);
     if (o.has("caustic_k")) r.causticK = static_cast<int>(o["caustic_k"].integer(1, 100000));
     if (o.has("caustic_max_radius")) r.causticMaxRadius = positive(o["caustic_max_radius"]);
-    if (o.has("caustic_filter")) {
-        std::string filter = o["caustic_filter"].string();
-        if (filter == "box")
-            r.causticFilter = EstimateFilter::Box;
-        else if (filter == "cone")
-            r.causticFilter = EstimateFilter::Cone;
-        else if (filter == "gaussian")
-            r.causticFilter = EstimateFilter::Gaussian;
-        else
-            o["caustic_filter"].fail("unknown filter '" + filter +
-                                     "' (known: box, cone, gaussian)");
-    }
+    if (o.has("caustic_filter"))
+        r.causticFilter = oneOf<EstimateFilter>(o["caustic_filter"], "filter",
+                                                {{"box", EstimateFilter::Box},
+                                                 {"cone", EstimateFilter::Cone},
+                                                 {"gaussian", EstimateFilter::Gaussian}});
     r.spp = static_cast<int>(o.integer("spp", r.spp, 1, 1 << 20));
     r.gatherRays = static_cast<int>(o.integer("gather_rays", r.gatherRays, 0, 1 << 20));
-    if (o.has("integrator")) {
-        std::string name = o["integrator"].string();
-        if (name == "photonmap")
-            r.integrator = Integrator::PhotonMap;
-        else if (name == "path")
-            r.integrator = Integrator::Path;
-        else if (name == "light")
-            r.integrator = Integrator::Light;
-        else
-            o["integrator"].fail("unknown integrator '" + name +
-                                 "' (known: photonmap, path, light)");
-    }
-    if (o.has("mode")) {
-        std::string mode = o["mode"].string();
-        if (mode == "full")
-            r.mode = RenderMode::Full;
-        else if (mode == "photons")
-            r.mode = RenderMode::Photons;
-        else
-            o["mode"].fail("unknown mode '" + mode + "' (known: full, photons)");
-    }
+    if (o.has("integrator"))
+        r.integrator = oneOf<Integrator>(o["integrator"], "integrator",
+                                         {{"photonmap", Integrator::PhotonMap},
+                                          {"path", Integrator::Path},
+                                          {"light", Integrator::Light}});
+    if (o.has("mode"))
+        r.mode = oneOf<RenderMode>(o["mode"], "mode",
+                                   {{"full", RenderMode::Full}, {"photons", RenderMode::Photons}});
     r.projectionMaps = o.boolean("projection_maps", r.projectionMaps);
     r.projectionResolution =
         static_cast<int>(o.integer("projection_resolution", r.projectionResolution, 1, 4096));
