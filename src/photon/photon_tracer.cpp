@@ -24,7 +24,8 @@ bool tracePhoton(const Scene& scene, const PhotonEmitter& em, PhotonPass pass, i
                  int stride, Rng& rng, PassOutput& out) {
     return walkPhoton(
         scene, em, pass, maxDepth, rng,
-        [&](const SurfaceHit& hit, const ShadingPoint& sp, const RGB& power, bool specularPath) {
+        [&](const SurfaceHit& hit, const ShadingPoint& sp, const RGB& power, bool specularPath,
+            int) {
             // Photons are stored at diffuse and glossy surfaces; the caustic map keeps L S+ D
             // paths with D diffuse or glossy (Jensen's path notation; the glossy lobe is not a
             // delta, so the camera pass cannot find those paths by tracing toward the light).

@@ -50,8 +50,9 @@ inline std::vector<PhotonBlock> photonBlocks(const std::vector<PhotonEmitter>& e
 
 /// Follows one photon from `em` through the scene, drawing from rng. At every hit on a diffuse
 /// or glossy surface it calls onHit(const SurfaceHit&, const ShadingPoint&, const RGB& power,
-/// bool specularPath) with the power arriving there and whether the path so far is L S+
-/// (light, then specular bounces only). Returns true if the depth guard ended the path.
+/// bool specularPath, int depth) with the power arriving there, whether the path so far is L S+
+/// (light, then specular bounces only) and the bounces before this hit (0: straight from the
+/// light, which SPPM leaves to light sampling). Returns true if the depth guard ended the path.
 template <typename OnHit>
 bool walkPhoton(const Scene& scene, const PhotonEmitter& em, PhotonPass pass, int maxDepth,
                 Rng& rng, OnHit&& onHit) {
@@ -72,7 +73,7 @@ bool walkPhoton(const Scene& scene, const PhotonEmitter& em, PhotonPass pass, in
         if (!scene.intersect(ray, hit)) return false;
         // Two-sided surfaces: the shading point turns its normals toward the arriving photon.
         ShadingPoint sp(scene, hit, -ray.d);
-        if (sp.material().hasDiffuseOrGlossy()) onHit(hit, sp, power, specularPath);
+        if (sp.material().hasDiffuseOrGlossy()) onHit(hit, sp, power, specularPath, depth);
 
         const LocalCoefficients& c = sp.coefficients();
         RouletteProbabilities p = Material::roulette(c);

@@ -84,7 +84,7 @@ Image traceLightImage(const Scene& scene, Progress::Style progressStyle, Stats& 
                 limited[i] +=
                     walkPhoton(scene, em, PhotonPass::Global, opt.maxDepth, rng,
                                [&](const SurfaceHit&, const ShadingPoint& sp, const RGB& power,
-                                   bool) { connect(scene, sp, power, splats[i]); });
+                                   bool, int) { connect(scene, sp, power, splats[i]); });
             }
             progress.advance(b.end - b.begin);
         });
