@@ -7,11 +7,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <utility>
 #include <vector>
 
 #include "core/sampling.h"
 #include "io/scene_json.h"
+#include "photon/radiance_estimate.h"
+#include "render/photon_integrator.h"
 #include "render/renderer.h"
 #include "scene/scene.h"
 #include "scene/shading_point.h"
@@ -120,21 +123,27 @@ double directLevel(const Scene& scene) {
     return level;
 }
 
-// Issue 3, test 3: the caustic region's total radiance, full mode with the scene's own settings,
-// within 5% of the light tracer. The region: pixels that see the floor directly and where the
-// reference is above twice the largest direct radiance the spot gives the floor (inside the
-// sphere's shadow, so the caustic and a little indirect light). The reference's noise with 4M
-// photons is below 0.5% (seeds 0 and 5 agree to that); the photon mapper's own noise is larger:
-// seeds 0..3 give ratios 1.018, 0.970, 1.096, 1.032 (σ ≈ 5%, mostly from 4 camera samples on a
-// sharp caustic; spp 16 gives 1.051 and 1.034 for seeds 0 and 2), so the 5% bound holds for
-// the mean (+3%) but one render is a single draw; docs/accuracy.md has the full-size figures.
+// Issue 3, test 3: the caustic region's total radiance, full mode, within 5% of the light
+// tracer. The region: pixels that see the floor directly and where the reference is above twice
+// the largest direct radiance the spot gives the floor (inside the sphere's shadow, so the
+// caustic and a little indirect light). Where the difference comes from, measured (seeds 0..3):
+// - the reference's noise with 4M photons is below 0.5% (seeds 0 and 5 agree to that);
+// - the caustic map's estimate over the region is 1.0–1.3% above the flux its own photons bring
+//   into the region (the histogram of CausticEstimateConservesTheMapsFlux): the caustic's dense
+//   core lies under the sphere, hidden from the camera, and the estimates at the visible edge
+//   borrow from it (the k-nearest blur of a steep gradient, not a bias of the photons);
+// - the camera pass itself is unbiased but noisy on so sharp a caustic: the region's sum has
+//   σ ≈ 2% at 4 samples per pixel, 1.2% at 16, 0.5% at 64 (24 camera seeds on one map).
+// So at 64 samples seeds 0..3 give 1.017, 1.023, 1.016, 1.017: 5% is > 6σ from the mean.
 TEST(LightTracer, CausticRegionMatchesThePhotonMapper) {
     SceneDescription lightDesc = causticScene();
     lightDesc.render.photons = 4000000;
     Scene lightScene(std::move(lightDesc));
     Stats stats;
     Image reference = lightTraced(lightScene, stats);
-    Scene mapScene(causticScene());
+    SceneDescription mapDesc = causticScene();
+    mapDesc.render.spp = 64;
+    Scene mapScene(std::move(mapDesc));
     Image mapped = render(mapScene, Progress::Style::Quiet).image;
 
     std::vector<bool> floor = directFloorPixels(lightScene);
@@ -149,6 +158,57 @@ TEST(LightTracer, CausticRegionMatchesThePhotonMapper) {
     }
     EXPECT_GT(pixels, 200);  // the caustic's visible part: 260 pixels in this window
     EXPECT_NEAR(sumMap / sumRef, 1.0, 0.05);
+}
+
+// The part of the comparison above that is the caustic estimate's own: over the same kind of
+// region (here from the caustic photons alone), the caustic map's estimate, integrated over each
+// pixel by 8×8 samples, against the exact flux its photons bring into the pixel's footprint
+// (each photon projected into the camera and counted as the light tracer counts it). Both read
+// the same map, so the photons' noise cancels; what remains is the estimate's blur. Measured
+// for seeds 0..2: 1.012, 1.010, 1.013 (the hidden core under the sphere, above); the bound
+// allows that blur and fails on any loss or gain of flux of a few percent.
+TEST(LightTracer, CausticEstimateConservesTheMapsFlux) {
+    Scene scene(causticScene());
+    Stats stats;
+    PhotonMaps maps = buildPhotonMaps(scene, stats);
+    const Camera& camera = scene.camera();
+    const size_t w = static_cast<size_t>(camera.width());
+    const float rho = 0.7f;  // the floor's diffuse reflectance (scenes/caustic.json)
+    std::vector<double> histogram(w * static_cast<size_t>(camera.height()));
+    for (size_t i = 0; i < maps.caustic.size(); ++i) {
+        const Photon& p = maps.caustic[i];
+        std::optional<FilmPoint> fp = camera.project(p.position);
+        if (!fp) continue;
+        Vec3 toCamera = camera.desc().position - p.position;
+        float d = length(toCamera);
+        float c = fp->cosTheta;
+        histogram[static_cast<size_t>(fp->y) * w + static_cast<size_t>(fp->x)] +=
+            p.power.average() * rho / kPi * (toCamera.z / d) /
+            (d * d * camera.pixelArea() * c * c * c);
+    }
+    std::vector<bool> floor = directFloorPixels(scene);
+    const double threshold = 2 * directLevel(scene);
+    const EstimateOptions options = causticEstimateOptions(scene.settings());
+    EstimateScratch scratch;
+    double sumPhotons = 0, sumEstimate = 0;
+    int pixels = 0;
+    for (size_t i = 0; i < histogram.size(); ++i) {
+        if (!floor[i] || !(histogram[i] > threshold)) continue;
+        ++pixels;
+        sumPhotons += histogram[i];
+        for (int a = 0; a < 8; ++a)
+            for (int b = 0; b < 8; ++b) {
+                Ray r = camera.generateRay(static_cast<float>(i % w) + (a + 0.5f) / 8,
+                                           static_cast<float>(i / w) + (b + 0.5f) / 8);
+                Vec3 x = r.o + r.d * (-r.o.z / r.d.z);
+                sumEstimate += estimateRadiance(maps.caustic, x, Vec3(0, 0, 1), options, scratch,
+                                                [rho](Vec3) { return RGB(rho / kPi); })
+                                   .average() /
+                               64;
+            }
+    }
+    EXPECT_GT(pixels, 200);
+    EXPECT_NEAR(sumEstimate / sumPhotons, 1.0, 0.03);
 }
 
 TEST(LightTracer, DeterministicForASeed) {
