@@ -1,26 +1,35 @@
 // photonmap: the command line. Parses options, loads the scene, runs the library's pipeline,
 // writes the files. Errors become one message on stderr and exit code 1 (2 for misuse).
 #include <tbb/global_control.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <iterator>
+#include <limits>
 #include <optional>
 #include <string>
 
 #include "core/error.h"
 #include "core/image_compare.h"
+#include "core/peak_memory.h"
 #include "default_scene.h"
 #include "io/atomic_file.h"
+#include "io/checkpoint.h"
 #include "io/comparison_report.h"
 #include "io/image_io.h"
 #include "io/scene_json.h"
 #include "io/stats_json.h"
 #include "render/renderer.h"
+#include "render/sppm.h"
 #include "scene/scene.h"
 
 namespace {
@@ -45,6 +54,21 @@ struct RenderOptions {
     bool gatherImportance = false;
     std::string stats;
     bool quiet = false;
+    // SPPM (--integrator sppm) only.
+    std::optional<int> passes;
+    std::optional<double> seconds, writeEvery;
+    std::optional<int64_t> photonsPerPass;
+    std::optional<float> initialRadius, alpha;
+    std::string checkpoint;
+    bool anySppmOption() const {
+        return passes || seconds || writeEvery || photonsPerPass || initialRadius || alpha ||
+               !checkpoint.empty();
+    }
+};
+
+/// Command-line misuse found after the scene is loaded (exit 2, like a parse error).
+struct UsageError : std::runtime_error {
+    using std::runtime_error::runtime_error;
 };
 
 // Validators for what CLI11 lets through: an unknown output extension, NaN, infinities and
@@ -76,6 +100,14 @@ const CLI::Validator kFinitePositive(
                    : "'" + s + "' is not a finite number > 0";
     },
     "> 0", "FINITE_POSITIVE");
+const CLI::Validator kOpenUnitInterval(
+    [](const std::string& s) {
+        double x = 0;
+        return CLI::detail::lexical_cast(s, x) && x > 0 && x < 1
+                   ? std::string()
+                   : "'" + s + "' is not a number in (0, 1)";
+    },
+    "(0, 1)", "OPEN_UNIT_INTERVAL");
 const CLI::Validator kNonNegativeInteger(
     [](const std::string& s) {
         return !s.empty() && std::all_of(s.begin(), s.end(),
@@ -107,8 +139,8 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
     cmd.add_option("--integrator", o.integrator,
                    "photonmap: Jensen's photon mapper (default); path: unbiased reference path "
                    "tracer (no photons); light: light tracer, photons splatted into the camera "
-                   "(reference for caustics)")
-        ->check(CLI::IsMember({"photonmap", "path", "light"}));
+                   "(reference for caustics); sppm: stochastic progressive photon mapping")
+        ->check(CLI::IsMember({"photonmap", "path", "light", "sppm"}));
     cmd.add_option("--mode", o.mode,
                    "full: direct + caustics + final gathering; photons: global map seen directly")
         ->check(CLI::IsMember({"full", "photons"}));
@@ -132,6 +164,26 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
     cmd.add_option("--exposure", o.exposure, "Exposure in stops for .png output")->check(kFinite);
     cmd.add_option("--stats", o.stats, "Write statistics as JSON to this file");
     cmd.add_flag("-q,--quiet", o.quiet, "No progress output");
+    cmd.add_option("--passes", o.passes,
+                   "SPPM: passes to render (default 64, or unbounded with --time)")
+        ->check(CLI::Range(1, 1 << 30));
+    cmd.add_option("--time", o.seconds,
+                   "SPPM: wall-clock budget in seconds; no pass starts after it")
+        ->check(kFinitePositive);
+    cmd.add_option("--photons-per-pass", o.photonsPerPass, "SPPM: photons emitted per pass")
+        ->check(CLI::Range(int64_t{1}, int64_t{1} << 31));
+    cmd.add_option("--initial-radius", o.initialRadius,
+                   "SPPM: first search radius (default: 4 pixel footprints at the scene's median "
+                   "camera distance)")
+        ->check(kFinitePositive);
+    cmd.add_option("--alpha", o.alpha, "SPPM: fraction of new photons kept per pass (default 2/3)")
+        ->check(kOpenUnitInterval);
+    cmd.add_option("--write-every", o.writeEvery,
+                   "SPPM: rewrite the image (and checkpoint) every this many seconds")
+        ->check(kFinitePositive);
+    cmd.add_option("--checkpoint", o.checkpoint,
+                   "SPPM: save the progressive state here (with --write-every and at the end) "
+                   "for 'photonmap resume'");
     // The statistics written over the image would lose the render silently.
     cmd.callback([&o] {
         namespace fs = std::filesystem;
@@ -155,6 +207,7 @@ void applyOverrides(const RenderOptions& o, pm::SceneDescription& desc) {
     if (o.integrator)
         r.integrator = *o.integrator == "path"    ? pm::Integrator::Path
                        : *o.integrator == "light" ? pm::Integrator::Light
+                       : *o.integrator == "sppm"  ? pm::Integrator::Sppm
                                                   : pm::Integrator::PhotonMap;
     if (o.mode) r.mode = *o.mode == "photons" ? pm::RenderMode::Photons : pm::RenderMode::Full;
     if (o.noProjectionMaps) r.projectionMaps = false;
@@ -168,6 +221,189 @@ void applyOverrides(const RenderOptions& o, pm::SceneDescription& desc) {
     if (o.gatherImportance) r.gatherImportance = true;
     if (o.seed) r.seed = *o.seed;
     if (o.exposure) r.exposure = *o.exposure;
+    if (o.passes) r.passes = *o.passes;
+    if (o.photonsPerPass) r.photonsPerPass = *o.photonsPerPass;
+    if (o.initialRadius) r.initialRadius = *o.initialRadius;
+    if (o.alpha) r.alpha = *o.alpha;
+}
+
+// ---- SPPM runs: time budgets, snapshots, checkpoints, SIGINT -------------------------------
+
+/// Set by the first SIGINT: the library finishes the pass in flight and the run writes its
+/// image and checkpoint. The second SIGINT ends the process at once.
+std::atomic<bool> gInterrupted{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "used from a signal handler");
+
+extern "C" void onSigint(int) {
+    if (gInterrupted.exchange(true)) _exit(130);
+    const char msg[] =
+        "\nphotonmap: interrupted: finishing the pass in flight (Ctrl-C again to quit now)\n";
+    ssize_t ignored = write(STDERR_FILENO, msg, sizeof msg - 1);
+    (void)ignored;
+}
+
+/// The SIGINT handler while an SPPM run is in progress; the default again afterwards.
+class SigintGuard {
+  public:
+    SigintGuard() {
+        struct sigaction sa {};
+        sa.sa_handler = onSigint;
+        sigemptyset(&sa.sa_mask);
+        sigaction(SIGINT, &sa, &previous_);
+    }
+    ~SigintGuard() { sigaction(SIGINT, &previous_, nullptr); }
+    SigintGuard(const SigintGuard&) = delete;
+    SigintGuard& operator=(const SigintGuard&) = delete;
+
+  private:
+    struct sigaction previous_ {};
+};
+
+std::string readText(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw pm::Error(pm::FileLoc{path}, "cannot read the scene file");
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+/// One SPPM run, fresh or resumed.
+struct SppmJob {
+    pm::SceneDescription desc;
+    pm::SppmCheckpoint checkpoint;  ///< scene path and hash, output; state if resumed
+    bool resumed = false;
+    int passes = 0;
+    std::optional<double> seconds, writeEvery;
+    std::string checkpointPath, stats;
+    bool quiet = false;
+};
+
+int runSppm(SppmJob job) {
+    const auto t0 = std::chrono::steady_clock::now();
+    pm::Scene scene(std::move(job.desc));
+    pm::SppmRenderer sppm(scene);
+    pm::SppmCheckpoint& ck = job.checkpoint;
+    if (job.resumed) {
+        try {
+            sppm.checkState(ck.state);
+        } catch (const pm::Error& e) {
+            throw pm::Error(pm::FileLoc{job.checkpointPath}, e.message());
+        }
+    } else {
+        ck.state = sppm.initialState();
+        ck.settings = pm::SppmCheckpointSettings::of(
+            pm::SceneDescription{"", scene.camera().desc(), scene.settings(), {}, {}, {}, {}},
+            sppm.initialRadius(), job.passes, job.seconds.value_or(0.0));
+    }
+    const float exposure = scene.settings().exposure;
+    auto save = [&](const pm::SppmState& state) {
+        pm::writeImage(ck.output, sppm.image(state), exposure);
+        if (job.checkpointPath.empty()) return;
+        // The checkpoint holds a copy of the state: write the one being run.
+        pm::SppmCheckpoint snapshot{ck.scenePath, ck.sceneHash, ck.output, ck.settings, {}};
+        snapshot.state = state;
+        pm::writeCheckpoint(job.checkpointPath, snapshot);
+    };
+
+    pm::SppmControl control;
+    control.passes = job.passes;
+    control.seconds = job.seconds;
+    control.cancel = &gInterrupted;
+    if (job.writeEvery) {
+        control.snapshotSeconds = *job.writeEvery;
+        control.onSnapshot = save;
+    }
+    pm::Stats stats;
+    {
+        SigintGuard guard;
+        sppm.run(ck.state, control, pm::Progress::defaultStyle(job.quiet), stats);
+    }
+    save(ck.state);
+    stats.totalSeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    stats.peakMemoryBytes = pm::peakMemoryBytes();
+    if (!job.stats.empty()) pm::writeStatsJson(job.stats, stats);
+    if (!job.quiet) {
+        std::fprintf(stderr, "wrote %s (%dx%d) after %d passes in %.2f s%s%s\n", ck.output.c_str(),
+                     ck.state.width, ck.state.height, ck.state.pass, stats.totalSeconds,
+                     job.checkpointPath.empty() ? "" : ", checkpoint ", job.checkpointPath.c_str());
+        if (gInterrupted.load())
+            std::fprintf(stderr, "interrupted after pass %d%s%s\n", ck.state.pass,
+                         job.checkpointPath.empty() ? "" : ": continue with photonmap resume ",
+                         job.checkpointPath.c_str());
+    }
+    return 0;
+}
+
+/// Options of `photonmap resume`.
+struct ResumeOptions {
+    std::string checkpoint;
+    std::string output;
+    std::optional<int> passes, threads;
+    std::optional<double> seconds, writeEvery;
+    std::string stats;
+    bool quiet = false;
+};
+
+void addResumeOptions(CLI::App& cmd, ResumeOptions& o) {
+    cmd.add_option("checkpoint", o.checkpoint, "Checkpoint written by --checkpoint")->required();
+    cmd.add_option("-o,--output", o.output, "Output image (default: the first run's)")
+        ->check(kImageExtension);
+    CLI::Option* passes =
+        cmd.add_option("--passes", o.passes,
+                       "Passes in total, those done included (default: the first run's target)")
+            ->check(CLI::Range(1, 1 << 30));
+    cmd.add_option("--time", o.seconds, "Wall-clock budget of this run in seconds")
+        ->check(kFinitePositive)
+        ->excludes(passes);
+    cmd.add_option("--write-every", o.writeEvery,
+                   "Rewrite the image and checkpoint every this many seconds")
+        ->check(kFinitePositive);
+    cmd.add_option("--threads", o.threads, "Worker threads (default: all cores)")
+        ->check(CLI::Range(1, 4096));
+    cmd.add_option("--stats", o.stats, "Write statistics as JSON to this file");
+    cmd.add_flag("-q,--quiet", o.quiet, "No progress output");
+}
+
+int runResume(const ResumeOptions& o) {
+    SppmJob job;
+    job.checkpoint = pm::readCheckpoint(o.checkpoint);
+    job.resumed = true;
+    job.checkpointPath = o.checkpoint;
+    pm::SppmCheckpoint& ck = job.checkpoint;
+    if (!o.output.empty()) ck.output = o.output;
+    pm::checkImageWritable(ck.output);
+    pm::checkWritable(o.checkpoint);
+    if (!o.stats.empty()) pm::checkWritable(o.stats);
+
+    const std::string text =
+        ck.scenePath.empty() ? std::string(pm::kDefaultSceneJson) : readText(ck.scenePath);
+    if (pm::fnv1a64(text) != ck.sceneHash)
+        throw pm::Error(
+            pm::FileLoc{o.checkpoint},
+            "was written for another scene: the text of " +
+                (ck.scenePath.empty() ? std::string("the built-in scene") : ck.scenePath) +
+                " has changed since; not resuming");
+    std::vector<std::string> warnings;  // printed by the first run
+    job.desc = ck.scenePath.empty()
+                   ? pm::parseScene(text, "<built-in cornell-box.json>",
+                                    std::filesystem::current_path(), &warnings)
+                   : pm::parseScene(text, ck.scenePath,
+                                    std::filesystem::path(ck.scenePath).parent_path(), &warnings);
+    ck.settings.applyTo(job.desc);
+    // Passes in total; with --time alone, as many as the budget allows.
+    job.passes = o.passes    ? *o.passes
+                 : o.seconds ? std::numeric_limits<int>::max()
+                             : ck.settings.targetPasses;
+    if (o.seconds)
+        job.seconds = o.seconds;
+    else if (!o.passes && ck.settings.targetSeconds > 0)
+        job.seconds = ck.settings.targetSeconds;
+    job.writeEvery = o.writeEvery;
+    job.stats = o.stats;
+    job.quiet = o.quiet;
+
+    std::optional<tbb::global_control> threads;
+    if (o.threads) threads.emplace(tbb::global_control::max_allowed_parallelism, *o.threads);
+    return runSppm(std::move(job));
 }
 
 int runRender(const RenderOptions& o) {
@@ -198,6 +434,31 @@ int runRender(const RenderOptions& o) {
 
     std::optional<tbb::global_control> threads;
     if (o.threads) threads.emplace(tbb::global_control::max_allowed_parallelism, *o.threads);
+
+    if (desc.render.integrator == pm::Integrator::Sppm) {
+        if (!o.checkpoint.empty()) pm::checkWritable(o.checkpoint);
+        SppmJob job;
+        job.checkpoint.scenePath =
+            o.scene.empty() ? std::string() : std::filesystem::absolute(o.scene).string();
+        job.checkpoint.sceneHash =
+            pm::fnv1a64(o.scene.empty() ? std::string(pm::kDefaultSceneJson) : readText(o.scene));
+        job.checkpoint.output = std::filesystem::absolute(o.output).string();
+        // --time alone: as many passes as the budget allows.
+        job.passes = o.passes    ? *o.passes
+                     : o.seconds ? std::numeric_limits<int>::max()
+                                 : desc.render.passes;
+        job.desc = std::move(desc);
+        job.seconds = o.seconds;
+        job.writeEvery = o.writeEvery;
+        job.checkpointPath = o.checkpoint;
+        job.stats = o.stats;
+        job.quiet = o.quiet;
+        return runSppm(std::move(job));
+    }
+    if (o.anySppmOption())
+        throw UsageError(
+            "--passes, --time, --photons-per-pass, --initial-radius, --alpha, --write-every and "
+            "--checkpoint apply to --integrator sppm only");
 
     pm::Scene scene(std::move(desc));
     pm::RenderResult result = pm::render(scene, pm::Progress::defaultStyle(o.quiet));
@@ -273,6 +534,10 @@ int main(int argc, char** argv) {
     CLI::App* compare =
         app.add_subcommand("compare", "Compare image A with a reference image B (.pfm, .exr)");
     addCompareOptions(*compare, compareOptions);
+    ResumeOptions resumeOptions;
+    CLI::App* resume = app.add_subcommand(
+        "resume", "Continue an SPPM render from its checkpoint (bit for bit as if uninterrupted)");
+    addResumeOptions(*resume, resumeOptions);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -293,6 +558,10 @@ int main(int argc, char** argv) {
     try {
         if (render->parsed()) return runRender(renderOptions);
         if (compare->parsed()) return runCompare(compareOptions);
+        if (resume->parsed()) return runResume(resumeOptions);
+    } catch (const UsageError& e) {
+        std::fprintf(stderr, "photonmap: %s\n", e.what());
+        return kExitUsage;
     } catch (const pm::Error& e) {
         std::fprintf(stderr, "photonmap: error: %s\n", e.what());
         return kExitError;

@@ -254,7 +254,8 @@ void SceneParser::render(const JsonObject& o) {
         r.integrator = oneOf<Integrator>(o["integrator"], "integrator",
                                          {{"photonmap", Integrator::PhotonMap},
                                           {"path", Integrator::Path},
-                                          {"light", Integrator::Light}});
+                                          {"light", Integrator::Light},
+                                          {"sppm", Integrator::Sppm}});
     if (o.has("mode"))
         r.mode = oneOf<RenderMode>(o["mode"], "mode",
                                    {{"full", RenderMode::Full}, {"photons", RenderMode::Photons}});

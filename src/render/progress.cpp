@@ -29,6 +29,11 @@ void Progress::advance(int64_t n) {
     draw(done, false);
 }
 
+void Progress::setDetail(std::string detail) {
+    std::lock_guard lock(mutex_);
+    detail_ = std::move(detail);
+}
+
 void Progress::finish() {
     std::lock_guard lock(mutex_);
     if (finished_) return;
@@ -45,8 +50,9 @@ void Progress::draw(int64_t done, bool final) {
         int decile = static_cast<int>(fraction * 10);
         if (!final && (decile <= lastPercentLine_ || decile >= 10)) return;
         lastPercentLine_ = decile;
-        std::fprintf(stderr, "%s: %3d%% (%.1f s)\n", label_.c_str(),
-                     static_cast<int>(fraction * 100), elapsed);
+        std::fprintf(stderr, "%s: %3d%% (%.1f s)%s%s\n", label_.c_str(),
+                     static_cast<int>(fraction * 100), elapsed, detail_.empty() ? "" : ", ",
+                     detail_.c_str());
         return;
     }
     constexpr int kWidth = 30;
@@ -56,10 +62,11 @@ void Progress::draw(int64_t done, bool final) {
     bar[kWidth] = 0;
     double eta = fraction > 0 ? elapsed * (1 - fraction) / fraction : 0;
     if (final)
-        std::fprintf(stderr, "\r%-16s [%s] 100%% %.1f s          \n", label_.c_str(), bar, elapsed);
+        std::fprintf(stderr, "\r%-16s [%s] 100%% %.1f s %s          \n", label_.c_str(), bar,
+                     elapsed, detail_.c_str());
     else
-        std::fprintf(stderr, "\r%-16s [%s] %3d%% %.1f s, ETA %.1f s   ", label_.c_str(), bar,
-                     static_cast<int>(fraction * 100), elapsed, eta);
+        std::fprintf(stderr, "\r%-16s [%s] %3d%% %.1f s, ETA %.1f s %s   ", label_.c_str(), bar,
+                     static_cast<int>(fraction * 100), elapsed, eta, detail_.c_str());
     std::fflush(stderr);
 }
 

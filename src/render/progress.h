@@ -22,6 +22,8 @@ class Progress {
 
     /// Thread-safe: records `n` more units done, and redraws at most a few times per second.
     void advance(int64_t n);
+    /// Thread-safe: text shown after the bar from the next redraw on (e.g. "pass 3/10").
+    void setDetail(std::string detail);
     /// Prints the final state (once).
     void finish();
 
@@ -30,6 +32,7 @@ class Progress {
 
     Style style_;
     std::string label_;
+    std::string detail_;
     int64_t total_;
     std::atomic<int64_t> done_{0};
     std::chrono::steady_clock::time_point start_;

@@ -12,6 +12,7 @@
 #include "render/light_tracer.h"
 #include "render/path_integrator.h"
 #include "render/photon_integrator.h"
+#include "render/sppm.h"
 #include "scene/scene.h"
 
 namespace pm {
@@ -118,6 +119,10 @@ Image renderImage(const Scene& scene, const PhotonMaps& maps, Progress::Style pr
         Stats unused;  // render() keeps the light tracer's statistics
         return traceLightImage(scene, progress, unused);
     }
+    if (s.integrator == Integrator::Sppm) {
+        Stats unused;  // render() keeps SPPM's statistics
+        return renderSppm(scene, progress, unused);
+    }
     if (s.integrator == Integrator::Path) {
         PathIntegrator path(scene, s);
         return cameraPass(scene, progress, [&path] {
@@ -136,12 +141,13 @@ RenderResult render(const Scene& scene, Progress::Style progress) {
     auto t0 = std::chrono::steady_clock::now();
     RenderResult result;
     const Integrator integrator = scene.settings().integrator;
-    // The path and light tracers build no maps: theirs stay empty.
+    // The path and light tracers and SPPM build no maps: theirs stay empty.
     PhotonMaps maps =
         integrator == Integrator::PhotonMap ? buildPhotonMaps(scene, result.stats) : PhotonMaps{};
     auto t1 = std::chrono::steady_clock::now();
-    result.image = integrator == Integrator::Light ? traceLightImage(scene, progress, result.stats)
-                                                   : renderImage(scene, maps, progress);
+    result.image = integrator == Integrator::Light  ? traceLightImage(scene, progress, result.stats)
+                   : integrator == Integrator::Sppm ? renderSppm(scene, progress, result.stats)
+                                                    : renderImage(scene, maps, progress);
     result.stats.cameraSeconds = secondsSince(t1);
     result.stats.totalSeconds = secondsSince(t0);
     result.stats.peakMemoryBytes = peakMemoryBytes();

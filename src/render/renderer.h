@@ -25,7 +25,8 @@ PhotonMaps buildPhotonMaps(const Scene& scene, Stats& stats);
 /// The camera pass over built maps: `spp` jittered samples per pixel, tiles in parallel. The
 /// image depends on the seed only, not on the number of threads. With Integrator::Path the
 /// path tracer renders and the maps are not read; with Integrator::Light the light tracer
-/// traces its own photons instead of a camera pass.
+/// traces its own photons instead of a camera pass, and with Integrator::Sppm SPPM runs its
+/// passes (render/sppm.h).
 Image renderImage(const Scene& scene, const PhotonMaps& maps, Progress::Style progress);
 
 struct RenderResult {

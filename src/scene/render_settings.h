@@ -24,6 +24,7 @@ enum class Integrator {
     PhotonMap,  ///< Jensen's photon mapper (the maps, then `mode`)
     Path,       ///< the unbiased reference path tracer; traces no photons
     Light,      ///< the light tracer: photons splatted into the camera (render/light_tracer.h)
+    Sppm,       ///< stochastic progressive photon mapping (render/sppm.h); builds no maps
 };
 
 struct RenderSettings {
@@ -51,6 +52,12 @@ struct RenderSettings {
     bool precomputeIrradiance = true;
     /// Final-gather rays importance-sampled from the nearby photons' directions (Jensen 1995).
     bool gatherImportance = false;
+    /// Stochastic progressive photon mapping (render/sppm.h): passes, photons emitted per pass,
+    /// the first search radius (unset: sppmDefaultRadius) and the fraction α of new photons kept.
+    int passes = 64;
+    int64_t photonsPerPass = 100000;
+    std::optional<float> initialRadius;
+    float alpha = 2.0f / 3.0f;
 };
 
 }  // namespace pm

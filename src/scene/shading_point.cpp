@@ -93,4 +93,14 @@ float ShadingPoint::sampleVisibleLight(const Light& light, Rng& rng, LightSample
     return scene_->occluded(shadowRay(ls)) ? 0.0f : cosTheta;
 }
 
+RGB ShadingPoint::sampleDirectLight(Rng& rng) const {
+    RGB L;
+    for (const Light& light : scene_->lights()) {
+        LightSample ls;
+        float cosTheta = sampleVisibleLight(light, rng, ls);
+        if (cosTheta > 0) L += ls.radiance * f(ls.wi) * cosTheta;
+    }
+    return L;
+}
+
 }  // namespace pm

@@ -61,6 +61,9 @@ class ShadingPoint {
     /// Samples direct light from `light` (two uniform numbers from rng) into ls. Returns cos θ
     /// at the shading normal, or 0 when the sample lies behind the surface or is occluded.
     float sampleVisibleLight(const Light& light, Rng& rng, LightSample& ls) const;
+    /// Reflected direct light by one shadow-ray sample per light through the non-delta BRDF:
+    /// Σ L f cos θ / p.
+    RGB sampleDirectLight(Rng& rng) const;
 
     Vec3 p;
     Vec3 wo;

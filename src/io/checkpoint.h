@@ -1,0 +1,59 @@
+// SPPM checkpoints: the whole progressive state (render/sppm.h) with what a later process needs
+// to continue it bit for bit: the scene file, a hash of its text, and every setting the passes
+// depend on. Binary, little-endian, with magic, version and a CRC-32; written atomically. The
+// layout is in docs/sppm.md.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "render/sppm.h"
+#include "scene/scene_description.h"
+
+namespace pm {
+
+/// The settings SPPM's passes and its image file depend on, as the first run resolved them.
+struct SppmCheckpointSettings {
+    int width = 0, height = 0;
+    uint64_t seed = 0;
+    int maxDepth = 0;
+    bool projectionMaps = true;
+    int projectionResolution = 0;
+    int64_t photonsPerPass = 0;
+    float alpha = 0;
+    float initialRadius = 0;   ///< resolved (the default rule applied)
+    int targetPasses = 0;      ///< the run's pass target (resume's default)
+    double targetSeconds = 0;  ///< the run's time budget, 0 for none (resume's default)
+    float exposure = 0;
+    bool operator==(const SppmCheckpointSettings&) const = default;
+
+    /// The scene's settings, with its initial radius resolved by `sppm`.
+    static SppmCheckpointSettings of(const SceneDescription& desc, float initialRadius,
+                                     int targetPasses, double targetSeconds);
+    /// Sets them on a scene description loaded from the scene file (integrator: sppm).
+    void applyTo(SceneDescription& desc) const;
+};
+
+struct SppmCheckpoint {
+    std::string scenePath;   ///< absolute; empty for the built-in scene
+    uint64_t sceneHash = 0;  ///< fnv1a64 of the scene file's text
+    std::string output;      ///< the image path of the run
+    SppmCheckpointSettings settings;
+    SppmState state;
+};
+
+/// 64-bit FNV-1a (Fowler, Noll, Vo) of bytes: tells one scene text from another.
+uint64_t fnv1a64(std::string_view bytes);
+/// CRC-32 (IEEE 802.3, reflected polynomial 0xEDB88320) of bytes: detects corruption.
+uint32_t crc32(std::string_view bytes);
+
+/// Writes the checkpoint atomically (io/atomic_file.h). Throws pm::Error naming path.
+void writeCheckpoint(const std::filesystem::path& path, const SppmCheckpoint& checkpoint);
+/// Reads and validates a checkpoint: magic, version, sizes and checksum. Throws pm::Error naming
+/// path and the problem (not a checkpoint, other version, truncated, corrupted); nothing of a
+/// refused file is returned.
+SppmCheckpoint readCheckpoint(const std::filesystem::path& path);
+
+}  // namespace pm

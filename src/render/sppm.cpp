@@ -1,0 +1,314 @@
+#include "render/sppm.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+
+#include "core/error.h"
+#include "core/rng.h"
+#include "core/sampling.h"
+#include "photon/photon_tracer.h"
+#include "render/visible_point_grid.h"
+#include "scene/scene.h"
+#include "scene/shading_point.h"
+
+namespace pm {
+namespace {
+
+constexpr uint64_t kCameraStream = 4;  ///< after the photon tracer's 1, 2 and the camera's 3
+constexpr int kRadiusRays = 8;         ///< per side of the grid sppmDefaultRadius probes
+constexpr float kRadiusFootprints = 4;
+
+/// Where a pass's camera path ended on a diffuse or glossy surface.
+struct VisiblePoint {
+    ShadingPoint sp;
+    RGB beta;  ///< path throughput from the camera to sp
+    uint32_t pixel;
+};
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// One camera path of pixel (x, y): emitted light seen directly or through mirrors and glass,
+/// and direct light by light sampling at the visible point, into L; the visible point, if the
+/// path reaches a diffuse or glossy surface. Lobes are chosen by their mean weight as the path
+/// tracer does (render/path_integrator.cpp), so a surface both diffuse and specular is
+/// handled without branching.
+std::optional<VisiblePoint> cameraPath(const Scene& scene, int x, int y, Rng& rng, RGB& L) {
+    float jx = rng.uniform(), jy = rng.uniform();
+    Ray ray = scene.camera().generateRay(static_cast<float>(x) + jx, static_cast<float>(y) + jy);
+    RGB beta(1.0f);
+    const uint32_t pixel = static_cast<uint32_t>(y) * scene.camera().width() + x;
+    for (int depth = 0; depth < scene.settings().maxDepth; ++depth) {
+        SurfaceHit hit;
+        if (!scene.intersect(ray, hit)) break;
+        ShadingPoint sp(scene, hit, -ray.d);
+        if (hit.emitter >= 0)
+            L += beta * scene.lights()[static_cast<size_t>(hit.emitter)].emittedRadiance(sp.wo);
+        const LocalCoefficients& c = sp.coefficients();
+        const float wd = c.d.average() + c.g.average(), ws = c.s.average(), wt = c.t.average();
+        const float total = wd + ws + wt;
+        if (!(total > 0)) break;
+        const float u = rng.uniform() * total;
+        if (u < wd) {
+            beta *= total / wd;
+            L += beta * sp.sampleDirectLight(rng);
+            return VisiblePoint{sp, beta, pixel};
+        }
+        const bool reflects = u < wd + ws;
+        SpecularBranch b = reflects ? sp.reflection() : sp.refraction();
+        if (b.weight.isBlack()) break;
+        beta *= b.weight * (total / (reflects ? ws : wt));
+        ray = sp.spawn(b.direction);
+    }
+    return std::nullopt;
+}
+
+}  // namespace
+
+float sppmDefaultRadius(const Scene& scene) {
+    const Camera& camera = scene.camera();
+    std::vector<float> distances;
+    for (int j = 0; j < kRadiusRays; ++j)
+        for (int i = 0; i < kRadiusRays; ++i) {
+            Ray ray = camera.generateRay((i + 0.5f) * camera.width() / kRadiusRays,
+                                         (j + 0.5f) * camera.height() / kRadiusRays);
+            SurfaceHit hit;
+            if (scene.intersect(ray, hit)) distances.push_back(hit.t * length(ray.d));
+        }
+    float distance;
+    if (!distances.empty()) {
+        std::nth_element(distances.begin(), distances.begin() + distances.size() / 2,
+                         distances.end());
+        distance = distances[distances.size() / 2];
+    } else {
+        distance = length((scene.bounds().lo + scene.bounds().hi) * 0.5f - camera.desc().position);
+    }
+    float r = kRadiusFootprints * distance * std::sqrt(camera.pixelArea());
+    // A camera inside a point-sized scene: the radius still must be positive.
+    return r > 0 && std::isfinite(r) ? r : 1e3f * scene.epsilon();
+}
+
+SppmRenderer::SppmRenderer(const Scene& scene) : scene_(scene) {
+    const RenderSettings& s = scene.settings();
+    if (s.photonsPerPass < 1) throw Error("sppm: photons per pass must be at least 1");
+    if (!(s.alpha > 0 && s.alpha < 1)) throw Error("sppm: alpha must lie in (0, 1)");
+    if (s.initialRadius && !(*s.initialRadius > 0 && std::isfinite(*s.initialRadius)))
+        throw Error("sppm: the initial radius must be a finite number > 0");
+    initialRadius_ = s.initialRadius.value_or(sppmDefaultRadius(scene));
+    PhotonTracingOptions opt;
+    opt.globalPhotons = s.photonsPerPass;
+    opt.projectionMaps = s.projectionMaps;
+    opt.projectionResolution = s.projectionResolution;
+    opt.maxDepth = s.maxDepth;
+    lightStats_.assign(scene.lights().size(), LightStats{});
+    emitters_ = planPhotonPass(scene, opt, PhotonPass::Global, maps_, lightStats_);
+    // Deposits are summed as 64-bit fixed-point integers: integer addition is associative, so
+    // the sums are the same whatever order the threads add in (a float atomic add would not
+    // be), and one atomic per channel needs no per-thread copies of the image. A photon's
+    // power maps to 2^30 units, so a deposit Φ f_r (f_r ≤ 1/π diffuse) is ~2^28 units:
+    // resolution 2^-28 relative, finer than a float's, and room for 2^33 deposits per pixel
+    // and pass.
+    float maxPower = 0;
+    for (const PhotonEmitter& em : emitters_)
+        maxPower = std::max(maxPower, em.power.maxComponent());
+    fixedScale_ = maxPower > 0 ? std::ldexp(1.0, 30) / maxPower : 1.0;
+}
+
+SppmState SppmRenderer::initialState() const {
+    SppmState st;
+    st.width = scene_.camera().width();
+    st.height = scene_.camera().height();
+    const size_t n = static_cast<size_t>(st.width) * st.height;
+    st.radius.assign(n, initialRadius_);
+    st.count.assign(n, 0.0);
+    st.flux.assign(n, {0, 0, 0});
+    st.direct.assign(n, {0, 0, 0});
+    return st;
+}
+
+void SppmRenderer::checkState(const SppmState& st) const {
+    const int w = scene_.camera().width(), h = scene_.camera().height();
+    if (st.width != w || st.height != h)
+        throw Error("sppm: the state is for a " + std::to_string(st.width) + "x" +
+                    std::to_string(st.height) + " image, the scene renders " + std::to_string(w) +
+                    "x" + std::to_string(h));
+    const size_t n = static_cast<size_t>(w) * h;
+    if (st.pass < 0 || st.radius.size() != n || st.count.size() != n || st.flux.size() != n ||
+        st.direct.size() != n)
+        throw Error("sppm: the state's pixel arrays do not match its size");
+}
+
+void SppmRenderer::runPass(SppmState& st) const {
+    const RenderSettings& s = scene_.settings();
+    const int w = st.width, h = st.height;
+    const size_t pixels = static_cast<size_t>(w) * h;
+    const auto pass = static_cast<uint64_t>(st.pass);
+
+    // 1. Camera paths, one per pixel, each from its own stream of (seed, pass, pixel).
+    std::vector<std::optional<VisiblePoint>> found(pixels);
+    tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
+        for (int y = rows.begin(); y < rows.end(); ++y)
+            for (int x = 0; x < w; ++x) {
+                const size_t i = static_cast<size_t>(y) * w + x;
+                Rng rng(s.seed, streamId(streamId(kCameraStream, pass), i));
+                RGB L;
+                found[i] = cameraPath(scene_, x, y, rng, L);
+                if (!L.isFinite()) continue;  // dropped, as the path tracer drops it
+                st.direct[i][0] += L.r;
+                st.direct[i][1] += L.g;
+                st.direct[i][2] += L.b;
+            }
+    });
+    std::vector<VisiblePoint> vps;
+    std::vector<Vec3> positions;
+    float maxRadius = 0;
+    for (std::optional<VisiblePoint>& v : found)
+        if (v && !v->beta.isBlack() && v->beta.isFinite()) {
+            maxRadius = std::max(maxRadius, st.radius[v->pixel]);
+            positions.push_back(v->sp.p);
+            vps.push_back(*v);
+        }
+    found = {};
+    st.pass += 1;
+    if (vps.empty()) return;
+
+    // 2. The grid, and 3. the photons of this pass deposited at the visible points.
+    const VisiblePointGrid grid(positions, maxRadius);
+    std::vector<std::atomic<int64_t>> phi(3 * vps.size());
+    std::vector<std::atomic<int64_t>> hits(vps.size());
+    const double scale = fixedScale_;
+    auto fixed = [scale](float v) {
+        return static_cast<int64_t>(std::min(static_cast<double>(v) * scale, 0x1p62) + 0.5);
+    };
+    const std::vector<PhotonBlock> blocks = photonBlocks(emitters_);
+    const uint64_t passSeed = streamId(s.seed, pass);
+    tbb::parallel_for(size_t{0}, blocks.size(), [&](size_t bi) {
+        const PhotonBlock& b = blocks[bi];
+        const PhotonEmitter& em = emitters_[b.emitter];
+        for (int64_t p = b.begin; p < b.end; ++p) {
+            Rng rng(passSeed, streamId(em.stream, static_cast<uint64_t>(p)));
+            walkPhoton(scene_, em, PhotonPass::Global, s.maxDepth, rng,
+                       [&](const SurfaceHit& hit, const ShadingPoint& psp, const RGB& power, bool,
+                           int depth) {
+                           // Direct light is the camera pass's light sample.
+                           if (depth == 0) return;
+                           grid.forEachNear(hit.p, [&](uint32_t j) {
+                               const VisiblePoint& vp = vps[j];
+                               const float r = st.radius[vp.pixel];
+                               const Vec3 d = vp.sp.p - hit.p;
+                               if (dot(d, d) > r * r) return;
+                               RGB v = power * vp.sp.f(psp.wo);
+                               if (v.isBlack() || !v.isFinite()) return;
+                               phi[3 * j].fetch_add(fixed(v.r), std::memory_order_relaxed);
+                               phi[3 * j + 1].fetch_add(fixed(v.g), std::memory_order_relaxed);
+                               phi[3 * j + 2].fetch_add(fixed(v.b), std::memory_order_relaxed);
+                               hits[j].fetch_add(1, std::memory_order_relaxed);
+                           });
+                       });
+        }
+    });
+
+    // 4. The progressive update (Hachisuka & Jensen 2009, eqs. 6, 8 and 11; pbrt-v4):
+    // N' = N + αM, r' = r √(N' / (N + M)), τ' = (τ + β Φ) r'² / r².
+    const double alpha = s.alpha;
+    tbb::parallel_for(size_t{0}, vps.size(), [&](size_t j) {
+        const int64_t m = hits[j].load(std::memory_order_relaxed);
+        if (m == 0) return;
+        const VisiblePoint& vp = vps[j];
+        const size_t i = vp.pixel;
+        const double n = st.count[i];
+        const double nNew = n + alpha * static_cast<double>(m);
+        const double r = st.radius[i];
+        const double rNew = r * std::sqrt(nNew / (n + static_cast<double>(m)));
+        const double shrink = (rNew * rNew) / (r * r);
+        const float beta[3] = {vp.beta.r, vp.beta.g, vp.beta.b};
+        for (int c = 0; c < 3; ++c) {
+            const double flux = static_cast<double>(phi[3 * j + c].load()) / scale;
+            st.flux[i][c] = (st.flux[i][c] + beta[c] * flux) * shrink;
+        }
+        st.count[i] = nNew;
+        st.radius[i] = static_cast<float>(rNew);
+    });
+}
+
+void SppmRenderer::run(SppmState& st, const SppmControl& control, Progress::Style progressStyle,
+                       Stats& stats) const {
+    checkState(st);
+    const auto t0 = std::chrono::steady_clock::now();
+    auto lastSnapshot = t0;
+    const int firstPass = st.pass;
+    // The bar's fraction is the larger of the passes' and the budget's, in millionths.
+    constexpr int64_t kParts = 1000000;
+    Progress progress(progressStyle, "sppm", kParts);
+    int64_t shown = 0;
+    const int64_t photons = std::max<int64_t>(scene_.settings().photonsPerPass, 1);
+    while (st.pass < control.passes) {
+        if (control.seconds && secondsSince(t0) >= *control.seconds) break;
+        if (control.cancel && control.cancel->load()) break;
+        const auto tp = std::chrono::steady_clock::now();
+        runPass(st);
+        const double passSeconds = secondsSince(tp), elapsed = secondsSince(t0);
+        stats.photonTracingSeconds += passSeconds;
+
+        double fraction =
+            static_cast<double>(st.pass - firstPass) / std::max(1, control.passes - firstPass);
+        if (control.seconds) fraction = std::max(fraction, elapsed / *control.seconds);
+        const auto parts = static_cast<int64_t>(std::min(1.0, fraction) * kParts);
+        // The bar has its own ETA; the lines print this detail only.
+        char detail[128];
+        const double rate = static_cast<double>(photons) / std::max(passSeconds, 1e-9);
+        const double left = fraction > 0 ? elapsed * (1 - std::min(1.0, fraction)) / fraction : 0;
+        if (control.passes < std::numeric_limits<int>::max())
+            std::snprintf(detail, sizeof detail, "pass %d/%d, %.3g photons/s, %.1f s left", st.pass,
+                          control.passes, rate, left);
+        else
+            std::snprintf(detail, sizeof detail, "pass %d, %.3g photons/s, %.1f s left", st.pass,
+                          rate, left);
+        progress.setDetail(detail);
+        progress.advance(parts - shown);
+        shown = parts;
+
+        if (control.onSnapshot && control.snapshotSeconds > 0 &&
+            secondsSince(lastSnapshot) >= control.snapshotSeconds) {
+            control.onSnapshot(st);
+            lastSnapshot = std::chrono::steady_clock::now();
+        }
+    }
+    progress.finish();
+    stats.lights = lightStats_;
+}
+
+Image SppmRenderer::image(const SppmState& st) const {
+    checkState(st);
+    Image image(st.width, st.height);
+    if (st.pass == 0) return image;
+    const double passes = st.pass;
+    tbb::parallel_for(size_t{0}, image.pixels.size(), [&](size_t i) {
+        const double r = st.radius[i];
+        const double area = passes * kPi * r * r;
+        float v[3];
+        for (int c = 0; c < 3; ++c)
+            v[c] = static_cast<float>(st.direct[i][c] / passes + st.flux[i][c] / area);
+        image.pixels[i] = RGB(v[0], v[1], v[2]);
+    });
+    return image;
+}
+
+Image renderSppm(const Scene& scene, Progress::Style progress, Stats& stats) {
+    SppmRenderer sppm(scene);
+    SppmState state = sppm.initialState();
+    SppmControl control;
+    control.passes = scene.settings().passes;
+    sppm.run(state, control, progress, stats);
+    return sppm.image(state);
+}
+
+}  // namespace pm

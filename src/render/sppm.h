@@ -1,0 +1,87 @@
+// Stochastic progressive photon mapping (Hachisuka & Jensen 2009, as in pbrt-v4): each pass
+// traces one camera path per pixel to its first diffuse or glossy hit (the visible point, with
+// direct light by light sampling there), then a pass of photons with the photon mapper's
+// emission, projection maps and Russian roulette (photon/photon_walk.h), each adding to the
+// visible points within their radius; then every pixel's radius shrinks and its flux is
+// rescaled by the progressive rule. The estimate converges: the bias of classic photon mapping
+// goes as the radius does.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "core/image.h"
+#include "core/stats.h"
+#include "photon/photon_walk.h"
+#include "render/progress.h"
+
+namespace pm {
+
+class Scene;
+
+/// The progressive state of every pixel after `pass` passes: with the scene and its settings,
+/// all a render needs to continue (the random streams derive from the seed and the pass).
+struct SppmState {
+    int width = 0, height = 0;
+    int pass = 0;                               ///< passes done
+    std::vector<float> radius;                  ///< r_i, the current search radius
+    std::vector<double> count;                  ///< N_i, photons kept (α-weighted)
+    std::vector<std::array<double, 3>> flux;    ///< τ_i, flux kept (already times r'²/r²)
+    std::vector<std::array<double, 3>> direct;  ///< Σ over passes of emitted + direct light
+    bool operator==(const SppmState&) const = default;
+};
+
+/// When a run stops and what it does in between.
+struct SppmControl {
+    int passes = 0;                 ///< stop when the state has this many passes in total
+    std::optional<double> seconds;  ///< wall-clock budget: no pass starts after it
+    /// Set (e.g. by a signal handler): stop after the pass in flight.
+    const std::atomic<bool>* cancel = nullptr;
+    /// Called after a pass when `snapshotSeconds` have passed since the last call (or the
+    /// start), with the state so far: the CLI writes the image and checkpoint there.
+    double snapshotSeconds = 0;
+    std::function<void(const SppmState&)> onSnapshot;
+};
+
+/// The default first search radius: 4 pixel footprints at the median distance at which an
+/// 8×8 grid of camera rays meets the scene (the distance to the bounds' centre if none does).
+float sppmDefaultRadius(const Scene& scene);
+
+class SppmRenderer {
+  public:
+    /// Plans the photon emitters (one plan for all passes: the pass changes only the seed).
+    explicit SppmRenderer(const Scene& scene);
+
+    /// Zero passes: every pixel at the initial radius, no flux.
+    SppmState initialState() const;
+    /// Throws pm::Error unless `state` fits this scene's image.
+    void checkState(const SppmState& state) const;
+    /// Runs passes on `state` until `control` stops it; adds the light statistics and the
+    /// photon tracing time to `stats`. The state after pass n is the same however the passes
+    /// were split among runs, and whatever the number of threads.
+    void run(SppmState& state, const SppmControl& control, Progress::Style progress,
+             Stats& stats) const;
+    /// L = direct / passes + τ / (passes π r²): photon powers already carry 1/n_e (eq. 1).
+    Image image(const SppmState& state) const;
+
+    float initialRadius() const { return initialRadius_; }
+
+  private:
+    void runPass(SppmState& state) const;
+
+    const Scene& scene_;
+    float initialRadius_;
+    std::vector<ProjectionMap> maps_;
+    std::vector<PhotonEmitter> emitters_;
+    std::vector<LightStats> lightStats_;
+    double fixedScale_;  ///< fixed-point units per watt of deposited flux
+};
+
+/// render() for Integrator::Sppm: settings().passes passes from the initial state.
+Image renderSppm(const Scene& scene, Progress::Style progress, Stats& stats);
+
+}  // namespace pm
