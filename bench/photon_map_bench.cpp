@@ -37,8 +37,8 @@ std::vector<Photon> boxPhotons(size_t n, uint64_t seed) {
     for (size_t i = 0; i < n; ++i) {
         const float z = rng.uniform(), phi = 2.0f * std::numbers::pi_v<float> * rng.uniform();
         const float s = std::sqrt(1.0f - z * z);
-        photons.push_back(
-            Photon(boxSurfacePoint(rng), {s * std::cos(phi), s * std::sin(phi), z}, RGB(1e-6f)));
+        photons.push_back(Photon(boxSurfacePoint(rng), {s * std::cos(phi), s * std::sin(phi), z},
+                                 RGB(1e-6f), {0, 0, 1}));
     }
     return photons;
 }

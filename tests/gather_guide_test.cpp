@@ -27,7 +27,8 @@ TEST(GatherGuide, FollowsThePhotonsAndWeighsBackToTheCosineMean) {
     Frame frame(Vec3{0, 0, 1});
     Vec3 from = normalize(Vec3{0.5f, 0.2f, 0.8f});
     PhotonMap map;
-    for (int i = 0; i < 200; ++i) map.push_back(Photon({0.001f * i, 0, 0}, from, RGB(1.0f)));
+    for (int i = 0; i < 200; ++i)
+        map.push_back(Photon({0.001f * i, 0, 0}, from, RGB(1.0f), {0, 0, 1}));
     map.build();
     std::vector<PhotonNeighbor> buffer(100);
     KNearestResult found = map.kNearest({0, 0, 0}, 100, 1.0f, buffer);

@@ -26,7 +26,8 @@ PhotonMap randomMap(size_t n, uint64_t seed) {
     Rng rng(seed, 1);
     PhotonMap map;
     map.reserve(n);
-    for (size_t i = 0; i < n; ++i) map.push_back(Photon(randomPoint(rng), {0, 0, 1}, RGB(1.0f)));
+    for (size_t i = 0; i < n; ++i)
+        map.push_back(Photon(randomPoint(rng), {0, 0, 1}, RGB(1.0f), {0, 0, 1}));
     map.build();
     return map;
 }
@@ -55,15 +56,18 @@ std::vector<float> sortedDistances(const PhotonMap& map, Vec3 x, const KNearestR
     return d2;
 }
 
-TEST(PhotonTest, DirectionRoundTripsWithinOctahedralQuantisation) {
+TEST(PhotonTest, DirectionAndNormalRoundTripWithinOctahedralQuantisation) {
     // 16 bits per octahedral coordinate: a step of 1/32767, stretched at most ~2x by the
     // octahedral warp, so every direction comes back within 1e-4 rad (measured: ~5e-5).
     Rng rng(7, 0);
     float worst = 0;
     for (int i = 0; i < 100000; ++i) {
         Vec3 d = randomDirection(rng);
-        Photon p({1, 2, 3}, d * 3.0f, RGB(1, 2, 3));
+        Vec3 normal = randomDirection(rng);
+        Photon p({1, 2, 3}, d * 3.0f, RGB(1, 2, 3), normal * 0.5f);
         Vec3 back = p.direction();
+        EXPECT_NEAR(length(p.normal()), 1.0f, 1e-6f);
+        worst = std::max(worst, length(p.normal() - normal));
         EXPECT_NEAR(length(back), 1.0f, 1e-6f);
         Vec3 n = randomDirection(rng);
         EXPECT_EQ(p.arrivedFromSideOf(n), dot(back, n) > 0) << dot(back, n);
@@ -73,10 +77,10 @@ TEST(PhotonTest, DirectionRoundTripsWithinOctahedralQuantisation) {
     EXPECT_LT(worst, 1e-4f);
     for (Vec3 axis : {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0), Vec3(0, 0, 1),
                       Vec3(0, 0, -1)}) {
-        Vec3 back = Photon({}, axis, RGB()).direction();
+        Vec3 back = Photon({}, axis, RGB(), axis).direction();
         EXPECT_GT(dot(back, axis), 1.0f - 1e-6f);
     }
-    Photon p({1, 2, 3}, {0, 1, 0}, RGB(0.5f, 0.25f, 0.125f));
+    Photon p({1, 2, 3}, {0, 1, 0}, RGB(0.5f, 0.25f, 0.125f), {0, 0, 1});
     EXPECT_EQ(p.position, Vec3(1, 2, 3));
     EXPECT_EQ(p.power, RGB(0.5f, 0.25f, 0.125f));
 }
@@ -126,12 +130,12 @@ TEST(PhotonMapTest, BuildKeepsEveryPhoton) {
     std::vector<Photon> batch;
     RGB total;
     for (int i = 0; i < 5000; ++i) {
-        batch.push_back(Photon(randomPoint(rng), {0, 0, 1}, RGB(static_cast<float>(i))));
+        batch.push_back(Photon(randomPoint(rng), {0, 0, 1}, RGB(static_cast<float>(i)), {0, 0, 1}));
         total += batch.back().power;
     }
     map.append(std::vector<Photon>(batch.begin(), batch.begin() + 100));  // moved in
     map.append(std::span<const Photon>(batch).subspan(100));              // copied
-    map.push_back(Photon({0.5f, 0.5f, 0.5f}, {0, 0, 1}, RGB(1.0f)));
+    map.push_back(Photon({0.5f, 0.5f, 0.5f}, {0, 0, 1}, RGB(1.0f), {0, 0, 1}));
     total += RGB(1.0f);
     map.build();
     ASSERT_EQ(map.size(), 5001u);
@@ -156,7 +160,7 @@ TEST(PhotonMapTest, EmptyMap) {
 
 TEST(PhotonMapTest, SinglePhotonAndKLargerThanMap) {
     PhotonMap map;
-    map.push_back(Photon({1, 0, 0}, {0, 0, 1}, RGB(1.0f)));
+    map.push_back(Photon({1, 0, 0}, {0, 0, 1}, RGB(1.0f), {0, 0, 1}));
     map.build();
     std::vector<PhotonNeighbor> buffer(10);
     KNearestResult r = map.kNearest({0, 0, 0}, 10, 2.0f, buffer);
@@ -175,7 +179,8 @@ TEST(PhotonMapTest, SinglePhotonAndKLargerThanMap) {
 
 TEST(PhotonMapTest, AllPhotonsAtOnePoint) {
     PhotonMap map;
-    for (int i = 0; i < 1000; ++i) map.push_back(Photon({0.25f, 0.5f, 0.75f}, {0, 0, 1}, RGB()));
+    for (int i = 0; i < 1000; ++i)
+        map.push_back(Photon({0.25f, 0.5f, 0.75f}, {0, 0, 1}, RGB(), {0, 0, 1}));
     map.build();
     std::vector<PhotonNeighbor> buffer(50);
     KNearestResult r = map.kNearest({0.25f, 0.5f, 1.75f}, 50, 2.0f, buffer);
@@ -188,7 +193,7 @@ TEST(PhotonMapTest, AllPhotonsAtOnePoint) {
 
 TEST(PhotonMapTest, RejectsNonFinitePositions) {
     PhotonMap map = randomMap(100, 11);
-    map.push_back(Photon({0, std::nanf(""), 0}, {0, 0, 1}, RGB()));
+    map.push_back(Photon({0, std::nanf(""), 0}, {0, 0, 1}, RGB(), {0, 0, 1}));
     EXPECT_THROW(map.build(), std::invalid_argument);
     EXPECT_FALSE(map.built());
 }
@@ -196,7 +201,7 @@ TEST(PhotonMapTest, RejectsNonFinitePositions) {
 TEST(PhotonMapTest, FillingAgainNeedsANewBuild) {
     PhotonMap map = randomMap(100, 8);
     EXPECT_TRUE(map.built());
-    map.push_back(Photon({0, 0, 0}, {0, 0, 1}, RGB()));
+    map.push_back(Photon({0, 0, 0}, {0, 0, 1}, RGB(), {0, 0, 1}));
     EXPECT_FALSE(map.built());
     std::vector<PhotonNeighbor> buffer(1);
     EXPECT_THROW(map.kNearest({0, 0, 0}, 1, 1.0f, buffer), std::logic_error);

@@ -29,7 +29,8 @@ std::vector<Photon> planePhotons(size_t n, RGB flux, float side, uint64_t seed) 
     photons.reserve(n);
     for (size_t i = 0; i < n; ++i)
         photons.push_back(Photon({rng.uniform(), rng.uniform(), 0.0f},
-                                 hemisphereDirection(rng, side), flux / static_cast<float>(n)));
+                                 hemisphereDirection(rng, side), flux / static_cast<float>(n),
+                                 {0, 0, side}));
     return photons;
 }
 
@@ -128,7 +129,7 @@ TEST(RadianceEstimateTest, PhotonsOffTheTangentPlaneAreNotUsed) {
     std::vector<Photon> wall;
     for (int i = 0; i < 100000; ++i)
         wall.push_back(Photon({0.5f, rng.uniform(), 0.001f + 0.999f * rng.uniform()}, {-1, 0, 0.2f},
-                              kFlux * (20.0f / 100000)));
+                              kFlux * (20.0f / 100000), {-1, 0, 0}));
     PhotonMap floorOnly, both;
     floorOnly.append(floor);
     both.append(floor);
@@ -139,6 +140,7 @@ TEST(RadianceEstimateTest, PhotonsOffTheTangentPlaneAreNotUsed) {
     options.photonCount = 50;
     options.maxRadius = 0.1f;
     options.maxPlaneDistance = 1e-4f;
+    options.minNormalCosine = -1;  // the plane test alone
     EstimateScratch scratch;
     auto f = [](Vec3) { return RGB(1.0f); };
     const Vec3 x{0.49f, 0.5f, 0.0f}, n{0, 0, 1};
@@ -148,6 +150,35 @@ TEST(RadianceEstimateTest, PhotonsOffTheTangentPlaneAreNotUsed) {
     options.maxPlaneDistance = std::numeric_limits<float>::infinity();
     EXPECT_GT(estimateRadiance(both, x, n, options, scratch, f).g,
               1.5f * estimateRadiance(floorOnly, x, n, options, scratch, f).g);
+}
+
+TEST(RadianceEstimateTest, PhotonsOfAnotherSurfaceAreNotUsed) {
+    // The wall's photons at the foot of the wall (heights 0..0.02) pass the plane test of the
+    // integrator's floor estimate (maxPlaneDistance 0.2 · maxRadius = 0.02): only their
+    // normal, (-1, 0, 0) against the floor's (0, 0, 1), tells them apart.
+    std::vector<Photon> floor = planePhotons(100000, kFlux, 1.0f, 4);
+    Rng rng(9, 10);
+    std::vector<Photon> wall;
+    for (int i = 0; i < 20000; ++i)
+        wall.push_back(Photon({0.5f, rng.uniform(), 0.02f * rng.uniform()}, {-1, 0, 0.2f},
+                              kFlux * (20.0f / 100000), {-1, 0, 0}));
+    PhotonMap floorOnly, both;
+    floorOnly.append(floor);
+    both.append(floor);
+    both.append(wall);
+    floorOnly.build();
+    both.build();
+    EstimateOptions options;
+    options.photonCount = 50;
+    options.maxRadius = 0.1f;
+    options.maxPlaneDistance = 0.02f;
+    EstimateScratch scratch;
+    auto f = [](Vec3) { return RGB(1.0f); };
+    const Vec3 x{0.49f, 0.5f, 0.0f}, n{0, 0, 1};
+    RGB without = estimateRadiance(floorOnly, x, n, options, scratch, f);
+    EXPECT_NEAR(estimateRadiance(both, x, n, options, scratch, f).g, without.g, 1e-5f * without.g);
+    options.minNormalCosine = -1;
+    EXPECT_GT(estimateRadiance(both, x, n, options, scratch, f).g, 1.5f * without.g);
 }
 
 TEST(RadianceEstimateTest, BackFacingPhotonsAreIgnored) {
@@ -185,10 +216,10 @@ TEST(RadianceEstimateTest, BackFacingPhotonsAreIgnored) {
 TEST(RadianceEstimateTest, ExactSumOverAFewPhotons) {
     // Three photons at distances 0.1, 0.2, 0.3 from x, n = 3: r = 0.3, every photon used.
     PhotonMap map;
-    map.push_back(Photon({0.1f, 0, 0}, {0, 0, 1}, RGB(1, 2, 3)));
-    map.push_back(Photon({0, 0.2f, 0}, {0, 1, 1}, RGB(2, 2, 2)));
-    map.push_back(Photon({-0.3f, 0, 0}, {1, 0, 1}, RGB(4, 0, 1)));
-    map.push_back(Photon({5, 0, 0}, {0, 0, 1}, RGB(100.0f)));  // beyond maxRadius
+    map.push_back(Photon({0.1f, 0, 0}, {0, 0, 1}, RGB(1, 2, 3), {0, 0, 1}));
+    map.push_back(Photon({0, 0.2f, 0}, {0, 1, 1}, RGB(2, 2, 2), {0, 0, 1}));
+    map.push_back(Photon({-0.3f, 0, 0}, {1, 0, 1}, RGB(4, 0, 1), {0, 0, 1}));
+    map.push_back(Photon({5, 0, 0}, {0, 0, 1}, RGB(100.0f), {0, 0, 1}));  // beyond maxRadius
     map.build();
     EstimateOptions options;
     options.photonCount = 3;

@@ -22,7 +22,7 @@ IrradianceMap::IrradianceMap(const PhotonMap& global, std::span<const SurfacePoi
                               const SurfacePoint& s = sites[i];
                               RGB e = estimateRadiance(global, s.position, s.normal, options,
                                                        scratch, [](Vec3) { return RGB(1.0f); });
-                              points[i] = Photon(s.position, s.normal, e);
+                              points[i] = Photon(s.position, s.normal, e, s.normal);
                           }
                       });
     points_.append(points);
@@ -33,7 +33,7 @@ bool IrradianceMap::lookup(Vec3 x, Vec3 n, float maxRadius, RGB& irradiance) con
     if (points_.empty()) return false;
     PhotonNeighbor nearest[1];
     KNearestResult found = points_.kNearest(x, 1, maxRadius, nearest, [n](const Photon& p) {
-        return dot(p.direction(), n) > kMinNormalCosine;
+        return dot(p.normal(), n) > kMinNormalCosine;
     });
     if (found.empty()) return false;
     irradiance = points_[found.neighbors[0].index].power;

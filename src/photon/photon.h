@@ -9,33 +9,26 @@
 
 namespace pm {
 
-/// One photon as stored in a PhotonMap: 28 bytes, like Jensen's layout, but with the power kept
-/// as three exact floats instead of RGBE:
-///   position  3 x float   12 B
-///   power     3 x float   12 B  (W per channel)
-///   direction 2 x uint16   4 B  (octahedral encoding, Cigolle et al. 2014)
-/// The kd-tree keeps its split planes in a separate node array, so no per-photon flag is needed.
-struct Photon {
-    Vec3 position;  ///< world-space point on the surface where the photon was stored
-    RGB power;      ///< flux Delta Phi_p carried by the photon, W per channel
-
-    Photon() = default;
-    /// `directionToSource` need not be normalised; it points from the surface toward where the
-    /// photon came from (the opposite of its travel direction), like w_i.
-    Photon(Vec3 position_, Vec3 directionToSource, RGB power_)
-        : position(position_), power(power_) {
-        encodeDirection(directionToSource);
+/// A unit vector in 4 bytes: the octahedral encoding (Cigolle et al. 2014), two 16-bit snorms.
+/// Error below 0.01°, enough for a BRDF lobe of exponent 10⁴.
+class OctahedralVector {
+  public:
+    OctahedralVector() = default;
+    /// `d` need not be normalised; the zero vector encodes +z.
+    explicit OctahedralVector(Vec3 d) {
+        float l1 = std::abs(d.x) + std::abs(d.y) + std::abs(d.z);
+        float x = l1 > 0 ? d.x / l1 : 0.0f, y = l1 > 0 ? d.y / l1 : 0.0f;
+        if (l1 > 0 && d.z < 0) {
+            float fx = x;
+            x = (1.0f - std::abs(y)) * signNotZero(fx);
+            y = (1.0f - std::abs(fx)) * signNotZero(y);
+        }
+        u_ = encodeSnorm(x);
+        v_ = encodeSnorm(y);
     }
-
-    /// Unit vector from the surface back toward where the photon came from (w_p in eq. 6).
-    Vec3 direction() const { return normalize(octahedralDirection()); }
-    /// dot(direction(), n) > 0 without the normalisation: the photon arrived on n's side.
-    bool arrivedFromSideOf(Vec3 n) const { return dot(octahedralDirection(), n) > 0; }
-
-  private:
-    /// The direction on the octahedron |x|+|y|+|z| = 1: direction() up to its length.
-    Vec3 octahedralDirection() const {
-        float x = decodeSnorm(dirU_), y = decodeSnorm(dirV_);
+    /// The direction on the octahedron |x|+|y|+|z| = 1: the unit vector up to its length.
+    Vec3 unnormalised() const {
+        float x = decodeSnorm(u_), y = decodeSnorm(v_);
         float z = 1.0f - std::abs(x) - std::abs(y);
         if (z < 0) {
             float fx = x;
@@ -44,6 +37,9 @@ struct Photon {
         }
         return {x, y, z};
     }
+    Vec3 unit() const { return normalize(unnormalised()); }
+
+  private:
     static float signNotZero(float v) { return v < 0 ? -1.0f : 1.0f; }
     static uint16_t encodeSnorm(float v) {
         float c = std::fmin(std::fmax(v, -1.0f), 1.0f);
@@ -52,23 +48,44 @@ struct Photon {
     static float decodeSnorm(uint16_t u) {
         return static_cast<float>(static_cast<int16_t>(u)) * (1.0f / 32767.0f);
     }
-    /// Projects the unit sphere onto the octahedron |x|+|y|+|z| = 1 and unfolds its lower half
-    /// over the corners of the [-1, 1]^2 square.
-    void encodeDirection(Vec3 d) {
-        float l1 = std::abs(d.x) + std::abs(d.y) + std::abs(d.z);
-        float x = l1 > 0 ? d.x / l1 : 0.0f, y = l1 > 0 ? d.y / l1 : 0.0f;
-        if (l1 > 0 && d.z < 0) {
-            float fx = x;
-            x = (1.0f - std::abs(y)) * signNotZero(fx);
-            y = (1.0f - std::abs(fx)) * signNotZero(y);
-        }
-        dirU_ = encodeSnorm(x);
-        dirV_ = encodeSnorm(y);
-    }
 
-    uint16_t dirU_ = 0, dirV_ = 0;
+    uint16_t u_ = 0, v_ = 0;
 };
 
-static_assert(sizeof(Photon) == 28, "Photon must stay at Jensen's 28 bytes");
+/// One photon as stored in a PhotonMap: 32 bytes (two per cache line). Jensen's three fields,
+/// with the power kept as three exact floats instead of RGBE, and the surface normal beside them
+/// so that an estimate can refuse photons of another surface (no light leaks at corners):
+///   position  3 x float   12 B
+///   power     3 x float   12 B  (W per channel)
+///   direction 2 x uint16   4 B  (octahedral)
+///   normal    2 x uint16   4 B  (octahedral; the side the photon arrived on)
+/// The kd-tree keeps its split planes in a separate node array, so no per-photon flag is needed.
+struct Photon {
+    Vec3 position;  ///< world-space point on the surface where the photon was stored
+    RGB power;      ///< flux Delta Phi_p carried by the photon, W per channel
+
+    Photon() = default;
+    /// `directionToSource` points from the surface toward where the photon came from (the
+    /// opposite of its travel direction), like w_i; `surfaceNormal` is the shading normal there.
+    /// Neither need be normalised.
+    Photon(Vec3 position_, Vec3 directionToSource, RGB power_, Vec3 surfaceNormal)
+        : position(position_),
+          power(power_),
+          direction_(directionToSource),
+          normal_(surfaceNormal) {}
+
+    /// Unit vector from the surface back toward where the photon came from (w_p in eq. 6).
+    Vec3 direction() const { return direction_.unit(); }
+    /// dot(direction(), n) > 0 without the normalisation: the photon arrived on n's side.
+    bool arrivedFromSideOf(Vec3 n) const { return dot(direction_.unnormalised(), n) > 0; }
+    /// Unit normal of the surface the photon was stored on.
+    Vec3 normal() const { return normal_.unit(); }
+
+  private:
+    OctahedralVector direction_;
+    OctahedralVector normal_;
+};
+
+static_assert(sizeof(Photon) == 32, "Photon is 32 bytes: two per cache line");
 
 }  // namespace pm

@@ -32,7 +32,7 @@ bool tracePhoton(const Scene& scene, const PhotonEmitter& em, PhotonPass pass, i
             if (pass == PhotonPass::Caustic && !specularPath) return;
             if (pass == PhotonPass::Global && stride > 0 && out.photons.size() % stride == 0)
                 out.sites.push_back({hit.p, sp.ns});
-            out.photons.emplace_back(hit.p, sp.wo, power);
+            out.photons.emplace_back(hit.p, sp.wo, power, sp.ns);
         });
 }
 

@@ -20,6 +20,11 @@ struct EstimateOptions {
     /// Photons farther than this from the tangent plane at x are not used: near corners and
     /// contact shadows they lie on another surface (no light leaks). Scene units.
     float maxPlaneDistance = std::numeric_limits<float>::infinity();
+    /// Photons whose surface normal makes a cosine below this with n lie on another surface
+    /// (the floor beside a wall passes the plane test within maxPlaneDistance of the wall, but
+    /// not this one). cos 60°: a curved surface turns that far only over a disc as wide as its
+    /// radius of curvature, where the estimate is meaningless anyway.
+    float minNormalCosine = 0.5f;
     EstimateFilter filter = EstimateFilter::Box;
     float coneK = 1.0f;  ///< k >= 1; 1 gives zero weight at the boundary
 };
@@ -43,7 +48,8 @@ struct EstimateScratch {
 
 /// L_r(x, w) ~ (1 / (pi r^2)) sum_p f_r(x, w_p, w) Delta Phi_p   (Jensen eqs. 6 and 7)
 /// over the photonCount nearest photons within maxRadius that arrived on the side of n
-/// (dot(w_p, n) > 0); r is the distance to the farthest of them. Photons from behind are skipped
+/// (dot(w_p, n) > 0) and lie on a surface like x's (near its tangent plane, normal close to n);
+/// r is the distance to the farthest of them. Photons from behind are skipped
 /// during the search, not after it, so the estimate still uses photonCount photons and r is the
 /// radius of the disc they fill. `f(Vec3 wp)` returns f_r(x, wp, w) as RGB for the fixed outgoing
 /// direction w (a Lambertian caller returns a constant). When fewer than photonCount photons lie
@@ -58,11 +64,12 @@ RGB estimateRadiance(const PhotonMap& map, Vec3 x, Vec3 n, const EstimateOptions
                      EstimateScratch& scratch, F&& f) {
     if (scratch.neighbors.size() < options.photonCount)
         scratch.neighbors.resize(options.photonCount);
-    const float thickness = options.maxPlaneDistance;
+    const float thickness = options.maxPlaneDistance, minCosine = options.minNormalCosine;
     const KNearestResult found = map.kNearest(
         x, options.photonCount, options.maxRadius, scratch.neighbors,
-        [n, x, thickness](const Photon& p) {
-            return p.arrivedFromSideOf(n) && std::abs(dot(p.position - x, n)) <= thickness;
+        [n, x, thickness, minCosine](const Photon& p) {
+            return p.arrivedFromSideOf(n) && std::abs(dot(p.position - x, n)) <= thickness &&
+                   dot(p.normal(), n) >= minCosine;
         });
     if (found.empty() || found.maxDistance2 <= 0) return RGB(0.0f);
 
