@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "caustic_window.h"
 #include "core/sampling.h"
 #include "io/scene_json.h"
 #include "photon/radiance_estimate.h"
@@ -69,60 +70,6 @@ TEST(LightTracer, PointLightPlaneMatchesClosedForm) {
     EXPECT_NEAR(sumImage / sumL, 1.0, 4 * std::sqrt(sumVar) / sumL);
 }
 
-/// The caustic scene through a 128×96 window onto the shipped 512×384 image around the caustic
-/// (pixels 170..298 × 192..288): same camera position and pixel footprint, so the photon mapper
-/// samples the caustic as densely as at full size (at 128×96 over the whole view the visible
-/// caustic is a sliver of ~20 pixels and 4 camera samples each make its total noisy, ±25%).
-SceneDescription causticScene() {
-    SceneDescription desc = test::shippedScene("caustic.json");
-    Camera full(desc.camera);
-    Ray r = full.generateRay(234, 240);
-    desc.camera.lookAt = r.o + r.d * (-r.o.z / r.d.z);
-    const float tanHalf = std::tan(0.5f * desc.camera.fovDeg * kPi / 180.0f) * 96 / 384;
-    desc.camera.fovDeg = 2 * std::atan(tanHalf) * 180 / kPi;
-    desc.camera.width = 128;
-    desc.camera.height = 96;
-    return desc;
-}
-
-/// Pixels whose whole footprint (centre and corners) sees the floor directly: the light
-/// tracer's image covers those, not the floor seen through the sphere (L … D S E).
-std::vector<bool> directFloorPixels(const Scene& scene) {
-    const Camera& camera = scene.camera();
-    std::vector<bool> mask(static_cast<size_t>(camera.width()) * camera.height());
-    for (int y = 0; y < camera.height(); ++y)
-        for (int x = 0; x < camera.width(); ++x) {
-            bool floor = true;
-            for (auto [dx, dy] :
-                 {std::pair{0.5f, 0.5f}, {0.0f, 0.0f}, {1.0f, 0.0f}, {0.0f, 1.0f}, {1.0f, 1.0f}}) {
-                SurfaceHit hit;
-                Ray r = camera.generateRay(x + dx, y + dy);
-                floor = floor && scene.intersect(r, hit) &&
-                        ShadingPoint(scene, hit, -r.d).material().hasDiffuseOrGlossy();
-            }
-            mask[static_cast<size_t>(y) * camera.width() + x] = floor;
-        }
-    return mask;
-}
-
-/// The largest radiance the spot light gives any floor pixel directly (no shadow): ρ/π · E,
-/// ρ = 0.7 (scenes/caustic.json).
-double directLevel(const Scene& scene) {
-    const Camera& camera = scene.camera();
-    const Light& light = scene.lights().at(0);
-    double level = 0;
-    for (int y = 0; y < camera.height(); ++y)
-        for (int x = 0; x < camera.width(); ++x) {
-            Ray r = camera.generateRay(x + 0.5f, y + 0.5f);
-            if (!(r.d.z < 0)) continue;
-            Vec3 p = r.o + r.d * (-r.o.z / r.d.z);
-            LightSample ls;
-            if (light.sampleLi(p, 0.5f, 0.5f, ls) && ls.wi.z > 0)
-                level = std::max(level, 0.7 / kPi * ls.radiance.average() * ls.wi.z);
-        }
-    return level;
-}
-
 // Issue 3, test 3: the caustic region's total radiance, full mode, within 5% of the light
 // tracer. The region: pixels that see the floor directly and where the reference is above twice
 // the largest direct radiance the spot gives the floor (inside the sphere's shadow, so the
@@ -136,18 +83,18 @@ double directLevel(const Scene& scene) {
 //   σ ≈ 2% at 4 samples per pixel, 1.2% at 16, 0.5% at 64 (24 camera seeds on one map).
 // So at 64 samples seeds 0..3 give 1.017, 1.023, 1.016, 1.017: 5% is > 6σ from the mean.
 TEST(LightTracer, CausticRegionMatchesThePhotonMapper) {
-    SceneDescription lightDesc = causticScene();
+    SceneDescription lightDesc = test::causticScene();
     lightDesc.render.photons = 4000000;
     Scene lightScene(std::move(lightDesc));
     Stats stats;
     Image reference = lightTraced(lightScene, stats);
-    SceneDescription mapDesc = causticScene();
+    SceneDescription mapDesc = test::causticScene();
     mapDesc.render.spp = 64;
     Scene mapScene(std::move(mapDesc));
     Image mapped = render(mapScene, Progress::Style::Quiet).image;
 
-    std::vector<bool> floor = directFloorPixels(lightScene);
-    const double threshold = 2 * directLevel(lightScene);
+    std::vector<bool> floor = test::directFloorPixels(lightScene);
+    const double threshold = 2 * test::directLevel(lightScene);
     double sumRef = 0, sumMap = 0;
     int pixels = 0;
     for (size_t i = 0; i < reference.pixels.size(); ++i) {
@@ -168,7 +115,7 @@ TEST(LightTracer, CausticRegionMatchesThePhotonMapper) {
 // for seeds 0..2: 1.012, 1.010, 1.013 (the hidden core under the sphere, above); the bound
 // allows that blur and fails on any loss or gain of flux of a few percent.
 TEST(LightTracer, CausticEstimateConservesTheMapsFlux) {
-    Scene scene(causticScene());
+    Scene scene(test::causticScene());
     Stats stats;
     PhotonMaps maps = buildPhotonMaps(scene, stats);
     const Camera& camera = scene.camera();
@@ -186,8 +133,8 @@ TEST(LightTracer, CausticEstimateConservesTheMapsFlux) {
             p.power.average() * rho / kPi * (toCamera.z / d) /
             (d * d * camera.pixelArea() * c * c * c);
     }
-    std::vector<bool> floor = directFloorPixels(scene);
-    const double threshold = 2 * directLevel(scene);
+    std::vector<bool> floor = test::directFloorPixels(scene);
+    const double threshold = 2 * test::directLevel(scene);
     const EstimateOptions options = causticEstimateOptions(scene.settings());
     EstimateScratch scratch;
     double sumPhotons = 0, sumEstimate = 0;
@@ -212,7 +159,7 @@ TEST(LightTracer, CausticEstimateConservesTheMapsFlux) {
 }
 
 TEST(LightTracer, DeterministicForASeed) {
-    SceneDescription desc = causticScene();
+    SceneDescription desc = test::causticScene();
     desc.camera.width = 32;
     desc.camera.height = 24;
     desc.render.photons = 50000;
