@@ -168,12 +168,13 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
                    "SPPM: passes to render (default 64, or unbounded with --time)")
         ->check(CLI::Range(1, 1 << 30));
     cmd.add_option("--time", o.seconds,
-                   "SPPM: wall-clock budget in seconds; no pass starts after it")
+                   "SPPM: wall-clock budget in seconds; no pass starts after it (one always "
+                   "runs)")
         ->check(kFinitePositive);
     cmd.add_option("--photons-per-pass", o.photonsPerPass, "SPPM: photons emitted per pass")
         ->check(CLI::Range(int64_t{1}, int64_t{1} << 31));
     cmd.add_option("--initial-radius", o.initialRadius,
-                   "SPPM: first search radius (default: 4 pixel footprints at the scene's median "
+                   "SPPM: first search radius (default: 2 pixel footprints at the scene's median "
                    "camera distance)")
         ->check(kFinitePositive);
     cmd.add_option("--alpha", o.alpha, "SPPM: fraction of new photons kept per pass (default 2/3)")
@@ -313,10 +314,11 @@ int runSppm(SppmJob job) {
     }
     pm::Stats stats;
     {
+        // Until the last file is written: a second SIGINT then still ends the process at once.
         SigintGuard guard;
         sppm.run(ck.state, control, pm::Progress::defaultStyle(job.quiet), stats);
+        save(ck.state);
     }
-    save(ck.state);
     stats.totalSeconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     stats.peakMemoryBytes = pm::peakMemoryBytes();

@@ -23,7 +23,7 @@ namespace {
 
 constexpr uint64_t kCameraStream = 4;  ///< after the photon tracer's 1, 2 and the camera's 3
 constexpr int kRadiusRays = 8;         ///< per side of the grid sppmDefaultRadius probes
-constexpr float kRadiusFootprints = 4;
+constexpr float kRadiusFootprints = 2;
 
 /// Where a pass's camera path ended on a diffuse or glossy surface.
 struct VisiblePoint {
@@ -251,7 +251,8 @@ void SppmRenderer::run(SppmState& st, const SppmControl& control, Progress::Styl
     int64_t shown = 0;
     const int64_t photons = std::max<int64_t>(scene_.settings().photonsPerPass, 1);
     while (st.pass < control.passes) {
-        if (control.seconds && secondsSince(t0) >= *control.seconds) break;
+        // A budget stops the run after at least one pass: an image is never left black.
+        if (control.seconds && st.pass > firstPass && secondsSince(t0) >= *control.seconds) break;
         if (control.cancel && control.cancel->load()) break;
         const auto tp = std::chrono::steady_clock::now();
         runPass(st);

@@ -37,8 +37,9 @@ struct SppmState {
 
 /// When a run stops and what it does in between.
 struct SppmControl {
-    int passes = 0;                 ///< stop when the state has this many passes in total
-    std::optional<double> seconds;  ///< wall-clock budget: no pass starts after it
+    int passes = 0;  ///< stop when the state has this many passes in total
+    /// Wall-clock budget: no pass starts after it (but a run does at least one).
+    std::optional<double> seconds;
     /// Set (e.g. by a signal handler): stop after the pass in flight.
     const std::atomic<bool>* cancel = nullptr;
     /// Called after a pass when `snapshotSeconds` have passed since the last call (or the
@@ -47,7 +48,7 @@ struct SppmControl {
     std::function<void(const SppmState&)> onSnapshot;
 };
 
-/// The default first search radius: 4 pixel footprints at the median distance at which an
+/// The default first search radius: 2 pixel footprints at the median distance at which an
 /// 8×8 grid of camera rays meets the scene (the distance to the bounds' centre if none does).
 float sppmDefaultRadius(const Scene& scene);
 

@@ -1,0 +1,200 @@
+// The SPPM command line end to end: resume equals an uninterrupted run, a render killed with
+// SIGKILL resumes to the same image, SIGINT ends with image and checkpoint, bad checkpoints are
+// refused (exit 1) and bad options are misuse (exit 2). Waits are bounded polls, no timing
+// assertions.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "io/checkpoint.h"
+#include "io/image_io.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kScene = std::string(PM_SOURCE_DIR) + "/scenes/caustic.json";
+
+std::string readFile(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::vector<std::string> split(const std::string& args) {
+    std::istringstream in(args);
+    std::vector<std::string> out;
+    for (std::string w; in >> w;) out.push_back(w);
+    return out;
+}
+
+class SppmCli : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        dir_ = fs::temp_directory_path() /
+               ("pm-sppm-cli-" + std::to_string(getpid()) + "-" + info->name());
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+
+    /// Starts `photonmap ARGS` (split at spaces) in dir_, stderr into dir_/stderr.txt.
+    pid_t start(const std::string& args) const {
+        std::vector<std::string> words = split(args);
+        words.insert(words.begin(), PM_CLI_PATH);
+        std::vector<char*> argv;
+        for (std::string& w : words) argv.push_back(w.data());
+        argv.push_back(nullptr);
+        const std::string dir = dir_.string(), err = (dir_ / "stderr.txt").string();
+        pid_t pid = fork();
+        if (pid == 0) {  // only async-signal-safe calls before exec
+            if (chdir(dir.c_str()) != 0) _exit(127);
+            int fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+            if (fd < 0) _exit(127);
+            dup2(fd, STDERR_FILENO);
+            execv(argv[0], argv.data());
+            _exit(127);
+        }
+        return pid;
+    }
+    /// The exit code, or −signal.
+    static int wait(pid_t pid) {
+        int status = 0;
+        waitpid(pid, &status, 0);
+        return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+    }
+    int run(const std::string& args) const { return wait(start(args)); }
+    std::string err() const { return readFile(dir_ / "stderr.txt"); }
+    /// Polls (bounded: 60 s) until `file` exists.
+    bool waitFor(const fs::path& file) const {
+        for (int i = 0; i < 12000; ++i) {
+            if (fs::exists(dir_ / file)) return true;
+            std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        }
+        return false;
+    }
+
+    fs::path dir_;
+};
+
+/// A small SPPM render of the caustic scene: passes of ~10 ms.
+const std::string kSmall =
+    kScene + " --integrator sppm --width 32 --height 24 --photons-per-pass 5000 -q";
+
+TEST_F(SppmCli, ResumeEqualsUninterrupted) {
+    ASSERT_EQ(run("render " + kSmall + " --passes 6 -o full.pfm"), 0) << err();
+    ASSERT_EQ(run("render " + kSmall + " --passes 3 --checkpoint run.ck -o half.pfm"), 0) << err();
+    ASSERT_EQ(run("resume run.ck --passes 6 -q -o resumed.pfm"), 0) << err();
+    EXPECT_EQ(readFile(dir_ / "resumed.pfm"), readFile(dir_ / "full.pfm"));
+    EXPECT_NE(readFile(dir_ / "half.pfm"), readFile(dir_ / "full.pfm"));
+    EXPECT_EQ(pm::readCheckpoint(dir_ / "run.ck").state.pass, 6);
+    // A resume to a target already reached runs no pass and rewrites the same image.
+    ASSERT_EQ(run("resume run.ck -q -o again.pfm --passes 6"), 0) << err();
+    EXPECT_EQ(readFile(dir_ / "again.pfm"), readFile(dir_ / "full.pfm"));
+}
+
+TEST_F(SppmCli, KilledRenderResumesToTheUninterruptedImage) {
+    const std::string run30 = "render " + kSmall + " --passes 30 ";
+    ASSERT_EQ(run(run30 + "-o full.pfm"), 0) << err();
+    // Checkpoints after every pass; kill once the first one exists.
+    pid_t pid = start(run30 + "--write-every 0.000001 --checkpoint run.ck -o out.pfm");
+    ASSERT_TRUE(waitFor("run.ck"));
+    kill(pid, SIGKILL);
+    const int killed = wait(pid);
+    const int passDone = pm::readCheckpoint(dir_ / "run.ck").state.pass;
+    EXPECT_GE(passDone, 1);
+    // The default target is the first run's 30 passes; -o defaults to its output.
+    ASSERT_EQ(run("resume run.ck -q"), 0) << err();
+    EXPECT_EQ(readFile(dir_ / "out.pfm"), readFile(dir_ / "full.pfm"))
+        << "killed: " << killed << " after pass " << passDone;
+    EXPECT_EQ(pm::readCheckpoint(dir_ / "run.ck").state.pass, 30);
+}
+
+TEST_F(SppmCli, SigintWritesImageAndCheckpointAndExitsZero) {
+    // Unbounded passes; SIGINT once the first checkpoint shows the handler is installed.
+    pid_t pid = start("render " + kSmall +
+                      " --passes 1000000 --write-every 0.000001 "
+                      "--checkpoint run.ck -o out.exr");
+    ASSERT_TRUE(waitFor("run.ck"));
+    kill(pid, SIGINT);
+    EXPECT_EQ(wait(pid), 0) << err();
+    const pm::SppmCheckpoint ck = pm::readCheckpoint(dir_ / "run.ck");
+    EXPECT_GE(ck.state.pass, 1);
+    EXPECT_EQ(pm::readImage(dir_ / "out.exr").width, 32);
+    // It resumes from there (one more pass).
+    ASSERT_EQ(run("resume run.ck -q -o more.exr --passes " + std::to_string(ck.state.pass + 1)), 0)
+        << err();
+}
+
+TEST_F(SppmCli, SecondSigintExitsAtOnce) {
+    // Passes of a second or more: the second signal arrives within the pass in flight (or the
+    // final writes, which the handler also covers).
+    pid_t pid = start("render " + kScene +
+                      " --integrator sppm --width 32 --height 24 --photons-per-pass 3000000 "
+                      "--passes 1000 --write-every 0.000001 --checkpoint run.ck -q -o out.pfm");
+    ASSERT_TRUE(waitFor("run.ck"));
+    kill(pid, SIGINT);
+    // The second once the first was seen (two pending SIGINTs would merge into one).
+    for (int i = 0; i < 12000 && err().find("interrupted") == std::string::npos; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    kill(pid, SIGINT);
+    EXPECT_EQ(wait(pid), 130) << err();
+}
+
+TEST_F(SppmCli, BadCheckpointsAreRefused) {
+    ASSERT_EQ(run("render " + kSmall + " --passes 1 --checkpoint run.ck -o out.pfm"), 0) << err();
+    const std::string bytes = readFile(dir_ / "run.ck");
+    std::ofstream(dir_ / "cut.ck", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+    std::string flipped = bytes;
+    flipped[bytes.size() / 2] = static_cast<char>(flipped[bytes.size() / 2] ^ 1);
+    std::ofstream(dir_ / "flip.ck", std::ios::binary) << flipped;
+    for (auto [file, message] : {std::pair{"cut.ck", "cut.ck: truncated SPPM checkpoint"},
+                                 {"flip.ck", "flip.ck: corrupted SPPM checkpoint"},
+                                 {"missing.ck", "missing.ck: cannot open the checkpoint"}}) {
+        EXPECT_EQ(run(std::string("resume ") + file + " -q -o new.pfm"), 1) << file;
+        EXPECT_NE(err().find(message), std::string::npos) << err();
+        EXPECT_FALSE(fs::exists(dir_ / "new.pfm")) << file;
+    }
+    // Another scene: the checkpoint's scene file changed since.
+    fs::copy_file(kScene, dir_ / "scene.json");
+    ASSERT_EQ(run("render scene.json --integrator sppm --width 16 --height 12 --photons-per-pass "
+                  "1000 --passes 1 --checkpoint mine.ck -q -o out.pfm"),
+              0)
+        << err();
+    std::ofstream(dir_ / "scene.json", std::ios::app) << "\n";
+    EXPECT_EQ(run("resume mine.ck -q -o new.pfm"), 1);
+    EXPECT_NE(err().find("mine.ck: was written for another scene"), std::string::npos) << err();
+    EXPECT_FALSE(fs::exists(dir_ / "new.pfm"));
+}
+
+TEST_F(SppmCli, BadOptionsAreMisuse) {
+    for (const char* args : {"--alpha 1", "--alpha 0", "--passes 0", "--time -1", "--time nan",
+                             "--photons-per-pass 0", "--initial-radius 0", "--write-every inf"}) {
+        EXPECT_EQ(run("render " + kSmall + " -o out.pfm " + args), 2) << args;
+        EXPECT_NE(err().find(split(args)[0]), std::string::npos) << err();
+    }
+    EXPECT_EQ(run("render " + kScene + " --passes 3 -q -o out.pfm"), 2);
+    EXPECT_NE(err().find("apply to --integrator sppm only"), std::string::npos) << err();
+    EXPECT_EQ(run("resume run.ck --passes 3 --time 1"), 2);
+    EXPECT_NE(err().find("excludes"), std::string::npos) << err();
+    EXPECT_FALSE(fs::exists(dir_ / "out.pfm"));
+}
+
+TEST_F(SppmCli, TimeBudgetEndsTheRender) {
+    ASSERT_EQ(run("render " + kSmall + " --time 0.2 --checkpoint run.ck -o out.pfm"), 0) << err();
+    EXPECT_GE(pm::readCheckpoint(dir_ / "run.ck").state.pass, 1);
+    EXPECT_EQ(pm::readImage(dir_ / "out.pfm").width, 32);
+}
+
+}  // namespace

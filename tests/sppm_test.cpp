@@ -1,0 +1,324 @@
+// SPPM (render/sppm.h): analytic scenes, convergence, the caustic against the light tracer,
+// determinism, the visible-point grid, checkpoints and resume.
+#include "render/sppm.h"
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <regex>
+
+#include "caustic_window.h"
+#include "core/error.h"
+#include "io/checkpoint.h"
+#include "render/light_tracer.h"
+#include "render/renderer.h"
+#include "render/visible_point_grid.h"
+#include "scene/scene.h"
+#include "test_scenes.h"
+
+namespace pm {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// `passes` passes (in total) on `state`.
+void runTo(const SppmRenderer& sppm, SppmState& state, int passes) {
+    SppmControl control;
+    control.passes = passes;
+    Stats stats;
+    sppm.run(state, control, Progress::Style::Quiet, stats);
+}
+
+Image sppmImage(const Scene& scene, int passes) {
+    SppmRenderer sppm(scene);
+    SppmState st = sppm.initialState();
+    runTo(sppm, st, passes);
+    return sppm.image(st);
+}
+
+double rmseAgainst(const Image& image, double expected) {
+    double sum = 0;
+    for (const RGB& p : image.pixels) sum += (p.average() - expected) * (p.average() - expected);
+    return std::sqrt(sum / static_cast<double>(image.pixels.size()));
+}
+
+/// The furnace (L = 1 everywhere: tests/analytic_test.cpp) with fewer photons per pass.
+Scene furnace(uint64_t seed) {
+    SceneDescription desc = test::shippedScene("furnace.json");
+    desc.render.seed = seed;
+    desc.render.photonsPerPass = 20000;
+    return Scene(std::move(desc));
+}
+
+// Direct light is a light sample (exact for the point light up to the pixel's jitter), so the
+// photons bring the indirect half, L − ρΦ/(4π²R²) = 0.5; a spherical cap within chord r has
+// area πr² exactly, so the disc estimate has no boundary bias here. Seeds 0..3 at 64 passes
+// give means 0.9983, 1.0005, 0.9988, 0.9993 (σ ≈ 0.1%) and 16×16 blocks within 3% (pixel
+// RMSE 4.9%; a block averages ~256 pixels sharing photons over discs of ~2 pixels: σ ≈ 0.6%).
+TEST(Sppm, FurnaceWithinOnePercent) {
+    Scene scene = furnace(0);
+    Image image = sppmImage(scene, 64);
+    EXPECT_NEAR(test::imageMean(image), 1.0, 0.01);
+    for (int by = 0; by < image.height / 16; ++by)
+        for (int bx = 0; bx < image.width / 16; ++bx)
+            EXPECT_NEAR(test::blockMean(image, bx, by), 1.0, 0.03)
+                << "block (" << bx << ", " << by << ")";
+}
+
+// Pixel RMSE against L = 1: seeds 0..3 give RMSE(16) / RMSE(4) = 0.622, 0.643, 0.633, 0.632
+// (the ratio of variances goes as the photons kept, 4^(−α) with α = 2/3: 0.63).
+TEST(Sppm, FurnaceErrorShrinksWithPasses) {
+    for (uint64_t seed : {0u, 1u}) {
+        Scene scene = furnace(seed);
+        const double n = rmseAgainst(sppmImage(scene, 4), 1.0);
+        const double n4 = rmseAgainst(sppmImage(scene, 16), 1.0);
+        EXPECT_LT(n4, 0.75 * n) << "seed " << seed;
+    }
+}
+
+// L = ρΦh / (4π²d³) (Φ = 100, h = 1, ρ = 0.6): only direct light, by one light sample per pass
+// (exact for a point light); photons that leave the plane never return. The jitter over a
+// pixel averages L over its footprint: off the pixel-centre value by (pixel / d)² ~ 1e-4.
+TEST(Sppm, PointLightPlaneWithinOnePercent) {
+    Scene scene(test::shippedScene("point-light-plane.json"));
+    Image image = sppmImage(scene, 4);
+    const Camera& camera = scene.camera();
+    const float phi = 100, h = 1, rho = 0.6f;
+    for (int by = 0; by < image.height / 16; ++by)
+        for (int bx = 0; bx < image.width / 16; ++bx) {
+            double expected = 0, got = 0;
+            for (int y = by * 16; y < by * 16 + 16; ++y)
+                for (int x = bx * 16; x < bx * 16 + 16; ++x) {
+                    Ray r = camera.generateRay(x + 0.5f, y + 0.5f);
+                    Vec3 p = r.o + r.d * (-r.o.z / r.d.z);
+                    float d = length(p - Vec3(0, 0, 1));
+                    expected += rho * phi * h / (4 * kPi * kPi * d * d * d);
+                    got += image.at(x, y).average();
+                }
+            EXPECT_NEAR(got / expected, 1.0, 0.01) << "block (" << bx << ", " << by << ")";
+        }
+}
+
+// The caustic region (tests/caustic_window.h: floor seen directly, reference above twice the
+// direct level) against the light tracer with 4M photons (noise < 0.5%). SPPM's bias is the
+// blur of the sharp caustic by the radius, shrinking with the passes (default radius 0.0135
+// here): seeds 0..2 give 0.971, 0.979, 0.982 at 16 passes and 0.989, 0.990, 0.992 at 64.
+TEST(Sppm, CausticRegionMatchesTheLightTracer) {
+    SceneDescription lightDesc = test::causticScene();
+    lightDesc.render.photons = 4000000;
+    Scene lightScene(std::move(lightDesc));
+    Stats stats;
+    Image reference = traceLightImage(lightScene, Progress::Style::Quiet, stats);
+    Scene scene(test::causticScene());
+    Image image = sppmImage(scene, 64);
+
+    std::vector<bool> floor = test::directFloorPixels(lightScene);
+    const double threshold = 2 * test::directLevel(lightScene);
+    double sumRef = 0, sumSppm = 0;
+    int pixels = 0;
+    for (size_t i = 0; i < reference.pixels.size(); ++i) {
+        if (!floor[i] || !(reference.pixels[i].average() > threshold)) continue;
+        ++pixels;
+        sumRef += reference.pixels[i].average();
+        sumSppm += image.pixels[i].average();
+    }
+    EXPECT_GT(pixels, 200);
+    EXPECT_NEAR(sumSppm / sumRef, 1.0, 0.05);
+}
+
+/// A small, quick caustic render for the exactness tests.
+SceneDescription smallCaustic() {
+    SceneDescription desc = test::causticScene();
+    desc.camera.width = 48;
+    desc.camera.height = 36;
+    desc.render.photonsPerPass = 10000;
+    desc.render.integrator = Integrator::Sppm;
+    return desc;
+}
+
+TEST(Sppm, DeterministicAcrossThreadCounts) {
+    SceneDescription desc = smallCaustic();
+    Scene scene(desc);
+    Image many = sppmImage(scene, 3);
+    Image one;
+    {
+        tbb::global_control single(tbb::global_control::max_allowed_parallelism, 1);
+        one = sppmImage(scene, 3);
+    }
+    EXPECT_EQ(many.pixels, one.pixels);
+    EXPECT_EQ(sppmImage(scene, 3).pixels, many.pixels);
+    // render() dispatches to it with the scene's passes.
+    desc.render.passes = 3;
+    Scene viaRender(desc);
+    EXPECT_EQ(render(viaRender, Progress::Style::Quiet).image.pixels, many.pixels);
+    desc.render.seed = 9;
+    Scene reseeded(std::move(desc));
+    EXPECT_NE(sppmImage(reseeded, 3).pixels, many.pixels);
+}
+
+TEST(Sppm, GridFindsEveryPointWithinACell) {
+    // Brute force: every point within `cell` of a query is visited exactly once.
+    Rng rng(3, 3);
+    std::vector<Vec3> points(2000);
+    for (Vec3& p : points)
+        p = Vec3(rng.uniform(), rng.uniform(), rng.uniform()) * 2.0f - Vec3(1, 1, 1);
+    const float cell = 0.1f;
+    VisiblePointGrid grid(points, cell);
+    for (int q = 0; q < 200; ++q) {
+        Vec3 x = Vec3(rng.uniform(), rng.uniform(), rng.uniform()) * 2.0f - Vec3(1, 1, 1);
+        std::vector<int> seen(points.size(), 0);
+        grid.forEachNear(x, [&](uint32_t i) { ++seen[i]; });
+        for (size_t i = 0; i < points.size(); ++i) {
+            ASSERT_LE(seen[i], 1);
+            if (length(points[i] - x) <= cell) ASSERT_EQ(seen[i], 1) << "point " << i;
+        }
+    }
+}
+
+// ---- Checkpoints and resume ------------------------------------------------------------------
+
+class SppmCheckpointTest : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        dir_ = fs::temp_directory_path() /
+               ("pm-sppm-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+                "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+    fs::path dir_;
+};
+
+SppmCheckpoint checkpointOf(const SceneDescription& desc, const SppmRenderer& sppm,
+                            const SppmState& st) {
+    SppmCheckpoint ck;
+    ck.scenePath = "/scenes/caustic.json";
+    ck.sceneHash = fnv1a64("scene text");
+    ck.output = "out.exr";
+    ck.settings = SppmCheckpointSettings::of(desc, sppm.initialRadius(), 4, 0.0);
+    ck.state = st;
+    return ck;
+}
+
+TEST_F(SppmCheckpointTest, SplitRunWithCheckpointEqualsUninterrupted) {
+    // 2N passes == N passes, checkpoint written and read back in a new renderer, N more.
+    const SceneDescription desc = smallCaustic();
+    Scene scene(desc);
+    SppmRenderer sppm(scene);
+    SppmState whole = sppm.initialState();
+    runTo(sppm, whole, 4);
+
+    SppmState half = sppm.initialState();
+    runTo(sppm, half, 2);
+    const fs::path file = dir_ / "run.ck";
+    writeCheckpoint(file, checkpointOf(desc, sppm, half));
+    SppmCheckpoint read = readCheckpoint(file);
+    EXPECT_EQ(read.state, half);
+    EXPECT_EQ(read.settings, checkpointOf(desc, sppm, half).settings);
+    EXPECT_EQ(read.scenePath, "/scenes/caustic.json");
+
+    SceneDescription again = test::causticScene();  // the scene file, then the stored settings
+    read.settings.applyTo(again);
+    Scene resumedScene(std::move(again));
+    SppmRenderer resumed(resumedScene);
+    runTo(resumed, read.state, 4);
+    EXPECT_EQ(read.state, whole);
+    EXPECT_EQ(resumed.image(read.state).pixels, sppm.image(whole).pixels);
+}
+
+std::string fileBytes(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void expectRefused(const fs::path& file, const std::string& pattern) {
+    try {
+        readCheckpoint(file);
+        ADD_FAILURE() << file << " was accepted";
+    } catch (const Error& e) {
+        EXPECT_TRUE(std::regex_search(e.what(), std::regex(pattern))) << e.what();
+    }
+}
+
+TEST_F(SppmCheckpointTest, TruncatedCorruptedAndForeignFilesAreRefused) {
+    const SceneDescription desc = smallCaustic();
+    Scene scene(desc);
+    SppmRenderer sppm(scene);
+    SppmState st = sppm.initialState();
+    runTo(sppm, st, 1);
+    const fs::path good = dir_ / "good.ck";
+    writeCheckpoint(good, checkpointOf(desc, sppm, st));
+    const std::string bytes = fileBytes(good);
+
+    auto variant = [&](const std::string& name, const std::string& content) {
+        fs::path p = dir_ / name;
+        std::ofstream(p, std::ios::binary) << content;
+        return p;
+    };
+    for (size_t keep : {size_t{0}, size_t{5}, size_t{20}, bytes.size() / 2, bytes.size() - 1})
+        expectRefused(variant("cut.ck", bytes.substr(0, keep)),
+                      keep < 8 ? "not an SPPM checkpoint" : "truncated SPPM checkpoint");
+    for (size_t at : {size_t{30}, bytes.size() / 2, bytes.size() - 2}) {
+        std::string flipped = bytes;
+        flipped[at] = static_cast<char>(flipped[at] ^ 0x10);
+        expectRefused(variant("flip.ck", flipped), "corrupted SPPM checkpoint \\(checksum");
+    }
+    expectRefused(variant("long.ck", bytes + "x"), "corrupted SPPM checkpoint");
+    std::string version = bytes;
+    version[8] = 9;
+    expectRefused(variant("version.ck", version), "version 9");
+    expectRefused(variant("json.ck", "{\"camera\": {}}"), "not an SPPM checkpoint");
+}
+
+TEST_F(SppmCheckpointTest, StateOfAnotherResolutionIsRefused) {
+    SceneDescription desc = smallCaustic();
+    Scene scene(desc);
+    SppmRenderer sppm(scene);
+    SppmState st = sppm.initialState();
+    desc.camera.width = 40;
+    Scene other(std::move(desc));
+    SppmRenderer otherSppm(other);
+    try {
+        runTo(otherSppm, st, 1);
+        ADD_FAILURE() << "a 48x36 state ran on a 40x36 scene";
+    } catch (const Error& e) {
+        EXPECT_TRUE(std::string(e.what()).find("48x36 image, the scene renders 40x36") !=
+                    std::string::npos)
+            << e.what();
+    }
+    EXPECT_EQ(st.pass, 0);
+}
+
+TEST(Sppm, StopsAtTheBudgetOrTheCancelFlag) {
+    Scene scene(smallCaustic());
+    SppmRenderer sppm(scene);
+    Stats stats;
+    SppmState st = sppm.initialState();
+    // A cancel already set: no pass starts. A spent budget: one pass all the same, no other.
+    std::atomic<bool> cancel{true};
+    SppmControl control;
+    control.passes = 100;
+    control.cancel = &cancel;
+    sppm.run(st, control, Progress::Style::Quiet, stats);
+    EXPECT_EQ(st.pass, 0);
+    control.cancel = nullptr;
+    control.seconds = 1e-9;
+    sppm.run(st, control, Progress::Style::Quiet, stats);
+    EXPECT_EQ(st.pass, 1);
+    // Snapshots: after every pass when the interval is tiny.
+    int snapshots = 0;
+    control.seconds.reset();
+    control.passes = 3;
+    control.snapshotSeconds = 1e-9;
+    control.onSnapshot = [&](const SppmState& s) { EXPECT_EQ(s.pass, 2 + snapshots++); };
+    sppm.run(st, control, Progress::Style::Quiet, stats);
+    EXPECT_EQ(snapshots, 2);
+}
+
+}  // namespace
+}  // namespace pm
