@@ -70,7 +70,8 @@ TEST(Sppm, FurnaceWithinOnePercent) {
 }
 
 // Pixel RMSE against L = 1: seeds 0..3 give RMSE(16) / RMSE(4) = 0.622, 0.643, 0.633, 0.632
-// (the ratio of variances goes as the photons kept, 4^(−α) with α = 2/3: 0.63).
+// (the photons kept grow as n^α, so the variance falls as n^(−α) and the RMSE as
+// 4^(−α/2) = 0.63 for α = 2/3).
 TEST(Sppm, FurnaceErrorShrinksWithPasses) {
     for (uint64_t seed : {0u, 1u}) {
         Scene scene = furnace(seed);
