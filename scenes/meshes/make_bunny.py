@@ -1,12 +1,15 @@
 #!/usr/bin/env python3
-"""Writes bunny.obj: NOT the Stanford bunny, a stand-in small enough to ship.
+"""Writes bunny.obj and bunny.ply: NOT the Stanford bunny, a stand-in small enough to ship.
 
 A level-2 icosphere (162 vertices, 320 triangles, closed and consistently wound outward) with a
 smooth radial bump pattern, scaled to sit on the floor (y = 0) of the example scene, with
-per-vertex normals averaged from the faces. Deterministic: rerunning gives the same file.
+per-vertex normals averaged from the faces. Deterministic: rerunning gives the same files.
+bunny.ply is the same mesh as binary little-endian PLY, holding the OBJ's 6-decimal values as
+float32 (ply_reader_test.cpp checks that both load to the same geometry).
 """
 import math
 import pathlib
+import struct
 
 CENTER = (0.35, 0.0, 0.25)  # the bottom of the blob touches y = 0
 RADIUS = 0.2
@@ -72,6 +75,18 @@ def main():
     lines += ["f %d//%d %d//%d %d//%d" % (a + 1, a + 1, b + 1, b + 1, c + 1, c + 1)
               for a, b, c in faces]
     pathlib.Path(__file__).with_name("bunny.obj").write_text("\n".join(lines) + "\n")
+
+    rounded = [tuple(float("%.6f" % x) for x in p) for p in pts]
+    unit_normals = [tuple(float("%.6f" % x) for x in normalize(n)) for n in normals]
+    header = ("ply\nformat binary_little_endian 1.0\n"
+              "comment Stand-in for a bunny: a lumpy level-2 icosphere written by make_bunny.py\n"
+              f"element vertex {len(pts)}\n"
+              "property float x\nproperty float y\nproperty float z\n"
+              "property float nx\nproperty float ny\nproperty float nz\n"
+              f"element face {len(faces)}\nproperty list uchar int vertex_indices\nend_header\n")
+    data = b"".join(struct.pack("<6f", *p, *n) for p, n in zip(rounded, unit_normals))
+    data += b"".join(struct.pack("<B3i", 3, *f) for f in faces)
+    pathlib.Path(__file__).with_name("bunny.ply").write_bytes(header.encode() + data)
 
 
 if __name__ == "__main__":

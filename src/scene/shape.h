@@ -17,6 +17,9 @@ struct TriangleMesh {
     std::vector<Vec3> normals;  ///< per-vertex shading normals, or empty for flat shading
     int material = -1;          ///< index into SceneDescription::materials
     int emitter = -1;           ///< index of the area light this mesh is, or -1
+    /// Per-vertex texture coordinates (u, v) where the file has them (PLY), or empty. Read
+    /// for completeness: no material uses textures yet.
+    std::vector<std::array<float, 2>> uvs;
 };
 
 /// An exact sphere (Embree user geometry).
