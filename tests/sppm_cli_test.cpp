@@ -141,7 +141,7 @@ TEST_F(SppmCli, SecondSigintExitsAtOnce) {
     // Passes of a second or more: the second signal arrives within the pass in flight (or the
     // final writes, which the handler also covers).
     pid_t pid = start("render " + kScene +
-                      " --integrator sppm --width 32 --height 24 --photons-per-pass 3000000 "
+                      " --integrator sppm --width 32 --height 24 --photons-per-pass 1000000 "
                       "--passes 1000 --write-every 0.000001 --checkpoint run.ck -q -o out.pfm");
     ASSERT_TRUE(waitFor("run.ck"));
     kill(pid, SIGINT);

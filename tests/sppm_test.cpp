@@ -201,7 +201,8 @@ SppmCheckpoint checkpointOf(const SceneDescription& desc, const SppmRenderer& sp
     ck.scenePath = "/scenes/caustic.json";
     ck.sceneHash = fnv1a64("scene text");
     ck.output = "out.exr";
-    ck.settings = SppmCheckpointSettings::of(desc, sppm.initialRadius(), 4, 0.0);
+    ck.settings =
+        SppmCheckpointSettings::of(desc.camera, desc.render, sppm.initialRadius(), 4, 0.0);
     ck.state = st;
     return ck;
 }

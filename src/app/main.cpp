@@ -26,6 +26,7 @@
 #include "io/checkpoint.h"
 #include "io/comparison_report.h"
 #include "io/image_io.h"
+#include "io/pbrt/pbrt_scene.h"
 #include "io/scene_json.h"
 #include "io/stats_json.h"
 #include "render/renderer.h"
@@ -54,6 +55,7 @@ struct RenderOptions {
     bool gatherImportance = false;
     std::string stats;
     bool quiet = false;
+    bool strict = false;
     // SPPM (--integrator sppm) only.
     std::optional<int> passes;
     std::optional<double> seconds, writeEvery;
@@ -118,7 +120,8 @@ const CLI::Validator kNonNegativeInteger(
     ">= 0", "NON_NEGATIVE_INTEGER");
 
 void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
-    cmd.add_option("scene", o.scene, "Scene file (JSON); the built-in Cornell box if omitted");
+    cmd.add_option("scene", o.scene,
+                   "Scene file: JSON, or pbrt-v4 (.pbrt); the built-in Cornell box if omitted");
     cmd.add_option("-o,--output", o.output, "Output image: .png, .exr or .pfm")
         ->required()
         ->check(kImageExtension);
@@ -164,6 +167,9 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
     cmd.add_option("--exposure", o.exposure, "Exposure in stops for .png output")->check(kFinite);
     cmd.add_option("--stats", o.stats, "Write statistics as JSON to this file");
     cmd.add_flag("-q,--quiet", o.quiet, "No progress output");
+    cmd.add_flag("--strict", o.strict,
+                 "pbrt files: whatever is ignored (unsupported directives, shapes, parameters) is "
+                 "an error instead of a warning");
     cmd.add_option("--passes", o.passes,
                    "SPPM: passes to render (default 64, or unbounded with --time)")
         ->check(CLI::Range(1, 1 << 30));
@@ -260,6 +266,13 @@ class SigintGuard {
     struct sigaction previous_ {};
 };
 
+bool isPbrt(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return ext == ".pbrt";
+}
+
 std::string readText(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw pm::Error(pm::FileLoc{path}, "cannot read the scene file");
@@ -290,9 +303,9 @@ int runSppm(SppmJob job) {
         }
     } else {
         ck.state = sppm.initialState();
-        ck.settings = pm::SppmCheckpointSettings::of(
-            pm::SceneDescription{"", scene.camera().desc(), scene.settings(), {}, {}, {}, {}},
-            sppm.initialRadius(), job.passes, job.seconds.value_or(0.0));
+        ck.settings = pm::SppmCheckpointSettings::of(scene.camera().desc(), scene.settings(),
+                                                     sppm.initialRadius(), job.passes,
+                                                     job.seconds.value_or(0.0));
     }
     const float exposure = scene.settings().exposure;
     auto save = [&](const pm::SppmState& state) {
@@ -385,11 +398,14 @@ int runResume(const ResumeOptions& o) {
                 (ck.scenePath.empty() ? std::string("the built-in scene") : ck.scenePath) +
                 " has changed since; not resuming");
     std::vector<std::string> warnings;  // printed by the first run
-    job.desc = ck.scenePath.empty()
-                   ? pm::parseScene(text, "<built-in cornell-box.json>",
-                                    std::filesystem::current_path(), &warnings)
-                   : pm::parseScene(text, ck.scenePath,
-                                    std::filesystem::path(ck.scenePath).parent_path(), &warnings);
+    job.desc =
+        ck.scenePath.empty() ? pm::parseScene(text, "<built-in cornell-box.json>",
+                                              std::filesystem::current_path(), &warnings)
+        : isPbrt(ck.scenePath)
+            ? pm::parsePbrtScene(text, ck.scenePath,
+                                 std::filesystem::path(ck.scenePath).parent_path(), &warnings)
+            : pm::parseScene(text, ck.scenePath, std::filesystem::path(ck.scenePath).parent_path(),
+                             &warnings);
     ck.settings.applyTo(job.desc);
     // Passes in total; with --time alone, as many as the budget allows.
     job.passes = o.passes    ? *o.passes
@@ -399,6 +415,9 @@ int runResume(const ResumeOptions& o) {
         job.seconds = o.seconds;
     else if (!o.passes && ck.settings.targetSeconds > 0)
         job.seconds = ck.settings.targetSeconds;
+    // The checkpoint remembers this run's target for the next resume's default.
+    ck.settings.targetPasses = job.passes;
+    ck.settings.targetSeconds = job.seconds.value_or(0.0);
     job.writeEvery = o.writeEvery;
     job.stats = o.stats;
     job.quiet = o.quiet;
@@ -426,7 +445,8 @@ int runRender(const RenderOptions& o) {
         desc = o.scene.empty()
                    ? pm::parseScene(pm::kDefaultSceneJson, "<built-in cornell-box.json>",
                                     std::filesystem::current_path(), &warnings)
-                   : pm::loadScene(o.scene, &warnings);
+               : isPbrt(o.scene) ? pm::loadPbrtScene(o.scene, &warnings, o.strict)
+                                 : pm::loadScene(o.scene, &warnings);
     } catch (...) {
         printWarnings();
         throw;

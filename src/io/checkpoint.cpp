@@ -79,12 +79,12 @@ class Reader {
 
 }  // namespace
 
-SppmCheckpointSettings SppmCheckpointSettings::of(const SceneDescription& desc, float initialRadius,
-                                                  int targetPasses, double targetSeconds) {
-    const RenderSettings& r = desc.render;
+SppmCheckpointSettings SppmCheckpointSettings::of(const CameraDesc& camera, const RenderSettings& r,
+                                                  float initialRadius, int targetPasses,
+                                                  double targetSeconds) {
     SppmCheckpointSettings s;
-    s.width = desc.camera.width;
-    s.height = desc.camera.height;
+    s.width = camera.width;
+    s.height = camera.height;
     s.seed = r.seed;
     s.maxDepth = r.maxDepth;
     s.projectionMaps = r.projectionMaps;

@@ -29,9 +29,9 @@ struct SppmCheckpointSettings {
     float exposure = 0;
     bool operator==(const SppmCheckpointSettings&) const = default;
 
-    /// The scene's settings, with its initial radius resolved by `sppm`.
-    static SppmCheckpointSettings of(const SceneDescription& desc, float initialRadius,
-                                     int targetPasses, double targetSeconds);
+    /// A scene's camera and settings, with the initial radius SPPM resolved.
+    static SppmCheckpointSettings of(const CameraDesc& camera, const RenderSettings& render,
+                                     float initialRadius, int targetPasses, double targetSeconds);
     /// Sets them on a scene description loaded from the scene file (integrator: sppm).
     void applyTo(SceneDescription& desc) const;
 };
