@@ -144,6 +144,13 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"broken_obj.json",
                  R"(broken_obj\.json:6:29: shapes\[1\]\.file: .*broken\.obj: face 1 refers )"
                  R"(to vertex 4, but the file has 3 vertices)"},
+        BadScene{"missing_ply.json",
+                 R"(missing_ply\.json:6:29: shapes\[1\]\.file: .*meshes/no_such_mesh\.ply: )"
+                 R"(cannot open PLY file)"},
+        BadScene{"truncated_ply.json",
+                 R"(truncated_ply\.json:6:29: shapes\[1\]\.file: .*truncated\.ply: element 'face' )"
+                 R"(0, property 'vertex_indices' \(byte offset 281\): list count 4 is more than )"
+                 R"(the remaining 8 bytes can hold \(truncated data or a corrupt count\))"},
         BadScene{"degenerate_quad.json",
                  R"(degenerate_quad\.json:5:5: shapes\[0\] \(quad\): degenerate quad)"},
         BadScene{"zero_area_light.json",
@@ -297,6 +304,21 @@ TEST_F(Cli, SceneFileRendersWithTheFileName) {
     pm::Image image = pm::readImage(work() / "out.pfm");
     EXPECT_EQ(image.width, 16) << "the scene file's camera size";
     EXPECT_EQ(image.height, 16);
+}
+
+TEST_F(Cli, ShippedPlySceneRenders) {
+    CliRun r = run("render " + quoted(fs::path(PM_SOURCE_DIR) / "scenes" / "ply-mesh.json") +
+                   " -o out.pfm --width 32 --height 32 " + kTinyRender);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    pm::Image image = pm::readImage(work() / "out.pfm");
+    ASSERT_EQ(image.width, 32);
+    double sum = 0;
+    for (const pm::RGB& p : image.pixels)
+        for (int c = 0; c < 3; ++c) {
+            ASSERT_TRUE(std::isfinite(p[c]));
+            sum += p[c];
+        }
+    EXPECT_GT(sum, 0);
 }
 
 TEST_F(Cli, StatsJsonHasEveryKeyWithSensibleValues) {

@@ -258,6 +258,30 @@ TEST(SceneJson, ObjMaterialOverridesTheMtl) {
     EXPECT_EQ(d.meshes[1].material, 0);
 }
 
+TEST(SceneJson, PlyShapeIsReadRelativeToTheSceneWithItsMaterial) {
+    Parts p;
+    p.materials =
+        R"({"white": {"diffuse": [0.5, 0.5, 0.5]}, "grey": {"diffuse": [0.2, 0.2, 0.2]}})";
+    p.shapes = R"([{"type": "ply", "file": "ply/quad_uv.ply", "material": "grey"}])";
+    SceneDescription d = parse(p.text());
+    ASSERT_EQ(d.meshes.size(), 1u);
+    EXPECT_EQ(d.meshes[0].triangles.size(), 3u);
+    EXPECT_EQ(d.meshes[0].uvs.size(), 5u);
+    EXPECT_EQ(d.meshes[0].material, 1);
+}
+
+TEST(SceneJson, ShippedPlySceneHoldsTheBunny) {
+    std::vector<std::string> warnings;
+    SceneDescription d =
+        loadScene(std::filesystem::path(PM_SOURCE_DIR) / "scenes" / "ply-mesh.json", &warnings);
+    EXPECT_TRUE(warnings.empty()) << warnings.front();
+    ASSERT_EQ(d.meshes.size(), 6u);  // five walls and the PLY
+    const TriangleMesh& bunny = d.meshes.back();
+    EXPECT_EQ(bunny.triangles.size(), 320u);
+    EXPECT_EQ(bunny.normals.size(), 162u);
+    EXPECT_EQ(d.materials[bunny.material].name, "glass");
+}
+
 TEST(SceneJson, MissingSceneFileIsAnError) {
     try {
         loadScene(kData / "no-such-scene.json", nullptr);
@@ -416,7 +440,7 @@ std::vector<BadCase> badCases() {
         {"UnknownShapeType",
          with(&P::shapes, R"([{"type": "cube"}])").text(),
          "\"cube\"",
-         {"shapes[0].type: unknown shape type 'cube' (known: quad, sphere, mesh, obj)"}},
+         {"shapes[0].type: unknown shape type 'cube' (known: quad, sphere, mesh, obj, ply)"}},
         {"MissingShapeType",
          with(&P::shapes, R"([{"radius": 1}])").text(),
          "{\"radius",
@@ -471,6 +495,15 @@ std::vector<BadCase> badCases() {
          with(&P::shapes, R"([{"type": "obj", "file": "obj/quad_flat.obj"}])").text(),
          "{\"type\": \"obj\"",
          {"shapes[0] (obj): 'obj/quad_flat.obj' has faces without an MTL material"}},
+        {"PlyMissing",
+         with(&P::shapes, R"([{"type": "ply", "file": "ply/nope.ply", "material": "white"}])")
+             .text(),
+         "\"ply/nope.ply\"",
+         {"shapes[0].file: ", "nope.ply: cannot open PLY file"}},
+        {"PlyWithoutMaterial",
+         with(&P::shapes, R"([{"type": "ply", "file": "ply/quad_uv.ply"}])").text(),
+         "{\"type\": \"ply\"",
+         {"shapes[0] (ply): missing 'material'"}},
         {"NoLights", with(&P::lights, "[]").text(), "{", {"no lights: there is nothing to render"}},
         {"LightsNotArray",
          with(&P::lights, "{ }").text(),

@@ -19,6 +19,7 @@
 #include "io/json_locations.h"
 #include "io/json_reader.h"
 #include "io/obj_loader.h"
+#include "io/ply_reader.h"
 
 namespace pm {
 namespace {
@@ -143,6 +144,7 @@ class SceneParser {
     void sphere(const JsonObject& o);
     void mesh(const JsonObject& o);
     void obj(const JsonObject& o);
+    void ply(const JsonObject& o);
     void pointLight(const JsonObject& o);
     void spotLight(const JsonObject& o);
     void areaLight(const JsonObject& o);
@@ -153,10 +155,14 @@ class SceneParser {
     /// Checks d + s + t <= 1 per channel and adds the material.
     int addMaterial(Material m, const FileLoc& loc, const std::string& title);
     void warnIfDark(const JsonObject& o, RGB power, const char* what) const;
+    /// What `load` makes of the file `fileValue` names, relative to the scene file's
+    /// directory; a loader's error is reported at `fileValue`.
+    template <typename Load>
+    auto loadFile(const JsonValue& fileValue, Load load) const;
 
     using Reader = void (SceneParser::*)(const JsonObject&);
     /// One explicit table per family (design.md): type name -> reader.
-    static const std::pair<std::string_view, Reader> kShapes[4], kLights[4];
+    static const std::pair<std::string_view, Reader> kShapes[5], kLights[4];
     template <typename Table>
     void dispatch(const JsonValue& list, const char* family, const Table& table);
 
@@ -166,11 +172,12 @@ class SceneParser {
     std::map<std::string, int> materialIndex_;
 };
 
-const std::pair<std::string_view, SceneParser::Reader> SceneParser::kShapes[4] = {
+const std::pair<std::string_view, SceneParser::Reader> SceneParser::kShapes[5] = {
     {"quad", &SceneParser::quad},
     {"sphere", &SceneParser::sphere},
     {"mesh", &SceneParser::mesh},
-    {"obj", &SceneParser::obj}};
+    {"obj", &SceneParser::obj},
+    {"ply", &SceneParser::ply}};
 const std::pair<std::string_view, SceneParser::Reader> SceneParser::kLights[4] = {
     {"point", &SceneParser::pointLight},
     {"spot", &SceneParser::spotLight},
@@ -367,16 +374,22 @@ void SceneParser::mesh(const JsonObject& o) {
     desc_.meshes.push_back(std::move(m));
 }
 
+template <typename Load>
+auto SceneParser::loadFile(const JsonValue& fileValue, Load load) const {
+    const std::filesystem::path path = baseDir_ / fileValue.string();
+    try {
+        return load(path);
+    } catch (const Error& e) {
+        fileValue.fail(e.what());
+    }
+}
+
 void SceneParser::obj(const JsonObject& o) {
     JsonValue fileValue = o["file"];
     const std::string file = fileValue.string();
     const int chosen = o.has("material") ? materialOf(o) : -1;
-    ObjModel model;
-    try {
-        model = loadObj(baseDir_ / file, warnings_);
-    } catch (const Error& e) {
-        fileValue.fail(e.what());
-    }
+    ObjModel model = loadFile(
+        fileValue, [this](const std::filesystem::path& p) { return loadObj(p, warnings_); });
     for (TriangleMesh& mesh : model.meshes) {
         if (chosen >= 0) {
             mesh.material = chosen;
@@ -396,6 +409,14 @@ void SceneParser::obj(const JsonObject& o) {
         }
         desc_.meshes.push_back(std::move(mesh));
     }
+}
+
+void SceneParser::ply(const JsonObject& o) {
+    const int mat = materialOf(o);
+    TriangleMesh mesh =
+        loadFile(o["file"], [](const std::filesystem::path& p) { return readPly(p); });
+    mesh.material = mat;
+    desc_.meshes.push_back(std::move(mesh));
 }
 
 // ---- Lights --------------------------------------------------------------------------------
