@@ -1,0 +1,234 @@
+#include "io/pbrt/materials.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+#include "io/image_io.h"
+#include "io/pbrt/spectrum.h"
+
+namespace pm::pbrt {
+namespace {
+
+/// A colour parameter that may be a value or a texture; `def` if absent.
+RGB colour(const ParameterDictionary& d, const std::string& name, RGB def, const Textures& tex) {
+    if (std::optional<std::string> t = d.getTexture(name)) {
+        if (auto it = tex.spectrum.find(*t); it != tex.spectrum.end()) return it->second;
+        if (auto it = tex.floats.find(*t); it != tex.floats.end()) return RGB(it->second);
+        throw Error(d.find(name)->loc, "undefined texture \"" + *t + "\"");
+    }
+    return d.getSpectrum(name, SpectrumUse::Reflectance).value_or(def);
+}
+
+/// A float parameter that may be a value or a float texture.
+float number(const ParameterDictionary& d, const std::string& name, float def,
+             const Textures& tex) {
+    if (std::optional<std::string> t = d.getTexture(name)) {
+        if (auto it = tex.floats.find(*t); it != tex.floats.end()) return it->second;
+        throw Error(d.find(name)->loc, "undefined float texture \"" + *t + "\"");
+    }
+    return d.getFloat(name, def);
+}
+
+/// Index of refraction: a float, a constant spectrum, or a named glass (approximated by 1.5).
+float eta(const ParameterDictionary& d, const std::string& name, float def) {
+    const Parameter* p = d.find(name);
+    if (p && p->type == "spectrum" && !p->strings.empty()) {
+        p->used = true;
+        d.diagnostics().approximated(
+            p->loc, "named spectrum \"" + p->strings[0] + "\" for '" + name +
+                        "': dispersion is not rendered, approximated by an index of 1.5");
+        return 1.5f;
+    }
+    float e = d.getFloatOrSpectrum(name).value_or(def);
+    if (!(e > 0)) throw Error(p->loc, "'" + name + "' must be > 0");
+    return e;
+}
+
+/// Microfacet α of a (possibly anisotropic) roughness, as pbrt's remaproughness (α = √r).
+float alphaOf(const ParameterDictionary& d, const Textures& tex, const std::string& prefix,
+              const FileLoc& loc) {
+    float r = number(d, prefix + "roughness", 0, tex);
+    float u = number(d, prefix + "uroughness", r, tex),
+          v = number(d, prefix + "vroughness", r, tex);
+    if (u < 0 || v < 0) throw Error(loc, "roughness must be >= 0");
+    if (u != v) d.diagnostics().approximated(loc, "anisotropic roughness: the mean is used");
+    float rough = 0.5f * (u + v);
+    return d.getBool("remaproughness", true) ? std::sqrt(rough) : rough;
+}
+
+float dielectricF0(float eta) { return (eta - 1) * (eta - 1) / ((eta + 1) * (eta + 1)); }
+
+/// Conductor reflectance at normal incidence: `reflectance`, named metal spectra, or eta/k.
+RGB conductorF0(const ParameterDictionary& d, const Textures& tex, const std::string& prefix,
+                const FileLoc& loc) {
+    if (d.has(prefix + "reflectance")) {
+        d.markUsed(prefix + "eta");
+        d.markUsed(prefix + "k");
+        return colour(d, prefix + "reflectance", RGB(1), tex);
+    }
+    const Parameter* e = d.find(prefix + "eta");
+    const Parameter* k = d.find(prefix + "k");
+    std::string named = "metal-Cu-eta";  // pbrt's default conductor is copper
+    if (e && e->type == "spectrum" && !e->strings.empty()) named = e->strings[0];
+    if (!e || (e->type == "spectrum" && !e->strings.empty()) ||
+        (k && k->type == "spectrum" && !k->strings.empty())) {
+        d.markUsed(prefix + "eta");
+        d.markUsed(prefix + "k");
+        if (std::optional<RGB> f0 = namedMetalReflectance(named)) return *f0;
+        d.diagnostics().approximated(
+            e ? e->loc : loc, "unknown metal spectrum \"" + named + "\": reflectance 0.8 is used");
+        return RGB(0.8f);
+    }
+    auto value = [&](const std::string& name, float def) {
+        const Parameter* p = d.find(name);
+        if (p && p->type == "float") return RGB(d.getFloat(name, def));
+        return d.getSpectrum(name, SpectrumUse::Unbounded).value_or(RGB(def));
+    };
+    return conductorReflectance(value(prefix + "eta", 1), value(prefix + "k", 0));
+}
+
+/// Mirror if α is 0, else the glossy lobe of matching width (approximated).
+void setConductor(Material& m, RGB f0, float alpha, const ParameterDictionary& d,
+                  const FileLoc& loc) {
+    if (alpha == 0) {
+        m.specular = f0;
+        return;
+    }
+    m.glossy = f0;
+    m.exponent = phongExponentFromAlpha(alpha);
+    d.diagnostics().approximated(loc, "rough conductor (alpha " + std::to_string(alpha) +
+                                          ") approximated by a Phong lobe of exponent " +
+                                          std::to_string(m.exponent));
+}
+
+}  // namespace
+
+float phongExponentFromAlpha(float alpha) { return std::max(1.0f, 2.0f / (alpha * alpha) - 2.0f); }
+
+void addTexture(Textures& textures, const std::string& name, const std::string& kind,
+                const std::string& cls, const ParameterDictionary& d, const FileLoc& loc,
+                const std::filesystem::path& baseDir) {
+    if (kind != "spectrum" && kind != "float")
+        throw Error(loc, "texture type must be \"spectrum\" or \"float\", got \"" + kind + "\"");
+    const bool isFloat = kind == "float";
+    RGB value(0.5f);
+    auto lookup = [&](const std::string& param, RGB def) {
+        if (isFloat) {
+            if (std::optional<std::string> t = d.getTexture(param)) {
+                auto it = textures.floats.find(*t);
+                if (it == textures.floats.end())
+                    throw Error(d.find(param)->loc, "undefined float texture \"" + *t + "\"");
+                return RGB(it->second);
+            }
+            return RGB(d.getFloat(param, def.r));
+        }
+        return colour(d, param, def, textures);
+    };
+    if (cls == "constant") {
+        value = lookup("value", RGB(1));
+    } else if (cls == "scale") {
+        value = lookup("tex", RGB(1)) * lookup("scale", RGB(1));
+    } else if (cls == "mix") {
+        float amount =
+            isFloat ? lookup("amount", RGB(0.5f)).r : number(d, "amount", 0.5f, textures);
+        value = lookup("tex1", RGB(0)) * (1 - amount) + lookup("tex2", RGB(1)) * amount;
+    } else if (cls == "imagemap") {
+        std::string file = d.getString("filename", "");
+        std::string ext = std::filesystem::path(file).extension().string();
+        std::transform(ext.begin(), ext.end(), ext.begin(),
+                       [](unsigned char c) { return std::tolower(c); });
+        d.markUsed("filter");
+        d.markUsed("wrap");
+        d.markUsed("encoding");
+        d.markUsed("maxanisotropy");
+        d.markUsed("invert");
+        d.markUsed("uscale");
+        d.markUsed("vscale");
+        d.markUsed("udelta");
+        d.markUsed("vdelta");
+        d.markUsed("mapping");
+        if (ext == ".exr" || ext == ".pfm") {
+            Image image = readImage(baseDir / file);
+            RGB sum;
+            for (const RGB& p : image.pixels) sum += p;
+            value = sum / float(std::max<size_t>(1, image.pixels.size()));
+            d.diagnostics().approximated(
+                loc, "image texture \"" + file + "\" approximated by its average colour");
+        } else {
+            d.diagnostics().approximated(
+                loc, "image texture \"" + file +
+                         "\": only .exr and .pfm images can be read; approximated by grey 0.5");
+        }
+        value = value * lookup("scale", RGB(1));
+    } else {
+        d.diagnostics().ignored(
+            loc, "texture class \"" + cls + "\" is not supported: \"" + name + "\" is grey 0.5");
+        d.markAllUsed();
+    }
+    if (isFloat)
+        textures.floats[name] = value.average();
+    else
+        textures.spectrum[name] = value;
+}
+
+std::optional<Material> convertMaterial(const std::string& type, const ParameterDictionary& d,
+                                        const Textures& tex, const FileLoc& loc) {
+    if (type == "interface" || type == "" || type == "none") return std::nullopt;
+    Material m;
+    const Diagnostics& diag = d.diagnostics();
+    if (type == "diffuse") {
+        m.diffuse = colour(d, "reflectance", RGB(0.5f), tex);
+    } else if (type == "conductor") {
+        setConductor(m, conductorF0(d, tex, "", loc), alphaOf(d, tex, "", loc), d, loc);
+    } else if (type == "dielectric") {
+        m.transmission = RGB(1);
+        m.ior = eta(d, "eta", 1.5f);
+        if (alphaOf(d, tex, "", loc) > 0)
+            diag.approximated(loc, "rough dielectric rendered as a smooth one");
+    } else if (type == "thindielectric") {
+        // A thin sheet: light passes straight through; the interreflections between its two
+        // faces raise the reflectance to R + T²R/(1 − R²) = 2R / (1 + R) (normal incidence).
+        float r = dielectricF0(eta(d, "eta", 1.5f));
+        m.specular = RGB(2 * r / (1 + r));
+        m.transmission = RGB(1) - m.specular;
+        m.ior = 1;
+        diag.approximated(loc,
+                          "thin dielectric: its reflectance at normal incidence is used at "
+                          "every angle");
+    } else if (type == "coateddiffuse") {
+        float f0 = dielectricF0(eta(d, "eta", 1.5f));
+        float alpha = alphaOf(d, tex, "", loc);
+        m.diffuse = colour(d, "reflectance", RGB(0.5f), tex) * (1 - f0);
+        if (alpha == 0) {
+            m.specular = RGB(f0);
+        } else {
+            m.glossy = RGB(f0);
+            m.exponent = phongExponentFromAlpha(alpha);
+        }
+        for (const char* p : {"thickness", "albedo", "g", "maxdepth", "nsamples"}) d.markUsed(p);
+        diag.approximated(loc, "coateddiffuse approximated by diffuse × (1 − F0) plus a " +
+                                   std::string(alpha == 0 ? "mirror" : "glossy") +
+                                   " coat of F0 = " + std::to_string(f0));
+    } else if (type == "coatedconductor") {
+        setConductor(m, conductorF0(d, tex, "conductor.", loc), alphaOf(d, tex, "conductor.", loc),
+                     d, loc);
+        for (const char* p :
+             {"interface.eta", "interface.roughness", "interface.uroughness",
+              "interface.vroughness", "thickness", "albedo", "g", "maxdepth", "nsamples"})
+            d.markUsed(p);
+        diag.approximated(loc, "coatedconductor rendered as its conductor without the coat");
+    } else if (type == "diffusetransmission") {
+        m.diffuse = colour(d, "reflectance", RGB(0.25f), tex);
+        d.markUsed("transmittance");
+        diag.approximated(loc, "diffusetransmission: its diffuse transmission is not rendered");
+    } else {
+        diag.ignored(loc, "material \"" + type + "\" is not supported: grey diffuse 0.5 instead");
+        d.markAllUsed();  // one message for the material, not one per parameter
+        m.diffuse = RGB(0.5f);
+        return m;
+    }
+    return m;
+}
+
+}  // namespace pm::pbrt

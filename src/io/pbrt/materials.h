@@ -1,0 +1,37 @@
+// pbrt-v4 materials and textures -> Jensen's coefficients (scene/material.h). What has no
+// counterpart is approximated with a warning (docs/pbrt-support.md lists each case).
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+
+#include "io/pbrt/parameters.h"
+#include "scene/material.h"
+
+namespace pm::pbrt {
+
+/// Textures reduced to one value each: our materials are uniform over a surface.
+struct Textures {
+    std::map<std::string, RGB> spectrum;
+    std::map<std::string, float> floats;
+};
+
+/// Texture "name" "spectrum"|"float" "class" params: evaluates the texture to a constant
+/// (constant: its value; imagemap: the image's average if it is .exr or .pfm, else grey 0.5;
+/// scale and mix of constants) and records it under `name`. Image paths are relative to
+/// `baseDir`.
+void addTexture(Textures& textures, const std::string& name, const std::string& kind,
+                const std::string& cls, const ParameterDictionary& params, const FileLoc& loc,
+                const std::filesystem::path& baseDir);
+
+/// The material of pbrt type `type`, or nullopt for "interface" (no surface: a medium
+/// boundary). Unknown types become a grey diffuse with an "ignored" diagnostic.
+std::optional<Material> convertMaterial(const std::string& type, const ParameterDictionary& params,
+                                        const Textures& textures, const FileLoc& loc);
+
+/// Phong exponent matching a microfacet roughness α (Walter et al. 2007: n = 2/α² − 2).
+float phongExponentFromAlpha(float alpha);
+
+}  // namespace pm::pbrt

@@ -1,0 +1,775 @@
+#include "io/pbrt/pbrt_scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <numbers>
+#include <optional>
+#include <set>
+#include <utility>
+
+#include "core/error.h"
+#include "io/pbrt/diagnostics.h"
+#include "io/pbrt/materials.h"
+#include "io/pbrt/parameters.h"
+#include "io/pbrt/shapes.h"
+#include "io/pbrt/tokenizer.h"
+#include "io/pbrt/transform.h"
+
+namespace pm {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace pm::pbrt;
+
+/// The tokens of a file and of everything it includes: a stack of tokenizers.
+class TokenStream : public TokenSource {
+  public:
+    void push(std::string text, const std::string& fileName, const fs::path& dir) {
+        files_.push_back(
+            {std::make_unique<Tokenizer>(std::move(text), fileName), dir, canonical(fileName)});
+    }
+    /// Include / Import: `path` relative to the including file; refuses cycles.
+    void include(const std::string& path, const FileLoc& loc) {
+        fs::path full = fs::path(path).is_absolute() ? fs::path(path) : files_.back().dir / path;
+        std::string key = canonical(full.string());
+        for (const File& f : files_)
+            if (f.key == key) {
+                std::string chain;
+                for (const File& g : files_) chain += g.tokens->fileName() + " includes ";
+                throw Error(loc, "Include cycle: " + chain + full.string());
+            }
+        std::string text = readSceneText(full.string(), loc);
+        fs::path dir = full.parent_path();
+        push(std::move(text), full.string(), dir.empty() ? "." : dir);
+    }
+    std::optional<Token> next() override {
+        if (peeked_) return std::exchange(peeked_, std::nullopt);
+        while (!files_.empty()) {
+            if (std::optional<Token> t = files_.back().tokens->next()) return t;
+            files_.pop_back();
+        }
+        return std::nullopt;
+    }
+    const Token* peek() override {
+        if (!peeked_) peeked_ = next();
+        return peeked_ ? &*peeked_ : nullptr;
+    }
+    const fs::path& dir() const { return files_.back().dir; }
+
+  private:
+    static std::string canonical(const std::string& p) {
+        std::error_code ec;
+        fs::path c = fs::weakly_canonical(fs::absolute(p), ec);
+        return ec ? p : c.string();
+    }
+    struct File {
+        std::unique_ptr<Tokenizer> tokens;
+        fs::path dir;
+        std::string key;
+    };
+    std::vector<File> files_;
+    std::optional<Token> peeked_;
+};
+
+/// An AreaLightSource "diffuse" in force.
+struct AreaEmission {
+    RGB radiance;  ///< L · scale
+    float power = -1;
+    bool twoSided = false;
+    FileLoc loc;
+};
+
+constexpr int kInterface = -2;  ///< the "material" of shapes that are no surface
+constexpr int kDefaultMaterial = -1;
+
+struct GraphicsState {
+    Transform ctm;
+    bool reverseOrientation = false;
+    int material = kDefaultMaterial;
+    std::optional<AreaEmission> emission;
+};
+
+/// Shapes between ObjectBegin and ObjectEnd, in world space before the instance transform.
+struct ObjectDefinition {
+    std::vector<TriangleMesh> meshes;
+    std::vector<Sphere> spheres;
+};
+
+class PbrtParser {
+  public:
+    PbrtParser(std::vector<std::string>* warnings, bool strict) : diag_(warnings, strict) {}
+
+    SceneDescription parse(TokenStream& tokens);
+
+  private:
+    Token expect(TokenKind kind, const char* what, const Token& directive);
+    std::string stringArg(const Token& directive);
+    double numberArg(const Token& directive);
+    ParameterDictionary params() { return ParameterDictionary(parseParameters(*tokens_), diag_); }
+    void requireWorld(const Token& d, bool inWorld);
+
+    void directive(const Token& d);
+    void transformDirective(const Token& d);
+    void camera(const Token& d);
+    void film(const Token& d);
+    void sampler(const Token& d);
+    void integrator(const Token& d);
+    void material(const Token& d, const std::string& type, const ParameterDictionary& p,
+                  const std::string& name);
+    void lightSource(const Token& d);
+    void areaLightSource(const Token& d);
+    void shape(const Token& d);
+    void objectInstance(const Token& d);
+
+    int materialIndex();
+    /// World-space (pbrt) geometry into the scene, or into the object being defined.
+    void addGeometry(ShapeGeometry g, const std::string& type, const FileLoc& loc);
+    /// pbrt's world into ours: the handedness mirror (see camera()).
+    void emitMesh(TriangleMesh mesh);
+    void emitSphere(Sphere s);
+    Vec3 ours(Vec3 p) const { return mirror_.point(p); }
+    Vec3 oursDir(Vec3 v) const { return mirror_.vector(v); }
+
+    Diagnostics diag_;
+    TokenStream* tokens_ = nullptr;
+    SceneDescription desc_;
+    GraphicsState state_;
+    struct Pushed {
+        GraphicsState state;
+        char kind;  ///< 'A'ttribute, 'T'ransform, 'O'bject
+        FileLoc loc;
+    };
+    std::vector<Pushed> stack_;
+    std::map<std::string, Transform> namedCoordinateSystems_;
+    std::map<std::string, int> namedMaterials_;
+    std::map<std::string, ObjectDefinition> objects_;
+    std::optional<std::string> currentObject_;
+    Textures textures_;
+    int defaultMaterial_ = -1;
+    bool inWorld_ = false;
+    /// pbrt is left-handed (camera +x is the image's right, +y up, +z forward); ours is
+    /// right-handed. Mirroring x makes a right-handed camera frame of pbrt's, so the image is
+    /// pbrt's; a camera transform that already swaps handedness needs no mirror.
+    Transform mirror_ = Transform::scale({-1, 1, 1});
+    int filmWidth_ = 1280, filmHeight_ = 720;  // pbrt's defaults
+};
+
+Token PbrtParser::expect(TokenKind kind, const char* what, const Token& d) {
+    std::optional<Token> t = tokens_->next();
+    if (!t)
+        throw Error(d.loc,
+                    d.text + ": expected " + std::string(what) + ", got the end of the file");
+    if (t->kind != kind)
+        throw Error(t->loc, d.text + ": expected " + std::string(what) + ", got '" + t->text + "'");
+    return *t;
+}
+
+std::string PbrtParser::stringArg(const Token& d) {
+    return expect(TokenKind::String, "a quoted string", d).text;
+}
+
+double PbrtParser::numberArg(const Token& d) {
+    Token t = expect(TokenKind::Word, "a number", d);
+    char* end = nullptr;
+    double v = std::strtod(t.text.c_str(), &end);
+    if (end == t.text.c_str() || *end != '\0' || !std::isfinite(v))
+        throw Error(t.loc, d.text + ": expected a number, got '" + t.text + "'");
+    return v;
+}
+
+void PbrtParser::requireWorld(const Token& d, bool inWorld) {
+    if (inWorld && !inWorld_) throw Error(d.loc, d.text + " is only allowed after WorldBegin");
+    if (!inWorld && inWorld_) throw Error(d.loc, d.text + " is not allowed after WorldBegin");
+}
+
+SceneDescription PbrtParser::parse(TokenStream& tokens) {
+    tokens_ = &tokens;
+    while (std::optional<Token> t = tokens.next()) {
+        if (t->kind != TokenKind::Word)
+            throw Error(t->loc, "expected a directive, got " + (t->kind == TokenKind::String
+                                                                    ? "\"" + t->text + "\""
+                                                                    : "'" + t->text + "'"));
+        directive(*t);
+    }
+    for (const Pushed& p : stack_)
+        diag_.ignored(p.loc, std::string(p.kind == 'A'   ? "AttributeBegin"
+                                         : p.kind == 'T' ? "TransformBegin"
+                                                         : "ObjectBegin") +
+                                 " has no matching end");
+    if (desc_.meshes.empty() && desc_.spheres.empty() &&
+        std::none_of(desc_.lights.begin(), desc_.lights.end(),
+                     [](const Light& l) { return l.type() == LightType::Area; }))
+        throw Error("no shapes: there is nothing for the light to fall on");
+    if (desc_.lights.empty()) throw Error("no lights: there is nothing to render");
+    desc_.camera.width = filmWidth_;
+    desc_.camera.height = filmHeight_;
+    return std::move(desc_);
+}
+
+void PbrtParser::directive(const Token& d) {
+    const std::string& n = d.text;
+    static const std::set<std::string> kTransforms = {
+        "Identity",         "Translate",         "Scale",     "Rotate",         "LookAt",
+        "CoordinateSystem", "CoordSysTransform", "Transform", "ConcatTransform"};
+    if (kTransforms.count(n)) {
+        transformDirective(d);
+    } else if (n == "ReverseOrientation") {
+        state_.reverseOrientation = !state_.reverseOrientation;
+    } else if (n == "AttributeBegin" || n == "TransformBegin") {
+        stack_.push_back({state_, n[0], d.loc});
+    } else if (n == "AttributeEnd" || n == "TransformEnd") {
+        if (stack_.empty() || stack_.back().kind == 'O')
+            throw Error(d.loc, n + " without a matching " + n.substr(0, n.size() - 3) + "Begin");
+        if (stack_.back().kind != n[0])
+            throw Error(d.loc,
+                        n + " closes the " +
+                            (stack_.back().kind == 'A' ? "AttributeBegin" : "TransformBegin") +
+                            " at " + stack_.back().loc.str());
+        if (n[0] == 'A')
+            state_ = stack_.back().state;
+        else
+            state_.ctm = stack_.back().state.ctm;
+        stack_.pop_back();
+    } else if (n == "ObjectBegin") {
+        requireWorld(d, true);
+        std::string name = stringArg(d);
+        if (currentObject_)
+            throw Error(d.loc, "ObjectBegin inside the definition of \"" + *currentObject_ + "\"");
+        if (objects_.count(name)) throw Error(d.loc, "object \"" + name + "\" is defined twice");
+        stack_.push_back({state_, 'O', d.loc});
+        objects_[name];
+        currentObject_ = name;
+    } else if (n == "ObjectEnd") {
+        if (!currentObject_ || stack_.empty() || stack_.back().kind != 'O')
+            throw Error(d.loc, "ObjectEnd without a matching ObjectBegin");
+        state_ = stack_.back().state;
+        stack_.pop_back();
+        currentObject_.reset();
+    } else if (n == "ObjectInstance") {
+        requireWorld(d, true);
+        objectInstance(d);
+    } else if (n == "WorldBegin") {
+        requireWorld(d, false);
+        inWorld_ = true;
+        // pbrt resets the transform; named systems stay.
+        state_.ctm = Transform();
+        namedCoordinateSystems_["world"] = Transform();
+    } else if (n == "WorldEnd") {
+        // pbrt-v3's end of the world block; v4 has none.
+    } else if (n == "Include" || n == "Import") {
+        std::string path = stringArg(d);
+        tokens_->include(path, d.loc);
+    } else if (n == "Camera") {
+        requireWorld(d, false);
+        camera(d);
+    } else if (n == "Film") {
+        requireWorld(d, false);
+        film(d);
+    } else if (n == "Sampler") {
+        requireWorld(d, false);
+        sampler(d);
+    } else if (n == "Integrator") {
+        requireWorld(d, false);
+        integrator(d);
+    } else if (n == "PixelFilter" || n == "Accelerator") {
+        std::string type = stringArg(d);
+        params().markAllUsed();
+        diag_.ignored(
+            d.loc,
+            n + " \"" + type + "\" is ignored" +
+                (n == "PixelFilter" ? " (pixels average jittered samples: a box filter)" : ""));
+    } else if (n == "ColorSpace") {
+        std::string space = stringArg(d);
+        if (space != "srgb")
+            diag_.ignored(
+                d.loc, "ColorSpace \"" + space + "\" is ignored: colours are read as linear sRGB");
+    } else if (n == "Option") {
+        std::vector<Parameter> p = parseParameters(*tokens_);
+        for (const Parameter& q : p) diag_.ignored(q.loc, "Option \"" + q.name + "\" is ignored");
+    } else if (n == "Attribute") {
+        std::string target = stringArg(d);
+        std::vector<Parameter> p = parseParameters(*tokens_);
+        diag_.ignored(
+            d.loc, "Attribute \"" + target + "\" is ignored (give parameters on each directive)");
+    } else if (n == "MakeNamedMedium") {
+        std::string name = stringArg(d);
+        params().markAllUsed();
+        diag_.ignored(d.loc,
+                      "MakeNamedMedium \"" + name + "\": participating media are not rendered");
+    } else if (n == "MediumInterface") {
+        stringArg(d);
+        if (const Token* t = tokens_->peek();
+            t && t->kind == TokenKind::String && t->text.find(' ') == std::string::npos)
+            tokens_->next();
+        diag_.ignored(d.loc, "MediumInterface is ignored: participating media are not rendered");
+    } else if (n == "TransformTimes") {
+        numberArg(d);
+        numberArg(d);
+        diag_.ignored(d.loc, "TransformTimes is ignored: no motion blur");
+    } else if (n == "ActiveTransform") {
+        std::string which = expect(TokenKind::Word, "StartTime, EndTime or All", d).text;
+        if (which != "All")
+            diag_.ignored(d.loc, "ActiveTransform " + which +
+                                     " is ignored: no motion blur, transforms apply at all times");
+    } else if (n == "Texture") {
+        requireWorld(d, true);
+        std::string name = stringArg(d), kind = stringArg(d), cls = stringArg(d);
+        ParameterDictionary p = params();
+        addTexture(textures_, name, kind, cls, p, d.loc, tokens_->dir());
+        p.reportUnused("Texture \"" + name + "\"");
+    } else if (n == "Material") {
+        requireWorld(d, true);
+        std::string type = stringArg(d);
+        ParameterDictionary p = params();
+        material(d, type, p, "");
+        p.reportUnused("Material \"" + type + "\"");
+    } else if (n == "MakeNamedMaterial") {
+        requireWorld(d, true);
+        std::string name = stringArg(d);
+        ParameterDictionary p = params();
+        std::string type = p.getString("type", "");
+        if (!p.has("type"))
+            throw Error(d.loc, "MakeNamedMaterial \"" + name + "\" needs \"string type\"");
+        material(d, type, p, name);
+        p.reportUnused("MakeNamedMaterial \"" + name + "\"");
+    } else if (n == "NamedMaterial") {
+        requireWorld(d, true);
+        std::string name = stringArg(d);
+        auto it = namedMaterials_.find(name);
+        if (it == namedMaterials_.end())
+            throw Error(d.loc, "undefined named material \"" + name + "\"");
+        state_.material = it->second;
+    } else if (n == "LightSource") {
+        requireWorld(d, true);
+        lightSource(d);
+    } else if (n == "AreaLightSource") {
+        requireWorld(d, true);
+        areaLightSource(d);
+    } else if (n == "Shape") {
+        requireWorld(d, true);
+        shape(d);
+    } else {
+        throw Error(d.loc, "unknown directive '" + n + "'");
+    }
+}
+
+void PbrtParser::transformDirective(const Token& d) {
+    const std::string& n = d.text;
+    Transform& ctm = state_.ctm;
+    auto vec = [&] {
+        double x = numberArg(d), y = numberArg(d), z = numberArg(d);
+        return Vec3(float(x), float(y), float(z));
+    };
+    try {
+        if (n == "Identity") {
+            ctm = Transform();
+        } else if (n == "Translate") {
+            ctm = ctm * Transform::translate(vec());
+        } else if (n == "Scale") {
+            ctm = ctm * Transform::scale(vec());
+        } else if (n == "Rotate") {
+            double angle = numberArg(d);
+            ctm = ctm * Transform::rotate(angle, vec());
+        } else if (n == "LookAt") {
+            Vec3 eye = vec(), look = vec(), up = vec();
+            ctm = ctm * Transform::lookAt(eye, look, up);
+        } else if (n == "CoordinateSystem") {
+            namedCoordinateSystems_[stringArg(d)] = ctm;
+        } else if (n == "CoordSysTransform") {
+            std::string name = stringArg(d);
+            auto it = namedCoordinateSystems_.find(name);
+            if (it == namedCoordinateSystems_.end())
+                throw Error(d.loc, "unknown coordinate system \"" + name + "\"");
+            ctm = it->second;
+        } else {  // Transform, ConcatTransform: 16 numbers, bracketed or not
+            std::array<double, 16> v;
+            bool bracketed = tokens_->peek() && tokens_->peek()->kind == TokenKind::LBracket;
+            if (bracketed) tokens_->next();
+            for (double& x : v) x = numberArg(d);
+            if (bracketed) expect(TokenKind::RBracket, "']' after 16 numbers", d);
+            Transform m = Transform::fromColumnMajor(v);
+            ctm = n == "Transform" ? m : ctm * m;
+        }
+    } catch (const Error& e) {
+        if (!e.loc().file.empty()) throw;
+        throw Error(d.loc, e.message());
+    }
+}
+
+void PbrtParser::camera(const Token& d) {
+    std::string type = stringArg(d);
+    ParameterDictionary p = params();
+    Transform worldFromCamera;
+    try {
+        worldFromCamera = state_.ctm.inverse();
+    } catch (const Error& e) {
+        throw Error(d.loc, "Camera: " + e.message());
+    }
+    namedCoordinateSystems_["camera"] = worldFromCamera;
+    mirror_ = worldFromCamera.det3() > 0 ? Transform::scale({-1, 1, 1}) : Transform();
+    CameraDesc& c = desc_.camera;
+    c.position = ours(worldFromCamera.point({0, 0, 0}));
+    c.lookAt = c.position + normalize(oursDir(worldFromCamera.vector({0, 0, 1})));
+    c.up = oursDir(worldFromCamera.vector({0, 1, 0}));
+    if (type != "perspective") {
+        diag_.ignored(d.loc, "Camera \"" + type +
+                                 "\" is not supported: a perspective camera of fov 90 instead");
+        p.markAllUsed();
+        c.fovDeg = 90;
+        return;
+    }
+    c.fovDeg = p.getFloat("fov", 90);
+    if (!(c.fovDeg > 0 && c.fovDeg < 180))
+        throw Error(p.find("fov")->loc, "fov must be in (0, 180) degrees");
+    if (p.getFloat("lensradius", 0) > 0) {
+        p.markUsed("focaldistance");
+        diag_.ignored(p.find("lensradius")->loc,
+                      "lensradius: depth of field is not rendered (a pinhole camera)");
+    }
+    p.markUsed("focaldistance");
+    p.reportUnused("Camera \"perspective\"");
+}
+
+void PbrtParser::film(const Token& d) {
+    std::string type = stringArg(d);
+    ParameterDictionary p = params();
+    filmWidth_ = p.getInt("xresolution", 1280);
+    filmHeight_ = p.getInt("yresolution", 720);
+    for (auto [v, name] : {std::pair{filmWidth_, "xresolution"}, {filmHeight_, "yresolution"}})
+        if (v < 1 || v > 16384)
+            throw Error(p.find(name)->loc, std::string(name) + " must be in 1 ... 16384");
+    // The output file is the command line's -o.
+    p.markUsed("filename");
+    p.reportUnused("Film \"" + type + "\"");
+}
+
+void PbrtParser::sampler(const Token& d) {
+    std::string type = stringArg(d);
+    ParameterDictionary p = params();
+    if (p.has("pixelsamples")) {
+        int spp = p.getInt("pixelsamples", 16);
+        if (spp < 1) throw Error(p.find("pixelsamples")->loc, "pixelsamples must be >= 1");
+        desc_.render.spp = spp;
+    }
+    if (p.has("seed")) desc_.render.seed = uint64_t(std::max(0, p.getInt("seed", 0)));
+    p.reportUnused("Sampler \"" + type + "\" (samples are jittered per pixel)");
+}
+
+void PbrtParser::integrator(const Token& d) {
+    std::string type = stringArg(d);
+    ParameterDictionary p = params();
+    RenderSettings& r = desc_.render;
+    if (type != "sppm") {
+        diag_.approximated(d.loc, "Integrator \"" + type + "\" is rendered by the photon mapper");
+        p.markAllUsed();
+        return;
+    }
+    r.integrator = Integrator::Sppm;
+    r.passes = p.getInt("iterations", r.passes);
+    if (p.has("numiterations")) r.passes = p.getInt("numiterations", r.passes);
+    if (r.passes < 1) throw Error(d.loc, "sppm: iterations must be >= 1");
+    int perPass = p.getInt("photonsperiteration", -1);
+    if (perPass > 0) r.photonsPerPass = perPass;
+    if (p.has("radius")) {
+        float radius = p.getFloat("radius", 1);
+        if (!(radius > 0)) throw Error(p.find("radius")->loc, "sppm: radius must be > 0");
+        r.initialRadius = radius;
+    }
+    if (p.has("maxdepth")) r.maxDepth = std::max(1, p.getInt("maxdepth", 5));
+    if (p.has("seed")) r.seed = uint64_t(std::max(0, p.getInt("seed", 0)));
+    p.reportUnused("Integrator \"sppm\"");
+}
+
+void PbrtParser::material(const Token& d, const std::string& type, const ParameterDictionary& p,
+                          const std::string& name) {
+    int index;
+    if (type == "mix") {
+        // Our materials are uniform: the component with the larger weight stands for the mix.
+        const Parameter* list = p.find("materials");
+        if (!list || list->type != "string" || list->strings.size() != 2)
+            throw Error(d.loc, "mix needs \"string materials\" [ \"a\" \"b\" ]");
+        list->used = true;
+        float amount = p.getFloat("amount", 0.5f);
+        const std::string& pick = list->strings[amount > 0.5f ? 1 : 0];
+        auto it = namedMaterials_.find(pick);
+        if (it == namedMaterials_.end())
+            throw Error(list->loc, "undefined named material \"" + pick + "\"");
+        diag_.approximated(d.loc, "mix approximated by its larger component \"" + pick + "\"");
+        index = it->second;
+    } else if (std::optional<Material> m = convertMaterial(type, p, textures_, d.loc)) {
+        m->name = name.empty() ? "pbrt:" + d.loc.str() : name;
+        index = int(desc_.materials.size());
+        desc_.materials.push_back(std::move(*m));
+    } else {
+        index = kInterface;
+    }
+    if (name.empty()) {
+        state_.material = index;
+    } else {
+        if (namedMaterials_.count(name))
+            diag_.approximated(d.loc, "named material \"" + name + "\" redefined");
+        namedMaterials_[name] = index;
+    }
+}
+
+int PbrtParser::materialIndex() {
+    if (state_.material != kDefaultMaterial) return state_.material;
+    if (defaultMaterial_ < 0) {
+        Material m;
+        m.name = "pbrt:default";
+        m.diffuse = RGB(0.5f);  // pbrt's default material: diffuse 0.5
+        defaultMaterial_ = int(desc_.materials.size());
+        desc_.materials.push_back(m);
+    }
+    return defaultMaterial_;
+}
+
+/// pbrt-v4 "scale" is a float; v3 allowed a spectrum.
+RGB lightScale(const ParameterDictionary& p) {
+    const Parameter* s = p.find("scale");
+    if (s && s->type != "float")
+        return p.getSpectrum("scale", SpectrumUse::Unbounded).value_or(RGB(1));
+    return RGB(p.getFloat("scale", 1));
+}
+
+void PbrtParser::lightSource(const Token& d) {
+    std::string type = stringArg(d);
+    ParameterDictionary p = params();
+    if (currentObject_) {
+        diag_.ignored(d.loc,
+                      "LightSource inside ObjectBegin is ignored (pbrt does not instance lights)");
+        p.markAllUsed();
+        return;
+    }
+    const Transform& t = state_.ctm;
+    // Spectra of lights are normalised by pbrt to their luminance: an rgb value stands as it
+    // is (pbrt normalises its illuminant only), a blackbody has luminance 1 (spectrum.h).
+    RGB scale = lightScale(p);
+    float power = p.getFloat("power", -1);
+    auto warnDark = [&](RGB c) {
+        if (c.isBlack()) diag_.approximated(d.loc, "LightSource \"" + type + "\" emits nothing");
+    };
+    if (type == "point") {
+        RGB I = p.getSpectrum("I", SpectrumUse::Illuminant).value_or(RGB(1)) * scale;
+        if (power > 0) I = I * (power / (4 * std::numbers::pi_v<float>));
+        Vec3 from = p.getPoint3("from").value_or(Vec3(0, 0, 0));
+        warnDark(I);
+        desc_.lights.push_back(
+            Light::point(ours(t.point(from)), I * (4 * std::numbers::pi_v<float>)));
+    } else if (type == "spot") {
+        RGB I = p.getSpectrum("I", SpectrumUse::Illuminant).value_or(RGB(1)) * scale;
+        Vec3 from = p.getPoint3("from").value_or(Vec3(0, 0, 0));
+        Vec3 to = p.getPoint3("to").value_or(Vec3(0, 0, 1));
+        float cone = p.getFloat("coneangle", 30), delta = p.getFloat("conedeltaangle", 5);
+        if (!(cone > 0 && cone <= 180)) throw Error(d.loc, "spot: coneangle must be in (0, 180]");
+        delta = std::clamp(delta, 0.0f, cone);
+        constexpr float kDeg = std::numbers::pi_v<float> / 180;
+        if (power > 0) {
+            // pbrt's k_e: the cone's solid angle with the falloff band at half weight.
+            float cosEnd = std::cos(cone * kDeg), cosStart = std::cos((cone - delta) * kDeg);
+            float ke = 2 * std::numbers::pi_v<float> * ((1 - cosStart) + (cosStart - cosEnd) / 2);
+            I = I * (power / ke);
+        }
+        // A hard cone at the middle of pbrt's smooth falloff band.
+        float half = cone - delta / 2;
+        if (delta > 0)
+            diag_.approximated(
+                d.loc,
+                "spot light's smooth falloff (conedeltaangle) approximated by a hard cone of " +
+                    std::to_string(half) + " degrees");
+        Vec3 dir = t.vector(to - from);
+        if (!(lengthSquared(dir) > 0)) throw Error(d.loc, "spot: 'from' and 'to' coincide");
+        warnDark(I);
+        float solidAngle = 2 * std::numbers::pi_v<float> * (1 - std::cos(half * kDeg));
+        desc_.lights.push_back(
+            Light::spot(ours(t.point(from)), normalize(oursDir(dir)), half, I * solidAngle));
+    } else if (type == "distant") {
+        RGB L = p.getSpectrum("L", SpectrumUse::Illuminant).value_or(RGB(1)) * scale;
+        float illuminance = p.getFloat("illuminance", -1);
+        if (illuminance > 0) L = L * illuminance;
+        Vec3 from = p.getPoint3("from").value_or(Vec3(0, 0, 0));
+        Vec3 to = p.getPoint3("to").value_or(Vec3(0, 0, 1));
+        Vec3 dir = t.vector(to - from);
+        if (!(lengthSquared(dir) > 0)) throw Error(d.loc, "distant: 'from' and 'to' coincide");
+        warnDark(L);
+        desc_.lights.push_back(Light::directional(normalize(oursDir(dir)), L));
+    } else if (type == "infinite") {
+        p.markAllUsed();
+        diag_.ignored(
+            d.loc, "LightSource \"infinite\" is not supported yet (no environment light): ignored");
+        return;
+    } else {
+        p.markAllUsed();
+        diag_.ignored(d.loc, "LightSource \"" + type + "\" is not supported: ignored");
+        return;
+    }
+    p.reportUnused("LightSource \"" + type + "\"");
+}
+
+void PbrtParser::areaLightSource(const Token& d) {
+    std::string type = stringArg(d);
+    ParameterDictionary p = params();
+    if (type != "diffuse") {
+        p.markAllUsed();
+        diag_.ignored(d.loc, "AreaLightSource \"" + type + "\" is not supported: ignored");
+        return;
+    }
+    AreaEmission e;
+    e.radiance = p.getSpectrum("L", SpectrumUse::Illuminant).value_or(RGB(1)) * lightScale(p);
+    e.power = p.getFloat("power", -1);
+    e.twoSided = p.getBool("twosided", false);
+    e.loc = d.loc;
+    if (p.has("filename")) {
+        p.markUsed("filename");
+        diag_.ignored(p.find("filename")->loc,
+                      "AreaLightSource image (filename) is ignored: uniform L is used");
+    }
+    p.reportUnused("AreaLightSource \"diffuse\"");
+    state_.emission = e;
+}
+
+void PbrtParser::shape(const Token& d) {
+    std::string type = stringArg(d);
+    ParameterDictionary p = params();
+    std::optional<ShapeGeometry> g =
+        convertShape(type, p, state_.ctm, state_.reverseOrientation, d.loc, tokens_->dir());
+    p.reportUnused("Shape \"" + type + "\"");
+    if (g) addGeometry(std::move(*g), type, d.loc);
+}
+
+/// The parallelogram corner + [0,1]·e1 + [0,1]·e2 if the mesh is two triangles forming one.
+struct Parallelogram {
+    Vec3 corner, e1, e2;
+};
+std::optional<Parallelogram> asParallelogram(const TriangleMesh& m) {
+    if (m.triangles.size() != 2) return std::nullopt;
+    const auto &a = m.triangles[0], &b = m.triangles[1];
+    // The shared edge is the diagonal; the other vertex of each triangle is a corner.
+    std::vector<uint32_t> shared;
+    for (uint32_t i : a)
+        if (std::find(b.begin(), b.end(), i) != b.end()) shared.push_back(i);
+    if (shared.size() != 2) return std::nullopt;
+    auto other = [&](const std::array<uint32_t, 3>& t) {
+        for (uint32_t i : t)
+            if (i != shared[0] && i != shared[1]) return i;
+        return t[0];
+    };
+    Vec3 p = m.positions[other(a)], q = m.positions[other(b)];
+    Vec3 s0 = m.positions[shared[0]], s1 = m.positions[shared[1]];
+    Vec3 e1 = s0 - p, e2 = s1 - p;
+    float scale = std::max(length(e1), length(e2));
+    if (length(s0 + s1 - p - q) > 1e-5f * scale) return std::nullopt;
+    // Wound as the first triangle.
+    Vec3 n = cross(m.positions[a[1]] - m.positions[a[0]], m.positions[a[2]] - m.positions[a[0]]);
+    if (dot(cross(e1, e2), n) < 0) std::swap(e1, e2);
+    return Parallelogram{p, e1, e2};
+}
+
+void PbrtParser::addGeometry(ShapeGeometry g, const std::string& type, const FileLoc& loc) {
+    int material = materialIndex();
+    if (material == kInterface) {
+        if (state_.emission)
+            diag_.ignored(loc, "an area light on an \"interface\" shape is ignored");
+        return;  // a medium boundary: nothing to render without media
+    }
+    for (TriangleMesh& m : g.meshes) m.material = material;
+    for (Sphere& s : g.spheres) s.material = material;
+    if (currentObject_) {
+        if (state_.emission)
+            diag_.ignored(
+                loc, "area lights inside ObjectBegin are ignored (pbrt does not instance them)");
+        ObjectDefinition& o = objects_[*currentObject_];
+        for (TriangleMesh& m : g.meshes) o.meshes.push_back(std::move(m));
+        for (Sphere& s : g.spheres) o.spheres.push_back(s);
+        return;
+    }
+    if (state_.emission) {
+        const AreaEmission& e = *state_.emission;
+        RGB L = e.radiance;
+        if (e.power > 0)
+            L = L * float(e.power / (std::numbers::pi * (e.twoSided ? 2 : 1) * g.area()));
+        std::optional<Parallelogram> quad;
+        if (g.spheres.empty() && g.meshes.size() == 1) {
+            TriangleMesh mirrored = g.meshes[0];
+            transformMesh(mirrored, mirror_);
+            quad = asParallelogram(mirrored);
+        }
+        if (quad) {
+            if (e.twoSided)
+                diag_.approximated(loc, "two-sided area light emits on its front side only");
+            float area = length(cross(quad->e1, quad->e2));
+            // The light brings its own geometry: the shape is not added twice.
+            desc_.lights.push_back(Light::area(quad->corner, quad->e1, quad->e2,
+                                               L * (std::numbers::pi_v<float> * area)));
+            return;
+        }
+        diag_.ignored(loc, "area light on Shape \"" + type +
+                               "\": only parallelograms can emit yet; rendered without emission");
+    }
+    for (TriangleMesh& m : g.meshes) emitMesh(std::move(m));
+    for (const Sphere& s : g.spheres) emitSphere(s);
+}
+
+void PbrtParser::emitMesh(TriangleMesh mesh) {
+    transformMesh(mesh, mirror_);
+    desc_.meshes.push_back(std::move(mesh));
+}
+
+void PbrtParser::emitSphere(Sphere s) {
+    s.center = ours(s.center);
+    desc_.spheres.push_back(s);
+}
+
+void PbrtParser::objectInstance(const Token& d) {
+    std::string name = stringArg(d);
+    auto it = objects_.find(name);
+    if (it == objects_.end()) throw Error(d.loc, "undefined object \"" + name + "\"");
+    if (currentObject_ && *currentObject_ == name)
+        throw Error(d.loc, "object \"" + name + "\" instanced inside its own definition");
+    const Transform& t = state_.ctm;
+    // Flattened: each instance is a copy of the object's meshes (docs/pbrt-support.md).
+    for (TriangleMesh m : it->second.meshes) {
+        transformMesh(m, t);
+        if (currentObject_)
+            objects_[*currentObject_].meshes.push_back(std::move(m));
+        else
+            emitMesh(std::move(m));
+    }
+    for (Sphere s : it->second.spheres) {
+        s.center = t.point(s.center);
+        s.radius *= float(std::cbrt(std::abs(t.det3())));
+        if (currentObject_)
+            objects_[*currentObject_].spheres.push_back(s);
+        else
+            emitSphere(s);
+    }
+}
+
+}  // namespace
+
+SceneDescription parsePbrtScene(std::string_view text, const std::string& fileName,
+                                const std::filesystem::path& baseDir,
+                                std::vector<std::string>* warnings, bool strict) {
+    TokenStream tokens;
+    tokens.push(std::string(text), fileName, baseDir);
+    SceneDescription desc;
+    try {
+        desc = PbrtParser(warnings, strict).parse(tokens);
+    } catch (const Error& e) {
+        if (!e.loc().file.empty()) throw;
+        throw Error(FileLoc{fileName}, e.message());
+    }
+    desc.source = fileName;
+    return desc;
+}
+
+SceneDescription loadPbrtScene(const std::filesystem::path& file,
+                               std::vector<std::string>* warnings, bool strict) {
+    std::string text = readSceneText(file.string(), FileLoc{file.string()});
+    fs::path dir = file.parent_path();
+    return parsePbrtScene(text, file.string(), dir.empty() ? "." : dir, warnings, strict);
+}
+
+}  // namespace pm

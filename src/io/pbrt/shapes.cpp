@@ -1,0 +1,188 @@
+#include "io/pbrt/shapes.h"
+
+#include <cmath>
+#include <numbers>
+#include <utility>
+
+#include "core/error.h"
+
+namespace pm::pbrt {
+namespace {
+
+/// Object-space mesh -> world, wound as pbrt orients the surface normal: toward the
+/// shading normals where given, else the winding's, flipped by ReverseOrientation or by a
+/// transform that swaps handedness (pbrt-v4 Triangle::InteractionFromIntersection).
+TriangleMesh toWorld(TriangleMesh mesh, const Transform& t, bool reverse) {
+    const bool swaps = t.det3() < 0;
+    for (Vec3& p : mesh.positions) p = t.point(p);
+    for (Vec3& n : mesh.normals) {
+        n = t.normal(n);
+        float len = length(n);
+        n = len > 0 ? n / len : Vec3(0, 0, 1);
+    }
+    for (auto& tri : mesh.triangles) {
+        const Vec3 &a = mesh.positions[tri[0]], &b = mesh.positions[tri[1]],
+                   &c = mesh.positions[tri[2]];
+        Vec3 n = cross(b - a, c - a);
+        bool flip;
+        if (!mesh.normals.empty()) {
+            Vec3 ns = mesh.normals[tri[0]] + mesh.normals[tri[1]] + mesh.normals[tri[2]];
+            flip = dot(n, ns) < 0;
+        } else {
+            // The winding normal of the world positions changes sign under a handedness swap;
+            // pbrt flips it back, and flips it for ReverseOrientation.
+            flip = reverse != swaps;
+        }
+        if (flip) std::swap(tri[1], tri[2]);
+    }
+    return mesh;
+}
+
+std::vector<std::array<uint32_t, 3>> triangleIndices(const ParameterDictionary& d, size_t nv,
+                                                     const FileLoc& loc, int perFace) {
+    std::vector<int> idx = d.getInts("indices");
+    if (idx.empty()) {
+        if (nv == size_t(perFace)) {
+            for (int i = 0; i < perFace; ++i) idx.push_back(i);
+        } else {
+            throw Error(
+                loc, "\"indices\" is required (the mesh has " + std::to_string(nv) + " vertices)");
+        }
+    }
+    const FileLoc& at = d.has("indices") ? d.find("indices")->loc : loc;
+    if (idx.size() % perFace != 0)
+        throw Error(at, "\"indices\" must hold a multiple of " + std::to_string(perFace) +
+                            " values, got " + std::to_string(idx.size()));
+    for (int i : idx)
+        if (i < 0 || size_t(i) >= nv)
+            throw Error(at, "vertex index " + std::to_string(i) + " out of range (the mesh has " +
+                                std::to_string(nv) + " vertices)");
+    std::vector<std::array<uint32_t, 3>> tris;
+    for (size_t f = 0; f < idx.size(); f += perFace) {
+        const auto v = [&](int k) { return uint32_t(idx[f + k]); };
+        if (perFace == 3) {
+            tris.push_back({v(0), v(1), v(2)});
+        } else {
+            // Bilinear patch p00 p10 p01 p11 -> (p00, p10, p11) and (p00, p11, p01): both wound
+            // like the patch's normal dp/du × dp/dv.
+            tris.push_back({v(0), v(1), v(3)});
+            tris.push_back({v(0), v(3), v(2)});
+        }
+    }
+    return tris;
+}
+
+TriangleMesh meshFromParams(const ParameterDictionary& d, const FileLoc& loc, int perFace) {
+    TriangleMesh m;
+    m.positions = d.getPoint3s("P");
+    if (m.positions.empty()) throw Error(loc, "\"point3 P\" is required");
+    for (const Vec3& p : m.positions)
+        if (!isFinite(p)) throw Error(d.find("P")->loc, "\"P\" holds a non-finite value");
+    m.triangles = triangleIndices(d, m.positions.size(), loc, perFace);
+    m.normals = d.getNormals("N");
+    if (!m.normals.empty() && m.normals.size() != m.positions.size())
+        throw Error(d.find("N")->loc, "expected one normal per vertex (" +
+                                          std::to_string(m.positions.size()) + "), got " +
+                                          std::to_string(m.normals.size()));
+    // Texture coordinates and tangents have nothing to drive: materials are uniform.
+    for (const char* p : {"uv", "st", "S", "faceIndices", "emissionfilename"}) d.markUsed(p);
+    return m;
+}
+
+TriangleMesh disk(float height, float radius, float inner) {
+    TriangleMesh m;
+    const int n = kDiskSegments;
+    for (int i = 0; i < n; ++i) {
+        double phi = 2 * std::numbers::pi * i / n;
+        float c = float(std::cos(phi)), s = float(std::sin(phi));
+        m.positions.push_back({radius * c, radius * s, height});
+        if (inner > 0) m.positions.push_back({inner * c, inner * s, height});
+    }
+    if (inner > 0) {
+        for (int i = 0; i < n; ++i) {
+            uint32_t o0 = 2 * i, i0 = 2 * i + 1, o1 = 2 * ((i + 1) % n), i1 = o1 + 1;
+            m.triangles.push_back({i0, o0, o1});
+            m.triangles.push_back({i0, o1, i1});
+        }
+    } else {
+        // A fan about the centre, wound counter-clockwise about +z: pbrt's disk normal.
+        uint32_t centre = uint32_t(m.positions.size());
+        m.positions.push_back({0, 0, height});
+        for (int i = 0; i < n; ++i)
+            m.triangles.push_back({centre, uint32_t(i), uint32_t((i + 1) % n)});
+    }
+    return m;
+}
+
+}  // namespace
+
+double ShapeGeometry::area() const {
+    double a = 0;
+    for (const TriangleMesh& m : meshes)
+        for (const auto& t : m.triangles)
+            a += 0.5 * length(cross(m.positions[t[1]] - m.positions[t[0]],
+                                    m.positions[t[2]] - m.positions[t[0]]));
+    for (const Sphere& s : spheres) a += 4 * std::numbers::pi * double(s.radius) * s.radius;
+    return a;
+}
+
+void transformMesh(TriangleMesh& mesh, const Transform& t) {
+    for (Vec3& p : mesh.positions) p = t.point(p);
+    for (Vec3& n : mesh.normals) n = normalize(t.normal(n));
+    if (t.det3() < 0)
+        for (auto& tri : mesh.triangles) std::swap(tri[1], tri[2]);
+}
+
+std::optional<ShapeGeometry> convertShape(const std::string& type, const ParameterDictionary& d,
+                                          const Transform& objectToWorld, bool reverse,
+                                          const FileLoc& loc, const std::filesystem::path&) {
+    const Diagnostics& diag = d.diagnostics();
+    ShapeGeometry g;
+    if (type == "trianglemesh" || type == "bilinearmesh") {
+        g.meshes.push_back(toWorld(meshFromParams(d, loc, type == "trianglemesh" ? 3 : 4),
+                                   objectToWorld, reverse));
+    } else if (type == "sphere") {
+        float r = d.getFloat("radius", 1);
+        if (!(r > 0)) throw Error(loc, "sphere radius must be > 0");
+        float zmin = d.getFloat("zmin", -r), zmax = d.getFloat("zmax", r);
+        float phimax = d.getFloat("phimax", 360);
+        if (zmin > -r || zmax < r || phimax < 360) {
+            diag.ignored(loc,
+                         "partial sphere (zmin, zmax or phimax) is not supported: shape ignored");
+            return std::nullopt;
+        }
+        Sphere s;
+        s.center = objectToWorld.point({0, 0, 0});
+        float ax = length(objectToWorld.vector({r, 0, 0})),
+              ay = length(objectToWorld.vector({0, r, 0})),
+              az = length(objectToWorld.vector({0, 0, r}));
+        s.radius = (ax + ay + az) / 3;
+        if (std::max({ax, ay, az}) > 1.0001f * std::min({ax, ay, az}))
+            diag.approximated(loc,
+                              "sphere under a non-uniform scale: rendered as a sphere of the "
+                              "mean radius " +
+                                  std::to_string(s.radius));
+        g.spheres.push_back(s);
+    } else if (type == "disk") {
+        float height = d.getFloat("height", 0), radius = d.getFloat("radius", 1),
+              inner = d.getFloat("innerradius", 0), phimax = d.getFloat("phimax", 360);
+        if (!(radius > 0) || inner < 0 || inner >= radius)
+            throw Error(loc, "disk needs radius > innerradius >= 0");
+        if (phimax < 360) {
+            diag.ignored(loc, "partial disk (phimax < 360) is not supported: shape ignored");
+            return std::nullopt;
+        }
+        g.meshes.push_back(toWorld(disk(height, radius, inner), objectToWorld, reverse));
+    } else if (type == "plymesh") {
+        diag.ignored(loc, "plymesh is not supported yet (no PLY reader): shape ignored");
+        d.markAllUsed();
+        return std::nullopt;
+    } else {
+        diag.ignored(loc, "shape \"" + type + "\" is not supported: shape ignored");
+        d.markAllUsed();
+        return std::nullopt;
+    }
+    return g;
+}
+
+}  // namespace pm::pbrt

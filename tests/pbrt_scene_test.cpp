@@ -1,0 +1,359 @@
+// pbrt-v4 scenes -> SceneDescription: the Cornell box against its JSON twin (contents and a
+// render), image orientation, Include, the materials, shapes and lights each maps to, and
+// what is refused.
+#include "io/pbrt/pbrt_scene.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.h"
+#include "render/renderer.h"
+#include "scene/scene.h"
+#include "test_scenes.h"
+
+namespace pm {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kPbrtData = fs::path(PM_SOURCE_DIR) / "tests" / "data" / "pbrt";
+
+SceneDescription parse(const std::string& text, std::vector<std::string>* warnings = nullptr,
+                       bool strict = false) {
+    return parsePbrtScene(text, "t.pbrt", ".", warnings, strict);
+}
+
+std::string errorOf(const std::string& text, bool strict = false) {
+    try {
+        std::vector<std::string> w;
+        parse(text, &w, strict);
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+/// A minimal world around `body`: a floor and a point light.
+std::string world(const std::string& body) {
+    return "WorldBegin\nLightSource \"point\" \"point3 from\" [0 1 0]\n"
+           "Shape \"trianglemesh\" \"point3 P\" [-1 0 -1 1 0 -1 0 0 1]\n" +
+           body;
+}
+
+class TempDir {
+  public:
+    TempDir() {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        path_ = fs::temp_directory_path() /
+                ("pm-pbrt-" + std::to_string(getpid()) + "-" + info->name());
+        fs::remove_all(path_);
+        fs::create_directories(path_ / "sub");
+    }
+    ~TempDir() { fs::remove_all(path_); }
+    fs::path write(const std::string& name, const std::string& text) const {
+        std::ofstream(path_ / name) << text;
+        return path_ / name;
+    }
+    const fs::path& path() const { return path_; }
+
+  private:
+    fs::path path_;
+};
+
+TEST(PbrtScene, CornellBoxMatchesItsJsonTwin) {
+    std::vector<std::string> warnings;
+    SceneDescription p = loadPbrtScene(kPbrtData / "cornell-box.pbrt", &warnings);
+    SceneDescription j = test::shippedScene("cornell-box.json");
+    EXPECT_TRUE(warnings.empty()) << warnings[0];
+    ASSERT_EQ(p.meshes.size(), 5u);
+    ASSERT_EQ(p.spheres.size(), 2u);
+    ASSERT_EQ(p.lights.size(), 1u);
+    EXPECT_EQ(p.camera.width, 512);
+    EXPECT_EQ(p.render.spp, 4);
+    // The mirrored camera: pbrt's file needs no world mirror, so coordinates are the JSON's.
+    for (int i = 0; i < 3; ++i) {
+        EXPECT_NEAR(p.camera.position[i], j.camera.position[i], 1e-5);
+        EXPECT_NEAR(p.camera.lookAt[i] - p.camera.position[i],
+                    normalize(j.camera.lookAt - j.camera.position)[i], 1e-5);
+        EXPECT_NEAR(p.camera.up[i], j.camera.up[i], 1e-5);
+    }
+    EXPECT_EQ(p.camera.fovDeg, j.camera.fovDeg);
+    const Light &lp = p.lights[0], &lj = j.lights[0];
+    EXPECT_EQ(lp.type(), LightType::Area);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(lp.power()[c], 30.0f, 1e-3);  // "power" 30
+    EXPECT_NEAR(lp.area(), lj.area(), 1e-6);
+    EXPECT_NEAR(dot(lp.normal(), lj.normal()), 1.0f, 1e-6);
+    EXPECT_NEAR(lp.position().y, 1.98f, 1e-6);
+    // Spheres and their materials.
+    for (int s = 0; s < 2; ++s) {
+        EXPECT_NEAR(length(p.spheres[s].center - j.spheres[s].center), 0, 1e-6);
+        EXPECT_EQ(p.spheres[s].radius, j.spheres[s].radius);
+        const Material &mp = p.materials[p.spheres[s].material],
+                       &mj = j.materials[j.spheres[s].material];
+        EXPECT_EQ(mp.specular, mj.specular);
+        EXPECT_EQ(mp.transmission, mj.transmission);
+        if (!mj.transmission.isBlack()) EXPECT_EQ(mp.ior, mj.ior);
+    }
+    EXPECT_EQ(p.materials[p.meshes[3].material].diffuse, RGB(0.63f, 0.065f, 0.05f));
+}
+
+/// Mean channel average over the columns [x0, x1) of the image.
+double columnsMean(const Image& im, int x0, int x1, int channel) {
+    double sum = 0;
+    for (int y = 0; y < im.height; ++y)
+        for (int x = x0; x < x1; ++x) sum += im.at(x, y)[channel];
+    return sum / double((x1 - x0) * im.height);
+}
+
+TEST(PbrtScene, CornellBoxRendersAsItsJsonTwin) {
+    // Both rendered by the path tracer (pixels independent), 16x16 at 64 spp, two seeds each.
+    // The difference of two images' means has variance 2 σ²_mean; σ²_mean is estimated from
+    // the JSON scene's two seeds: Σ(a − b)² / (2 N²) per image. Tolerance 4 σ of the
+    // difference.
+    auto renderOf = [](SceneDescription d, uint64_t seed) {
+        d.camera.width = d.camera.height = 16;
+        d.render.integrator = Integrator::Path;
+        d.render.spp = 64;
+        d.render.seed = seed;
+        Scene scene(std::move(d));
+        return render(scene, Progress::Style::Quiet).image;
+    };
+    SceneDescription pd = loadPbrtScene(kPbrtData / "cornell-box.pbrt", nullptr);
+    SceneDescription jd = test::shippedScene("cornell-box.json");
+    Image p = renderOf(pd, 7), j1 = renderOf(jd, 11), j2 = renderOf(jd, 12);
+    const double n = double(j1.pixels.size());
+    double sq = 0;
+    for (size_t i = 0; i < j1.pixels.size(); ++i) {
+        double d = j1.pixels[i].average() - j2.pixels[i].average();
+        sq += d * d;
+    }
+    double sigmaMean = std::sqrt(sq / 2) / n;
+    double tol = 4 * std::sqrt(2.0) * sigmaMean;
+    EXPECT_NEAR(test::imageMean(p), test::imageMean(j1), tol);
+    // The red wall on the left, the green one on the right, as in the JSON scene.
+    EXPECT_GT(columnsMean(p, 0, 4, 0), columnsMean(p, 0, 4, 1));
+    EXPECT_GT(columnsMean(p, 12, 16, 1), columnsMean(p, 12, 16, 0));
+}
+
+/// Where a sphere at pbrt x = -1 in front of the camera lands on a 100x100 film.
+float screenX(const std::string& cameraTransform) {
+    SceneDescription d =
+        parse(cameraTransform +
+              "\nCamera \"perspective\" \"float fov\" 60\n"
+              "Film \"rgb\" \"integer xresolution\" 100 \"integer yresolution\" 100\n" +
+              world("AttributeBegin Translate -1 0 0 Shape \"sphere\" \"float "
+                    "radius\" 0.2 AttributeEnd\n"));
+    Camera camera(d.camera);
+    std::optional<FilmPoint> fp = camera.project(d.spheres.at(0).center);
+    EXPECT_TRUE(fp.has_value());
+    return fp ? fp->x : -1;
+}
+
+TEST(PbrtScene, ImageOrientationIsPbrts) {
+    // pbrt is left-handed: looking along +z with up +y, camera +x (the image's right) is world
+    // +x, so x = -1 is on the left of the image.
+    EXPECT_LT(screenX("LookAt 0 0 -5  0 0 0  0 1 0"), 40.0f);
+    // Looking along -z, world -x is on pbrt's right.
+    EXPECT_GT(screenX("LookAt 0 0 5  0 0 0  0 1 0"), 60.0f);
+    // The usual "Scale -1 1 1" before LookAt mirrors the image.
+    EXPECT_GT(screenX("Scale -1 1 1 LookAt 0 0 -5  0 0 0  0 1 0"), 60.0f);
+    // Up is up: a sphere above the axis is in the top half (film y grows downward).
+    SceneDescription d = parse("LookAt 0 0 -5  0 0 0  0 1 0 Camera \"perspective\"\n" +
+                               world("Translate 0 1 0 Shape \"sphere\" \"float radius\" 0.2"));
+    EXPECT_LT(Camera(d.camera).project(d.spheres.at(0).center)->y, d.camera.height / 2.0f);
+}
+
+TEST(PbrtScene, ImageOrientationRendered) {
+    // A white sphere on pbrt's left under a spot from the camera: the left half is brighter.
+    SceneDescription d = parse(
+        "LookAt 0 0 -5  0 0 0  0 1 0 Camera \"perspective\" \"float fov\" 40\n"
+        "Film \"rgb\" \"integer xresolution\" 16 \"integer yresolution\" 16\n"
+        "WorldBegin LightSource \"point\" \"point3 from\" [0 0 -5] \"rgb I\" [20 20 20]\n"
+        "Translate -1 0 0 Shape \"sphere\" \"float radius\" 0.6\n");
+    d.render.integrator = Integrator::Path;
+    d.render.spp = 4;
+    Scene scene(std::move(d));
+    Image im = render(scene, Progress::Style::Quiet).image;
+    EXPECT_GT(columnsMean(im, 0, 8, 1), 10 * columnsMean(im, 8, 16, 1) + 1e-3);
+}
+
+TEST(PbrtScene, IncludeIsRelativeToTheIncludingFile) {
+    TempDir dir;
+    dir.write("sub/light.pbrt",
+              "LightSource \"point\" \"point3 from\" [0 1 0]\nInclude \"shape.pbrt\"\n");
+    dir.write("sub/shape.pbrt", "Shape \"sphere\"\n");
+    fs::path main = dir.write("main.pbrt", "WorldBegin\nImport \"sub/light.pbrt\"\n");
+    SceneDescription d = loadPbrtScene(main, nullptr);
+    EXPECT_EQ(d.lights.size(), 1u);
+    EXPECT_EQ(d.spheres.size(), 1u);
+}
+
+TEST(PbrtScene, IncludeCycleAndMissingFileAreErrorsAtTheInclude) {
+    TempDir dir;
+    fs::path a = dir.write("a.pbrt", "WorldBegin\nInclude \"b.pbrt\"\n");
+    dir.write("b.pbrt", "\n  Include \"a.pbrt\"\n");
+    try {
+        loadPbrtScene(a, nullptr);
+        FAIL();
+    } catch (const Error& e) {
+        std::string what = e.what();
+        EXPECT_EQ(e.loc().file, (dir.path() / "b.pbrt").string());
+        EXPECT_EQ(e.loc().line, 2);
+        EXPECT_NE(what.find("Include cycle"), std::string::npos) << what;
+    }
+    fs::path m = dir.write("m.pbrt", "WorldBegin\nInclude \"nope.pbrt\"\n");
+    try {
+        loadPbrtScene(m, nullptr);
+        FAIL();
+    } catch (const Error& e) {
+        EXPECT_EQ(e.loc().line, 2);
+        EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos);
+    }
+}
+
+TEST(PbrtScene, MaterialsMapToJensensCoefficients) {
+    SceneDescription d = parse(world(R"(
+        Texture "grey" "spectrum" "constant" "rgb value" [0.2 0.3 0.4]
+        Texture "r" "float" "constant" "float value" 0
+        Material "diffuse" "texture reflectance" "grey"
+        Shape "sphere"
+        Material "conductor" "spectrum eta" "metal-Au-eta" "spectrum k" "metal-Au-k" "texture roughness" "r"
+        Shape "sphere"
+        Material "conductor" "rgb eta" [0.2 0.2 0.2] "rgb k" [3 3 3]
+        Shape "sphere"
+        Material "dielectric" "float eta" 1.33
+        Shape "sphere"
+        Material "coateddiffuse" "rgb reflectance" [0.5 0.5 0.5] "float roughness" 0
+        Shape "sphere"
+        Material "thindielectric"
+        Shape "sphere"
+        Material "conductor" "rgb reflectance" [0.9 0.9 0.9] "float roughness" 0.01
+        Shape "sphere"
+        Material "interface"
+        Shape "sphere"
+    )"));
+    ASSERT_EQ(d.spheres.size(), 7u);  // the interface shape is no surface
+    auto m = [&](int s) { return d.materials[d.spheres[s].material]; };
+    EXPECT_EQ(m(0).diffuse, RGB(0.2f, 0.3f, 0.4f));
+    EXPECT_EQ(m(1).specular, RGB(1.0f, 0.766f, 0.336f));  // gold at normal incidence
+    // ((η−1)² + k²) / ((η+1)² + k²) = (0.64 + 9) / (1.44 + 9)
+    EXPECT_NEAR(m(2).specular.g, 9.64f / 10.44f, 1e-6);
+    EXPECT_EQ(m(3).transmission, RGB(1));
+    EXPECT_EQ(m(3).ior, 1.33f);
+    EXPECT_NEAR(m(4).specular.r, 0.04f, 1e-6);  // F0 of η = 1.5
+    EXPECT_NEAR(m(4).diffuse.r, 0.5f * 0.96f, 1e-6);
+    EXPECT_NEAR(m(5).specular.r, 2 * 0.04f / 1.04f, 1e-6);
+    EXPECT_EQ(m(5).ior, 1.0f);
+    // roughness 0.01 -> α = 0.1 -> n = 2/α² − 2 = 198
+    EXPECT_EQ(m(6).glossy, RGB(0.9f));
+    EXPECT_NEAR(m(6).exponent, 198.0f, 1e-2);
+    EXPECT_EQ(d.materials[d.meshes[0].material].diffuse, RGB(0.5f));  // pbrt's default
+}
+
+TEST(PbrtScene, ShapesAndInstances) {
+    SceneDescription d = parse(world(R"(
+        Shape "disk" "float radius" 2
+        Shape "disk" "float radius" 2 "float innerradius" 1
+        ObjectBegin "pair"
+          Shape "trianglemesh" "point3 P" [0 0 0 1 0 0 0 1 0] "normal N" [0 0 1 0 0 1 0 0 1]
+          Translate 3 0 0
+          Shape "sphere" "float radius" 0.5
+        ObjectEnd
+        Translate 0 10 0
+        ObjectInstance "pair"
+        Translate 0 10 0
+        Scale 2 2 2
+        ObjectInstance "pair"
+    )"));
+    ASSERT_EQ(d.meshes.size(), 5u);  // floor, 2 disks, 2 instanced triangles
+    EXPECT_EQ(d.meshes[1].triangles.size(), size_t(64));
+    EXPECT_EQ(d.meshes[2].triangles.size(), size_t(128));
+    ASSERT_EQ(d.spheres.size(), 2u);
+    // x mirrored into our world.
+    EXPECT_NEAR(length(d.spheres[0].center - Vec3(-3, 10, 0)), 0, 1e-5);
+    EXPECT_NEAR(length(d.spheres[1].center - Vec3(-6, 20, 0)), 0, 1e-5);
+    EXPECT_NEAR(d.spheres[1].radius, 1.0f, 1e-6);
+    EXPECT_EQ(d.meshes[4].normals.size(), 3u);
+}
+
+TEST(PbrtScene, LightsAndTheirUnits) {
+    SceneDescription d = parse(R"(WorldBegin
+        LightSource "point" "rgb I" [1 2 3] "float scale" 2
+        LightSource "point" "float power" 100
+        LightSource "spot" "point3 from" [0 5 0] "point3 to" [0 0 0] "float coneangle" 30
+            "float conedeltaangle" 0 "blackbody I" 3000
+        LightSource "distant" "point3 from" [0 1 0] "point3 to" [0 0 0] "rgb L" [2 2 2]
+        Shape "sphere"
+    )");
+    ASSERT_EQ(d.lights.size(), 4u);
+    const float pi = 3.14159265f;
+    EXPECT_NEAR(d.lights[0].power().b, 4 * pi * 6, 1e-3);  // Φ = 4π I scale
+    EXPECT_NEAR(d.lights[1].power().g, 100, 1e-3);
+    EXPECT_EQ(d.lights[2].type(), LightType::Spot);
+    EXPECT_NEAR(d.lights[2].direction().y, -1, 1e-6);
+    EXPECT_NEAR(d.lights[2].cosHalfAngle(), std::cos(30 * pi / 180), 1e-6);
+    EXPECT_GT(d.lights[2].power().r, d.lights[2].power().b);  // 3000 K is warm
+    EXPECT_EQ(d.lights[3].type(), LightType::Directional);
+    EXPECT_NEAR(d.lights[3].direction().y, -1, 1e-6);
+}
+
+TEST(PbrtScene, AreaLightSideFollowsReverseOrientation) {
+    // Wound with normal +y; ReverseOrientation makes it emit downward.
+    const std::string quad =
+        "Shape \"trianglemesh\" \"point3 P\" [0 1 0  0 1 1  1 1 1  1 1 0] \"integer indices\" [0 1 "
+        "2 0 2 3]";
+    auto normalY = [&](const std::string& pre) {
+        SceneDescription d =
+            parse("WorldBegin AttributeBegin " + pre + " AreaLightSource \"diffuse\" " + quad +
+                  " AttributeEnd Shape \"sphere\"");
+        return d.lights.at(0).normal().y;
+    };
+    EXPECT_NEAR(normalY(""), 1, 1e-6);
+    EXPECT_NEAR(normalY("ReverseOrientation"), -1, 1e-6);
+    // A handedness-swapping transform does not turn the light (pbrt flips the normal back).
+    EXPECT_NEAR(normalY("Scale 1 1 -1"), 1, 1e-6);
+}
+
+TEST(PbrtScene, UnsupportedStatementsWarnWithTheirPlace) {
+    std::vector<std::string> w;
+    parse(world("MakeNamedMedium \"fog\" \"string type\" \"homogeneous\"\n"
+                "Shape \"cylinder\"\n"
+                "Shape \"sphere\" \"float zmax\" 0.5\n"
+                "Shape \"sphere\" \"float alpha\" 0.5\n"),
+          &w);
+    ASSERT_EQ(w.size(), 4u);
+    EXPECT_EQ(w[0].rfind("t.pbrt:4:1: MakeNamedMedium", 0), 0u) << w[0];
+    EXPECT_EQ(w[1].rfind("t.pbrt:5:1: shape \"cylinder\" is not supported", 0), 0u) << w[1];
+    EXPECT_EQ(w[2].rfind("t.pbrt:6:1: partial sphere", 0), 0u) << w[2];
+    EXPECT_EQ(w[3], "t.pbrt:7:16: Shape \"sphere\": parameter \"float alpha\" is ignored");
+    EXPECT_EQ(errorOf(world("Shape \"cylinder\""), true),
+              "t.pbrt:4:1: shape \"cylinder\" is not supported: shape ignored (an error under "
+              "--strict)");
+}
+
+TEST(PbrtScene, BadInputIsAnErrorAtItsPlace) {
+    EXPECT_EQ(errorOf(world("Sphere \"x\"")), "t.pbrt:4:1: unknown directive 'Sphere'");
+    EXPECT_EQ(errorOf(world("AttributeEnd")),
+              "t.pbrt:4:1: AttributeEnd without a matching AttributeBegin");
+    EXPECT_EQ(errorOf(world("AttributeBegin TransformEnd")),
+              "t.pbrt:4:16: TransformEnd closes the AttributeBegin at t.pbrt:4:1");
+    EXPECT_EQ(errorOf(world("Shape \"sphere\" \"string radius\" \"big\"")),
+              "t.pbrt:4:16: parameter 'radius' must be float, not string");
+    EXPECT_EQ(errorOf(world("NamedMaterial \"nope\"")),
+              "t.pbrt:4:1: undefined named material \"nope\"");
+    EXPECT_EQ(errorOf(world("Shape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0] "
+                            "\"integer indices\" [0 1 3]")),
+              "t.pbrt:4:53: vertex index 3 out of range (the mesh has 3 vertices)");
+    EXPECT_EQ(errorOf("Shape \"sphere\""), "t.pbrt:1:1: Shape is only allowed after WorldBegin");
+    EXPECT_EQ(errorOf("WorldBegin Shape \"sphere\""),
+              "t.pbrt: no lights: there is nothing to render");
+    EXPECT_EQ(errorOf(world("Translate 1 2")),
+              "t.pbrt:4:1: Translate: expected a number, got the end of the file");
+}
+
+}  // namespace
+}  // namespace pm
