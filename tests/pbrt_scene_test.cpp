@@ -215,6 +215,32 @@ TEST(PbrtScene, IncludeCycleAndMissingFileAreErrorsAtTheInclude) {
     }
 }
 
+TEST(PbrtScene, PlyMeshesResolveFromTheIncludingFileOrTheMainFile) {
+    TempDir dir;
+    fs::copy_file(fs::path(PM_SOURCE_DIR) / "tests/data/ply/quad_uv.ply", dir.path() / "roof.ply");
+    // pbrt-v4 resolves paths against the main file's directory: "roof.ply" from sub/ is found
+    // there.
+    dir.write("sub/geometry.pbrt",
+              "Translate 0 0 1\nShape \"plymesh\" \"string filename\" \"roof.ply\"");
+    fs::path main = dir.write("main.pbrt", world("Include \"sub/geometry.pbrt\"\n"));
+    SceneDescription d = loadPbrtScene(main, nullptr);
+    ASSERT_EQ(d.meshes.size(), 2u);
+    EXPECT_EQ(d.meshes[1].positions.size(), 5u);
+    EXPECT_EQ(d.meshes[1].triangles.size(), 3u);
+    EXPECT_EQ(d.meshes[1].positions[1], Vec3(-1, 0, 1));  // translated, x mirrored into ours
+
+    fs::path missing =
+        dir.write("missing.pbrt", world("Shape \"plymesh\" \"string filename\" \"no.ply\""));
+    try {
+        loadPbrtScene(missing, nullptr);
+        FAIL();
+    } catch (const Error& e) {
+        EXPECT_EQ(e.loc().line, 4);
+        EXPECT_EQ(e.loc().column, 17);
+        EXPECT_NE(std::string(e.what()).find("no.ply"), std::string::npos) << e.what();
+    }
+}
+
 TEST(PbrtScene, MaterialsMapToJensensCoefficients) {
     SceneDescription d = parse(world(R"(
         Texture "grey" "spectrum" "constant" "rgb value" [0.2 0.3 0.4]

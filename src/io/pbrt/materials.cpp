@@ -108,7 +108,7 @@ float phongExponentFromAlpha(float alpha) { return std::max(1.0f, 2.0f / (alpha 
 
 void addTexture(Textures& textures, const std::string& name, const std::string& kind,
                 const std::string& cls, const ParameterDictionary& d, const FileLoc& loc,
-                const std::filesystem::path& baseDir) {
+                const PathResolver& resolve) {
     if (kind != "spectrum" && kind != "float")
         throw Error(loc, "texture type must be \"spectrum\" or \"float\", got \"" + kind + "\"");
     const bool isFloat = kind == "float";
@@ -149,7 +149,7 @@ void addTexture(Textures& textures, const std::string& name, const std::string& 
         d.markUsed("vdelta");
         d.markUsed("mapping");
         if (ext == ".exr" || ext == ".pfm") {
-            Image image = readImage(baseDir / file);
+            Image image = readImage(resolve(file));
             RGB sum;
             for (const RGB& p : image.pixels) sum += p;
             value = sum / float(std::max<size_t>(1, image.pixels.size()));

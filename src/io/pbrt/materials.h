@@ -20,11 +20,10 @@ struct Textures {
 
 /// Texture "name" "spectrum"|"float" "class" params: evaluates the texture to a constant
 /// (constant: its value; imagemap: the image's average if it is .exr or .pfm, else grey 0.5;
-/// scale and mix of constants) and records it under `name`. Image paths are relative to
-/// `baseDir`.
+/// scale and mix of constants) and records it under `name`.
 void addTexture(Textures& textures, const std::string& name, const std::string& kind,
                 const std::string& cls, const ParameterDictionary& params, const FileLoc& loc,
-                const std::filesystem::path& baseDir);
+                const PathResolver& resolve);
 
 /// The material of pbrt type `type`, or nullopt for "interface" (no surface: a medium
 /// boundary). Unknown types become a grey diffuse with an "ignored" diagnostic.

@@ -27,12 +27,13 @@ using namespace pm::pbrt;
 class TokenStream : public TokenSource {
   public:
     void push(std::string text, const std::string& fileName, const fs::path& dir) {
+        if (files_.empty()) mainDir_ = currentDir_ = dir;
         files_.push_back(
             {std::make_unique<Tokenizer>(std::move(text), fileName), dir, canonical(fileName)});
     }
-    /// Include / Import: `path` relative to the including file; refuses cycles.
+    /// Include / Import (resolve()); refuses cycles.
     void include(const std::string& path, const FileLoc& loc) {
-        fs::path full = fs::path(path).is_absolute() ? fs::path(path) : files_.back().dir / path;
+        fs::path full = resolve(path);
         std::string key = canonical(full.string());
         for (const File& f : files_)
             if (f.key == key) {
@@ -45,24 +46,38 @@ class TokenStream : public TokenSource {
         push(std::move(text), full.string(), dir.empty() ? "." : dir);
     }
     std::optional<Token> next() override {
-        if (peeked_) return std::exchange(peeked_, std::nullopt);
-        while (!files_.empty()) {
-            if (std::optional<Token> t = files_.back().tokens->next()) return t;
-            files_.pop_back();
-        }
-        return std::nullopt;
+        if (!peeked_) fetch();
+        currentDir_ = peekedDir_;
+        return std::exchange(peeked_, std::nullopt);
     }
     const Token* peek() override {
-        if (!peeked_) peeked_ = next();
+        if (!peeked_) fetch();
         return peeked_ ? &*peeked_ : nullptr;
     }
-    const fs::path& dir() const { return files_.back().dir; }
+    /// Relative to the file of the token read last (the directive's, even when a peek has
+    /// already left that file), else to the main file's directory, where pbrt-v4 looks.
+    fs::path resolve(const std::string& path) const {
+        fs::path p(path);
+        if (p.is_absolute()) return p;
+        fs::path here = currentDir_ / p, main = mainDir_ / p;
+        std::error_code ec;
+        return fs::exists(here, ec) || !fs::exists(main, ec) ? here : main;
+    }
 
   private:
     static std::string canonical(const std::string& p) {
         std::error_code ec;
         fs::path c = fs::weakly_canonical(fs::absolute(p), ec);
         return ec ? p : c.string();
+    }
+    void fetch() {
+        while (!files_.empty()) {
+            if ((peeked_ = files_.back().tokens->next())) {
+                peekedDir_ = files_.back().dir;
+                return;
+            }
+            files_.pop_back();
+        }
     }
     struct File {
         std::unique_ptr<Tokenizer> tokens;
@@ -71,6 +86,7 @@ class TokenStream : public TokenSource {
     };
     std::vector<File> files_;
     std::optional<Token> peeked_;
+    fs::path peekedDir_, currentDir_, mainDir_;
 };
 
 /// An AreaLightSource "diffuse" in force.
@@ -317,7 +333,8 @@ void PbrtParser::directive(const Token& d) {
         requireWorld(d, true);
         std::string name = stringArg(d), kind = stringArg(d), cls = stringArg(d);
         ParameterDictionary p = params();
-        addTexture(textures_, name, kind, cls, p, d.loc, tokens_->dir());
+        addTexture(textures_, name, kind, cls, p, d.loc,
+                   [this](const std::string& f) { return tokens_->resolve(f); });
         p.reportUnused("Texture \"" + name + "\"");
     } else if (n == "Material") {
         requireWorld(d, true);
@@ -634,7 +651,8 @@ void PbrtParser::shape(const Token& d) {
     std::string type = stringArg(d);
     ParameterDictionary p = params();
     std::optional<ShapeGeometry> g =
-        convertShape(type, p, state_.ctm, state_.reverseOrientation, d.loc, tokens_->dir());
+        convertShape(type, p, state_.ctm, state_.reverseOrientation, d.loc,
+                     [this](const std::string& f) { return tokens_->resolve(f); });
     p.reportUnused("Shape \"" + type + "\"");
     if (g) addGeometry(std::move(*g), type, d.loc);
 }

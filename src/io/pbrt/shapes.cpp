@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "io/ply_reader.h"
 
 namespace pm::pbrt {
 namespace {
@@ -135,7 +136,7 @@ void transformMesh(TriangleMesh& mesh, const Transform& t) {
 
 std::optional<ShapeGeometry> convertShape(const std::string& type, const ParameterDictionary& d,
                                           const Transform& objectToWorld, bool reverse,
-                                          const FileLoc& loc, const std::filesystem::path&) {
+                                          const FileLoc& loc, const PathResolver& resolve) {
     const Diagnostics& diag = d.diagnostics();
     ShapeGeometry g;
     if (type == "trianglemesh" || type == "bilinearmesh") {
@@ -174,9 +175,15 @@ std::optional<ShapeGeometry> convertShape(const std::string& type, const Paramet
         }
         g.meshes.push_back(toWorld(disk(height, radius, inner), objectToWorld, reverse));
     } else if (type == "plymesh") {
-        diag.ignored(loc, "plymesh is not supported yet (no PLY reader): shape ignored");
-        d.markAllUsed();
-        return std::nullopt;
+        std::string file = d.getString("filename", "");
+        if (file.empty()) throw Error(loc, "plymesh needs \"string filename\"");
+        TriangleMesh mesh;
+        try {
+            mesh = readPly(resolve(file));
+        } catch (const Error& e) {
+            throw Error(d.find("filename")->loc, e.what());
+        }
+        g.meshes.push_back(toWorld(std::move(mesh), objectToWorld, reverse));
     } else {
         diag.ignored(loc, "shape \"" + type + "\" is not supported: shape ignored");
         d.markAllUsed();

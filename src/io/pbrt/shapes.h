@@ -27,11 +27,11 @@ constexpr int kDiskSegments = 64;
 
 /// The geometry of Shape "type"; nullopt (after an "ignored" diagnostic) for shapes or
 /// variants that are not supported. Throws pm::Error for malformed data (indices out of range,
-/// counts that do not match). PLY paths are relative to `baseDir`.
+/// counts that do not match, a PLY file that cannot be read).
 std::optional<ShapeGeometry> convertShape(const std::string& type,
                                           const ParameterDictionary& params,
                                           const Transform& objectToWorld, bool reverseOrientation,
-                                          const FileLoc& loc, const std::filesystem::path& baseDir);
+                                          const FileLoc& loc, const PathResolver& resolve);
 
 /// Applies `t` to a mesh (positions, normals), keeping each triangle's normal the transformed
 /// one: winding is swapped if t swaps handedness.

@@ -2,6 +2,8 @@
 // Import are the parser's business (pbrt_scene.cpp): it opens one Tokenizer per file.
 #pragma once
 
+#include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -43,6 +45,10 @@ class Tokenizer {
     size_t pos_ = 0;
     int line_ = 1, column_ = 1;
 };
+
+/// Where a file named in the scene (Include, PLY, image) is: relative to the including file,
+/// else to the main file's directory (where pbrt-v4 looks).
+using PathResolver = std::function<std::filesystem::path(const std::string&)>;
 
 /// The file's text; throws pm::Error naming `where` (the Include's place) if it cannot be read.
 std::string readSceneText(const std::string& path, const FileLoc& where);
