@@ -88,7 +88,7 @@ struct RectLight {
 // sampling is nearly exact and cosine sampling rarely finds it) and a large, dim one (2 × 2 at
 // height 0.5, where cosine sampling does well and uniform area sampling is noisy near its edge).
 // Both face down; the lights are black absorbers and nothing else is in the scene, so the
-// plane's radiance is direct light alone.
+// plane's radiance is direct light alone (where the large light does not hide the small one).
 constexpr const char* kTwoLightsScene = R"({
   "camera": {"position": [0, -4, 3], "look_at": [0, 0, 0], "up": [0, 0, 1], "width": 16,
              "height": 16},
@@ -129,9 +129,13 @@ TEST(PathIntegrator, AreaLightsMisMatchesClosedFormAndEachStrategy) {
     const int n = 32768;
     Rng rng(11, 3);
     double sigmaMis = 0, sigmaLight = 0, sigmaBsdf = 0;
-    for (double px : {-2.0, -1.0, -0.85, -0.4, 0.0, 0.3, 1.0, 1.9, 2.6})
+    for (double px : {-2.0, -1.0, -0.85, -0.4, 0.0, 0.3, 0.8, 1.9, 2.6})
         for (double py : {0.0, 0.7}) {
-            double expected = kSmall.reflected(px, py, 0.5) + kLarge.reflected(px, py, 0.5);
+            // Seen from x ≥ 1.1 the small light lies wholly behind the large one (the segment
+            // to it crosses z = 0.5 at x = (px + x_l) / 2 ∈ [0, 2]), below 0.9 never.
+            const bool hidden = px >= 1.1;
+            double expected =
+                (hidden ? 0.0 : kSmall.reflected(px, py, 0.5)) + kLarge.reflected(px, py, 0.5);
             // Each strategy is unbiased: its mean lies within 4 standard errors (measured from
             // the same samples) of the closed form; the second term allows float rounding.
             for (auto [integrator, sigmaSum] :

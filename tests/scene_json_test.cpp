@@ -512,7 +512,7 @@ std::vector<BadCase> badCases() {
         {"UnknownLightType",
          with(&P::lights, R"([{"type": "laser"}])").text(),
          "\"laser\"",
-         {"unknown light type 'laser' (known: point, spot, area, directional)"}},
+         {"unknown light type 'laser' (known: point, spot, area, directional, environment)"}},
         {"NegativePower",
          with(&P::lights, R"([{"type": "point", "position": [0, 2, 0], "power": [1, -1, 1]}])")
              .text(),

@@ -148,6 +148,7 @@ class SceneParser {
     void pointLight(const JsonObject& o);
     void spotLight(const JsonObject& o);
     void areaLight(const JsonObject& o);
+    void environmentLight(const JsonObject& o);
     void directionalLight(const JsonObject& o);
 
     /// Index of the material the shape names; throws if it is not defined.
@@ -162,7 +163,10 @@ class SceneParser {
 
     using Reader = void (SceneParser::*)(const JsonObject&);
     /// One explicit table per family (design.md): type name -> reader.
-    static const std::pair<std::string_view, Reader> kShapes[5], kLights[4];
+    static const std::pair<std::string_view, Reader> kShapes[5], kLights[5];
+    /// A shape's optional "emission" (radiance) and "two_sided": the shapes its reader just
+    /// added, from meshes[firstMesh] and spheres[firstSphere] on, become area lights.
+    void shapeEmission(const JsonObject& o, size_t firstMesh, size_t firstSphere);
     template <typename Table>
     void dispatch(const JsonValue& list, const char* family, const Table& table);
 
@@ -178,11 +182,12 @@ const std::pair<std::string_view, SceneParser::Reader> SceneParser::kShapes[5] =
     {"mesh", &SceneParser::mesh},
     {"obj", &SceneParser::obj},
     {"ply", &SceneParser::ply}};
-const std::pair<std::string_view, SceneParser::Reader> SceneParser::kLights[4] = {
+const std::pair<std::string_view, SceneParser::Reader> SceneParser::kLights[5] = {
     {"point", &SceneParser::pointLight},
     {"spot", &SceneParser::spotLight},
     {"area", &SceneParser::areaLight},
-    {"directional", &SceneParser::directionalLight}};
+    {"directional", &SceneParser::directionalLight},
+    {"environment", &SceneParser::environmentLight}};
 
 SceneDescription SceneParser::parse(const JsonValue& rootValue) {
     JsonObject root(rootValue, "the scene");
@@ -216,7 +221,9 @@ void SceneParser::dispatch(const JsonValue& list, const char* family, const Tabl
         if (it == std::end(table))
             o["type"].fail("unknown " + std::string(family).substr(0, std::strlen(family) - 1) +
                            " type '" + type + "' (known: " + known(table) + ")");
+        const size_t meshes = desc_.meshes.size(), spheres = desc_.spheres.size();
         (this->*(it->second))(o);
+        if (std::string_view(family) == "shapes") shapeEmission(o, meshes, spheres);
         o.warnUnknownKeys();
     }
 }
@@ -458,6 +465,38 @@ void SceneParser::areaLight(const JsonObject& o) {
     }
     warnIfDark(o, power, "power");
     desc_.lights.push_back(Light::area(corner, e1, e2, power));
+}
+
+void SceneParser::shapeEmission(const JsonObject& o, size_t firstMesh, size_t firstSphere) {
+    if (!o.has("emission")) {
+        if (o.has("two_sided")) o["two_sided"].fail("'two_sided' needs 'emission'");
+        return;
+    }
+    RGB radiance = o["emission"].nonNegativeRgb();
+    warnIfDark(o, radiance, "emission");
+    const bool twoSided = o.has("two_sided") && o["two_sided"].boolean();
+    for (size_t i = firstMesh; i < desc_.meshes.size(); ++i) {
+        TriangleMesh& m = desc_.meshes[i];
+        try {
+            desc_.lights.push_back(Light::meshArea(m, radiance, twoSided));
+        } catch (const Error& e) {
+            o.fail(e.message());
+        }
+        m.emitter = static_cast<int>(desc_.lights.size() - 1);
+    }
+    for (size_t i = firstSphere; i < desc_.spheres.size(); ++i) {
+        if (twoSided) o["two_sided"].fail("a sphere emits outward only");
+        desc_.lights.push_back(Light::sphereArea(desc_.spheres[i], radiance));
+        desc_.spheres[i].emitter = static_cast<int>(desc_.lights.size() - 1);
+    }
+}
+
+void SceneParser::environmentLight(const JsonObject& o) {
+    for (const Light& l : desc_.lights)
+        if (l.type() == LightType::Environment) o.fail("only one environment light is allowed");
+    RGB radiance = o["radiance"].nonNegativeRgb();
+    warnIfDark(o, radiance, "radiance");
+    desc_.lights.push_back(Light::environment(radiance));
 }
 
 void SceneParser::directionalLight(const JsonObject& o) {

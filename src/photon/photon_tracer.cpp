@@ -86,7 +86,7 @@ std::vector<PhotonEmitter> planPhotonPass(const Scene& scene, const PhotonTracin
     maps.clear();
     std::vector<double> weights;
     for (const Light& light : lights) {
-        if (opt.projectionMaps)
+        if (opt.projectionMaps && light.projectable())
             maps.emplace_back(light, targets, opt.projectionResolution);
         else
             maps.push_back(ProjectionMap::all());

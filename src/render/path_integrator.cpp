@@ -41,21 +41,27 @@ RGB PathIntegrator::trace(Ray ray, Rng& rng) const {
     bool afterDiffuse = false;
     Vec3 prevP;
     float prevPdf = 0;
+    // Emitted light: in full on camera rays and after mirrors and glass (no light sample
+    // can find those paths); after a diffuse bounce as the BSDF strategy's share.
+    auto emitted = [&](const Light& light, Vec3 lightPoint, Vec3 lightNormal, RGB Le) {
+        float w = 1.0f;
+        if (afterDiffuse && direct_ == DirectLighting::Mis)
+            w = powerHeuristic(prevPdf, light.pdfLi(prevP, lightPoint, lightNormal));
+        else if (afterDiffuse && direct_ == DirectLighting::LightSampling)
+            w = 0.0f;
+        if (w > 0) L += beta * Le * w;
+    };
     for (int depth = 0; depth < maxDepth_; ++depth) {
         SurfaceHit hit;
-        if (!scene_.intersect(ray, hit)) break;
+        if (!scene_.intersect(ray, hit)) {
+            if (const Light* env = scene_.environment())
+                emitted(*env, ray.d, ray.d, env->emittedRadiance(ray.d, ray.d));
+            break;
+        }
         ShadingPoint sp(scene_, hit, -ray.d);
-
-        // Emitted light: in full on camera rays and after mirrors and glass (no light sample
-        // can find those paths); after a diffuse bounce as the BSDF strategy's share.
         if (hit.emitter >= 0) {
             const Light& light = scene_.lights()[static_cast<size_t>(hit.emitter)];
-            float w = 1.0f;
-            if (afterDiffuse && direct_ == DirectLighting::Mis)
-                w = powerHeuristic(prevPdf, light.pdfLi(prevP, sp.p));
-            else if (afterDiffuse && direct_ == DirectLighting::LightSampling)
-                w = 0.0f;
-            if (w > 0) L += beta * light.emittedRadiance(sp.wo) * w;
+            emitted(light, sp.p, hit.ng, light.emittedRadiance(sp.wo, hit.ng));
         }
 
         // Choose the diffuse + glossy, specular or transmission lobe by its mean weight.
@@ -102,14 +108,13 @@ RGB PathIntegrator::directLight(const ShadingPoint& sp, Rng& rng) const {
     // Reflected radiance through the diffuse + glossy BRDF, L f cos θ / p.
     RGB L;
     for (const Light& light : scene_.lights()) {
-        const bool area = light.type() == LightType::Area;
-        if (area && direct_ == DirectLighting::BsdfSampling) continue;
+        const bool findable = !light.isDelta();  // a BSDF-sampled ray can hit it too
+        if (findable && direct_ == DirectLighting::BsdfSampling) continue;
         LightSample ls;
         float cosTheta = sp.sampleVisibleLight(light, rng, ls);
         if (cosTheta <= 0) continue;
         float w = 1.0f;
-        if (area && direct_ == DirectLighting::Mis)
-            w = powerHeuristic(light.pdfLi(sp.p, sp.p + ls.wi * ls.dist), sp.pdf(ls.wi));
+        if (findable && direct_ == DirectLighting::Mis) w = powerHeuristic(ls.pdf, sp.pdf(ls.wi));
         L += ls.radiance * sp.f(ls.wi) * (cosTheta * w);
     }
     return L;

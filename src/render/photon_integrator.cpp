@@ -61,14 +61,17 @@ RGB PhotonIntegrator::Li(const Ray& ray, Rng& rng, EstimateScratch& scratch) con
 RGB PhotonIntegrator::trace(const Ray& ray, int depth, bool emission, Rng& rng,
                             EstimateScratch& scratch) const {
     if (depth >= settings_.maxDepth) return RGB(0.0f);
-    SurfaceHit hit;
-    if (!scene_.intersect(ray, hit)) return RGB(0.0f);
-    ShadingPoint sp(scene_, hit, -ray.d);
-    RGB L;
     // Light sources seen directly or through mirrors and glass (never after a diffuse bounce:
     // that light is in the direct, caustic and gathered terms).
+    SurfaceHit hit;
+    if (!scene_.intersect(ray, hit)) {
+        const Light* env = scene_.environment();
+        return emission && env ? env->emittedRadiance(ray.d, ray.d) : RGB(0.0f);
+    }
+    ShadingPoint sp(scene_, hit, -ray.d);
+    RGB L;
     if (emission && hit.emitter >= 0)
-        L += scene_.lights()[static_cast<size_t>(hit.emitter)].emittedRadiance(sp.wo);
+        L += scene_.lights()[static_cast<size_t>(hit.emitter)].emittedRadiance(sp.wo, hit.ng);
     if (sp.material().hasDiffuseOrGlossy()) L += reflected(sp, depth, rng, scratch);
 
     // Specular reflection and refraction by recursion.

@@ -48,10 +48,15 @@ std::optional<VisiblePoint> cameraPath(const Scene& scene, int x, int y, Rng& rn
     const uint32_t pixel = static_cast<uint32_t>(y) * scene.camera().width() + x;
     for (int depth = 0; depth < scene.settings().maxDepth; ++depth) {
         SurfaceHit hit;
-        if (!scene.intersect(ray, hit)) break;
+        if (!scene.intersect(ray, hit)) {
+            if (const Light* env = scene.environment())
+                L += beta * env->emittedRadiance(ray.d, ray.d);
+            break;
+        }
         ShadingPoint sp(scene, hit, -ray.d);
         if (hit.emitter >= 0)
-            L += beta * scene.lights()[static_cast<size_t>(hit.emitter)].emittedRadiance(sp.wo);
+            L += beta *
+                 scene.lights()[static_cast<size_t>(hit.emitter)].emittedRadiance(sp.wo, hit.ng);
         const LocalCoefficients& c = sp.coefficients();
         const float wd = c.d.average() + c.g.average(), ws = c.s.average(), wt = c.t.average();
         const float total = wd + ws + wt;

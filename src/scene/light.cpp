@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/error.h"
 #include "core/frame.h"
 #include "core/sampling.h"
 
@@ -30,16 +31,75 @@ Light Light::spot(Vec3 position, Vec3 direction, float halfAngleDeg, RGB power) 
 Light Light::area(Vec3 corner, Vec3 edge1, Vec3 edge2, RGB power) {
     Light l;
     l.type_ = LightType::Area;
-    l.corner_ = corner;
-    l.edge1_ = edge1;
-    l.edge2_ = edge2;
-    Vec3 n = cross(edge1, edge2);
-    l.area_ = length(n);
-    l.normal_ = n / l.area_;
-    l.position_ = corner + (edge1 + edge2) * 0.5f;
-    l.direction_ = l.normal_;
-    l.power_ = power;
+    Vec3 n = normalize(cross(edge1, edge2));
+    // The two triangles of makeQuad(), sharing one normal so that the light is planar exactly.
+    l.triangles_ = {{corner, edge1, edge1 + edge2, n}, {corner, edge1 + edge2, edge2, n}};
+    l.needsGeometry_ = true;
+    l.finishArea(power / (kPi * length(cross(edge1, edge2))));
     return l;
+}
+
+Light Light::meshArea(const TriangleMesh& mesh, RGB radiance, bool twoSided) {
+    Light l;
+    l.type_ = LightType::Area;
+    l.twoSided_ = twoSided;
+    for (const auto& tri : mesh.triangles) {
+        Vec3 p0 = mesh.positions[tri[0]];
+        Vec3 e1 = mesh.positions[tri[1]] - p0, e2 = mesh.positions[tri[2]] - p0;
+        Vec3 c = cross(e1, e2);
+        float len = length(c);
+        if (len > 0 && std::isfinite(len)) l.triangles_.push_back({p0, e1, e2, c / len});
+    }
+    if (l.triangles_.empty()) throw Error("an emitting mesh has no triangle of non-zero area");
+    l.finishArea(radiance);
+    return l;
+}
+
+Light Light::sphereArea(const Sphere& sphere, RGB radiance) {
+    Light l;
+    l.type_ = LightType::Area;
+    l.sphere_ = true;
+    l.radius_ = sphere.radius;
+    l.position_ = sphere.center;
+    l.area_ = 4.0f * kPi * sphere.radius * sphere.radius;
+    l.spread_ = sphere.radius;
+    l.projectable_ = false;  // the emission frame turns with the point on the sphere
+    l.radiance_ = radiance;
+    l.power_ = radiance * (kPi * l.area_);  // Φ = π L A for a Lambertian emitter
+    return l;
+}
+
+void Light::finishArea(RGB radiance) {
+    radiance_ = radiance;
+    double total = 0;
+    Bounds3 box;
+    for (const EmitterTriangle& t : triangles_) {
+        total += 0.5 * static_cast<double>(length(cross(t.e1, t.e2)));
+        cdf_.push_back(static_cast<float>(total));
+        for (Vec3 p : {t.p0, t.p0 + t.e1, t.p0 + t.e2}) box.extend(p);
+    }
+    for (float& c : cdf_) c = static_cast<float>(c / total);
+    cdf_.back() = 1.0f;
+    area_ = static_cast<float>(total);
+    position_ = box.center();
+    direction_ = triangles_[0].normal;
+    for (const EmitterTriangle& t : triangles_) {
+        for (Vec3 p : {t.p0, t.p0 + t.e1, t.p0 + t.e2})
+            spread_ = std::max(spread_, length(p - position_));
+        // Planar emitters (one normal) keep the direction of emit()'s u independent of v.
+        if (dot(t.normal, triangles_[0].normal) < 1.0f - 1e-6f) projectable_ = false;
+    }
+    if (projectable_)
+        for (EmitterTriangle& t : triangles_) t.normal = triangles_[0].normal;
+    power_ = radiance * (kPi * area_ * (twoSided_ ? 2.0f : 1.0f));  // Φ = π L A per side
+}
+
+size_t Light::pickTriangle(float& u) const {
+    size_t i = static_cast<size_t>(std::upper_bound(cdf_.begin(), cdf_.end(), u) - cdf_.begin());
+    i = std::min(i, cdf_.size() - 1);
+    float lo = i == 0 ? 0.0f : cdf_[i - 1], width = cdf_[i] - lo;
+    u = width > 0 ? std::min((u - lo) / width, 1.0f - 0x1p-24f) : 0.0f;
+    return i;
 }
 
 Light Light::directional(Vec3 direction, RGB irradiance) {
@@ -50,14 +110,29 @@ Light Light::directional(Vec3 direction, RGB irradiance) {
     return l;
 }
 
+Light Light::environment(RGB radiance) {
+    Light l;
+    l.type_ = LightType::Environment;
+    l.radiance_ = radiance;
+    l.projectable_ = false;  // every direction sees the whole scene
+    return l;
+}
+
 void Light::setSceneBounds(const Bounds3& bounds) {
-    if (type_ != LightType::Directional) return;
-    // Photons start on a disc perpendicular to the light, one radius before the scene's
-    // bounding sphere, covering it entirely; Φ = E · π R².
+    if (type_ != LightType::Directional && type_ != LightType::Environment) return;
+    // Photons start on a disc perpendicular to their direction, one radius before the scene's
+    // bounding sphere, covering it entirely. Directional: Φ = E · π R². Environment: the disc
+    // turns with the direction; the flux of radiance L through a disc of area πR² facing it,
+    // over all 4π directions, is Φ = L · πR² · 4π.
     discRadius_ = std::max(bounds.boundingRadius(), 1e-6f) * 1.001f;
-    position_ = bounds.center() - direction_ * (2.0f * discRadius_);
     area_ = kPi * discRadius_ * discRadius_;
-    power_ = irradiance_ * area_;
+    if (type_ == LightType::Directional) {
+        position_ = bounds.center() - direction_ * (2.0f * discRadius_);
+        power_ = irradiance_ * area_;
+    } else {
+        position_ = bounds.center();
+        power_ = radiance_ * (area_ * 4.0f * kPi);
+    }
 }
 
 EmittedPhoton Light::emit(float u1, float u2, float v1, float v2) const {
@@ -67,8 +142,32 @@ EmittedPhoton Light::emit(float u1, float u2, float v1, float v2) const {
         case LightType::Spot:
             return {position_, Frame(direction_).toWorld(sampleUniformCone(u1, u2, cosHalfAngle_))};
         case LightType::Area: {
-            Vec3 origin = corner_ + edge1_ * v1 + edge2_ * v2;
-            return {origin, Frame(normal_).toWorld(sampleCosineHemisphere(u1, u2))};
+            Vec3 origin, normal;
+            if (sphere_) {
+                normal = sampleUniformSphere(v1, v2);
+                origin = position_ + normal * radius_;
+            } else {
+                const EmitterTriangle& t = triangles_[pickTriangle(v1)];
+                // Uniform on the triangle (the square root warp).
+                float su = std::sqrt(v1);
+                origin = t.p0 + t.e1 * (su * (1.0f - v2)) + t.e2 * (su * v2);
+                normal = t.normal;
+            }
+            if (twoSided_) {
+                // The two halves of u1 are the two sides, each a cosine lobe of half the power.
+                bool back = u1 >= 0.5f;
+                u1 = back ? 2.0f * u1 - 1.0f : 2.0f * u1;
+                if (back) normal = -normal;
+            }
+            return {origin, Frame(normal).toWorld(sampleCosineHemisphere(u1, u2))};
+        }
+        case LightType::Environment: {
+            // Direction uniform over the sphere; origin uniform on the disc facing it.
+            Vec3 d = sampleUniformSphere(u1, u2);
+            float x, y;
+            sampleConcentricDisk(v1, v2, x, y);
+            Frame f(d);
+            return {position_ + (f.s * x + f.t * y) * discRadius_ - d * (2.0f * discRadius_), d};
         }
         case LightType::Directional: {
             float x, y;
@@ -81,6 +180,7 @@ EmittedPhoton Light::emit(float u1, float u2, float v1, float v2) const {
 }
 
 bool Light::sampleLi(Vec3 x, float u1, float u2, LightSample& out) const {
+    out.pdf = 0;
     switch (type_) {
         case LightType::Point:
         case LightType::Spot: {
@@ -98,21 +198,14 @@ bool Light::sampleLi(Vec3 x, float u1, float u2, LightSample& out) const {
             }
             return true;
         }
-        case LightType::Area: {
-            // Uniform by area: Li / pdf_ω = L · cos θ_l · A / d².
-            Vec3 p = corner_ + edge1_ * u1 + edge2_ * u2;
-            Vec3 d = p - x;
-            float dist2 = lengthSquared(d);
-            if (dist2 <= 0) return false;
-            float dist = std::sqrt(dist2);
-            out.wi = d / dist;
-            out.dist = dist;
-            float cosL = -dot(out.wi, normal_);
-            if (cosL <= 0) return false;
-            RGB radiance = power_ / (kPi * area_);
-            out.radiance = radiance * (cosL * area_ / dist2);
+        case LightType::Area:
+            return sphere_ ? sampleSphere(x, u1, u2, out) : sampleTriangles(x, u1, u2, out);
+        case LightType::Environment:
+            out.wi = sampleUniformSphere(u1, u2);
+            out.dist = std::numeric_limits<float>::infinity();
+            out.pdf = 1.0f / (4.0f * kPi);
+            out.radiance = radiance_ * (4.0f * kPi);
             return true;
-        }
         case LightType::Directional:
             out.wi = -direction_;
             out.dist = std::numeric_limits<float>::infinity();
@@ -122,27 +215,82 @@ bool Light::sampleLi(Vec3 x, float u1, float u2, LightSample& out) const {
     return false;
 }
 
-float Light::pdfLi(Vec3 x, Vec3 lightPoint) const {
+bool Light::sampleTriangles(Vec3 x, float u1, float u2, LightSample& out) const {
+    // Uniform by area over all triangles (pdf 1/A): Li / pdf_ω = L · |cos θ_l| · A / d².
+    const EmitterTriangle& t = triangles_[pickTriangle(u1)];
+    float su = std::sqrt(u1);
+    Vec3 p = t.p0 + t.e1 * (su * (1.0f - u2)) + t.e2 * (su * u2);
+    Vec3 d = p - x;
+    float dist2 = lengthSquared(d);
+    if (!(dist2 > 0)) return false;
+    float dist = std::sqrt(dist2);
+    out.wi = d / dist;
+    out.dist = dist;
+    float cosL = -dot(out.wi, t.normal);
+    if (twoSided_) cosL = std::abs(cosL);
+    if (!(cosL > 0)) return false;
+    out.pdf = dist2 / (cosL * area_);
+    out.radiance = radiance_ * (1.0f / out.pdf);
+    return true;
+}
+
+namespace {
+
+/// 1 − cos θ_max of the cone a sphere of radius r subtends from distance² d2 > r², without
+/// the cancellation of 1 − √(1 − r²/d²) for small or distant spheres.
+float oneMinusCosCone(float r, float d2) {
+    float sin2 = r * r / d2;
+    return sin2 / (1.0f + std::sqrt(std::max(0.0f, 1.0f - sin2)));
+}
+
+}  // namespace
+
+bool Light::sampleSphere(Vec3 x, float u1, float u2, LightSample& out) const {
+    // Uniform in the cone of directions the sphere subtends (pbrt-v4 Sphere::Sample):
+    // pdf_ω = 1 / (2π (1 − cos θ_max)). Inside the sphere nothing arrives (one-sided, outward).
+    Vec3 toCenter = position_ - x;
+    float d2 = lengthSquared(toCenter);
+    if (!(d2 > radius_ * radius_)) return false;
+    float oneMinusCos = oneMinusCosCone(radius_, d2);
+    float dc = std::sqrt(d2);
+    Vec3 axis = toCenter / dc;
+    // The cone sample as cos θ = 1 − u1 (1 − cos θ_max), kept accurate near the axis.
+    float cosTheta = 1.0f - u1 * oneMinusCos;
+    float sinTheta = std::sqrt(std::max(0.0f, 1.0f - cosTheta * cosTheta));
+    float phi = 2.0f * kPi * u2;
+    Frame f(axis);
+    out.wi = normalize(f.toWorld({sinTheta * std::cos(phi), sinTheta * std::sin(phi), cosTheta}));
+    // Nearest intersection with the sphere along wi (tangent rays graze it at the cone's edge).
+    float b = dot(out.wi, toCenter);
+    float h2 = lengthSquared(toCenter - out.wi * b);
+    out.dist = b - std::sqrt(std::max(0.0f, radius_ * radius_ - h2));
+    if (!(out.dist > 0)) return false;
+    out.pdf = 1.0f / (2.0f * kPi * oneMinusCos);
+    out.radiance = radiance_ * (2.0f * kPi * oneMinusCos);
+    return true;
+}
+
+float Light::pdfLi(Vec3 x, Vec3 lightPoint, Vec3 lightNormal) const {
+    if (type_ == LightType::Environment) return 1.0f / (4.0f * kPi);
     if (type_ != LightType::Area) return 0.0f;
-    // Uniform by area, 1/A, turned into solid angle at x: d² / (cos θ_l · A).
+    if (sphere_) {
+        float d2 = lengthSquared(position_ - x);
+        if (!(d2 > radius_ * radius_)) return 0.0f;
+        return 1.0f / (2.0f * kPi * oneMinusCosCone(radius_, d2));
+    }
+    // Uniform by area, 1/A, turned into solid angle at x: d² / (|cos θ_l| · A).
     Vec3 d = lightPoint - x;
     float dist2 = lengthSquared(d);
-    float cosL = -dot(d, normal_) / std::sqrt(dist2);
+    float cosL = -dot(d, lightNormal) / std::sqrt(dist2);
+    if (twoSided_) cosL = std::abs(cosL);
     if (!(cosL > 0)) return 0.0f;
     return dist2 / (cosL * area_);
 }
 
-RGB Light::emittedRadiance(Vec3 w) const {
-    if (type_ != LightType::Area || dot(w, normal_) <= 0) return RGB(0.0f);
-    return power_ / (kPi * area_);
-}
-
-Vec3 Light::projectionCenter() const { return position_; }
-
-float Light::projectionSpread() const {
-    if (type_ != LightType::Area) return 0.0f;
-    // Farthest corner of the parallelogram from its centre.
-    return 0.5f * std::max(length(edge1_ + edge2_), length(edge1_ - edge2_));
+RGB Light::emittedRadiance(Vec3 w, Vec3 n) const {
+    if (type_ == LightType::Environment) return radiance_;
+    if (type_ != LightType::Area || (!twoSided_ && dot(w, n) <= 0)) return RGB(0.0f);
+    return radiance_;
 }
 
 }  // namespace pm

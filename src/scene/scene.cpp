@@ -121,16 +121,27 @@ Scene::Scene(SceneDescription desc) : desc_(std::move(desc)), camera_(desc_.came
     int black = -1;
     for (size_t i = 0; i < desc_.lights.size(); ++i) {
         const Light& l = desc_.lights[i];
-        if (l.type() != LightType::Area) continue;
+        if (!l.needsGeometry()) continue;
         if (black < 0) {
             black = static_cast<int>(desc_.materials.size());
             Material absorber;
             absorber.name = "<light>";
             desc_.materials.push_back(absorber);
         }
-        TriangleMesh quad = makeQuad(l.corner(), l.edge1(), l.edge2(), black);
-        quad.emitter = static_cast<int>(i);
-        desc_.meshes.push_back(std::move(quad));
+        TriangleMesh mesh;
+        for (const EmitterTriangle& t : l.triangles()) {
+            auto base = static_cast<uint32_t>(mesh.positions.size());
+            mesh.positions.insert(mesh.positions.end(), {t.p0, t.p0 + t.e1, t.p0 + t.e2});
+            mesh.triangles.push_back({base, base + 1, base + 2});
+        }
+        mesh.material = black;
+        mesh.emitter = static_cast<int>(i);
+        desc_.meshes.push_back(std::move(mesh));
+    }
+    for (size_t i = 0; i < desc_.lights.size(); ++i) {
+        if (desc_.lights[i].type() != LightType::Environment) continue;
+        if (environment_ >= 0) throw Error("a scene can have only one environment light");
+        environment_ = static_cast<int>(i);
     }
 
     for (const TriangleMesh& m : desc_.meshes)
@@ -223,7 +234,7 @@ bool Scene::intersect(const Ray& r, SurfaceHit& hit) const {
         hit.p = s.center + hit.ng * s.radius;
         hit.ns = hit.ng;
         hit.material = s.material;
-        hit.emitter = -1;
+        hit.emitter = s.emitter;
         return true;
     }
     const TriangleMesh& m = desc_.meshes[info.mesh];

@@ -52,6 +52,10 @@ class Scene {
     const RenderSettings& settings() const { return desc_.render; }
     const std::vector<Material>& materials() const { return desc_.materials; }
     const std::vector<Light>& lights() const { return desc_.lights; }
+    /// The environment light, seen by every ray that leaves the scene; nullptr if none.
+    const Light* environment() const {
+        return environment_ < 0 ? nullptr : &desc_.lights[static_cast<size_t>(environment_)];
+    }
     const std::vector<TriangleMesh>& meshes() const { return desc_.meshes; }
     const std::vector<Sphere>& spheres() const { return desc_.spheres; }
     const std::string& source() const { return desc_.source; }
@@ -63,6 +67,7 @@ class Scene {
     Camera camera_;
     Bounds3 bounds_;
     float epsilon_ = 1e-4f;
+    int environment_ = -1;  ///< index into lights(), or -1
     std::vector<GeometryInfo> geometry_;
     RTCDevice device_ = nullptr;
     RTCScene scene_ = nullptr;

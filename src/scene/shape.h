@@ -27,6 +27,7 @@ struct Sphere {
     Vec3 center;
     float radius = 1.0f;
     int material = -1;
+    int emitter = -1;  ///< index of the area light this sphere is, or -1
 };
 
 /// Appends the two triangles of the parallelogram corner + [0,1]·edge1 + [0,1]·edge2,
