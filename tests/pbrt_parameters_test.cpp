@@ -82,8 +82,10 @@ TEST(PbrtParameters, MalformedListsAndTypeErrors) {
     EXPECT_EQ(errorOf(R"("float" 1)"),
               "p.pbrt:1:1: expected a parameter declaration \"type name\", got \"float\"");
     EXPECT_EQ(errorOf(R"("quaternion q" 1)"), "p.pbrt:1:1: unknown parameter type 'quaternion'");
-    EXPECT_EQ(errorOf(R"("float f" "abc")"), "p.pbrt:1:11: expected a number, got \"abc\"");
-    EXPECT_EQ(errorOf(R"("float f" [1 x])"), "p.pbrt:1:14: expected a number, got 'x'");
+    EXPECT_EQ(errorOf(R"("float f" "abc")"),
+              "p.pbrt:1:11: 'f' is a float: expected a number, got \"abc\"");
+    EXPECT_EQ(errorOf(R"("float f" [1 x])"),
+              "p.pbrt:1:14: 'f' is a float: expected a number, got 'x'");
     EXPECT_EQ(errorOf(R"("integer i" 1.5)"), "p.pbrt:1:13: 'i' is an integer, got '1.5'");
     EXPECT_EQ(errorOf(R"("point3 P" [1 2 3 4])"),
               "p.pbrt:1:1: 'P' is a point3: expected a multiple of 3 numbers, got 4");

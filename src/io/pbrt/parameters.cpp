@@ -34,12 +34,15 @@ size_t arity(const std::string& type) {
     return 1;
 }
 
-double parseNumber(const Token& t) {
-    if (t.kind != TokenKind::Word) throw Error(t.loc, "expected a number, got \"" + t.text + "\"");
+double parseNumber(const Token& t, const Parameter& p) {
+    const std::string what = "'" + p.name + "' is " + (p.type == "integer" ? "an " : "a ") + p.type;
+    if (t.kind != TokenKind::Word)
+        throw Error(t.loc, what + ": expected a number, got \"" + t.text + "\"");
     const char* begin = t.text.c_str();
     char* end = nullptr;
     double v = std::strtod(begin, &end);
-    if (end == begin || *end != '\0') throw Error(t.loc, "expected a number, got '" + t.text + "'");
+    if (end == begin || *end != '\0')
+        throw Error(t.loc, what + ": expected a number, got '" + t.text + "'");
     if (!std::isfinite(v) || std::abs(v) > 3.4e38)
         throw Error(t.loc, "'" + t.text + "' does not fit a 32-bit float");
     return v;
@@ -110,7 +113,7 @@ std::vector<Parameter> parseParameters(TokenSource& tokens) {
             p.strings.push_back(values[0].text);
         } else {
             for (const Token& v : values) {
-                double x = parseNumber(v);
+                double x = parseNumber(v, p);
                 if (t == "integer" && x != std::floor(x))
                     throw Error(v.loc, "'" + name + "' is an integer, got '" + v.text + "'");
                 if (t == "integer" && std::abs(x) > 2147483647.0)
