@@ -34,7 +34,7 @@ struct KNearestResult {
 /// largest extent until ranges hold at most kLeafSize photons. The split index of a range
 /// [b, e) is always b + (e - b) / 2, so a node's range follows from its parent's and only the
 /// split planes are stored, in a separate heap-ordered node array (children of i: 2i+1, 2i+2).
-/// Leaves are contiguous runs of photons, scanned linearly. Memory: 28 B per photon plus
+/// Leaves are contiguous runs of photons, scanned linearly. Memory: 32 B per photon plus
 /// 8 B per inner node (0.5 to 1 B per photon with leaves of 9-16).
 ///
 /// Queries after build() are const and thread-safe; filling again (push_back, append) discards
