@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <memory>
 #include <string>
 
 #include "core/error.h"
@@ -77,6 +78,17 @@ std::optional<VisiblePoint> cameraPath(const Scene& scene, int x, int y, Rng& rn
 }
 
 }  // namespace
+
+/// Kept from pass to pass: allocating them afresh costs page faults (a sixth of the run).
+struct SppmRenderer::PassBuffers {
+    explicit PassBuffers(size_t pixels)
+        : found(pixels), deposits(new std::atomic<int64_t>[4 * pixels]) {}
+    std::vector<std::optional<VisiblePoint>> found;  ///< per pixel
+    std::vector<VisiblePoint> vps;
+    std::vector<Vec3> positions;
+    /// Per visible point j: Φ as fixed point in [3j, 3j + 3), the photon count M at 3n + j.
+    std::unique_ptr<std::atomic<int64_t>[]> deposits;
+};
 
 float sppmDefaultRadius(const Scene& scene) {
     const Camera& camera = scene.camera();
@@ -151,14 +163,13 @@ void SppmRenderer::checkState(const SppmState& st) const {
         throw Error("sppm: the state's pixel arrays do not match its size");
 }
 
-void SppmRenderer::runPass(SppmState& st) const {
+void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
     const RenderSettings& s = scene_.settings();
     const int w = st.width, h = st.height;
-    const size_t pixels = static_cast<size_t>(w) * h;
     const auto pass = static_cast<uint64_t>(st.pass);
 
     // 1. Camera paths, one per pixel, each from its own stream of (seed, pass, pixel).
-    std::vector<std::optional<VisiblePoint>> found(pixels);
+    std::vector<std::optional<VisiblePoint>>& found = buffers.found;
     tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
         for (int y = rows.begin(); y < rows.end(); ++y)
             for (int x = 0; x < w; ++x) {
@@ -172,8 +183,10 @@ void SppmRenderer::runPass(SppmState& st) const {
                 st.direct[i][2] += L.b;
             }
     });
-    std::vector<VisiblePoint> vps;
-    std::vector<Vec3> positions;
+    std::vector<VisiblePoint>& vps = buffers.vps;
+    std::vector<Vec3>& positions = buffers.positions;
+    vps.clear();
+    positions.clear();
     float maxRadius = 0;
     for (std::optional<VisiblePoint>& v : found)
         if (v && !v->beta.isBlack() && v->beta.isFinite()) {
@@ -181,14 +194,15 @@ void SppmRenderer::runPass(SppmState& st) const {
             positions.push_back(v->sp.p);
             vps.push_back(*v);
         }
-    found = {};
     st.pass += 1;
     if (vps.empty()) return;
 
     // 2. The grid, and 3. the photons of this pass deposited at the visible points.
     const VisiblePointGrid grid(positions, maxRadius);
-    std::vector<std::atomic<int64_t>> phi(3 * vps.size());
-    std::vector<std::atomic<int64_t>> hits(vps.size());
+    std::atomic<int64_t>* phi = buffers.deposits.get();
+    std::atomic<int64_t>* hits = phi + 3 * vps.size();
+    tbb::parallel_for(size_t{0}, 4 * vps.size(),
+                      [&](size_t k) { phi[k].store(0, std::memory_order_relaxed); });
     const double scale = fixedScale_;
     auto fixed = [scale](float v) {
         return static_cast<int64_t>(std::min(static_cast<double>(v) * scale, 0x1p62) + 0.5);
@@ -250,6 +264,7 @@ void SppmRenderer::run(SppmState& st, const SppmControl& control, Progress::Styl
     const auto t0 = std::chrono::steady_clock::now();
     auto lastSnapshot = t0;
     const int firstPass = st.pass;
+    PassBuffers buffers(st.radius.size());
     // The bar's fraction is the larger of the passes' and the budget's, in millionths.
     constexpr int64_t kParts = 1000000;
     Progress progress(progressStyle, "sppm", kParts);
@@ -260,7 +275,7 @@ void SppmRenderer::run(SppmState& st, const SppmControl& control, Progress::Styl
         if (control.seconds && st.pass > firstPass && secondsSince(t0) >= *control.seconds) break;
         if (control.cancel && control.cancel->load()) break;
         const auto tp = std::chrono::steady_clock::now();
-        runPass(st);
+        runPass(st, buffers);
         const double passSeconds = secondsSince(tp), elapsed = secondsSince(t0);
         stats.photonTracingSeconds += passSeconds;
 

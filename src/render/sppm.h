@@ -72,7 +72,8 @@ class SppmRenderer {
     float initialRadius() const { return initialRadius_; }
 
   private:
-    void runPass(SppmState& state) const;
+    struct PassBuffers;
+    void runPass(SppmState& state, PassBuffers& buffers) const;
 
     const Scene& scene_;
     float initialRadius_;
