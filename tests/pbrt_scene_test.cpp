@@ -69,7 +69,9 @@ TEST(PbrtScene, CornellBoxMatchesItsJsonTwin) {
     SceneDescription p = loadPbrtScene(kPbrtData / "cornell-box.pbrt", &warnings);
     SceneDescription j = test::shippedScene("cornell-box.json");
     EXPECT_TRUE(warnings.empty()) << warnings[0];
-    ASSERT_EQ(p.meshes.size(), 5u);
+    ASSERT_EQ(p.meshes.size(), 6u);  // the light's quad is a mesh too, black as the JSON's
+    EXPECT_EQ(p.meshes[5].emitter, 0);
+    EXPECT_EQ(p.materials[p.meshes[5].material].diffuse, RGB(0));
     ASSERT_EQ(p.spheres.size(), 2u);
     ASSERT_EQ(p.lights.size(), 1u);
     EXPECT_EQ(p.camera.width, 512);
@@ -325,6 +327,37 @@ TEST(PbrtScene, LightsAndTheirUnits) {
     EXPECT_GT(d.lights[2].power().r, d.lights[2].power().b);  // 3000 K is warm
     EXPECT_EQ(d.lights[3].type(), LightType::Directional);
     EXPECT_NEAR(d.lights[3].direction().y, -1, 1e-6);
+}
+
+TEST(PbrtScene, EmissiveShapesAndTheEnvironment) {
+    SceneDescription d = parse(R"(WorldBegin
+        LightSource "infinite" "rgb L" [0.5 1 2] "float scale" 2
+        AttributeBegin
+          AreaLightSource "diffuse" "rgb L" [1 1 1] "float power" 50 "bool twosided" true
+          Shape "disk" "float radius" 0.5
+        AttributeEnd
+        AttributeBegin
+          AreaLightSource "diffuse" "blackbody L" 6500 "float scale" 3
+          Translate 0 2 0
+          Shape "sphere" "float radius" 0.25
+        AttributeEnd
+        Shape "sphere" "float radius" 0.1
+    )");
+    ASSERT_EQ(d.lights.size(), 3u);
+    EXPECT_EQ(d.lights[0].type(), LightType::Environment);
+    // Power of a two-sided emitter: pbrt's k_e = 2 π A, so Φ over both sides is `power`.
+    EXPECT_EQ(d.lights[1].type(), LightType::Area);
+    EXPECT_TRUE(d.lights[1].twoSided());
+    EXPECT_NEAR(d.lights[1].power().g, 50, 0.05);
+    ASSERT_EQ(d.meshes.size(), 1u);
+    EXPECT_EQ(d.meshes[0].emitter, 1);
+    // The sphere: Φ = π · 4π r² · L with L of luminance 3.
+    ASSERT_EQ(d.spheres.size(), 2u);
+    EXPECT_EQ(d.spheres[0].emitter, 2);
+    EXPECT_EQ(d.spheres[1].emitter, -1);
+    RGB phi = d.lights[2].power();
+    const double pi = 3.14159265358979;
+    EXPECT_NEAR(0.2126 * phi.r + 0.7152 * phi.g + 0.0722 * phi.b, pi * 4 * pi * 0.0625 * 3, 1e-2);
 }
 
 TEST(PbrtScene, AreaLightSideFollowsReverseOrientation) {

@@ -1,6 +1,7 @@
 #include "io/pbrt/pbrt_scene.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -10,6 +11,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "io/image_io.h"
 #include "io/pbrt/diagnostics.h"
 #include "io/pbrt/materials.h"
 #include "io/pbrt/parameters.h"
@@ -136,6 +138,7 @@ class PbrtParser {
                   const std::string& name);
     void lightSource(const Token& d);
     void areaLightSource(const Token& d);
+    void environment(const Token& d, const ParameterDictionary& p, RGB scale);
     void shape(const Token& d);
     void objectInstance(const Token& d);
 
@@ -613,16 +616,54 @@ void PbrtParser::lightSource(const Token& d) {
         warnDark(L);
         desc_.lights.push_back(Light::directional(normalize(oursDir(dir)), L));
     } else if (type == "infinite") {
-        p.markAllUsed();
-        diag_.ignored(
-            d.loc, "LightSource \"infinite\" is not supported yet (no environment light): ignored");
-        return;
+        environment(d, p, scale);
     } else {
         p.markAllUsed();
         diag_.ignored(d.loc, "LightSource \"" + type + "\" is not supported: ignored");
         return;
     }
     p.reportUnused("LightSource \"" + type + "\"");
+}
+
+void PbrtParser::environment(const Token& d, const ParameterDictionary& p, RGB scale) {
+    for (const Light& l : desc_.lights)
+        if (l.type() == LightType::Environment) {
+            p.markAllUsed();
+            diag_.ignored(d.loc, "a second infinite light is ignored (one environment light)");
+            return;
+        }
+    RGB L = p.getSpectrum("L", SpectrumUse::Illuminant).value_or(RGB(1));
+    if (p.has("filename")) {
+        // Uniform only: an image map becomes its average radiance.
+        std::string file = p.getString("filename", "");
+        std::string ext = fs::path(file).extension().string();
+        std::transform(ext.begin(), ext.end(), ext.begin(),
+                       [](unsigned char c) { return char(std::tolower(c)); });
+        if (ext == ".exr" || ext == ".pfm") {
+            Image image = readImage(tokens_->resolve(file));
+            RGB sum;
+            for (const RGB& px : image.pixels) sum += px;
+            L = sum / float(std::max<size_t>(1, image.pixels.size()));
+            diag_.approximated(
+                p.find("filename")->loc,
+                "environment map \"" + file + "\" approximated by its average radiance");
+        } else {
+            diag_.ignored(p.find("filename")->loc,
+                          "environment map \"" + file +
+                              "\": only .exr and .pfm can be read; uniform L is used");
+        }
+    }
+    L = L * scale;
+    // pbrt: "illuminance" is the irradiance on an upward surface, π L for a uniform sky.
+    float illuminance = p.getFloat("illuminance", -1);
+    if (illuminance > 0) L = L * (illuminance / std::numbers::pi_v<float>);
+    if (p.has("portal")) {
+        p.markUsed("portal");
+        diag_.approximated(p.find("portal")->loc,
+                           "portal is ignored (no effect on a uniform light)");
+    }
+    if (L.isBlack()) diag_.approximated(d.loc, "LightSource \"infinite\" emits nothing");
+    desc_.lights.push_back(Light::environment(L));
 }
 
 void PbrtParser::areaLightSource(const Token& d) {
@@ -657,34 +698,6 @@ void PbrtParser::shape(const Token& d) {
     if (g) addGeometry(std::move(*g), type, d.loc);
 }
 
-/// The parallelogram corner + [0,1]·e1 + [0,1]·e2 if the mesh is two triangles forming one.
-struct Parallelogram {
-    Vec3 corner, e1, e2;
-};
-std::optional<Parallelogram> asParallelogram(const TriangleMesh& m) {
-    if (m.triangles.size() != 2) return std::nullopt;
-    const auto &a = m.triangles[0], &b = m.triangles[1];
-    // The shared edge is the diagonal; the other vertex of each triangle is a corner.
-    std::vector<uint32_t> shared;
-    for (uint32_t i : a)
-        if (std::find(b.begin(), b.end(), i) != b.end()) shared.push_back(i);
-    if (shared.size() != 2) return std::nullopt;
-    auto other = [&](const std::array<uint32_t, 3>& t) {
-        for (uint32_t i : t)
-            if (i != shared[0] && i != shared[1]) return i;
-        return t[0];
-    };
-    Vec3 p = m.positions[other(a)], q = m.positions[other(b)];
-    Vec3 s0 = m.positions[shared[0]], s1 = m.positions[shared[1]];
-    Vec3 e1 = s0 - p, e2 = s1 - p;
-    float scale = std::max(length(e1), length(e2));
-    if (length(s0 + s1 - p - q) > 1e-5f * scale) return std::nullopt;
-    // Wound as the first triangle.
-    Vec3 n = cross(m.positions[a[1]] - m.positions[a[0]], m.positions[a[2]] - m.positions[a[0]]);
-    if (dot(cross(e1, e2), n) < 0) std::swap(e1, e2);
-    return Parallelogram{p, e1, e2};
-}
-
 void PbrtParser::addGeometry(ShapeGeometry g, const std::string& type, const FileLoc& loc) {
     int material = materialIndex();
     if (material == kInterface) {
@@ -708,23 +721,26 @@ void PbrtParser::addGeometry(ShapeGeometry g, const std::string& type, const Fil
         RGB L = e.radiance;
         if (e.power > 0)
             L = L * float(e.power / (std::numbers::pi * (e.twoSided ? 2 : 1) * g.area()));
-        std::optional<Parallelogram> quad;
-        if (g.spheres.empty() && g.meshes.size() == 1) {
-            TriangleMesh mirrored = g.meshes[0];
-            transformMesh(mirrored, mirror_);
-            quad = asParallelogram(mirrored);
+        // Each mesh and sphere is an emitter of its own, and stays a surface of its material.
+        for (TriangleMesh& m : g.meshes) {
+            transformMesh(m, mirror_);
+            try {
+                desc_.lights.push_back(Light::meshArea(m, L, e.twoSided));
+            } catch (const Error& err) {
+                throw Error(loc, err.message());
+            }
+            m.emitter = int(desc_.lights.size() - 1);
+            desc_.meshes.push_back(std::move(m));
         }
-        if (quad) {
-            if (e.twoSided)
-                diag_.approximated(loc, "two-sided area light emits on its front side only");
-            float area = length(cross(quad->e1, quad->e2));
-            // The light brings its own geometry: the shape is not added twice.
-            desc_.lights.push_back(Light::area(quad->corner, quad->e1, quad->e2,
-                                               L * (std::numbers::pi_v<float> * area)));
-            return;
+        for (Sphere sphere : g.spheres) {
+            if (e.twoSided || state_.reverseOrientation)
+                diag_.approximated(loc, "an emissive sphere emits outward only");
+            sphere.center = ours(sphere.center);
+            desc_.lights.push_back(Light::sphereArea(sphere, L));
+            sphere.emitter = int(desc_.lights.size() - 1);
+            desc_.spheres.push_back(sphere);
         }
-        diag_.ignored(loc, "area light on Shape \"" + type +
-                               "\": only parallelograms can emit yet; rendered without emission");
+        return;
     }
     for (TriangleMesh& m : g.meshes) emitMesh(std::move(m));
     for (const Sphere& s : g.spheres) emitSphere(s);
