@@ -295,10 +295,12 @@ void PbrtParser::directive(const Token& d) {
     } else if (n == "PixelFilter" || n == "Accelerator") {
         std::string type = stringArg(d);
         params().markAllUsed();
-        diag_.ignored(
-            d.loc,
-            n + " \"" + type + "\" is ignored" +
-                (n == "PixelFilter" ? " (pixels average jittered samples: a box filter)" : ""));
+        // Approximated, not ignored: every file has them, and the image is still pbrt's.
+        diag_.approximated(d.loc,
+                           n == "PixelFilter"
+                               ? "PixelFilter \"" + type +
+                                     "\": pixels average their jittered samples (a box filter)"
+                               : "Accelerator \"" + type + "\": Embree builds its own BVH");
     } else if (n == "ColorSpace") {
         std::string space = stringArg(d);
         if (space != "srgb")

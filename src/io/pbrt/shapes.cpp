@@ -86,7 +86,7 @@ TriangleMesh meshFromParams(const ParameterDictionary& d, const FileLoc& loc, in
                                           std::to_string(m.positions.size()) + "), got " +
                                           std::to_string(m.normals.size()));
     // Texture coordinates and tangents have nothing to drive: materials are uniform.
-    for (const char* p : {"uv", "st", "S", "faceIndices", "emissionfilename"}) d.markUsed(p);
+    for (const char* p : {"uv", "st", "S", "faceIndices"}) d.markUsed(p);
     return m;
 }
 
