@@ -231,10 +231,9 @@ TEST(PlyReader, TextureCoordinatesUnderEveryName) {
 }
 
 TEST(PlyReader, WindowsLineEndsAndVertexIndexAlias) {
-    std::string text = kQuadHeader + kQuadData;
-    text.replace(text.find("vertex_indices"), 14, "vertex_index");
-    for (size_t at = text.find('\n'); at != std::string::npos; at = text.find('\n', at + 2))
-        text.insert(at, "\r");
+    std::string unix = kQuadHeader + kQuadData, text;
+    unix.replace(unix.find("vertex_indices"), 14, "vertex_index");
+    for (char c : unix) text += c == '\n' ? std::string("\r\n") : std::string(1, c);
     EXPECT_EQ(readPly(text, "crlf.ply").triangles.size(), 2u);
 }
 
@@ -418,12 +417,14 @@ TEST(PlyReader, TrailingWhitespaceIsToleratedAndAnythingElseRefused) {
                                      ": 2 bytes of trailing data"});
 }
 
-TEST(PlyReader, FileWithoutFacesAndMissingFile) {
+TEST(PlyReader, FileWithoutFacesMissingFileAndDirectory) {
     std::string header = kQuadHeader;
     header.replace(header.find("face 1"), 6, "face 0");
     expectRefused(header + "0 0 0\n1 0 0\n1 1 0\n0 1 0\n", {"bad.ply", "PLY file has no faces"});
     expectError([] { readPly(kSource / "tests/data/ply/nope.ply"); },
                 {"nope.ply", "cannot open PLY file"});
+    expectError([] { readPly(kSource / "tests/data/ply"); },
+                {"tests/data/ply", "cannot open PLY file (not a regular file)"});
 }
 
 // Any prefix and any few-byte corruption of a valid file in each encoding is read or refused

@@ -556,14 +556,18 @@ TriangleMesh readPly(const std::filesystem::path& file) {
     const std::string name = file.string();
     std::error_code ec;
     if (!std::filesystem::is_regular_file(file, ec))
-        throw Error(FileLoc{name}, "cannot open PLY file (no such file)");
+        throw Error(
+            FileLoc{name},
+            std::string("cannot open PLY file (") +
+                (std::filesystem::exists(file, ec) ? "not a regular file" : "no such file") + ")");
+    const uintmax_t size = std::filesystem::file_size(file, ec);
     std::ifstream in(file, std::ios::binary);
-    if (!in)
+    if (ec || !in)
         throw Error(FileLoc{name}, "cannot open PLY file: " + std::string(std::strerror(errno)));
-    std::ostringstream bytes;
-    bytes << in.rdbuf();
-    if (in.bad()) throw Error(FileLoc{name}, "cannot read PLY file");
-    const std::string data = bytes.str();
+    // Read in one piece: growing a stream buffer costs more than the parse.
+    std::string data(size, '\0');
+    if (!in.read(data.data(), static_cast<std::streamsize>(size)))
+        throw Error(FileLoc{name}, "cannot read PLY file");
     return readPly(std::string_view(data), name);
 }
 
