@@ -12,6 +12,7 @@
 
 #include "core/error.h"
 #include "render/renderer.h"
+#include "render/sppm.h"
 #include "scene/scene.h"
 #include "test_scenes.h"
 
@@ -101,6 +102,82 @@ TEST(PbrtScene, CornellBoxMatchesItsJsonTwin) {
         if (!mj.transmission.isBlack()) EXPECT_EQ(mp.ior, mj.ior);
     }
     EXPECT_EQ(p.materials[p.meshes[3].material].diffuse, RGB(0.63f, 0.065f, 0.05f));
+}
+
+TEST(PbrtScene, EveryDirective) {
+    std::vector<std::string> w;
+    SceneDescription d = loadPbrtScene(kPbrtData / "every-directive.pbrt", &w);
+    // Approximations only, each named by its place.
+    ASSERT_EQ(w.size(), 2u);
+    EXPECT_NE(w[0].find("every-directive.pbrt:7:1: PixelFilter \"gaussian\""), std::string::npos)
+        << w[0];
+    EXPECT_NE(w[1].find(":49:3: coateddiffuse approximated"), std::string::npos) << w[1];
+
+    const RenderSettings& r = d.render;
+    EXPECT_EQ(r.integrator, Integrator::Sppm);
+    EXPECT_EQ(r.passes, 8);
+    EXPECT_EQ(r.photonsPerPass, 5000);
+    EXPECT_EQ(r.initialRadius, 0.05f);
+    EXPECT_EQ(r.maxDepth, 7);
+    EXPECT_EQ(r.seed, 3u);
+    EXPECT_EQ(r.spp, 2);
+    EXPECT_EQ(d.camera.width, 40);
+    EXPECT_EQ(d.camera.height, 30);
+    EXPECT_EQ(d.camera.fovDeg, 50);
+
+    // Our world is pbrt's mirrored in x (the LookAt keeps handedness).
+    auto near = [](Vec3 a, Vec3 b) { return length(a - b) < 1e-5f; };
+    EXPECT_TRUE(near(d.camera.position, {0, 2, -6}));
+    ASSERT_EQ(d.lights.size(), 5u);
+    EXPECT_EQ(d.lights[0].type(), LightType::Point);
+    EXPECT_TRUE(near(d.lights[0].position(), {0, 2, -6}));  // CoordSysTransform "camera"
+    EXPECT_EQ(d.lights[1].type(), LightType::Spot);
+    RGB spot = d.lights[1].power();  // blackbody of luminance 1 × power 10
+    EXPECT_NEAR(0.2126f * spot.r + 0.7152f * spot.g + 0.0722f * spot.b, 10.0f, 1e-3);
+    EXPECT_EQ(d.lights[2].type(), LightType::Directional);
+    EXPECT_TRUE(near(d.lights[2].direction(), normalize(Vec3(1, -1, -1))));
+    EXPECT_EQ(d.lights[3].type(), LightType::Environment);
+    EXPECT_EQ(d.lights[4].type(), LightType::Area);
+    EXPECT_TRUE(near(d.lights[4].normal(), {0, -1, 0}));  // ReverseOrientation in the includer
+    EXPECT_NEAR(d.lights[4].power().r, 4 * 3.14159265f, 1e-4);  // π A L, A = 1
+
+    ASSERT_EQ(d.meshes.size(), 5u);   // floor, disk, two instances, lamp
+    ASSERT_EQ(d.spheres.size(), 2u);  // gold, glass (the interface sphere is no surface)
+    auto mat = [&](int i) { return d.materials.at(i); };
+    EXPECT_EQ(d.meshes[0].triangles.size(), 2u);
+    EXPECT_EQ(mat(d.meshes[0].material).diffuse, RGB(0.25f, 0.125f, 0.0625f));  // scale texture
+    EXPECT_EQ(d.meshes[1].triangles.size(), 64u);
+    Vec3 centre = d.meshes[1].positions.back();  // the fan's centre
+    EXPECT_TRUE(near(centre, {-2, 1, 0}));
+    const auto& t0 = d.meshes[1].triangles[0];
+    Vec3 n = cross(d.meshes[1].positions[t0[1]] - d.meshes[1].positions[t0[0]],
+                   d.meshes[1].positions[t0[2]] - d.meshes[1].positions[t0[0]]);
+    EXPECT_LT(n.y, 0);  // Rotate 90 about x turned the disk's +z to -y
+    EXPECT_NEAR(mat(d.meshes[1].material).diffuse.r, 0.4f * 0.96f, 1e-6);
+    EXPECT_TRUE(near(d.meshes[2].positions[1], {-0.5f, 0.1f, 2}));
+    EXPECT_TRUE(near(d.meshes[3].positions[1], {-1.5f, 0.1f, 2}));  // ConcatTransform
+    EXPECT_EQ(mat(d.meshes[2].material).diffuse, RGB(0.25f));       // mix texture
+    EXPECT_EQ(d.meshes[4].emitter, 4);
+
+    EXPECT_TRUE(near(d.spheres[0].center, {1, 1, 0}));  // TransformBegin/End, Scale 2
+    EXPECT_NEAR(d.spheres[0].radius, 0.5f, 1e-6);
+    EXPECT_EQ(mat(d.spheres[0].material).specular, RGB(1.0f, 0.766f, 0.336f));
+    EXPECT_TRUE(near(d.spheres[1].center, {0, 0.5f, -1}));  // Import
+    EXPECT_EQ(mat(d.spheres[1].material).transmission, RGB(1));
+    EXPECT_EQ(mat(d.spheres[1].material).ior, 1.5f);
+    // And it renders (SPPM, two passes).
+    d.render.passes = 2;
+    d.render.photonsPerPass = 2000;
+    d.camera.width = d.camera.height = 8;
+    Scene scene(std::move(d));
+    SppmRenderer sppm(scene);
+    SppmState state = sppm.initialState();
+    SppmControl control;
+    control.passes = 2;
+    Stats stats;
+    sppm.run(state, control, Progress::Style::Quiet, stats);
+    Image image = sppm.image(state);
+    EXPECT_GT(test::imageMean(image), 0.0);
 }
 
 /// Mean channel average over the columns [x0, x1) of the image.

@@ -109,7 +109,8 @@ float phongExponentFromAlpha(float alpha) { return std::max(1.0f, 2.0f / (alpha 
 void addTexture(Textures& textures, const std::string& name, const std::string& kind,
                 const std::string& cls, const ParameterDictionary& d, const FileLoc& loc,
                 const PathResolver& resolve) {
-    if (kind != "spectrum" && kind != "float")
+    // "color" is pbrt-v3's name for "spectrum".
+    if (kind != "spectrum" && kind != "float" && kind != "color")
         throw Error(loc, "texture type must be \"spectrum\" or \"float\", got \"" + kind + "\"");
     const bool isFloat = kind == "float";
     RGB value(0.5f);

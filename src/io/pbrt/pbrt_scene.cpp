@@ -776,6 +776,8 @@ void PbrtParser::objectInstance(const Token& d) {
     for (Sphere s : it->second.spheres) {
         s.center = t.point(s.center);
         s.radius *= float(std::cbrt(std::abs(t.det3())));
+        if (!(s.radius > 0))
+            throw Error(d.loc, "the instance's transform makes a sphere degenerate");
         if (currentObject_)
             objects_[*currentObject_].spheres.push_back(s);
         else

@@ -129,7 +129,11 @@ double ShapeGeometry::area() const {
 
 void transformMesh(TriangleMesh& mesh, const Transform& t) {
     for (Vec3& p : mesh.positions) p = t.point(p);
-    for (Vec3& n : mesh.normals) n = normalize(t.normal(n));
+    for (Vec3& n : mesh.normals) {
+        n = t.normal(n);
+        float len = length(n);
+        n = len > 0 ? n / len : Vec3(0, 0, 1);  // a degenerate transform flattens the mesh
+    }
     if (t.det3() < 0)
         for (auto& tri : mesh.triangles) std::swap(tri[1], tri[2]);
 }
@@ -158,6 +162,8 @@ std::optional<ShapeGeometry> convertShape(const std::string& type, const Paramet
               ay = length(objectToWorld.vector({0, r, 0})),
               az = length(objectToWorld.vector({0, 0, r}));
         s.radius = (ax + ay + az) / 3;
+        if (!(s.radius > 0) || !std::isfinite(s.radius) || !isFinite(s.center))
+            throw Error(loc, "the transform makes the sphere degenerate");
         if (std::max({ax, ay, az}) > 1.0001f * std::min({ax, ay, az}))
             diag.approximated(loc,
                               "sphere under a non-uniform scale: rendered as a sphere of the "
