@@ -139,7 +139,8 @@ void BM_CameraPass(benchmark::State& state) {
     Stats stats;
     const PhotonMaps maps = buildPhotonMaps(scene, stats);
     for (auto _ : state) {
-        Image image = renderImage(scene, maps, Progress::Style::Quiet);
+        Stats stats;
+        Image image = renderImage(scene, maps, Progress::Style::Quiet, stats);
         benchmark::DoNotOptimize(image.at(0, 0));
     }
     const int64_t pixels = 128 * 128;

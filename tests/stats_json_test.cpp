@@ -26,6 +26,8 @@ Stats exampleStats() {
     s.globalMapPhotons = 987654;
     s.causticMapPhotons = 4321;
     s.photonsDepthLimited = 12;
+    s.invalidPhotons = 5;
+    s.invalidSamples = 6;
     s.photonTracingSeconds = 1.5;
     s.mapBuildSeconds = 0.25;
     s.irradianceSeconds = 0.5;
@@ -62,6 +64,8 @@ TEST(StatsJson, HasEveryKeyWithTheGivenValues) {
     EXPECT_EQ(j.at("global_map").at("photons").get<int64_t>(), 987654);
     EXPECT_EQ(j.at("caustic_map").at("photons").get<int64_t>(), 4321);
     EXPECT_EQ(j.at("photons_depth_limited").get<int64_t>(), 12);
+    EXPECT_EQ(j.at("invalid_photons").get<int64_t>(), 5);
+    EXPECT_EQ(j.at("invalid_samples").get<int64_t>(), 6);
     const json& t = j.at("times_s");
     EXPECT_EQ(t.at("photon_tracing").get<double>(), 1.5);
     EXPECT_EQ(t.at("map_build").get<double>(), 0.25);
@@ -70,7 +74,7 @@ TEST(StatsJson, HasEveryKeyWithTheGivenValues) {
     EXPECT_EQ(t.at("camera").get<double>(), 7.75);
     EXPECT_EQ(t.at("total").get<double>(), 9.625);
     EXPECT_EQ(j.at("peak_memory_bytes").get<uint64_t>(), uint64_t(3) << 32);
-    EXPECT_EQ(j.size(), 7u);
+    EXPECT_EQ(j.size(), 9u);
 }
 
 TEST(StatsJson, NoLightsIsAnEmptyList) {

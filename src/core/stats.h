@@ -27,6 +27,10 @@ struct Stats {
     int64_t globalMapPhotons = 0;
     int64_t causticMapPhotons = 0;
     int64_t photonsDepthLimited = 0;
+    /// Photons whose power came out NaN or infinite: dropped, not stored (nor splatted).
+    int64_t invalidPhotons = 0;
+    /// Camera samples (or light-tracer splats) that came out NaN or infinite: dropped.
+    int64_t invalidSamples = 0;
     double photonTracingSeconds = 0;
     double mapBuildSeconds = 0;
     double irradianceSeconds = 0;  ///< precomputing irradiance (Christensen)

@@ -30,6 +30,8 @@ nlohmann::json statsToJson(const Stats& stats) {
         {"caustic_map", {{"photons", stats.causticMapPhotons}}},
         {"irradiance_points", stats.irradiancePoints},
         {"photons_depth_limited", stats.photonsDepthLimited},
+        {"invalid_photons", stats.invalidPhotons},
+        {"invalid_samples", stats.invalidSamples},
         {"times_s",
          {
              {"photon_tracing", stats.photonTracingSeconds},

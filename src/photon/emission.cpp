@@ -3,12 +3,18 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <string>
+
+#include "core/error.h"
 
 namespace pm {
 
 std::vector<int64_t> splitPhotonBudget(int64_t total, const std::vector<double>& weights) {
     std::vector<int64_t> counts(weights.size(), 0);
     double sum = std::accumulate(weights.begin(), weights.end(), 0.0);
+    if (!std::isfinite(sum))
+        throw Error("the lights' powers add up to more than can be represented (" +
+                    std::to_string(sum) + " W)");
     if (sum <= 0 || total <= 0) return counts;
     std::vector<std::pair<double, size_t>> remainders;
     int64_t given = 0;

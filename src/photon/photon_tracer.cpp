@@ -16,6 +16,7 @@ namespace {
 struct PassOutput {
     std::vector<Photon> photons;
     std::vector<SurfacePoint> sites;
+    int64_t invalid = 0;  ///< hits whose power was NaN or infinite, not stored
 };
 
 /// Follows one photon through the scene. Stores into `out` (and every `stride`-th stored photon
@@ -30,6 +31,10 @@ bool tracePhoton(const Scene& scene, const PhotonEmitter& em, PhotonPass pass, i
             // paths with D diffuse or glossy (Jensen's path notation; the glossy lobe is not a
             // delta, so the camera pass cannot find those paths by tracing toward the light).
             if (pass == PhotonPass::Caustic && !specularPath) return;
+            if (!power.isFinite()) {
+                ++out.invalid;
+                return;
+            }
             if (pass == PhotonPass::Global && stride > 0 && out.photons.size() % stride == 0)
                 out.sites.push_back({hit.p, sp.ns});
             out.photons.emplace_back(hit.p, sp.wo, power, sp.ns);
@@ -49,6 +54,7 @@ PassOutput concatenate(std::vector<PassOutput>& blocks) {
     for (PassOutput& b : blocks) {
         all.photons.insert(all.photons.end(), b.photons.begin(), b.photons.end());
         all.sites.insert(all.sites.end(), b.sites.begin(), b.sites.end());
+        all.invalid += b.invalid;
         b = PassOutput();
     }
     return all;
@@ -90,8 +96,11 @@ std::vector<PhotonEmitter> planPhotonPass(const Scene& scene, const PhotonTracin
             maps.emplace_back(light, targets, opt.projectionResolution);
         else
             maps.push_back(ProjectionMap::all());
-        // The RGB power measure is the channel average.
-        weights.push_back(static_cast<double>(light.power().average()) * maps.back().powerScale());
+        // The RGB power measure is the channel average, in double: three channels near the
+        // float limit overflow a float sum.
+        const RGB p = light.power();
+        const double average = (static_cast<double>(p.r) + p.g + p.b) / 3.0;
+        weights.push_back(average * maps.back().powerScale());
     }
     if (pass == PhotonPass::Caustic && targets.empty())
         std::fill(weights.begin(), weights.end(), 0.0);
@@ -127,6 +136,7 @@ PhotonTracingResult tracePhotons(const Scene& scene, const PhotonTracingOptions&
         } else {
             result.caustic = std::move(out.photons);
         }
+        result.invalidPhotons += out.invalid;
     }
     result.depthLimited = depthLimited;
     return result;

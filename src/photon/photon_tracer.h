@@ -32,7 +32,8 @@ struct PhotonTracingResult {
     std::vector<Photon> caustic;  ///< diffuse hits after one or more specular bounces only
     std::vector<SurfacePoint> irradianceSites;  ///< every irradianceStride-th global photon
     std::vector<LightStats> lights;
-    int64_t depthLimited = 0;  ///< paths the depth guard ended
+    int64_t depthLimited = 0;    ///< paths the depth guard ended
+    int64_t invalidPhotons = 0;  ///< hits whose power came out NaN or infinite: not stored
 };
 
 /// Traces both passes on all cores. The result depends on the seed only, not on the number of

@@ -24,29 +24,31 @@ struct Splat {
 /// pixel's solid angle Ω_pix = A_pix cos³θ_cam; a photon of power Φ arriving at x adds
 /// f_r(x, ω_p, ω_cam) Φ cos θ_x / d² to ∫ L dω (the radiance f Φ / dA it reflects, over the
 /// solid angle dA cos θ_x / d² its area subtends), so it adds
-/// Φ f_r cos θ_x / (d² A_pix cos³θ_cam) to the pixel.
-void connect(const Scene& scene, const ShadingPoint& sp, const RGB& power,
+/// Φ f_r cos θ_x / (d² A_pix cos³θ_cam) to the pixel. Returns false for a NaN or infinite
+/// splat, which it drops.
+bool connect(const Scene& scene, const ShadingPoint& sp, const RGB& power,
              std::vector<Splat>& out) {
     const Camera& camera = scene.camera();
     std::optional<FilmPoint> fp = camera.project(sp.p);
-    if (!fp) return;
+    if (!fp) return true;
     Vec3 toCamera = camera.desc().position - sp.p;
     float d = length(toCamera);
     Vec3 w = toCamera / d;
     // The geometric normal faces the photon: a camera behind the surface sees none of it.
     float cosX = dot(sp.ng, w);
-    if (!(cosX > 0)) return;
+    if (!(cosX > 0)) return true;
     RGB f = sp.f(w);
-    if (f.isBlack()) return;
+    if (f.isBlack()) return true;
     Ray shadow = sp.spawn(w);
     shadow.tfar = d * (1.0f - 1e-4f);
-    if (scene.occluded(shadow)) return;
+    if (scene.occluded(shadow)) return true;
     float c = fp->cosTheta;
     RGB value = power * f * (cosX / (d * d * camera.pixelArea() * c * c * c));
-    if (!value.isFinite()) return;
+    if (!value.isFinite()) return false;
     int x = std::min(static_cast<int>(fp->x), camera.width() - 1);
     int y = std::min(static_cast<int>(fp->y), camera.height() - 1);
     out.push_back({y * camera.width() + x, value});
+    return true;
 }
 
 }  // namespace
@@ -75,16 +77,17 @@ Image traceLightImage(const Scene& scene, Progress::Style progressStyle, Stats& 
     for (size_t g = 0; g < blocks.size(); g += kBlocksPerGroup) {
         size_t n = std::min(kBlocksPerGroup, blocks.size() - g);
         std::vector<std::vector<Splat>> splats(n);
-        std::vector<int64_t> limited(n, 0);
+        std::vector<int64_t> limited(n, 0), invalid(n, 0);
         tbb::parallel_for(size_t{0}, n, [&](size_t i) {
             const PhotonBlock& b = blocks[g + i];
             const PhotonEmitter& em = emitters[b.emitter];
             for (int64_t p = b.begin; p < b.end; ++p) {
                 Rng rng(opt.seed, streamId(em.stream, static_cast<uint64_t>(p)));
-                limited[i] +=
-                    walkPhoton(scene, em, PhotonPass::Global, opt.maxDepth, rng,
-                               [&](const SurfaceHit&, const ShadingPoint& sp, const RGB& power,
-                                   bool, int) { connect(scene, sp, power, splats[i]); });
+                limited[i] += walkPhoton(
+                    scene, em, PhotonPass::Global, opt.maxDepth, rng,
+                    [&](const SurfaceHit&, const ShadingPoint& sp, const RGB& power, bool, int) {
+                        invalid[i] += !connect(scene, sp, power, splats[i]);
+                    });
             }
             progress.advance(b.end - b.begin);
         });
@@ -92,6 +95,7 @@ Image traceLightImage(const Scene& scene, Progress::Style progressStyle, Stats& 
             for (const Splat& sp : splats[i])
                 image.pixels[static_cast<size_t>(sp.pixel)] += sp.value;
             depthLimited += limited[i];
+            stats.invalidSamples += invalid[i];
         }
     }
     progress.finish();

@@ -28,12 +28,8 @@ PathIntegrator::PathIntegrator(const Scene& scene, const RenderSettings& setting
                                DirectLighting direct)
     : scene_(scene), maxDepth_(settings.maxDepth), direct_(direct) {}
 
-RGB PathIntegrator::Li(const Ray& ray, Rng& rng) const {
-    RGB L = trace(ray, rng);
-    return L.isFinite() ? L : RGB(0.0f);
-}
-
-RGB PathIntegrator::trace(Ray ray, Rng& rng) const {
+RGB PathIntegrator::Li(const Ray& cameraRay, Rng& rng) const {
+    Ray ray = cameraRay;
     RGB L;
     RGB beta(1.0f);  // path throughput: product of f_r cos θ / pdf over the bounces so far
     // The vertex the ray left, if it left by a diffuse or glossy bounce: its position

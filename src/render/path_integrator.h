@@ -26,12 +26,11 @@ class PathIntegrator {
     PathIntegrator(const Scene& scene, const RenderSettings& settings,
                    DirectLighting direct = DirectLighting::Mis);
 
-    /// Radiance arriving along a camera ray, one path. Samples that came out NaN or infinite
-    /// return 0 (they are dropped rather than spoil the pixel).
+    /// Radiance arriving along a camera ray, one path (NaN or infinite samples are the camera
+    /// pass's to drop and count: render/renderer.h).
     RGB Li(const Ray& ray, Rng& rng) const;
 
   private:
-    RGB trace(Ray ray, Rng& rng) const;
     /// Next-event estimation at a diffuse or glossy hit: one shadow-ray sample per light,
     /// f_r cos θ L / p (f_r = d/π + glossy),
     /// area lights weighted by the power heuristic under DirectLighting::Mis.

@@ -3,6 +3,7 @@
 #include <tbb/blocked_range2d.h>
 #include <tbb/parallel_for.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 
@@ -47,6 +48,7 @@ PhotonMaps buildPhotonMaps(const Scene& scene, Stats& stats) {
     stats.photonTracingSeconds = secondsSince(t0);
     stats.lights = traced.lights;
     stats.photonsDepthLimited = traced.depthLimited;
+    stats.invalidPhotons = traced.invalidPhotons;
 
     auto t1 = std::chrono::steady_clock::now();
     PhotonMaps maps;
@@ -70,15 +72,19 @@ PhotonMaps buildPhotonMaps(const Scene& scene, Stats& stats) {
 namespace {
 
 /// The camera loop both integrators share. `makeTileLi()` is called once per tile and returns
-/// a callable RGB(const Ray&, Rng&) holding that tile's own scratch memory.
+/// a callable RGB(const Ray&, Rng&) holding that tile's own scratch memory. A sample that comes
+/// out NaN or infinite is dropped here, where every integrator's samples pass, and counted in
+/// stats.invalidSamples: one bad path must not turn a pixel (or a bloom filter) into NaN.
 template <typename MakeTileLi>
-Image cameraPass(const Scene& scene, Progress::Style progressStyle, const MakeTileLi& makeTileLi) {
+Image cameraPass(const Scene& scene, Progress::Style progressStyle, const MakeTileLi& makeTileLi,
+                 Stats& stats) {
     const RenderSettings& s = scene.settings();
     const Camera& camera = scene.camera();
     const int w = camera.width(), h = camera.height();
     Image image(w, h);
     Progress progress(progressStyle, "camera pass", static_cast<int64_t>(w) * h);
     const int side = static_cast<int>(std::sqrt(static_cast<float>(s.spp)));
+    std::atomic<int64_t> invalid{0};
 
     tbb::parallel_for(
         tbb::blocked_range2d<int>(0, h, kTileSize, 0, w, kTileSize),
@@ -99,7 +105,11 @@ Image cameraPass(const Scene& scene, Progress::Style progressStyle, const MakeTi
                         }
                         Ray ray = camera.generateRay(static_cast<float>(x) + jx,
                                                      static_cast<float>(y) + jy);
-                        sum += Li(ray, rng);
+                        RGB L = Li(ray, rng);
+                        if (L.isFinite())
+                            sum += L;
+                        else
+                            invalid.fetch_add(1, std::memory_order_relaxed);
                     }
                     image.at(x, y) = sum / static_cast<float>(s.spp);
                 }
@@ -108,33 +118,37 @@ Image cameraPass(const Scene& scene, Progress::Style progressStyle, const MakeTi
         },
         tbb::simple_partitioner());
     progress.finish();
+    stats.invalidSamples += invalid.load();
     return image;
 }
 
 }  // namespace
 
-Image renderImage(const Scene& scene, const PhotonMaps& maps, Progress::Style progress) {
+Image renderImage(const Scene& scene, const PhotonMaps& maps, Progress::Style progress,
+                  Stats& stats) {
     const RenderSettings& s = scene.settings();
     if (s.integrator == Integrator::Light) {
-        Stats unused;  // render() keeps the light tracer's statistics
-        return traceLightImage(scene, progress, unused);
+        return traceLightImage(scene, progress, stats);
     }
     if (s.integrator == Integrator::Sppm) {
-        Stats unused;  // render() keeps SPPM's statistics
-        return renderSppm(scene, progress, unused);
+        return renderSppm(scene, progress, stats);
     }
     if (s.integrator == Integrator::Path) {
         PathIntegrator path(scene, s);
-        return cameraPass(scene, progress, [&path] {
-            return [&path](const Ray& ray, Rng& rng) { return path.Li(ray, rng); };
-        });
+        return cameraPass(
+            scene, progress,
+            [&path] { return [&path](const Ray& ray, Rng& rng) { return path.Li(ray, rng); }; },
+            stats);
     }
     PhotonIntegrator photon(scene, maps.global, maps.caustic, maps.irradiance, s);
-    return cameraPass(scene, progress, [&photon] {
-        return [&photon, scratch = EstimateScratch()](const Ray& ray, Rng& rng) mutable {
-            return photon.Li(ray, rng, scratch);
-        };
-    });
+    return cameraPass(
+        scene, progress,
+        [&photon] {
+            return [&photon, scratch = EstimateScratch()](const Ray& ray, Rng& rng) mutable {
+                return photon.Li(ray, rng, scratch);
+            };
+        },
+        stats);
 }
 
 RenderResult render(const Scene& scene, Progress::Style progress) {
@@ -145,9 +159,7 @@ RenderResult render(const Scene& scene, Progress::Style progress) {
     PhotonMaps maps =
         integrator == Integrator::PhotonMap ? buildPhotonMaps(scene, result.stats) : PhotonMaps{};
     auto t1 = std::chrono::steady_clock::now();
-    result.image = integrator == Integrator::Light  ? traceLightImage(scene, progress, result.stats)
-                   : integrator == Integrator::Sppm ? renderSppm(scene, progress, result.stats)
-                                                    : renderImage(scene, maps, progress);
+    result.image = renderImage(scene, maps, progress, result.stats);
     result.stats.cameraSeconds = secondsSince(t1);
     result.stats.totalSeconds = secondsSince(t0);
     result.stats.peakMemoryBytes = peakMemoryBytes();

@@ -26,8 +26,10 @@ PhotonMaps buildPhotonMaps(const Scene& scene, Stats& stats);
 /// image depends on the seed only, not on the number of threads. With Integrator::Path the
 /// path tracer renders and the maps are not read; with Integrator::Light the light tracer
 /// traces its own photons instead of a camera pass, and with Integrator::Sppm SPPM runs its
-/// passes (render/sppm.h).
-Image renderImage(const Scene& scene, const PhotonMaps& maps, Progress::Style progress);
+/// passes (render/sppm.h). Camera samples that came out NaN or infinite are dropped and counted
+/// in stats.invalidSamples; the light tracer and SPPM fill their own parts of `stats`.
+Image renderImage(const Scene& scene, const PhotonMaps& maps, Progress::Style progress,
+                  Stats& stats);
 
 struct RenderResult {
     Image image;
