@@ -56,6 +56,9 @@ class SppmRenderer {
   public:
     /// Plans the photon emitters (one plan for all passes: the pass changes only the seed).
     explicit SppmRenderer(const Scene& scene);
+    // The emitters point into maps_: a copy would point into the original's.
+    SppmRenderer(const SppmRenderer&) = delete;
+    SppmRenderer& operator=(const SppmRenderer&) = delete;
 
     /// Zero passes: every pixel at the initial radius, no flux.
     SppmState initialState() const;
