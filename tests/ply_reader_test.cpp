@@ -230,6 +230,13 @@ TEST(PlyReader, TextureCoordinatesUnderEveryName) {
     }
 }
 
+TEST(PlyReader, AsciiUnderflowReadsAsZero) {
+    const TriangleMesh m =
+        readPly(kQuadHeader + "0 0 0\n1 0 1e-400\n1 1 -1e-400\n0 1 0\n4 0 1 2 3\n", "tiny.ply");
+    EXPECT_EQ(m.positions[1].z, 0.0f);
+    EXPECT_EQ(m.positions[2].z, 0.0f);
+}
+
 TEST(PlyReader, WindowsLineEndsAndVertexIndexAlias) {
     std::string unix = kQuadHeader + kQuadData, text;
     unix.replace(unix.find("vertex_indices"), 14, "vertex_index");

@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -325,8 +326,12 @@ class DataReader {
         }
         double v = 0;
         auto [p, ec] = std::from_chars(digits.data(), end, v);
-        if (ec == std::errc::result_out_of_range && p == end)
-            fail(shown(tok) + " is out of range for a " + std::string(ti.name));
+        if (ec == std::errc::result_out_of_range && p == end) {
+            // Underflow reads as (signed) zero, as strtod has it; overflow is refused.
+            const double r = std::strtod(std::string(digits).c_str(), nullptr);
+            if (std::isinf(r)) fail(shown(tok) + " is out of range for a " + std::string(ti.name));
+            return r;
+        }
         if (ec != std::errc{} || p != end) fail(shown(tok) + " is not a number");
         return v;
     }
