@@ -269,6 +269,7 @@ TEST(PlyReader, ShippedBunnyPlyIsTheBunnyObj) {
 TEST(PlyReader, HeaderErrorsNameTheLine) {
     expectRefused("plx\nformat ascii 1.0\n", {"bad.ply:1:", "bad magic"});
     expectRefused(std::string("\x89PNG\r\n", 6), {"bad.ply:1:", "bad magic"});
+    expectRefused(std::string("\x1f\x8b\x08\x00", 4), {"bad.ply:1:", "gzip-compressed"});
     expectRefused("ply\nformat binary_middle_endian 1.0\nend_header\n",
                   {"bad.ply:2:", "unknown format 'binary_middle_endian'"});
     expectRefused("ply\nformat ascii 2.0\nend_header\n",

@@ -106,6 +106,9 @@ std::string knownTypes() {
 Header parseHeader(std::string_view bytes, const std::string& file) {
     // The magic is checked on the raw bytes so that a large non-PLY file is not scanned for
     // a line break.
+    if (bytes.substr(0, 2) == "\x1f\x8b")
+        throw Error(FileLoc{file, 1},
+                    "bad magic: a gzip-compressed file (not read: decompress it with gunzip)");
     if (!(bytes.substr(0, 4) == "ply\n" || bytes.substr(0, 5) == "ply\r\n"))
         throw Error(FileLoc{file, 1}, "bad magic: not a PLY file (the first line is not 'ply')");
     Header h;
