@@ -390,22 +390,11 @@ TEST_F(Cli, SameSeedSameBitsAndThreadCountDoesNotMatter) {
 // ---- 6. --help ---------------------------------------------------------------------------
 
 TEST_F(Cli, HelpMentionsEveryOption) {
-    const std::vector<std::string> options = {"-o,--output",
-                                              "--width",
-                                              "--height",
-                                              "--spp",
-                                              "--photons",
-                                              "--caustic-photons",
-                                              "--k",
-                                              "--max-radius",
-                                              "--gather-rays",
-                                              "--mode",
-                                              "--no-projection-maps",
-                                              "--threads",
-                                              "--seed",
-                                              "--exposure",
-                                              "--stats",
-                                              "--quiet"};
+    const std::vector<std::string> options = {
+        "-o,--output",          "--width",   "--height",     "--spp",         "--photons",
+        "--caustic-photons",    "--k",       "--max-radius", "--gather-rays", "--mode",
+        "--no-projection-maps", "--threads", "--seed",       "--exposure",    "--stats",
+        "--max-memory",         "--quiet"};
     for (const char* args : {"--help", "render --help"}) {
         CliRun r = run(args);
         EXPECT_EQ(r.exitCode, 0) << args;
@@ -443,6 +432,35 @@ TEST_F(Cli, PhotonsModeRendersADifferentImage) {
         }
     EXPECT_GT(sum, 0);
     EXPECT_NE(readFile(work() / "photons.pfm"), readFile(work() / "full.pfm"));
+}
+
+// ---- Resource guards (issue 6) ---------------------------------------------------------------
+
+TEST_F(Cli, PhotonCountBeyondTheMachineIsRefusedBeforeAllocating) {
+    // 2^31 global photons at ~1/(1 − 0.8) stores each, 33 B apiece: ~350 GB, far beyond any
+    // test machine. The refusal comes before tracing: no file, and the process stays small.
+    CliRun r = run(
+        "render -o out.png --photons 2147483648 --width 16 --height 16 --spp 1 --quiet");
+    EXPECT_EQ(r.exitCode, 1) << r.err;
+    EXPECT_TRUE(std::regex_search(
+        r.err, std::regex("needs an estimated [0-9.]+ (GB|TB) of memory \\(global photons")))
+        << r.err;
+    EXPECT_NE(r.err.find("--photons"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--max-memory"), std::string::npos) << r.err;
+    EXPECT_TRUE(workFiles().empty());
+}
+
+TEST_F(Cli, MaxMemoryLimitsAndIsValidated) {
+    CliRun small = run("render -o out.png --max-memory 1kB " + kTiny);
+    EXPECT_EQ(small.exitCode, 1) << small.err;
+    EXPECT_NE(small.err.find("more than the 1 kB allowed by --max-memory"), std::string::npos)
+        << small.err;
+    EXPECT_TRUE(workFiles().empty());
+    CliRun bad = run("render -o out.png --max-memory lots " + kTiny);
+    EXPECT_EQ(bad.exitCode, 2) << bad.err;
+    EXPECT_NE(bad.err.find("--max-memory"), std::string::npos) << bad.err;
+    CliRun enough = run("render -o out.png --max-memory 2GB " + kTiny);
+    EXPECT_EQ(enough.exitCode, 0) << enough.err;
 }
 
 }  // namespace

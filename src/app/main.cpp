@@ -29,6 +29,7 @@
 #include "io/pbrt/pbrt_scene.h"
 #include "io/scene_json.h"
 #include "io/stats_json.h"
+#include "render/memory_estimate.h"
 #include "render/renderer.h"
 #include "render/sppm.h"
 #include "scene/scene.h"
@@ -45,7 +46,7 @@ struct RenderOptions {
     std::optional<int> width, height, spp, k, gatherRays, threads;
     std::optional<int64_t> photons, causticPhotons;
     std::optional<float> maxRadius, exposure;
-    std::optional<uint64_t> seed;
+    std::optional<uint64_t> seed, maxMemory;
     std::optional<std::string> integrator, mode;
     bool noProjectionMaps = false;
     std::optional<std::string> causticFilter;
@@ -165,6 +166,11 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
         ->check(CLI::Range(1, 4096));
     cmd.add_option("--seed", o.seed, "Random seed")->check(kNonNegativeInteger);
     cmd.add_option("--exposure", o.exposure, "Exposure in stops for .png output")->check(kFinite);
+    cmd.add_option("--max-memory", o.maxMemory,
+                   "Refuse renders estimated to need more memory than this (e.g. 8GB, 512MiB; "
+                   "default: what the machine has available)")
+        ->transform(CLI::AsSizeValue(true))
+        ->check(CLI::Range(uint64_t{1}, std::numeric_limits<uint64_t>::max()));
     cmd.add_option("--stats", o.stats, "Write statistics as JSON to this file");
     cmd.add_flag("-q,--quiet", o.quiet, "No progress output");
     cmd.add_flag("--strict", o.strict,
@@ -227,6 +233,7 @@ void applyOverrides(const RenderOptions& o, pm::SceneDescription& desc) {
     if (o.noPrecompute) r.precomputeIrradiance = false;
     if (o.gatherImportance) r.gatherImportance = true;
     if (o.seed) r.seed = *o.seed;
+    if (o.maxMemory) r.maxMemoryBytes = *o.maxMemory;
     if (o.exposure) r.exposure = *o.exposure;
     if (o.passes) r.passes = *o.passes;
     if (o.photonsPerPass) r.photonsPerPass = *o.photonsPerPass;
@@ -293,6 +300,7 @@ struct SppmJob {
 int runSppm(SppmJob job) {
     const auto t0 = std::chrono::steady_clock::now();
     pm::Scene scene(std::move(job.desc));
+    pm::checkMemory(scene, scene.settings().maxMemoryBytes);
     pm::SppmRenderer sppm(scene);
     pm::SppmCheckpoint& ck = job.checkpoint;
     if (job.resumed) {

@@ -11,6 +11,7 @@
 #include "core/rng.h"
 #include "photon/photon_tracer.h"
 #include "render/light_tracer.h"
+#include "render/memory_estimate.h"
 #include "render/path_integrator.h"
 #include "render/photon_integrator.h"
 #include "render/sppm.h"
@@ -152,6 +153,7 @@ Image renderImage(const Scene& scene, const PhotonMaps& maps, Progress::Style pr
 }
 
 RenderResult render(const Scene& scene, Progress::Style progress) {
+    checkMemory(scene, scene.settings().maxMemoryBytes);
     auto t0 = std::chrono::steady_clock::now();
     RenderResult result;
     const Integrator integrator = scene.settings().integrator;

@@ -37,6 +37,8 @@ struct RenderResult {
 };
 
 /// Everything: photon maps, then the camera pass, with timings and peak memory in the stats.
+/// Throws pm::Error before allocating anything when the render's estimated memory exceeds
+/// settings.maxMemoryBytes or the machine's available memory (render/memory_estimate.h).
 RenderResult render(const Scene& scene, Progress::Style progress);
 
 }  // namespace pm

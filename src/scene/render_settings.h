@@ -40,6 +40,9 @@ struct RenderSettings {
     int projectionResolution = 64;  ///< cells per side of each projection map
     int maxDepth = 64;              ///< guard on path length; kills are counted
     uint64_t seed = 0;
+    /// Refuse a render whose estimated memory exceeds this (bytes); 0: what the machine has
+    /// available (render/memory_estimate.h).
+    uint64_t maxMemoryBytes = 0;
     float exposure = 0.0f;  ///< stops applied before PNG encoding
     /// The caustic map's own estimate, sharper than the global one: its photon count and
     /// search radius (unset: k / 2 and max_radius / 4, chosen against the path tracer on the
