@@ -18,3 +18,11 @@ add_executable(ply_fuzz ply_fuzz.cpp ${PM_SRC}/io/ply_reader.cpp)
 target_include_directories(ply_fuzz PRIVATE ${PM_SRC})
 target_compile_options(ply_fuzz PRIVATE ${PM_FUZZ_FLAGS})
 target_link_options(ply_fuzz PRIVATE ${PM_FUZZ_FLAGS})
+
+# pbrt scene files: tokenizer, parameter lists, typed getters.
+#   build-fuzz/pbrt_fuzz -dict=fuzz/pbrt.dict -max_len=2048 build-fuzz/corpus-pbrt fuzz/corpus/pbrt
+add_executable(pbrt_fuzz pbrt_fuzz.cpp ${PM_SRC}/io/pbrt/tokenizer.cpp
+               ${PM_SRC}/io/pbrt/parameters.cpp ${PM_SRC}/io/pbrt/spectrum.cpp)
+target_include_directories(pbrt_fuzz PRIVATE ${PM_SRC})
+target_compile_options(pbrt_fuzz PRIVATE ${PM_FUZZ_FLAGS})
+target_link_options(pbrt_fuzz PRIVATE ${PM_FUZZ_FLAGS})

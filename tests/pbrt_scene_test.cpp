@@ -454,6 +454,17 @@ TEST(PbrtScene, AreaLightSideFollowsReverseOrientation) {
     EXPECT_NEAR(normalY("Scale 1 1 -1"), 1, 1e-6);
 }
 
+TEST(PbrtScene, AreaLightFacingPbrtsPlusXFacesOurMinusX) {
+    // Wound with normal +x in pbrt's world; the mirror into ours (x -> -x) must turn the
+    // emitting side with the geometry, not only move the vertices.
+    SceneDescription d = parse(
+        "WorldBegin AreaLightSource \"diffuse\" Shape \"trianglemesh\" \"point3 P\" "
+        "[1 0 0  1 1 0  1 0 1]");
+    ASSERT_EQ(d.lights.size(), 1u);
+    EXPECT_NEAR(d.lights[0].normal().x, -1, 1e-6);
+    EXPECT_NEAR(d.meshes.at(0).positions[0].x, -1, 1e-6);
+}
+
 TEST(PbrtScene, UnsupportedStatementsWarnWithTheirPlace) {
     std::vector<std::string> w;
     parse(world("MakeNamedMedium \"fog\" \"string type\" \"homogeneous\"\n"
