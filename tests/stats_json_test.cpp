@@ -28,6 +28,7 @@ Stats exampleStats() {
     s.photonsDepthLimited = 12;
     s.invalidPhotons = 5;
     s.invalidSamples = 6;
+    s.pixelsSkipped = 7;
     s.photonTracingSeconds = 1.5;
     s.mapBuildSeconds = 0.25;
     s.irradianceSeconds = 0.5;
@@ -66,6 +67,7 @@ TEST(StatsJson, HasEveryKeyWithTheGivenValues) {
     EXPECT_EQ(j.at("photons_depth_limited").get<int64_t>(), 12);
     EXPECT_EQ(j.at("invalid_photons").get<int64_t>(), 5);
     EXPECT_EQ(j.at("invalid_samples").get<int64_t>(), 6);
+    EXPECT_EQ(j.at("pixels_skipped").get<int64_t>(), 7);
     const json& t = j.at("times_s");
     EXPECT_EQ(t.at("photon_tracing").get<double>(), 1.5);
     EXPECT_EQ(t.at("map_build").get<double>(), 0.25);
@@ -74,7 +76,7 @@ TEST(StatsJson, HasEveryKeyWithTheGivenValues) {
     EXPECT_EQ(t.at("camera").get<double>(), 7.75);
     EXPECT_EQ(t.at("total").get<double>(), 9.625);
     EXPECT_EQ(j.at("peak_memory_bytes").get<uint64_t>(), uint64_t(3) << 32);
-    EXPECT_EQ(j.size(), 9u);
+    EXPECT_EQ(j.size(), 10u);
 }
 
 TEST(StatsJson, NoLightsIsAnEmptyList) {

@@ -31,6 +31,8 @@ struct Stats {
     int64_t invalidPhotons = 0;
     /// Camera samples (or light-tracer splats) that came out NaN or infinite: dropped.
     int64_t invalidSamples = 0;
+    /// Pixels left black because the render was interrupted before their tile started.
+    int64_t pixelsSkipped = 0;
     double photonTracingSeconds = 0;
     double mapBuildSeconds = 0;
     double irradianceSeconds = 0;  ///< precomputing irradiance (Christensen)

@@ -32,6 +32,7 @@ nlohmann::json statsToJson(const Stats& stats) {
         {"photons_depth_limited", stats.photonsDepthLimited},
         {"invalid_photons", stats.invalidPhotons},
         {"invalid_samples", stats.invalidSamples},
+        {"pixels_skipped", stats.pixelsSkipped},
         {"times_s",
          {
              {"photon_tracing", stats.photonTracingSeconds},

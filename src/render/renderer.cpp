@@ -78,18 +78,26 @@ namespace {
 /// stats.invalidSamples: one bad path must not turn a pixel (or a bloom filter) into NaN.
 template <typename MakeTileLi>
 Image cameraPass(const Scene& scene, Progress::Style progressStyle, const MakeTileLi& makeTileLi,
-                 Stats& stats) {
+                 Stats& stats, const std::atomic<bool>* cancel) {
     const RenderSettings& s = scene.settings();
     const Camera& camera = scene.camera();
     const int w = camera.width(), h = camera.height();
     Image image(w, h);
     Progress progress(progressStyle, "camera pass", static_cast<int64_t>(w) * h);
     const int side = static_cast<int>(std::sqrt(static_cast<float>(s.spp)));
-    std::atomic<int64_t> invalid{0};
+    std::atomic<int64_t> invalid{0}, skipped{0};
 
     tbb::parallel_for(
         tbb::blocked_range2d<int>(0, h, kTileSize, 0, w, kTileSize),
         [&](const tbb::blocked_range2d<int>& tile) {
+            const int64_t tilePixels =
+                static_cast<int64_t>(tile.rows().size()) * static_cast<int64_t>(tile.cols().size());
+            // Interrupted: tiles not yet started stay black (finished ones are kept).
+            if (cancel && cancel->load(std::memory_order_relaxed)) {
+                skipped.fetch_add(tilePixels, std::memory_order_relaxed);
+                progress.advance(tilePixels);
+                return;
+            }
             auto Li = makeTileLi();
             for (int y = tile.rows().begin(); y < tile.rows().end(); ++y) {
                 for (int x = tile.cols().begin(); x < tile.cols().end(); ++x) {
@@ -115,18 +123,19 @@ Image cameraPass(const Scene& scene, Progress::Style progressStyle, const MakeTi
                     image.at(x, y) = sum / static_cast<float>(s.spp);
                 }
             }
-            progress.advance(static_cast<int64_t>(tile.rows().size()) * tile.cols().size());
+            progress.advance(tilePixels);
         },
         tbb::simple_partitioner());
     progress.finish();
     stats.invalidSamples += invalid.load();
+    stats.pixelsSkipped += skipped.load();
     return image;
 }
 
 }  // namespace
 
 Image renderImage(const Scene& scene, const PhotonMaps& maps, Progress::Style progress,
-                  Stats& stats) {
+                  Stats& stats, const std::atomic<bool>* cancel) {
     const RenderSettings& s = scene.settings();
     if (s.integrator == Integrator::Light) {
         return traceLightImage(scene, progress, stats);
@@ -139,7 +148,7 @@ Image renderImage(const Scene& scene, const PhotonMaps& maps, Progress::Style pr
         return cameraPass(
             scene, progress,
             [&path] { return [&path](const Ray& ray, Rng& rng) { return path.Li(ray, rng); }; },
-            stats);
+            stats, cancel);
     }
     PhotonIntegrator photon(scene, maps.global, maps.caustic, maps.irradiance, s);
     return cameraPass(
@@ -149,10 +158,10 @@ Image renderImage(const Scene& scene, const PhotonMaps& maps, Progress::Style pr
                 return photon.Li(ray, rng, scratch);
             };
         },
-        stats);
+        stats, cancel);
 }
 
-RenderResult render(const Scene& scene, Progress::Style progress) {
+RenderResult render(const Scene& scene, Progress::Style progress, const std::atomic<bool>* cancel) {
     checkMemory(scene, scene.settings().maxMemoryBytes);
     auto t0 = std::chrono::steady_clock::now();
     RenderResult result;
@@ -161,7 +170,7 @@ RenderResult render(const Scene& scene, Progress::Style progress) {
     PhotonMaps maps =
         integrator == Integrator::PhotonMap ? buildPhotonMaps(scene, result.stats) : PhotonMaps{};
     auto t1 = std::chrono::steady_clock::now();
-    result.image = renderImage(scene, maps, progress, result.stats);
+    result.image = renderImage(scene, maps, progress, result.stats, cancel);
     result.stats.cameraSeconds = secondsSince(t1);
     result.stats.totalSeconds = secondsSince(t0);
     result.stats.peakMemoryBytes = peakMemoryBytes();

@@ -2,6 +2,8 @@
 // scene → photon tracing → photon maps → camera pass → image.
 #pragma once
 
+#include <atomic>
+
 #include "core/image.h"
 #include "core/stats.h"
 #include "photon/irradiance_map.h"
@@ -28,8 +30,11 @@ PhotonMaps buildPhotonMaps(const Scene& scene, Stats& stats);
 /// traces its own photons instead of a camera pass, and with Integrator::Sppm SPPM runs its
 /// passes (render/sppm.h). Camera samples that came out NaN or infinite are dropped and counted
 /// in stats.invalidSamples; the light tracer and SPPM fill their own parts of `stats`.
+/// With `cancel` set (e.g. by SIGINT), camera tiles not yet started are left black and counted in
+/// stats.pixelsSkipped; finished tiles are kept. (The light tracer and SPPM, which have no
+/// tiles, do not read it here: SPPM takes its own cancellation, render/sppm.h.)
 Image renderImage(const Scene& scene, const PhotonMaps& maps, Progress::Style progress,
-                  Stats& stats);
+                  Stats& stats, const std::atomic<bool>* cancel = nullptr);
 
 struct RenderResult {
     Image image;
@@ -39,6 +44,7 @@ struct RenderResult {
 /// Everything: photon maps, then the camera pass, with timings and peak memory in the stats.
 /// Throws pm::Error before allocating anything when the render's estimated memory exceeds
 /// settings.maxMemoryBytes or the machine's available memory (render/memory_estimate.h).
-RenderResult render(const Scene& scene, Progress::Style progress);
+RenderResult render(const Scene& scene, Progress::Style progress,
+                    const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace pm
