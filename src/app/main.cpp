@@ -243,34 +243,43 @@ void applyOverrides(const RenderOptions& o, pm::SceneDescription& desc) {
 
 // ---- SPPM runs: time budgets, snapshots, checkpoints, SIGINT -------------------------------
 
-/// Set by the first SIGINT: the library finishes the pass in flight and the run writes its
-/// image and checkpoint. The second SIGINT ends the process at once.
+/// Set by the first SIGINT or SIGTERM: the library finishes the work in flight (SPPM: the
+/// pass; the photon mapper: the camera tiles started) and the run writes what it has. A second
+/// signal ends the process at once.
 std::atomic<bool> gInterrupted{false};
-static_assert(std::atomic<bool>::is_always_lock_free, "used from a signal handler");
+std::atomic<int> gSignal{0};  ///< the first signal received
+static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free,
+              "used from a signal handler");
 
-extern "C" void onSigint(int) {
-    if (gInterrupted.exchange(true)) _exit(130);
+extern "C" void onInterrupt(int signal) {
+    if (gInterrupted.exchange(true)) _exit(128 + signal);
+    gSignal = signal;
     const char msg[] =
-        "\nphotonmap: interrupted: finishing the pass in flight (Ctrl-C again to quit now)\n";
+        "\nphotonmap: interrupted: finishing the work in flight (Ctrl-C again to quit now)\n";
     ssize_t ignored = write(STDERR_FILENO, msg, sizeof msg - 1);
     (void)ignored;
 }
 
-/// The SIGINT handler while an SPPM run is in progress; the default again afterwards.
-class SigintGuard {
+/// The SIGINT and SIGTERM handler while a render is in progress; the previous ones afterwards.
+class InterruptGuard {
   public:
-    SigintGuard() {
+    InterruptGuard() {
         struct sigaction sa {};
-        sa.sa_handler = onSigint;
+        sa.sa_handler = onInterrupt;
         sigemptyset(&sa.sa_mask);
-        sigaction(SIGINT, &sa, &previous_);
+        sigaction(SIGINT, &sa, &previousInt_);
+        sigaction(SIGTERM, &sa, &previousTerm_);
     }
-    ~SigintGuard() { sigaction(SIGINT, &previous_, nullptr); }
-    SigintGuard(const SigintGuard&) = delete;
-    SigintGuard& operator=(const SigintGuard&) = delete;
+    ~InterruptGuard() {
+        sigaction(SIGINT, &previousInt_, nullptr);
+        sigaction(SIGTERM, &previousTerm_, nullptr);
+    }
+    InterruptGuard(const InterruptGuard&) = delete;
+    InterruptGuard& operator=(const InterruptGuard&) = delete;
 
   private:
-    struct sigaction previous_ {};
+    struct sigaction previousInt_ {};
+    struct sigaction previousTerm_ {};
 };
 
 bool isPbrt(const std::string& path) {
@@ -335,8 +344,8 @@ int runSppm(SppmJob job) {
     }
     pm::Stats stats;
     {
-        // Until the last file is written: a second SIGINT then still ends the process at once.
-        SigintGuard guard;
+        // Until the last file is written: a second signal then still ends the process at once.
+        InterruptGuard guard;
         sppm.run(ck.state, control, pm::Progress::defaultStyle(job.quiet), stats);
         save(ck.state);
     }
@@ -491,9 +500,23 @@ int runRender(const RenderOptions& o) {
             "--checkpoint apply to --integrator sppm only");
 
     pm::Scene scene(std::move(desc));
-    pm::RenderResult result = pm::render(scene, pm::Progress::defaultStyle(o.quiet));
-    pm::writeImage(o.output, result.image, scene.settings().exposure);
-    if (!o.stats.empty()) pm::writeStatsJson(o.stats, result.stats);
+    pm::RenderResult result;
+    {
+        InterruptGuard guard;
+        result = pm::render(scene, pm::Progress::defaultStyle(o.quiet), &gInterrupted);
+        pm::writeImage(o.output, result.image, scene.settings().exposure);
+        if (!o.stats.empty()) pm::writeStatsJson(o.stats, result.stats);
+    }
+    if (result.stats.pixelsSkipped > 0) {
+        // The image of the tiles finished so far is written; the exit code says it is partial.
+        const int64_t total = static_cast<int64_t>(result.image.width) * result.image.height;
+        std::fprintf(stderr,
+                     "photonmap: interrupted: wrote %s with %lld of %lld pixels rendered, the rest "
+                     "black\n",
+                     o.output.c_str(), static_cast<long long>(total - result.stats.pixelsSkipped),
+                     static_cast<long long>(total));
+        return 128 + gSignal.load();
+    }
     if (!o.quiet) {
         std::fprintf(stderr, "wrote %s (%dx%d) in %.2f s", o.output.c_str(), result.image.width,
                      result.image.height, result.stats.totalSeconds);

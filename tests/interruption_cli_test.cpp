@@ -1,0 +1,115 @@
+// SIGINT and SIGTERM during a photon-mapper render: the image of the tiles finished so far is
+// written (the rest black), with a message and exit code 128 + signal; SIGKILL leaves an
+// earlier output file untouched. Waits are bounded polls, no timing assertions.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "io/image_io.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string readFile(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+class InterruptCli : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        dir_ = fs::temp_directory_path() /
+               ("pm-interrupt-cli-" + std::to_string(getpid()) + "-" + info->name());
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+
+    /// Starts a render long enough to be interrupted in its camera pass (the built-in Cornell
+    /// box, 256², 16 spp: tens of seconds), progress lines on stderr (not a terminal).
+    pid_t startRender() const {
+        fs::remove(dir_ / "stderr.txt");  // the poll must not read the previous run's lines
+        std::istringstream in(
+            "render -o out.pfm --width 256 --height 256 --spp 16 --photons "
+            "20000 --caustic-photons 10000");
+        std::vector<std::string> words{PM_CLI_PATH};
+        for (std::string w; in >> w;) words.push_back(w);
+        std::vector<char*> argv;
+        for (std::string& w : words) argv.push_back(w.data());
+        argv.push_back(nullptr);
+        const std::string dir = dir_.string(), err = (dir_ / "stderr.txt").string();
+        pid_t pid = fork();
+        if (pid == 0) {  // only async-signal-safe calls before exec
+            if (chdir(dir.c_str()) != 0) _exit(127);
+            int fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+            if (fd < 0) _exit(127);
+            dup2(fd, STDERR_FILENO);
+            execv(argv[0], argv.data());
+            _exit(127);
+        }
+        return pid;
+    }
+    static int wait(pid_t pid) {
+        int status = 0;
+        waitpid(pid, &status, 0);
+        return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+    }
+    std::string err() const { return readFile(dir_ / "stderr.txt"); }
+    /// Polls (bounded: 120 s) until the camera pass has reported progress.
+    bool waitForCameraPass() const {
+        for (int i = 0; i < 24000; ++i) {
+            if (err().find("camera pass:") != std::string::npos) return true;
+            std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        }
+        return false;
+    }
+
+    fs::path dir_;
+};
+
+TEST_F(InterruptCli, SigintAndSigtermWriteThePartialImage) {
+    for (int signal : {SIGINT, SIGTERM}) {
+        SCOPED_TRACE(signal);
+        pid_t pid = startRender();
+        ASSERT_TRUE(waitForCameraPass()) << err();
+        kill(pid, signal);
+        EXPECT_EQ(wait(pid), 128 + signal) << err();
+        EXPECT_NE(err().find("interrupted: wrote out.pfm with"), std::string::npos) << err();
+        pm::Image image = pm::readImage(dir_ / "out.pfm");
+        EXPECT_EQ(image.width, 256);
+        int rendered = 0, black = 0;
+        for (const pm::RGB& p : image.pixels) (p.isBlack() ? black : rendered)++;
+        EXPECT_GT(rendered, 0);
+        EXPECT_GT(black, 0);
+        fs::remove(dir_ / "out.pfm");
+    }
+}
+
+TEST_F(InterruptCli, SigkillLeavesTheEarlierOutputUntouched) {
+    const std::string earlier = "an earlier render's bytes";
+    std::ofstream(dir_ / "out.pfm") << earlier;
+    pid_t pid = startRender();
+    ASSERT_TRUE(waitForCameraPass()) << err();
+    kill(pid, SIGKILL);
+    EXPECT_EQ(wait(pid), -SIGKILL);
+    EXPECT_EQ(readFile(dir_ / "out.pfm"), earlier);
+    // No temporary file of the atomic write is left beside it either.
+    int files = 0;
+    for (const auto& e : fs::directory_iterator(dir_)) files += e.path().filename() != "stderr.txt";
+    EXPECT_EQ(files, 1);
+}
+
+}  // namespace
