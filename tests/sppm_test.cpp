@@ -14,6 +14,7 @@
 #include "caustic_window.h"
 #include "core/error.h"
 #include "io/checkpoint.h"
+#include "io/scene_json.h"
 #include "render/light_tracer.h"
 #include "render/renderer.h"
 #include "render/visible_point_grid.h"
@@ -177,6 +178,34 @@ TEST(Sppm, GridFindsEveryPointWithinACell) {
             ASSERT_LE(seen[i], 1);
             if (length(points[i] - x) <= cell) ASSERT_EQ(seen[i], 1) << "point " << i;
         }
+    }
+}
+
+TEST(Sppm, SceneKeysSetItsSettings) {
+    auto scene = [](const std::string& render) {
+        return R"({"camera": {"position": [0, -3, 3], "look_at": [0, 0, 0], "up": [0, 0, 1]},
+  "render": )" +
+               render + R"(,
+  "materials": {"grey": {"diffuse": [0.6, 0.6, 0.6]}},
+  "shapes": [{"type": "quad", "corner": [-1, -1, 0], "edge1": [2, 0, 0], "edge2": [0, 2, 0],
+              "material": "grey"}],
+  "lights": [{"type": "point", "position": [0, 0, 1], "power": [10, 10, 10]}]})";
+    };
+    SceneDescription desc = parseScene(scene(R"({"integrator": "sppm", "passes": 7,
+        "photons_per_pass": 1234, "initial_radius": 0.25, "alpha": 0.5})"),
+                                       "sppm.json", ".", nullptr);
+    EXPECT_EQ(desc.render.integrator, Integrator::Sppm);
+    EXPECT_EQ(desc.render.passes, 7);
+    EXPECT_EQ(desc.render.photonsPerPass, 1234);
+    EXPECT_EQ(desc.render.initialRadius, 0.25f);
+    EXPECT_EQ(desc.render.alpha, 0.5f);
+    try {
+        parseScene(scene(R"({"alpha": 1})"), "sppm.json", ".", nullptr);
+        ADD_FAILURE() << "alpha 1 accepted";
+    } catch (const Error& e) {
+        EXPECT_TRUE(std::regex_search(
+            e.what(), std::regex(R"(sppm\.json:2:\d+: .*alpha.*must be in \(0, 1\), got 1)")))
+            << e.what();
     }
 }
 

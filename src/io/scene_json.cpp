@@ -245,6 +245,12 @@ void SceneParser::camera(const JsonObject& o) {
     }
     c.width = static_cast<int>(o.integer("width", c.width, 1, 16384));
     c.height = static_cast<int>(o.integer("height", c.height, 1, 16384));
+    if (o.has("lens_radius")) {
+        JsonValue v = o["lens_radius"];
+        c.lensRadius = v.number();
+        if (!(c.lensRadius >= 0)) v.fail("must be >= 0, got " + v.node.dump());
+    }
+    if (o.has("focal_distance")) c.focalDistance = positive(o["focal_distance"]);
     o.warnUnknownKeys();
 }
 
@@ -282,6 +288,14 @@ void SceneParser::render(const JsonObject& o) {
     r.exposure = o.number("exposure", r.exposure);
     r.precomputeIrradiance = o.boolean("precompute_irradiance", r.precomputeIrradiance);
     r.gatherImportance = o.boolean("gather_importance", r.gatherImportance);
+    r.passes = static_cast<int>(o.integer("passes", r.passes, 1, 1 << 30));
+    r.photonsPerPass = o.integer("photons_per_pass", r.photonsPerPass, 1, kMaxPhotons);
+    if (o.has("initial_radius")) r.initialRadius = positive(o["initial_radius"]);
+    if (o.has("alpha")) {
+        JsonValue v = o["alpha"];
+        r.alpha = v.number();
+        if (!(r.alpha > 0 && r.alpha < 1)) v.fail("must be in (0, 1), got " + v.node.dump());
+    }
     o.warnUnknownKeys();
 }
 
