@@ -26,3 +26,37 @@ add_executable(pbrt_fuzz pbrt_fuzz.cpp ${PM_SRC}/io/pbrt/tokenizer.cpp
 target_include_directories(pbrt_fuzz PRIVATE ${PM_SRC})
 target_compile_options(pbrt_fuzz PRIVATE ${PM_FUZZ_FLAGS})
 target_link_options(pbrt_fuzz PRIVATE ${PM_FUZZ_FLAGS})
+
+# JSON scene files through parseScene; OBJ/PLY paths resolve in scenes/.
+#   build-fuzz/scene_json_fuzz -dict=fuzz/scene_json.dict -max_len=4096 build-fuzz/corpus-scene_json fuzz/corpus/scene_json
+find_package(nlohmann_json 3 REQUIRED)
+find_package(tinyobjloader REQUIRED)
+add_executable(scene_json_fuzz scene_json_fuzz.cpp ${PM_SRC}/io/scene_json.cpp
+               ${PM_SRC}/io/json_locations.cpp ${PM_SRC}/io/json_reader.cpp
+               ${PM_SRC}/io/obj_loader.cpp ${PM_SRC}/io/ply_reader.cpp
+               ${PM_SRC}/scene/light.cpp ${PM_SRC}/scene/material.cpp ${PM_SRC}/scene/shape.cpp
+               ${PM_SRC}/scene/camera.cpp)
+target_include_directories(scene_json_fuzz PRIVATE ${PM_SRC})
+target_compile_definitions(scene_json_fuzz PRIVATE
+                           PM_FUZZ_SCENE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../scenes")
+target_link_libraries(scene_json_fuzz PRIVATE nlohmann_json::nlohmann_json
+                      tinyobjloader::tinyobjloader)
+target_compile_options(scene_json_fuzz PRIVATE ${PM_FUZZ_FLAGS})
+target_link_options(scene_json_fuzz PRIVATE ${PM_FUZZ_FLAGS})
+
+# OBJ/MTL through loadObj; the input is split at its first NUL into fuzz.obj and fuzz.mtl.
+#   build-fuzz/obj_fuzz -dict=fuzz/obj.dict -max_len=4096 build-fuzz/corpus-obj fuzz/corpus/obj
+add_executable(obj_fuzz obj_fuzz.cpp ${PM_SRC}/io/obj_loader.cpp ${PM_SRC}/scene/material.cpp
+               ${PM_SRC}/scene/shape.cpp)
+target_include_directories(obj_fuzz PRIVATE ${PM_SRC})
+target_link_libraries(obj_fuzz PRIVATE tinyobjloader::tinyobjloader)
+target_compile_options(obj_fuzz PRIVATE ${PM_FUZZ_FLAGS})
+target_link_options(obj_fuzz PRIVATE ${PM_FUZZ_FLAGS})
+
+# SPPM checkpoints through readCheckpoint; an odd first byte stamps the true size and CRC.
+#   build-fuzz/checkpoint_fuzz -dict=fuzz/checkpoint.dict -max_len=4096 build-fuzz/corpus-checkpoint fuzz/corpus/checkpoint
+add_executable(checkpoint_fuzz checkpoint_fuzz.cpp ${PM_SRC}/io/checkpoint.cpp
+               ${PM_SRC}/io/atomic_file.cpp)
+target_include_directories(checkpoint_fuzz PRIVATE ${PM_SRC})
+target_compile_options(checkpoint_fuzz PRIVATE ${PM_FUZZ_FLAGS})
+target_link_options(checkpoint_fuzz PRIVATE ${PM_FUZZ_FLAGS})

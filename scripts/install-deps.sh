@@ -5,6 +5,7 @@ packages=(
   build-essential cmake pkg-config git
   libembree-dev libtbb-dev nlohmann-json3-dev libcli11-dev libtinyobjloader-dev
   libopenexr-dev libstb-dev libgtest-dev libgmock-dev libbenchmark-dev libnanoflann-dev libfmt-dev
+  clang libclang-rt-14-dev  # the libFuzzer targets (fuzz/, scripts/fuzz.sh)
 )
 missing=()
 for p in "${packages[@]}"; do
