@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "core/error.h"
 #include "photon/photon_tracer.h"
 #include "scene/scene.h"
 
@@ -54,6 +55,10 @@ bool connect(const Scene& scene, const ShadingPoint& sp, const RGB& power,
 }  // namespace
 
 Image traceLightImage(const Scene& scene, Progress::Style progressStyle, Stats& stats) {
+    // Splatting connects each hit to one camera point; a lens would need a point per splat.
+    if (!scene.camera().isPinhole())
+        throw Error(FileLoc{scene.source(), 0, 0},
+                    "the light tracer needs a pinhole camera (camera.lens_radius 0)");
     const RenderSettings& s = scene.settings();
     PhotonTracingOptions opt;
     opt.globalPhotons = s.photons;

@@ -112,8 +112,11 @@ Image cameraPass(const Scene& scene, Progress::Style progressStyle, const MakeTi
                             jx = (static_cast<float>(i % side) + jx) / static_cast<float>(side);
                             jy = (static_cast<float>(i / side) + jy) / static_cast<float>(side);
                         }
+                        // A thin lens draws its point (a pinhole draws nothing more).
+                        float lu = 0.5f, lv = 0.5f;
+                        if (!camera.isPinhole()) lu = rng.uniform(), lv = rng.uniform();
                         Ray ray = camera.generateRay(static_cast<float>(x) + jx,
-                                                     static_cast<float>(y) + jy);
+                                                     static_cast<float>(y) + jy, lu, lv);
                         RGB L = Li(ray, rng);
                         if (L.isFinite())
                             sum += L;

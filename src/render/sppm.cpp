@@ -44,7 +44,10 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 /// handled without branching.
 std::optional<VisiblePoint> cameraPath(const Scene& scene, int x, int y, Rng& rng, RGB& L) {
     float jx = rng.uniform(), jy = rng.uniform();
-    Ray ray = scene.camera().generateRay(static_cast<float>(x) + jx, static_cast<float>(y) + jy);
+    float lu = 0.5f, lv = 0.5f;  // a thin lens draws its point (a pinhole draws nothing more)
+    if (!scene.camera().isPinhole()) lu = rng.uniform(), lv = rng.uniform();
+    Ray ray =
+        scene.camera().generateRay(static_cast<float>(x) + jx, static_cast<float>(y) + jy, lu, lv);
     RGB beta(1.0f);
     const uint32_t pixel = static_cast<uint32_t>(y) * scene.camera().width() + x;
     for (int depth = 0; depth < scene.settings().maxDepth; ++depth) {

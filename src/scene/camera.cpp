@@ -18,14 +18,27 @@ Camera::Camera(const CameraDesc& desc) : desc_(desc) {
     float shorter = std::min(w, h);
     tanHalfX_ = tanHalf * w / shorter;
     tanHalfY_ = tanHalf * h / shorter;
+    focalDistance_ =
+        desc.focalDistance > 0 ? desc.focalDistance : dot(desc.lookAt - desc.position, forward_);
 }
 
-Ray Camera::generateRay(float x, float y) const {
+Ray Camera::generateRay(float x, float y, float lensU, float lensV) const {
     float sx = (2.0f * x / static_cast<float>(desc_.width) - 1.0f) * tanHalfX_;
     float sy = (1.0f - 2.0f * y / static_cast<float>(desc_.height)) * tanHalfY_;
+    Vec3 pinhole = forward_ + right_ * sx + up_ * sy;  // reaches the plane at distance 1
     Ray ray;
     ray.o = desc_.position;
-    ray.d = normalize(forward_ + right_ * sx + up_ * sy);
+    if (isPinhole()) {
+        ray.d = normalize(pinhole);
+        return ray;
+    }
+    // Thin lens (pbrt-v4 PerspectiveCamera): every ray through the pixel from the lens
+    // meets the pinhole ray on the plane of focus.
+    float lx, ly;
+    sampleConcentricDisk(lensU, lensV, lx, ly);
+    Vec3 focus = desc_.position + pinhole * focalDistance_;
+    ray.o = desc_.position + (right_ * lx + up_ * ly) * desc_.lensRadius;
+    ray.d = normalize(focus - ray.o);
     return ray;
 }
 

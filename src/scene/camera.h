@@ -1,5 +1,6 @@
-// Pinhole camera. World space is right-handed: looking along +y with up +z puts +x on the
-// right of the image. Pixel (0, 0) is the top-left corner of the image.
+// Perspective camera: a pinhole, or a thin lens for depth of field. World space is right-handed:
+// looking along +y with up +z puts +x on the right of the image. Pixel (0, 0) is the top-left
+// corner of the image.
 #pragma once
 
 #include <optional>
@@ -16,6 +17,10 @@ struct CameraDesc {
     float fovDeg = 40.0f;  ///< field of view across the shorter image axis (as pbrt), degrees
     int width = 512;
     int height = 512;
+    /// Thin lens (pbrt's lensradius, focaldistance): 0 is a pinhole. Points at focalDistance
+    /// along the view axis are sharp; 0 focuses on lookAt.
+    float lensRadius = 0;
+    float focalDistance = 0;
 };
 
 /// Where a world point appears on the film.
@@ -31,9 +36,13 @@ class Camera {
     int width() const { return desc_.width; }
     int height() const { return desc_.height; }
     /// Primary ray through film position (x, y) in pixels, x right and y down.
-    Ray generateRay(float x, float y) const;
+    /// With a thin lens, (lensU, lensV) in [0,1)² picks the point on the lens (concentric disc
+    /// map; the default is its centre, the pinhole ray).
+    Ray generateRay(float x, float y, float lensU = 0.5f, float lensV = 0.5f) const;
+    bool isPinhole() const { return !(desc_.lensRadius > 0); }
     /// The inverse of generateRay: where p appears on the film; nullopt when p lies behind the
     /// camera or outside the image.
+    /// Pinhole cameras only (a thin lens images a point onto a disc).
     std::optional<FilmPoint> project(Vec3 p) const;
     /// Area of one pixel on the image plane at distance 1 along the forward axis; the pixel's
     /// solid angle is pixelArea() · cos³θ.
@@ -43,6 +52,7 @@ class Camera {
     CameraDesc desc_;
     Vec3 forward_, right_, up_;
     float tanHalfX_, tanHalfY_;
+    float focalDistance_ = 1;
 };
 
 }  // namespace pm
