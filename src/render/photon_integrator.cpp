@@ -94,7 +94,7 @@ RGB PhotonIntegrator::reflected(const ShadingPoint& sp, int depth, Rng& rng,
     auto brdf = [&sp](Vec3 wp) { return sp.f(wp); };
     if (settings_.mode == RenderMode::Photons)
         return estimateRadiance(global_, sp.p, sp.ns, globalOptions_, scratch, brdf);
-    RGB L = directLight(sp, rng);
+    RGB L = sp.sampleDirectLight(rng);
     if (!caustic_.empty())
         L += estimateRadiance(caustic_, sp.p, sp.ns, causticOptions_, scratch, brdf);
     if (sp.material().hasDiffuse())
@@ -117,16 +117,6 @@ RGB PhotonIntegrator::glossyIndirect(const ShadingPoint& sp, int depth, Rng& rng
     RGB Li = depth + 1 < kGlossyTraceDepth ? trace(ray, depth + 1, false, rng, scratch)
                                            : gather_.radiance(ray, rng, scratch);
     return sp.coefficients().g * ls.weight * Li;
-}
-
-RGB PhotonIntegrator::directLight(const ShadingPoint& sp, Rng& rng) const {
-    RGB L;
-    for (const Light& light : scene_.lights()) {
-        LightSample ls;
-        float cosTheta = sp.sampleVisibleLight(light, rng, ls);
-        if (cosTheta > 0) L += ls.radiance * sp.f(ls.wi) * cosTheta;
-    }
-    return L;
 }
 
 }  // namespace pm

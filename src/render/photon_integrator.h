@@ -37,8 +37,6 @@ class PhotonIntegrator {
     RGB reflected(const ShadingPoint& sp, int depth, Rng& rng, EstimateScratch& scratch) const;
     /// Indirect light reflected by the glossy lobe, from one ray sampled from it.
     RGB glossyIndirect(const ShadingPoint& sp, int depth, Rng& rng, EstimateScratch& scratch) const;
-    /// Direct light by one shadow-ray sample per light, through the full BRDF (d/π + glossy).
-    RGB directLight(const ShadingPoint& sp, Rng& rng) const;
 
     const Scene& scene_;
     const PhotonMap& global_;
