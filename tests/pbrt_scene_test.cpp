@@ -359,6 +359,29 @@ TEST(PbrtScene, MaterialsMapToJensensCoefficients) {
     EXPECT_EQ(d.materials[d.meshes[0].material].diffuse, RGB(0.5f));  // pbrt's default
 }
 
+TEST(PbrtScene, PbrtV3MaterialsAreMappedWithAWarning) {
+    std::vector<std::string> w;
+    SceneDescription d = parse(world(R"(
+        Material "matte" "rgb Kd" [0.1 0.2 0.3]
+        Shape "sphere"
+        Material "glass" "float index" 1.4
+        Shape "sphere"
+        Material "plastic" "rgb Kd" [0.8 0.8 0.8] "rgb Ks" [0.4 0.4 0.4] "float roughness" 0.01
+        Shape "sphere"
+    )"),
+                               &w);
+    auto m = [&](int s) { return d.materials[d.spheres.at(s).material]; };
+    EXPECT_EQ(m(0).diffuse, RGB(0.1f, 0.2f, 0.3f));
+    EXPECT_EQ(m(1).transmission, RGB(1));
+    EXPECT_EQ(m(1).ior, 1.4f);
+    // Kd + Ks = 1.2 would reflect more than arrives: both scaled by 1 / 1.2.
+    EXPECT_NEAR(m(2).diffuse.r, 0.8f / 1.2f, 1e-6);
+    EXPECT_NEAR(m(2).glossy.r, 0.4f / 1.2f, 1e-6);
+    EXPECT_NEAR(m(2).exponent, 198.0f, 1e-2);
+    ASSERT_EQ(w.size(), 4u);  // one per v3 material, one for the scaling
+    EXPECT_NE(w[0].find("t.pbrt:5:9: pbrt-v3 material \"matte\""), std::string::npos) << w[0];
+}
+
 TEST(PbrtScene, ShapesAndInstances) {
     SceneDescription d = parse(world(R"(
         Shape "disk" "float radius" 2

@@ -102,6 +102,53 @@ void setConductor(Material& m, RGB f0, float alpha, const ParameterDictionary& d
                                           std::to_string(m.exponent));
 }
 
+/// pbrt-v3's materials (matte, mirror, glass, metal, plastic, uber, substrate), which
+/// pbrt-v3 scenes still use: false for other names.
+bool v3Material(const std::string& type, Material& m, const ParameterDictionary& d,
+                const Textures& tex, const FileLoc& loc) {
+    auto glossyOrMirror = [&](RGB ks, float alpha, bool toGlossy) {
+        if (alpha == 0 || !toGlossy) {
+            m.specular = ks;
+        } else {
+            m.glossy = ks;
+            m.exponent = phongExponentFromAlpha(alpha);
+        }
+    };
+    if (type == "matte") {
+        m.diffuse = colour(d, "Kd", RGB(0.5f), tex);
+        d.markUsed("sigma");
+    } else if (type == "mirror") {
+        m.specular = colour(d, "Kr", RGB(0.9f), tex);
+    } else if (type == "glass") {
+        m.transmission = colour(d, "Kt", RGB(1), tex);
+        m.ior = d.has("index") ? eta(d, "index", 1.5f) : eta(d, "eta", 1.5f);
+        d.markUsed("Kr");  // Fresnel decides the reflection
+        if (alphaOf(d, tex, "", loc) > 0)
+            d.diagnostics().approximated(loc, "rough glass rendered smooth");
+    } else if (type == "metal") {
+        float alpha = d.has("roughness") || d.has("uroughness") || d.has("vroughness")
+                          ? alphaOf(d, tex, "", loc)
+                          : std::sqrt(0.01f);  // v3's default roughness
+        setConductor(m, conductorF0(d, tex, "", loc), alpha, d, loc);
+    } else if (type == "plastic" || type == "uber" || type == "substrate") {
+        const bool substrate = type == "substrate";
+        m.diffuse = colour(d, "Kd", RGB(substrate ? 0.5f : 0.25f), tex);
+        float alpha = d.has("roughness") || d.has("uroughness") || d.has("vroughness")
+                          ? alphaOf(d, tex, "", loc)
+                          : std::sqrt(0.1f);
+        glossyOrMirror(colour(d, "Ks", RGB(substrate ? 0.5f : 0.25f), tex), alpha, true);
+        if (type == "uber") {
+            m.specular += colour(d, "Kr", RGB(0), tex);
+            m.transmission = colour(d, "Kt", RGB(0), tex);
+            m.ior = d.has("index") ? eta(d, "index", 1.5f) : eta(d, "eta", 1.5f);
+            d.markUsed("opacity");
+        }
+    } else {
+        return false;
+    }
+    return true;
+}
+
 }  // namespace
 
 float phongExponentFromAlpha(float alpha) { return std::max(1.0f, 2.0f / (alpha * alpha) - 2.0f); }
@@ -223,11 +270,25 @@ std::optional<Material> convertMaterial(const std::string& type, const Parameter
         m.diffuse = colour(d, "reflectance", RGB(0.25f), tex);
         d.markUsed("transmittance");
         diag.approximated(loc, "diffusetransmission: its diffuse transmission is not rendered");
+    } else if (v3Material(type, m, d, tex, loc)) {
+        diag.approximated(loc, "pbrt-v3 material \"" + type + "\" mapped onto the nearest v4 one");
     } else {
         diag.ignored(loc, "material \"" + type + "\" is not supported: grey diffuse 0.5 instead");
         d.markAllUsed();  // one message for the material, not one per parameter
         m.diffuse = RGB(0.5f);
         return m;
+    }
+    // The coefficients must not reflect more than arrives (plastic's Kd + Ks may).
+    float most = 0;
+    for (int c = 0; c < 3; ++c)
+        most = std::max(most, m.diffuse[c] + m.specular[c] + m.transmission[c] + m.glossy[c]);
+    if (most > 1) {
+        m.diffuse *= 1 / most;
+        m.specular *= 1 / most;
+        m.transmission *= 1 / most;
+        m.glossy *= 1 / most;
+        diag.approximated(
+            loc, "material reflects " + std::to_string(most) + " of the light: scaled down to 1");
     }
     return m;
 }
