@@ -246,6 +246,18 @@ TEST(PbrtScene, ImageOrientationIsPbrts) {
     EXPECT_LT(Camera(d.camera).project(d.spheres.at(0).center)->y, d.camera.height / 2.0f);
 }
 
+TEST(PbrtScene, ThinLens) {
+    SceneDescription d = parse(
+        "Scale 2 2 2 LookAt 0 0 -5  0 0 0  0 1 0\n"
+        "Camera \"perspective\" \"float lensradius\" 0.1 "
+        "\"float focaldistance\" 4\n" +
+        world(""));
+    // Camera-space lengths; the Scale 2 applied to world->camera halves them in the world.
+    EXPECT_NEAR(d.camera.lensRadius, 0.05f, 1e-6);
+    EXPECT_NEAR(d.camera.focalDistance, 2.0f, 1e-6);
+    EXPECT_EQ(parse("Camera \"perspective\"\n" + world("")).camera.lensRadius, 0.0f);
+}
+
 TEST(PbrtScene, ImageOrientationRendered) {
     // A white sphere on pbrt's left under a spot from the camera: the left half is brighter.
     SceneDescription d = parse(

@@ -445,12 +445,14 @@ void PbrtParser::camera(const Token& d) {
     c.fovDeg = p.getFloat("fov", 90);
     if (!(c.fovDeg > 0 && c.fovDeg < 180))
         throw Error(p.find("fov")->loc, "fov must be in (0, 180) degrees");
-    if (p.getFloat("lensradius", 0) > 0) {
-        p.markUsed("focaldistance");
-        diag_.ignored(p.find("lensradius")->loc,
-                      "lensradius: depth of field is not rendered (a pinhole camera)");
+    // The thin lens, in camera space: world lengths through the camera transform's scale.
+    float lens = p.getFloat("lensradius", 0), focus = p.getFloat("focaldistance", 1e6f);
+    if (lens < 0) throw Error(p.find("lensradius")->loc, "lensradius must be >= 0");
+    if (!(focus > 0)) throw Error(p.find("focaldistance")->loc, "focaldistance must be > 0");
+    if (lens > 0) {
+        c.lensRadius = lens * length(worldFromCamera.vector({1, 0, 0}));
+        c.focalDistance = focus * length(worldFromCamera.vector({0, 0, 1}));
     }
-    p.markUsed("focaldistance");
     p.reportUnused("Camera \"perspective\"");
 }
 
