@@ -529,8 +529,11 @@ TEST(PbrtScene, BadInputIsAnErrorAtItsPlace) {
               "t.pbrt:4:1: undefined named material \"nope\"");
     EXPECT_EQ(errorOf(world("Shape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0] "
                             "\"integer indices\" [0 1 3]")),
-              "t.pbrt:4:53: vertex index 3 out of range (the mesh has 3 vertices)");
+              "t.pbrt:4:53: \"indices\": vertex index 3 out of range (the mesh has 3 vertices)");
     EXPECT_EQ(errorOf("Shape \"sphere\""), "t.pbrt:1:1: Shape is only allowed after WorldBegin");
+    EXPECT_EQ(errorOf(""),
+              "t.pbrt: no WorldBegin: the file describes no scene (Camera, then "
+              "WorldBegin, then shapes and lights)");
     EXPECT_EQ(errorOf("WorldBegin Shape \"sphere\""),
               "t.pbrt: no lights: there is nothing to render");
     EXPECT_EQ(errorOf(world("Translate 1 2")),

@@ -217,9 +217,11 @@ SceneDescription PbrtParser::parse(TokenStream& tokens) {
                                          : p.kind == 'T' ? "TransformBegin"
                                                          : "ObjectBegin") +
                                  " has no matching end");
-    if (desc_.meshes.empty() && desc_.spheres.empty() &&
-        std::none_of(desc_.lights.begin(), desc_.lights.end(),
-                     [](const Light& l) { return l.type() == LightType::Area; }))
+    if (!inWorld_)
+        throw Error(
+            "no WorldBegin: the file describes no scene (Camera, then WorldBegin, then shapes and "
+            "lights)");
+    if (desc_.meshes.empty() && desc_.spheres.empty())
         throw Error("no shapes: there is nothing for the light to fall on");
     if (desc_.lights.empty()) throw Error("no lights: there is nothing to render");
     desc_.camera.width = filmWidth_;

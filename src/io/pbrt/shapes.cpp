@@ -56,8 +56,8 @@ std::vector<std::array<uint32_t, 3>> triangleIndices(const ParameterDictionary& 
                             " values, got " + std::to_string(idx.size()));
     for (int i : idx)
         if (i < 0 || size_t(i) >= nv)
-            throw Error(at, "vertex index " + std::to_string(i) + " out of range (the mesh has " +
-                                std::to_string(nv) + " vertices)");
+            throw Error(at, "\"indices\": vertex index " + std::to_string(i) +
+                                " out of range (the mesh has " + std::to_string(nv) + " vertices)");
     std::vector<std::array<uint32_t, 3>> tris;
     for (size_t f = 0; f < idx.size(); f += perFace) {
         const auto v = [&](int k) { return uint32_t(idx[f + k]); };
