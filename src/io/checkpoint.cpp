@@ -175,6 +175,10 @@ void writeCheckpoint(const std::filesystem::path& path, const SppmCheckpoint& ck
 
 SppmCheckpoint readCheckpoint(const std::filesystem::path& path) {
     const FileLoc where{path.string()};
+    // A directory opens as a stream that reads nothing, which would pass for an empty file.
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+        throw Error(where, "cannot open the checkpoint: it is a directory");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(where, "cannot open the checkpoint");
     const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -87,9 +87,12 @@ void JsonLocations::scanValue(const std::string& pointer, size_t keyOffset) {
         scanString();
     } else {
         // Number or literal: runs to the next delimiter.
+        const size_t start = pos_;
         while (pos_ < text_.size() &&
                std::string_view(",]} \t\r\n").find(text_[pos_]) == std::string_view::npos)
             ++pos_;
+        // A delimiter where a value belongs ("[}"): the enclosing loop would spin on it.
+        if (pos_ == start) ok_ = false;
     }
 }
 

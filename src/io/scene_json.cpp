@@ -78,7 +78,35 @@ struct SyntaxChecker : json::json_sax_t {
     }
 };
 
+/// No scene nests deeper than a few levels; JsonLocations recurses once per level and keeps a
+/// pointer per value, so 100000 nested '[' would overflow the stack and take O(depth²) memory.
+constexpr int kMaxJsonDepth = 100;
+
+/// The first '[' or '{' nested deeper than kMaxJsonDepth, outside strings; npos if none.
+size_t tooDeep(std::string_view text) {
+    int depth = 0;
+    for (size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (c == '"') {
+            for (++i; i < text.size() && text[i] != '"'; i += text[i] == '\\' ? 2 : 1) {
+            }
+        } else if (c == '[' || c == '{') {
+            if (++depth > kMaxJsonDepth) return i;
+        } else if (c == ']' || c == '}') {
+            --depth;
+        }
+    }
+    return std::string_view::npos;
+}
+
 void checkSyntax(std::string_view text, const std::string& fileName) {
+    if (size_t at = tooDeep(text); at != std::string_view::npos) {
+        // Only the text before `at` is indexed: it nests at most kMaxJsonDepth deep.
+        TextPosition p = JsonLocations(text.substr(0, at)).position(at);
+        throw Error(FileLoc{fileName, p.line, p.column},
+                    "invalid JSON: arrays and objects nested too deeply (more than " +
+                        std::to_string(kMaxJsonDepth) + " levels)");
+    }
     SyntaxChecker checker;
     if (json::sax_parse(text, &checker)) return;
     // `position` counts the characters read: the last one read is at position - 1. Point at
@@ -535,6 +563,10 @@ SceneDescription parseScene(std::string_view text, const std::string& fileName,
 }
 
 SceneDescription loadScene(const std::filesystem::path& file, std::vector<std::string>* warnings) {
+    // A directory opens as a stream that reads nothing, which would pass for an empty file.
+    std::error_code ec;
+    if (std::filesystem::is_directory(file, ec))
+        throw Error(FileLoc{file.string()}, "cannot open scene file: it is a directory");
     std::ifstream in(file, std::ios::binary);
     if (!in)
         throw Error(FileLoc{file.string()},

@@ -3,6 +3,7 @@
 #include <cctype>
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -98,6 +99,11 @@ Token Tokenizer::readString() {
 }
 
 std::string readSceneText(const std::string& path, const FileLoc& where) {
+    // A directory opens as a stream that reads nothing (an empty file), and an Include of
+    // /dev/zero or a pipe would read forever: only regular files, as the mesh readers.
+    std::error_code ec;
+    if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+        throw Error(where, "cannot open '" + path + "': not a regular file");
     std::ifstream in(path, std::ios::binary);
     if (!in) {
         std::string why = std::strerror(errno);
