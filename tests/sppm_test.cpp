@@ -176,7 +176,9 @@ TEST(Sppm, GridFindsEveryPointWithinACell) {
         grid.forEachNear(x, [&](uint32_t i) { ++seen[i]; });
         for (size_t i = 0; i < points.size(); ++i) {
             ASSERT_LE(seen[i], 1);
-            if (length(points[i] - x) <= cell) ASSERT_EQ(seen[i], 1) << "point " << i;
+            if (length(points[i] - x) <= cell) {
+                ASSERT_EQ(seen[i], 1) << "point " << i;
+            }
         }
     }
 }
