@@ -60,3 +60,22 @@ add_executable(checkpoint_fuzz checkpoint_fuzz.cpp ${PM_SRC}/io/checkpoint.cpp
 target_include_directories(checkpoint_fuzz PRIVATE ${PM_SRC})
 target_compile_options(checkpoint_fuzz PRIVATE ${PM_FUZZ_FLAGS})
 target_link_options(checkpoint_fuzz PRIVATE ${PM_FUZZ_FLAGS})
+
+# The whole pbrt parser through parsePbrtScene; Include and plymesh paths resolve in
+# tests/data/pbrt. Seeds and dictionary shared with pbrt_fuzz.
+#   build-fuzz/pbrt_scene_fuzz -dict=fuzz/pbrt.dict -max_len=4096 build-fuzz/corpus-pbrt_scene fuzz/corpus/pbrt
+file(GLOB PM_PBRT_SOURCES ${PM_SRC}/io/pbrt/*.cpp)
+# (image_io: imagemap textures and pfm/exr environment maps.)
+find_package(OpenEXR 3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+add_executable(pbrt_scene_fuzz pbrt_scene_fuzz.cpp ${PM_PBRT_SOURCES} ${PM_SRC}/io/ply_reader.cpp
+               ${PM_SRC}/io/image_io.cpp ${PM_SRC}/io/atomic_file.cpp
+               ${PM_SRC}/scene/light.cpp ${PM_SRC}/scene/material.cpp ${PM_SRC}/scene/shape.cpp
+               ${PM_SRC}/scene/camera.cpp)
+target_link_libraries(pbrt_scene_fuzz PRIVATE OpenEXR::OpenEXR PkgConfig::STB)
+target_include_directories(pbrt_scene_fuzz PRIVATE ${PM_SRC})
+target_compile_definitions(pbrt_scene_fuzz PRIVATE
+                           PM_FUZZ_PBRT_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../tests/data/pbrt")
+target_compile_options(pbrt_scene_fuzz PRIVATE ${PM_FUZZ_FLAGS})
+target_link_options(pbrt_scene_fuzz PRIVATE ${PM_FUZZ_FLAGS})
