@@ -99,7 +99,9 @@ TEST(PbrtScene, CornellBoxMatchesItsJsonTwin) {
                        &mj = j.materials[j.spheres[s].material];
         EXPECT_EQ(mp.specular, mj.specular);
         EXPECT_EQ(mp.transmission, mj.transmission);
-        if (!mj.transmission.isBlack()) EXPECT_EQ(mp.ior, mj.ior);
+        if (!mj.transmission.isBlack()) {
+            EXPECT_EQ(mp.ior, mj.ior);
+        }
     }
     EXPECT_EQ(p.materials[p.meshes[3].material].diffuse, RGB(0.63f, 0.065f, 0.05f));
 }

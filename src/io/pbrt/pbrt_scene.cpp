@@ -144,7 +144,7 @@ class PbrtParser {
 
     int materialIndex();
     /// World-space (pbrt) geometry into the scene, or into the object being defined.
-    void addGeometry(ShapeGeometry g, const std::string& type, const FileLoc& loc);
+    void addGeometry(ShapeGeometry g, const FileLoc& loc);
     /// pbrt's world into ours: the handedness mirror (see camera()).
     void emitMesh(TriangleMesh mesh);
     void emitSphere(Sphere s);
@@ -701,10 +701,10 @@ void PbrtParser::shape(const Token& d) {
         convertShape(type, p, state_.ctm, state_.reverseOrientation, d.loc,
                      [this](const std::string& f) { return tokens_->resolve(f); });
     p.reportUnused("Shape \"" + type + "\"");
-    if (g) addGeometry(std::move(*g), type, d.loc);
+    if (g) addGeometry(std::move(*g), d.loc);
 }
 
-void PbrtParser::addGeometry(ShapeGeometry g, const std::string& type, const FileLoc& loc) {
+void PbrtParser::addGeometry(ShapeGeometry g, const FileLoc& loc) {
     int material = materialIndex();
     if (material == kInterface) {
         if (state_.emission)
