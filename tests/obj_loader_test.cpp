@@ -130,5 +130,24 @@ TEST(ObjLoader, MissingMtlIsAWarningAndFacesHaveNoMaterial) {
     EXPECT_NE(warnings[0].find("missing_mtl.obj"), std::string::npos);
 }
 
+TEST(ObjLoader, IlluminationModelsChooseTheLobes) {
+    ObjModel m = loadObj(kData / "obj" / "mtl_models.obj", nullptr);
+    std::map<std::string, size_t> byName;
+    for (size_t i = 0; i < m.materials.size(); ++i) byName[m.materials[i].name] = i;
+    ASSERT_EQ(m.emission.size(), m.materials.size());
+    const Material& phong = m.materials[byName.at("phong")];  // illum 2: Ks is the highlight
+    EXPECT_EQ(phong.glossy, RGB(0.3f));
+    EXPECT_FLOAT_EQ(phong.exponent, 40.0f);
+    EXPECT_TRUE(phong.specular.isBlack());
+    const Material& glass = m.materials[byName.at("glass")];  // illum 7: Tf and Ni
+    EXPECT_EQ(glass.transmission, RGB(0.9f, 0.8f, 0.7f));
+    EXPECT_FLOAT_EQ(glass.ior, 1.45f);
+    const Material& matte = m.materials[byName.at("matte")];  // illum 1: no Ks at all
+    EXPECT_TRUE(matte.specular.isBlack());
+    EXPECT_TRUE(matte.glossy.isBlack());
+    EXPECT_EQ(m.emission[byName.at("lamp")], RGB(2, 3, 4));
+    EXPECT_TRUE(m.emission[byName.at("matte")].isBlack());
+}
+
 }  // namespace
 }  // namespace pm

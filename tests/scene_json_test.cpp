@@ -248,6 +248,34 @@ TEST(SceneJson, ObjWithoutMaterialUsesItsMtlMaterialsOnce) {
     EXPECT_EQ(d.meshes[1].material, d.meshes[3].material);
 }
 
+TEST(SceneJson, ObjKeIsAnEmitterOfPowerPiAL) {
+    // The unit quad of mtl_models.obj with Ke (2, 3, 4): Φ = π · 1 · L per channel.
+    const std::string text = R"({"camera": {"position": [0, -3, 1], "look_at": [0, 0, 0]},
+  "shapes": [{"type": "obj", "file": "obj/mtl_models.obj"}], "lights": []})";
+    SceneDescription d = parseScene(text, "s.json", kData, nullptr);
+    ASSERT_EQ(d.lights.size(), 1u);
+    EXPECT_NEAR(d.lights[0].power().r, kPi * 2, 1e-4f);
+    EXPECT_NEAR(d.lights[0].power().b, kPi * 4, 1e-4f);
+    int emitters = 0;
+    for (const TriangleMesh& m : d.meshes) emitters += m.emitter == 0;
+    EXPECT_EQ(emitters, 1);
+}
+
+TEST(SceneJson, ObjWithoutMtlLoadsGreyWithAWarning) {
+    const std::string text = R"({"camera": {"position": [0, -3, 1], "look_at": [0, 0, 0]},
+  "shapes": [{"type": "obj", "file": "obj/quad_flat.obj"}],
+  "lights": [{"type": "point", "position": [0, 0, 2], "power": [1, 1, 1]}]})";
+    std::vector<std::string> warnings;
+    SceneDescription d = parseScene(text, "s.json", kData, &warnings);
+    ASSERT_EQ(d.meshes.size(), 1u);
+    EXPECT_EQ(d.materials.at(d.meshes[0].material).diffuse, RGB(0.5f));
+    bool named = false;
+    for (const std::string& w : warnings)
+        named = named || w.find("'obj/quad_flat.obj' has faces without an MTL material") !=
+                             std::string::npos;
+    EXPECT_TRUE(named);
+}
+
 TEST(SceneJson, ObjMaterialOverridesTheMtl) {
     Parts p;
     p.shapes = R"([{"type": "obj", "file": "obj/two_materials.obj", "material": "white"}])";
@@ -491,10 +519,6 @@ std::vector<BadCase> badCases() {
          with(&P::shapes, R"([{"type": "obj", "file": "obj/too_bright.obj"}])").text(),
          "\"obj/too_bright.obj\"",
          {"material 'obj/too_bright.obj:shiny' from the MTL file", "1.3 > 1 in the red channel"}},
-        {"ObjWithoutAnyMaterial",
-         with(&P::shapes, R"([{"type": "obj", "file": "obj/quad_flat.obj"}])").text(),
-         "{\"type\": \"obj\"",
-         {"shapes[0] (obj): 'obj/quad_flat.obj' has faces without an MTL material"}},
         {"PlyMissing",
          with(&P::shapes, R"([{"type": "ply", "file": "ply/nope.ply", "material": "white"}])")
              .text(),

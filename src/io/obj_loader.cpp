@@ -2,6 +2,7 @@
 
 #include <tiny_obj_loader.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -21,10 +22,22 @@ Material toMaterial(const tinyobj::material_t& m) {
     Material out;
     out.name = m.name;
     out.diffuse = toRgb(m.diffuse);
-    out.specular = toRgb(m.specular);
+    const int illum = m.illum;
+    const bool mirror = illum == 3 || illum == 5 || illum == 7;
+    const bool refracts = illum == 4 || illum == 6 || illum == 7;
+    // illum 3/5/7: Ks is a mirror; illum 2: Ks is the Phong highlight of exponent Ns, our glossy
+    // lobe; illum 0/1 have no specular term.
+    if (mirror) {
+        out.specular = toRgb(m.specular);
+    } else if (illum == 2) {
+        out.glossy = toRgb(m.specular);
+        out.exponent = std::max(1.0f, static_cast<float>(m.shininess));
+    }
     RGB filter = toRgb(m.transmittance);
     if (filter.isBlack()) filter = RGB(1.0f);
-    out.transmission = filter * (1.0f - m.dissolve);
+    // illum 4/6/7: glass of filter Tf and index Ni; otherwise a dissolve d < 1 lets (1 − d) Tf
+    // through.
+    out.transmission = refracts ? filter : filter * (1.0f - m.dissolve);
     out.ior = (m.ior > 0 && m.ior != 1.0f) ? m.ior : 1.5f;
     return out;
 }
@@ -147,6 +160,7 @@ ObjModel loadObj(const std::filesystem::path& file, std::vector<std::string>* wa
                                     "' are ignored");
             g.mesh.material = static_cast<int>(model.materials.size());
             model.materials.push_back(toMaterial(src));
+            model.emission.push_back(toRgb(src.emission));
         }
         model.meshes.push_back(std::move(g.mesh));
     }

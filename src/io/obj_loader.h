@@ -15,10 +15,13 @@ struct ObjModel {
     /// One mesh per material used by the faces; mesh.material indexes `materials`, or is -1
     /// for faces without a (known) `usemtl`.
     std::vector<TriangleMesh> meshes;
-    /// The MTL materials the faces use, named as in the MTL file. Kd -> diffuse,
-    /// Ks -> specular, (1 - d) · Tf -> transmission (Tf taken as white when absent),
-    /// Ni -> ior (1.5 when absent or 1). Not validated: the caller checks d + s + t <= 1.
+    /// The MTL materials the faces use, named as in the MTL file. Kd -> diffuse; Ks ->
+    /// specular with illum 3, 5, 7, -> glossy of exponent Ns with illum 2 (ignored with 0, 1);
+    /// Tf -> transmission with illum 4, 6, 7, else (1 - d) · Tf (Tf white when absent); Ni ->
+    /// ior (1.5 when absent or 1). Not validated: the caller checks d + s + t + g <= 1.
     std::vector<Material> materials;
+    /// Ke of each material (emitted radiance; black for none), parallel to `materials`.
+    std::vector<RGB> emission;
 };
 
 /// Loads `file` (an MTL it names is looked up beside it). Throws pm::Error naming the file for

@@ -440,10 +440,25 @@ void SceneParser::obj(const JsonObject& o) {
     ObjModel model = loadFile(
         fileValue, [this](const std::filesystem::path& p) { return loadObj(p, warnings_); });
     for (TriangleMesh& mesh : model.meshes) {
+        // Ke makes the MTL material's faces an area light (unless the shape sets "emission").
+        const RGB ke = mesh.material >= 0 ? model.emission[mesh.material] : RGB(0.0f);
         if (chosen >= 0) {
             mesh.material = chosen;
         } else if (mesh.material < 0) {
-            o.fail("'" + file + "' has faces without an MTL material: set \"material\"");
+            // No (known) MTL material: the mesh still loads, grey, with a warning.
+            if (warnings_)
+                o.self().ctx.warn(fileValue.ctx.loc(fileValue.pointer),
+                                  o.title() + ": '" + file +
+                                      "' has faces without an MTL material: they get a grey "
+                                      "diffuse 0.5 (set \"material\" to choose)");
+            Material grey;
+            grey.name = file + ":<default>";
+            grey.diffuse = RGB(0.5f);
+            auto it = materialIndex_.find(grey.name);
+            mesh.material =
+                it != materialIndex_.end()
+                    ? it->second
+                    : addMaterial(grey, fileValue.ctx.loc(fileValue.pointer), o.title());
         } else {
             // MTL materials become "<file>:<name>", shared by every shape loading the file.
             Material m = model.materials[mesh.material];
@@ -455,6 +470,14 @@ void SceneParser::obj(const JsonObject& o) {
                                               o.title() + ": material '" + m.name +
                                                   "' from the MTL file (set \"material\" to "
                                                   "override it)");
+        }
+        if (!ke.isBlack() && !o.has("emission")) {
+            try {
+                desc_.lights.push_back(Light::meshArea(mesh, ke, false));
+            } catch (const Error& e) {
+                fileValue.fail(e.message());
+            }
+            mesh.emitter = static_cast<int>(desc_.lights.size() - 1);
         }
         desc_.meshes.push_back(std::move(mesh));
     }
