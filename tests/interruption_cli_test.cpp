@@ -1,7 +1,6 @@
 // SIGINT and SIGTERM during a photon-mapper render: the image of the tiles finished so far is
 // written (the rest black), with a message and exit code 128 + signal; SIGKILL leaves an
 // earlier output file untouched. Waits are bounded polls, no timing assertions.
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -11,11 +10,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "cli_process.h"
 #include "io/image_io.h"
 
 namespace {
@@ -42,31 +41,12 @@ class InterruptCli : public ::testing::Test {
     /// box, 256², 16 spp: tens of seconds), progress lines on stderr (not a terminal).
     pid_t startRender() const {
         fs::remove(dir_ / "stderr.txt");  // the poll must not read the previous run's lines
-        std::istringstream in(
-            "render -o out.pfm --width 256 --height 256 --spp 16 --photons "
-            "20000 --caustic-photons 10000");
-        std::vector<std::string> words{PM_CLI_PATH};
-        for (std::string w; in >> w;) words.push_back(w);
-        std::vector<char*> argv;
-        for (std::string& w : words) argv.push_back(w.data());
-        argv.push_back(nullptr);
-        const std::string dir = dir_.string(), err = (dir_ / "stderr.txt").string();
-        pid_t pid = fork();
-        if (pid == 0) {  // only async-signal-safe calls before exec
-            if (chdir(dir.c_str()) != 0) _exit(127);
-            int fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-            if (fd < 0) _exit(127);
-            dup2(fd, STDERR_FILENO);
-            execv(argv[0], argv.data());
-            _exit(127);
-        }
-        return pid;
+        return pm::test::startCli(
+            "render -o out.pfm --width 256 --height 256 --spp 16 "
+            "--photons 20000 --caustic-photons 10000",
+            dir_, dir_ / "stderr.txt");
     }
-    static int wait(pid_t pid) {
-        int status = 0;
-        waitpid(pid, &status, 0);
-        return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
-    }
+    static int wait(pid_t pid) { return pm::test::waitCli(pid); }
     std::string err() const { return readFile(dir_ / "stderr.txt"); }
     /// Polls (bounded: 120 s) until the camera pass has reported progress.
     bool waitForCameraPass() const {

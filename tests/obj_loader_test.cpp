@@ -6,24 +6,14 @@
 #include <utility>
 
 #include "core/error.h"
+#include "expect_error.h"
 
 namespace pm {
 namespace {
 
 const std::filesystem::path kData = std::filesystem::path(PM_SOURCE_DIR) / "tests" / "data";
 
-/// Runs `fn`, expecting a pm::Error whose text contains every one of `parts`.
-template <typename Fn>
-void expectError(Fn fn, std::initializer_list<std::string> parts) {
-    try {
-        fn();
-        ADD_FAILURE() << "no error thrown";
-    } catch (const Error& e) {
-        for (const std::string& part : parts)
-            EXPECT_NE(std::string(e.what()).find(part), std::string::npos)
-                << "'" << part << "' not in: " << e.what();
-    }
-}
+using test::expectError;
 
 TEST(ObjLoader, PolygonWithoutNormalsIsFanTriangulatedAndFlat) {
     ObjModel m = loadObj(kData / "obj" / "quad_flat.obj", nullptr);

@@ -15,6 +15,7 @@
 
 #include "core/error.h"
 #include "core/rng.h"
+#include "expect_error.h"
 #include "io/obj_loader.h"
 
 namespace pm {
@@ -22,18 +23,7 @@ namespace {
 
 const std::filesystem::path kSource(PM_SOURCE_DIR);
 
-/// Runs `fn`, expecting a pm::Error whose text contains every one of `parts`.
-template <typename Fn>
-void expectError(Fn fn, std::initializer_list<std::string> parts) {
-    try {
-        fn();
-        ADD_FAILURE() << "no error thrown";
-    } catch (const Error& e) {
-        for (const std::string& part : parts)
-            EXPECT_NE(std::string(e.what()).find(part), std::string::npos)
-                << "'" << part << "' not in: " << e.what();
-    }
-}
+using test::expectError;
 
 void expectRefused(const std::string& bytes, std::initializer_list<std::string> parts) {
     expectError([&] { readPly(bytes, "bad.ply"); }, parts);

@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "cli_process.h"
 #include "io/checkpoint.h"
 #include "io/image_io.h"
 
@@ -49,31 +50,10 @@ class SppmCli : public ::testing::Test {
     }
     void TearDown() override { fs::remove_all(dir_); }
 
-    /// Starts `photonmap ARGS` (split at spaces) in dir_, stderr into dir_/stderr.txt.
     pid_t start(const std::string& args) const {
-        std::vector<std::string> words = split(args);
-        words.insert(words.begin(), PM_CLI_PATH);
-        std::vector<char*> argv;
-        for (std::string& w : words) argv.push_back(w.data());
-        argv.push_back(nullptr);
-        const std::string dir = dir_.string(), err = (dir_ / "stderr.txt").string();
-        pid_t pid = fork();
-        if (pid == 0) {  // only async-signal-safe calls before exec
-            if (chdir(dir.c_str()) != 0) _exit(127);
-            int fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-            if (fd < 0) _exit(127);
-            dup2(fd, STDERR_FILENO);
-            execv(argv[0], argv.data());
-            _exit(127);
-        }
-        return pid;
+        return pm::test::startCli(args, dir_, dir_ / "stderr.txt");
     }
-    /// The exit code, or −signal.
-    static int wait(pid_t pid) {
-        int status = 0;
-        waitpid(pid, &status, 0);
-        return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
-    }
+    static int wait(pid_t pid) { return pm::test::waitCli(pid); }
     int run(const std::string& args) const { return wait(start(args)); }
     std::string err() const { return readFile(dir_ / "stderr.txt"); }
     /// Polls (bounded: 60 s) until `file` exists.
