@@ -80,6 +80,13 @@ struct Photon {
     bool arrivedFromSideOf(Vec3 n) const { return dot(direction_.unnormalised(), n) > 0; }
     /// Unit normal of the surface the photon was stored on.
     Vec3 normal() const { return normal_.unit(); }
+    /// dot(normal(), n) >= minCosine for a unit n, without the square root and division of
+    /// normal(): the estimate asks this of every candidate photon.
+    bool normalWithin(Vec3 n, float minCosine) const {
+        const Vec3 v = normal_.unnormalised();
+        const float d = dot(v, n), c2 = minCosine * minCosine * lengthSquared(v);
+        return minCosine >= 0 ? d >= 0 && d * d >= c2 : d >= 0 || d * d <= c2;
+    }
 
   private:
     OctahedralVector direction_;

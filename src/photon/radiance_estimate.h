@@ -69,7 +69,7 @@ RGB estimateRadiance(const PhotonMap& map, Vec3 x, Vec3 n, const EstimateOptions
         x, options.photonCount, options.maxRadius, scratch.neighbors,
         [n, x, thickness, minCosine](const Photon& p) {
             return p.arrivedFromSideOf(n) && std::abs(dot(p.position - x, n)) <= thickness &&
-                   dot(p.normal(), n) >= minCosine;
+                   p.normalWithin(n, minCosine);
         });
     if (found.empty() || found.maxDistance2 <= 0) return RGB(0.0f);
 
