@@ -72,8 +72,9 @@ TEST(PhotonTest, DirectionAndNormalRoundTripWithinOctahedralQuantisation) {
         Vec3 n = randomDirection(rng);
         EXPECT_EQ(p.arrivedFromSideOf(n), dot(back, n) > 0) << dot(back, n);
         for (float c : {-0.7f, 0.0f, 0.5f, 0.9f})  // away from the boundary, rounding aside
-            if (std::abs(dot(p.normal(), n) - c) > 1e-4f)
+            if (std::abs(dot(p.normal(), n) - c) > 1e-4f) {
                 EXPECT_EQ(p.normalWithin(n, c), dot(p.normal(), n) >= c) << c;
+            }
         // The chord length equals the angle to first order (acos near 1 is too coarse in float).
         worst = std::max(worst, length(back - d));
     }
