@@ -5,7 +5,8 @@
 # if needed, fuzzes with the seeds of fuzz/corpus/TARGET and the dictionary fuzz/TARGET.dict
 # (pbrt's for pbrt_scene),
 # collects new inputs in $FUZZ_BUILD/corpus-TARGET and writes crashes, leaks and timeouts to
-# $FUZZ_BUILD/findings-TARGET/. One job, one worker, nice'd: the machine is shared.
+# $FUZZ_BUILD/findings-TARGET/. One job, one worker, nice'd: the machine is shared. Different
+# targets may run at the same time once their binaries are built.
 # Prints the executions and the findings; exits 1 when there are findings.
 set -euo pipefail
 if [ $# -ne 2 ]; then
@@ -21,7 +22,8 @@ command -v clang++ >/dev/null || { echo "error: clang++ not found (scripts/insta
 if [ ! -f "$build/CMakeCache.txt" ]; then
   cmake -S "$root/fuzz" -B "$build" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo
 fi
-nice -n 10 cmake --build "$build" --target "${target}_fuzz" -j2
+# The lock: two targets started together would otherwise build the shared library at once.
+flock "$build/.build.lock" nice -n 10 cmake --build "$build" --target "${target}_fuzz" -j2
 
 # pbrt_scene (the whole parser) shares the seeds and dictionary of pbrt (its front end).
 seeds=$target
@@ -30,9 +32,11 @@ corpus=$build/corpus-$target findings=$build/findings-$target
 rm -rf "$findings"  # what an earlier run found is in its log; this run reports its own
 mkdir -p "$corpus" "$findings"
 # -jobs=1 -workers=1 runs the fuzzer in one child process whose output goes to fuzz-0.log in
-# the working directory, hence the cd.
-log=$build/fuzz-0.log
-cd "$build"
+# the working directory, hence a directory of its own per target (two targets may run at once).
+run=$build/run-$target
+mkdir -p "$run"
+cd "$run"
+log=$run/fuzz-0.log
 rm -f "$log"
 # -timeout: a single input taking 10 s is a hang; -rss_limit_mb: a memory blow-up is a finding.
 set +e
