@@ -382,6 +382,11 @@ std::vector<BadCase> badCases() {
          "[",
          {"bad.json:1:1: the scene: expected an object, got an array"}},
         {"MissingCamera", "{\"lights\": []}", "{", {"the scene: missing 'camera'"}},
+        {"DuplicateKey",
+         with(&P::camera, R"({"position": [0, 1, 3], "look_at": [0, 1, 0], "fov": 40, "fov": 60})")
+             .text(),
+         "\"fov\": 60",
+         {"duplicate key 'fov' (first at ", "a key may appear once"}},
         {"MissingCameraPosition",
          with(&P::camera, R"({"look_at": [0, 1, 0]})").text(),
          "{\"look_at",

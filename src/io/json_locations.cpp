@@ -67,6 +67,9 @@ void JsonLocations::scanValue(const std::string& pointer, size_t keyOffset) {
                     key = decoded.get<std::string>();
                 }
                 child += jsonPointerToken(key);
+                auto seen = entries_.find(child);
+                if (seen != entries_.end() && !duplicate_)
+                    duplicate_ = DuplicateKey{key, position(seen->second.key), position(childKey)};
                 skipWhitespace();
                 if (pos_ >= text_.size() || text_[pos_] != ':') break;
                 ++pos_;

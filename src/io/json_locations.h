@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -15,6 +16,14 @@ namespace pm {
 struct TextPosition {
     int line = 0;
     int column = 0;
+};
+
+/// A member key that appears twice in one object (JSON leaves that undefined; nlohmann keeps
+/// the last, so the first would be silently ignored).
+struct DuplicateKey {
+    std::string key;
+    TextPosition first;
+    TextPosition second;
 };
 
 class JsonLocations {
@@ -30,6 +39,8 @@ class JsonLocations {
     TextPosition key(const std::string& pointer) const;
     /// Line and column of a byte offset into the text (clamped to its end).
     TextPosition position(size_t offset) const;
+    /// The first key, in text order, that repeats a key of the same object.
+    const std::optional<DuplicateKey>& duplicate() const { return duplicate_; }
 
   private:
     struct Entry {
@@ -45,6 +56,7 @@ class JsonLocations {
     bool ok_ = true;
     std::vector<size_t> lineStarts_;
     std::unordered_map<std::string, Entry> entries_;
+    std::optional<DuplicateKey> duplicate_;
 };
 
 /// A key escaped as one RFC 6901 pointer token ("~" -> "~0", "/" -> "~1").

@@ -579,6 +579,11 @@ SceneDescription parseScene(std::string_view text, const std::string& fileName,
     checkSyntax(text, fileName);
     const json doc = json::parse(text);
     const JsonLocations locations(text);
+    if (const auto& dup = locations.duplicate())
+        throw Error(FileLoc{fileName, dup->second.line, dup->second.column},
+                    "duplicate key '" + dup->key + "' (first at " +
+                        std::to_string(dup->first.line) + ":" + std::to_string(dup->first.column) +
+                        "); a key may appear once");
     const JsonContext ctx(fileName, locations, warnings);
     SceneDescription desc = SceneParser(baseDir, warnings).parse(JsonValue{ctx, doc, "", ""});
     desc.source = fileName;
