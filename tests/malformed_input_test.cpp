@@ -282,6 +282,12 @@ const std::vector<Malformed>& corpus() {
          "vertex index 5 out of range"},
         {"PbrtAttributeEndUnbalanced", Format::Pbrt, text(kPbrtHead + "AttributeEnd\n"),
          "AttributeEnd"},
+        {"PbrtObjectInstanceUndefined", Format::Pbrt, text(kPbrtHead + "ObjectInstance \"nope\"\n"),
+         "undefined object \"nope\""},
+        {"PbrtObjectInstanceNested", Format::Pbrt,
+         text(kPbrtHead + "ObjectBegin \"a\" Shape \"sphere\" ObjectEnd\n"
+                          "ObjectBegin \"b\" ObjectInstance \"a\" ObjectEnd\n"),
+         "objects cannot be nested"},
         {"PbrtNested100000Brackets", Format::Pbrt,
          [] { return kPbrtHead + "Shape \"sphere\" \"float radius\" " + repeat("[", 100000); },
          "["},

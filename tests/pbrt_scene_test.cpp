@@ -143,7 +143,9 @@ TEST(PbrtScene, EveryDirective) {
     EXPECT_TRUE(near(d.lights[4].normal(), {0, -1, 0}));  // ReverseOrientation in the includer
     EXPECT_NEAR(d.lights[4].power().r, 4 * 3.14159265f, 1e-4);  // π A L, A = 1
 
-    ASSERT_EQ(d.meshes.size(), 5u);   // floor, disk, two instances, lamp
+    ASSERT_EQ(d.meshes.size(), 3u);     // floor, disk, lamp
+    ASSERT_EQ(d.instances.size(), 2u);  // of the one prototype "tri"
+    ASSERT_EQ(d.prototypes.size(), 1u);
     ASSERT_EQ(d.spheres.size(), 2u);  // gold, glass (the interface sphere is no surface)
     auto mat = [&](int i) { return d.materials.at(i); };
     EXPECT_EQ(d.meshes[0].triangles.size(), 2u);
@@ -156,10 +158,12 @@ TEST(PbrtScene, EveryDirective) {
                    d.meshes[1].positions[t0[2]] - d.meshes[1].positions[t0[0]]);
     EXPECT_LT(n.y, 0);  // Rotate 90 about x turned the disk's +z to -y
     EXPECT_NEAR(mat(d.meshes[1].material).diffuse.r, 0.4f * 0.96f, 1e-6);
-    EXPECT_TRUE(near(d.meshes[2].positions[1], {-0.5f, 0.1f, 2}));
-    EXPECT_TRUE(near(d.meshes[3].positions[1], {-1.5f, 0.1f, 2}));  // ConcatTransform
-    EXPECT_EQ(mat(d.meshes[2].material).diffuse, RGB(0.25f));       // mix texture
-    EXPECT_EQ(d.meshes[4].emitter, 4);
+    const TriangleMesh& tri = d.prototypes[0].meshes.at(0);
+    EXPECT_TRUE(near(d.instances[0].toWorld.point(tri.positions[1]), {-0.5f, 0.1f, 2}));
+    EXPECT_TRUE(
+        near(d.instances[1].toWorld.point(tri.positions[1]), {-1.5f, 0.1f, 2}));  // ConcatTransform
+    EXPECT_EQ(mat(tri.material).diffuse, RGB(0.25f));                             // mix texture
+    EXPECT_EQ(d.meshes[2].emitter, 4);
 
     EXPECT_TRUE(near(d.spheres[0].center, {1, 1, 0}));  // TransformBegin/End, Scale 2
     EXPECT_NEAR(d.spheres[0].radius, 0.5f, 1e-6);
@@ -411,15 +415,21 @@ TEST(PbrtScene, ShapesAndInstances) {
         Scale 2 2 2
         ObjectInstance "pair"
     )"));
-    ASSERT_EQ(d.meshes.size(), 5u);  // floor, 2 disks, 2 instanced triangles
+    ASSERT_EQ(d.meshes.size(), 3u);  // floor, 2 disks
     EXPECT_EQ(d.meshes[1].triangles.size(), size_t(64));
     EXPECT_EQ(d.meshes[2].triangles.size(), size_t(128));
-    ASSERT_EQ(d.spheres.size(), 2u);
+    // The object once, placed twice (tests/instancing_test.cpp renders instances).
+    ASSERT_EQ(d.prototypes.size(), 1u);
+    ASSERT_EQ(d.prototypes[0].meshes.size(), 1u);
+    EXPECT_EQ(d.prototypes[0].meshes[0].normals.size(), 3u);
+    ASSERT_EQ(d.prototypes[0].spheres.size(), 1u);
+    ASSERT_EQ(d.instances.size(), 2u);
+    const Sphere& s = d.prototypes[0].spheres[0];
     // x mirrored into our world.
-    EXPECT_NEAR(length(d.spheres[0].center - Vec3(-3, 10, 0)), 0, 1e-5);
-    EXPECT_NEAR(length(d.spheres[1].center - Vec3(-6, 20, 0)), 0, 1e-5);
-    EXPECT_NEAR(d.spheres[1].radius, 1.0f, 1e-6);
-    EXPECT_EQ(d.meshes[4].normals.size(), 3u);
+    EXPECT_NEAR(length(d.instances[0].toWorld.point(s.center) - Vec3(-3, 10, 0)), 0, 1e-5);
+    EXPECT_NEAR(length(d.instances[1].toWorld.point(s.center) - Vec3(-6, 20, 0)), 0, 1e-5);
+    EXPECT_NEAR(s.radius, 0.5f, 1e-6);
+    EXPECT_NEAR(d.instances[1].toWorld.det(), -8.0f, 1e-5);  // Scale 2, and the mirror
 }
 
 TEST(PbrtScene, LightsAndTheirUnits) {

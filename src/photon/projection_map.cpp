@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/affine.h"
 #include "core/bounds.h"
 #include "core/sampling.h"
 #include "scene/scene.h"
@@ -54,6 +55,21 @@ std::vector<BoundingSphere> projectionTargets(const Scene& scene, bool specularO
     }
     for (const Sphere& s : scene.spheres())
         if (wanted(s.material)) targets.push_back({s.center, s.radius});
+    // Instances: each shape of the prototype by its placed box, so the count grows with the
+    // instances, not with their triangles.
+    for (const Instance& inst : scene.instances()) {
+        const auto proto = static_cast<size_t>(inst.prototype);
+        const Prototype& p = scene.prototypes()[proto];
+        const std::vector<Bounds3>& boxes = scene.prototypeShapeBounds(proto);
+        for (size_t i = 0; i < boxes.size(); ++i) {
+            bool isMesh = i < p.meshes.size();
+            if (boxes[i].empty() ||
+                !wanted(isMesh ? p.meshes[i].material : p.spheres[i - p.meshes.size()].material))
+                continue;
+            Bounds3 b = transformBounds(inst.toWorld, boxes[i]);
+            targets.push_back({b.center(), b.boundingRadius()});
+        }
+    }
     return targets;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "core/error.h"
@@ -144,11 +145,43 @@ Scene::Scene(SceneDescription desc) : desc_(std::move(desc)), camera_(desc_.came
         environment_ = static_cast<int>(i);
     }
 
+    auto extendBySpheres = [](Bounds3& b, const std::vector<Sphere>& spheres) {
+        for (const Sphere& s : spheres) {
+            b.extend(s.center - Vec3(s.radius, s.radius, s.radius));
+            b.extend(s.center + Vec3(s.radius, s.radius, s.radius));
+        }
+    };
     for (const TriangleMesh& m : desc_.meshes)
         for (Vec3 p : m.positions) bounds_.extend(p);
-    for (const Sphere& s : desc_.spheres) {
-        bounds_.extend(s.center - Vec3(s.radius, s.radius, s.radius));
-        bounds_.extend(s.center + Vec3(s.radius, s.radius, s.radius));
+    extendBySpheres(bounds_, desc_.spheres);
+    // Instances by the box around their prototype's box: conservative, and one pass over the
+    // prototype's vertices however many instances there are.
+    std::vector<Bounds3> prototypeBounds;
+    for (const Prototype& proto : desc_.prototypes) {
+        std::vector<Bounds3>& shapes = shapeBounds_.emplace_back();
+        for (const TriangleMesh& m : proto.meshes) {
+            if (m.emitter >= 0)
+                throw Error("prototype \"" + proto.name + "\": a light cannot be instanced");
+            Bounds3& b = shapes.emplace_back();
+            for (Vec3 p : m.positions) b.extend(p);
+        }
+        for (const Sphere& s : proto.spheres) {
+            if (s.emitter >= 0)
+                throw Error("prototype \"" + proto.name + "\": a light cannot be instanced");
+            extendBySpheres(shapes.emplace_back(), {s});
+        }
+        Bounds3& all = prototypeBounds.emplace_back();
+        for (const Bounds3& b : shapes) all.extend(b);
+    }
+    for (size_t i = 0; i < desc_.instances.size(); ++i) {
+        const Instance& inst = desc_.instances[i];
+        if (inst.prototype < 0 || size_t(inst.prototype) >= desc_.prototypes.size())
+            throw Error("instance " + std::to_string(i) + ": no prototype " +
+                        std::to_string(inst.prototype));
+        std::optional<Affine3> inv = inst.toWorld.inverse();
+        if (!inv) throw Error("instance " + std::to_string(i) + ": its transform is singular");
+        toObject_.push_back(*inv);
+        bounds_.extend(transformBounds(inst.toWorld, prototypeBounds[size_t(inst.prototype)]));
     }
     for (const Light& l : desc_.lights)
         if (l.type() == LightType::Point || l.type() == LightType::Spot)
@@ -163,13 +196,43 @@ Scene::Scene(SceneDescription desc) : desc_(std::move(desc)), camera_(desc_.came
 
     device_ = rtcNewDevice(nullptr);
     if (!device_) throw Error("Embree: cannot create a device");
-    rtcSetDeviceErrorFunction(device_, embreeError, nullptr);
-    scene_ = rtcNewScene(device_);
-    rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
-    rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
+    try {
+        rtcSetDeviceErrorFunction(device_, embreeError, nullptr);
+        // Each prototype is committed once, before the world that instances it (Embree's
+        // rule for instanced scenes).
+        for (const Prototype& proto : desc_.prototypes)
+            prototypes_.push_back(buildGroup(proto.meshes, proto.spheres));
+        world_ = buildGroup(desc_.meshes, desc_.spheres);
+        for (size_t i = 0; i < desc_.instances.size(); ++i) {
+            const Instance& inst = desc_.instances[i];
+            RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
+            rtcSetGeometryInstancedScene(g, prototypes_[size_t(inst.prototype)].scene);
+            float columns[12];
+            for (int c = 0; c < 4; ++c)
+                for (int r = 0; r < 3; ++r) columns[3 * c + r] = inst.toWorld.m[r][c];
+            rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, columns);
+            rtcCommitGeometry(g);
+            unsigned id = rtcAttachGeometry(world_.scene, g);
+            rtcReleaseGeometry(g);
+            if (world_.geometry.size() <= id) world_.geometry.resize(id + 1);
+            world_.geometry[id].instance = static_cast<int>(i);
+        }
+        rtcCommitScene(world_.scene);
+        checkDevice(device_, "building the scene");
+    } catch (...) {
+        release();
+        throw;
+    }
+}
 
-    for (size_t mi = 0; mi < desc_.meshes.size(); ++mi) {
-        const TriangleMesh& m = desc_.meshes[mi];
+Scene::Group Scene::buildGroup(const std::vector<TriangleMesh>& meshes,
+                               const std::vector<Sphere>& spheres) {
+    Group group;
+    group.scene = rtcNewScene(device_);
+    rtcSetSceneBuildQuality(group.scene, RTC_BUILD_QUALITY_HIGH);
+    rtcSetSceneFlags(group.scene, RTC_SCENE_FLAG_ROBUST);
+    for (size_t mi = 0; mi < meshes.size(); ++mi) {
+        const TriangleMesh& m = meshes[mi];
         if (m.triangles.empty()) continue;
         RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
         // Embree gets its own copy of vertices and indices (it pads them as it needs).
@@ -187,32 +250,40 @@ Scene::Scene(SceneDescription desc) : desc_(std::move(desc)), camera_(desc_.came
         for (size_t i = 0; i < m.triangles.size(); ++i)
             for (int k = 0; k < 3; ++k) ib[3 * i + k] = m.triangles[i][k];
         rtcCommitGeometry(g);
-        unsigned id = rtcAttachGeometry(scene_, g);
+        unsigned id = rtcAttachGeometry(group.scene, g);
         rtcReleaseGeometry(g);
-        if (geometry_.size() <= id) geometry_.resize(id + 1);
-        geometry_[id] = {m.material, m.emitter, static_cast<int>(mi), -1};
+        if (group.geometry.size() <= id) group.geometry.resize(id + 1);
+        group.geometry[id] = {m.material, m.emitter, static_cast<int>(mi), -1, -1};
     }
-    if (!desc_.spheres.empty()) {
+    if (!spheres.empty()) {
         RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_USER);
-        rtcSetGeometryUserPrimitiveCount(g, static_cast<unsigned>(desc_.spheres.size()));
-        rtcSetGeometryUserData(g, &desc_.spheres);
+        rtcSetGeometryUserPrimitiveCount(g, static_cast<unsigned>(spheres.size()));
+        // The callbacks read the spheres through this pointer: desc_ outlives the scene.
+        rtcSetGeometryUserData(g, const_cast<std::vector<Sphere>*>(&spheres));
         rtcSetGeometryBoundsFunction(g, sphereBounds, nullptr);
         rtcSetGeometryIntersectFunction(g, sphereIntersect);
         rtcSetGeometryOccludedFunction(g, sphereOccluded);
         rtcCommitGeometry(g);
-        unsigned id = rtcAttachGeometry(scene_, g);
+        unsigned id = rtcAttachGeometry(group.scene, g);
         rtcReleaseGeometry(g);
-        if (geometry_.size() <= id) geometry_.resize(id + 1);
-        geometry_[id] = {-1, -1, -1, 0};
+        if (group.geometry.size() <= id) group.geometry.resize(id + 1);
+        group.geometry[id] = {-1, -1, -1, 0, -1};
     }
-    rtcCommitScene(scene_);
-    checkDevice(device_, "building the scene");
+    rtcCommitScene(group.scene);
+    return group;
 }
 
-Scene::~Scene() {
-    if (scene_) rtcReleaseScene(scene_);
+void Scene::release() {
+    if (world_.scene) rtcReleaseScene(world_.scene);
+    for (Group& g : prototypes_)
+        if (g.scene) rtcReleaseScene(g.scene);
+    world_.scene = nullptr;
+    prototypes_.clear();
     if (device_) rtcReleaseDevice(device_);
+    device_ = nullptr;
 }
+
+Scene::~Scene() { release(); }
 
 bool Scene::intersect(const Ray& r, SurfaceHit& hit) const {
     RTCIntersectContext ctx;
@@ -221,30 +292,55 @@ bool Scene::intersect(const Ray& r, SurfaceHit& hit) const {
     rh.ray = toEmbree(r);
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(scene_, &ctx, &rh);
+    rtcIntersect1(world_.scene, &ctx, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
 
-    const GeometryInfo& info = geometry_[rh.hit.geomID];
+    // A hit inside an instance: geomID and primID are the prototype's, in its own space.
+    const Affine3* toWorld = nullptr;
+    const Affine3* toObject = nullptr;
+    const std::vector<TriangleMesh>* meshes = &desc_.meshes;
+    const std::vector<Sphere>* spheres = &desc_.spheres;
+    const Group* group = &world_;
+    if (rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID) {
+        auto i = static_cast<size_t>(world_.geometry[rh.hit.instID[0]].instance);
+        const Instance& inst = desc_.instances[i];
+        toWorld = &inst.toWorld;
+        toObject = &toObject_[i];
+        const Prototype& proto = desc_.prototypes[static_cast<size_t>(inst.prototype)];
+        meshes = &proto.meshes;
+        spheres = &proto.spheres;
+        group = &prototypes_[static_cast<size_t>(inst.prototype)];
+    }
+    // Normals into the world by the inverse transpose, renormalised (Affine3::transposedVector).
+    auto normalToWorld = [&](Vec3 n) {
+        return toObject ? normalize(toObject->transposedVector(n)) : n;
+    };
+
+    const GeometryInfo& info = group->geometry[rh.hit.geomID];
     hit.t = rh.ray.tfar;
     hit.p = r.o + r.d * hit.t;
     if (info.sphere >= 0) {
-        const Sphere& s = desc_.spheres[rh.hit.primID];
-        hit.ng = normalize(hit.p - s.center);
+        const Sphere& s = (*spheres)[rh.hit.primID];
+        Vec3 p = toObject ? toObject->point(hit.p) : hit.p;
+        Vec3 n = normalize(p - s.center);
         // Re-project onto the surface: keeps secondary rays from starting inside the sphere.
-        hit.p = s.center + hit.ng * s.radius;
+        p = s.center + n * s.radius;
+        hit.p = toWorld ? toWorld->point(p) : p;
+        hit.ng = normalToWorld(n);
         hit.ns = hit.ng;
         hit.material = s.material;
         hit.emitter = s.emitter;
         return true;
     }
-    const TriangleMesh& m = desc_.meshes[info.mesh];
+    const TriangleMesh& m = (*meshes)[static_cast<size_t>(info.mesh)];
     const auto& tri = m.triangles[rh.hit.primID];
     Vec3 p0 = m.positions[tri[0]], p1 = m.positions[tri[1]], p2 = m.positions[tri[2]];
-    hit.ng = normalize(cross(p1 - p0, p2 - p0));
+    hit.ng = normalToWorld(normalize(cross(p1 - p0, p2 - p0)));
     hit.ns = hit.ng;
     if (!m.normals.empty()) {
         float u = rh.hit.u, v = rh.hit.v;
         Vec3 n = m.normals[tri[0]] * (1 - u - v) + m.normals[tri[1]] * u + m.normals[tri[2]] * v;
+        if (toObject) n = toObject->transposedVector(n);
         float len = length(n);
         if (len > 0) {
             n = n / len;
@@ -260,7 +356,7 @@ bool Scene::occluded(const Ray& r) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     RTCRay ray = toEmbree(r);
-    rtcOccluded1(scene_, &ctx, &ray);
+    rtcOccluded1(world_.scene, &ctx, &ray);
     return ray.tfar < 0;
 }
 

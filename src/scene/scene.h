@@ -27,12 +27,14 @@ struct SurfaceHit {
     int emitter = -1;  ///< area light index when the surface is a light, else -1
 };
 
-/// Where a shape of the scene came from, per Embree geometry id.
+/// Where a shape of the scene came from, per Embree geometry id of the world or of a
+/// prototype.
 struct GeometryInfo {
     int material = -1;
     int emitter = -1;
-    int mesh = -1;    ///< index into meshes(), or -1
-    int sphere = -1;  ///< index into spheres(), or -1
+    int mesh = -1;      ///< index into the world's or the prototype's meshes, or -1
+    int sphere = -1;    ///< 0 for the spheres' user geometry, else -1
+    int instance = -1;  ///< for an instance in the world: index into instances(), else -1
 };
 
 class Scene {
@@ -58,6 +60,11 @@ class Scene {
     }
     const std::vector<TriangleMesh>& meshes() const { return desc_.meshes; }
     const std::vector<Sphere>& spheres() const { return desc_.spheres; }
+    /// Shapes kept once and placed by instances (not in meshes() or spheres()).
+    const std::vector<Prototype>& prototypes() const { return desc_.prototypes; }
+    const std::vector<Instance>& instances() const { return desc_.instances; }
+    /// The box of each shape of prototype i in its own space: its meshes, then its spheres.
+    const std::vector<Bounds3>& prototypeShapeBounds(size_t i) const { return shapeBounds_[i]; }
     const std::string& source() const { return desc_.source; }
     /// Scale for ray offsets against self-intersection, from the scene's extent.
     float epsilon() const { return epsilon_; }
@@ -68,9 +75,19 @@ class Scene {
     Bounds3 bounds_;
     float epsilon_ = 1e-4f;
     int environment_ = -1;  ///< index into lights(), or -1
-    std::vector<GeometryInfo> geometry_;
+    /// The Embree scene of the world or of one prototype, and what its geometry ids are.
+    struct Group {
+        RTCScene scene = nullptr;
+        std::vector<GeometryInfo> geometry;
+    };
+    Group buildGroup(const std::vector<TriangleMesh>& meshes, const std::vector<Sphere>& spheres);
+    void release();
+
     RTCDevice device_ = nullptr;
-    RTCScene scene_ = nullptr;
+    Group world_;
+    std::vector<Group> prototypes_;
+    std::vector<Affine3> toObject_;  ///< per instance: the inverse of its toWorld
+    std::vector<std::vector<Bounds3>> shapeBounds_;
 };
 
 }  // namespace pm

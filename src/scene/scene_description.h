@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "core/affine.h"
 #include "scene/camera.h"
 #include "scene/light.h"
 #include "scene/material.h"
@@ -12,6 +13,20 @@
 
 namespace pm {
 
+/// Shapes defined once in a space of their own (pbrt's ObjectBegin/End) and placed by
+/// instances: Embree builds one BVH of them, shared by every instance.
+struct Prototype {
+    std::string name;
+    std::vector<TriangleMesh> meshes;  ///< emitter -1: instances are no lights
+    std::vector<Sphere> spheres;       ///< emitter -1
+};
+
+/// A prototype placed in the world.
+struct Instance {
+    int prototype = -1;  ///< index into SceneDescription::prototypes
+    Affine3 toWorld;     ///< prototype space → world; invertible
+};
+
 struct SceneDescription {
     std::string source;  ///< file the scene came from (for messages), or "<built-in>"
     CameraDesc camera;
@@ -19,6 +34,8 @@ struct SceneDescription {
     std::vector<Material> materials;
     std::vector<TriangleMesh> meshes;
     std::vector<Sphere> spheres;
+    std::vector<Prototype> prototypes;
+    std::vector<Instance> instances;
     std::vector<Light> lights;
 };
 

@@ -109,10 +109,12 @@ struct GraphicsState {
     std::optional<AreaEmission> emission;
 };
 
-/// Shapes between ObjectBegin and ObjectEnd, in world space before the instance transform.
+/// Shapes between ObjectBegin and ObjectEnd, in pbrt's world space before the instance
+/// transform; moved into SceneDescription::prototypes at the first ObjectInstance.
 struct ObjectDefinition {
     std::vector<TriangleMesh> meshes;
     std::vector<Sphere> spheres;
+    int prototype = -1;  ///< index into SceneDescription::prototypes once instanced
 };
 
 class PbrtParser {
@@ -221,7 +223,7 @@ SceneDescription PbrtParser::parse(TokenStream& tokens) {
         throw Error(
             "no WorldBegin: the file describes no scene (Camera, then WorldBegin, then shapes and "
             "lights)");
-    if (desc_.meshes.empty() && desc_.spheres.empty())
+    if (desc_.meshes.empty() && desc_.spheres.empty() && desc_.instances.empty())
         throw Error("no shapes: there is nothing for the light to fall on");
     if (desc_.lights.empty()) throw Error("no lights: there is nothing to render");
     desc_.camera.width = filmWidth_;
@@ -263,8 +265,12 @@ void PbrtParser::directive(const Token& d) {
         objects_[name];
         currentObject_ = name;
     } else if (n == "ObjectEnd") {
-        if (!currentObject_ || stack_.empty() || stack_.back().kind != 'O')
-            throw Error(d.loc, "ObjectEnd without a matching ObjectBegin");
+        if (!currentObject_) throw Error(d.loc, "ObjectEnd without a matching ObjectBegin");
+        if (stack_.back().kind != 'O')
+            throw Error(d.loc,
+                        std::string("ObjectEnd closes the ") +
+                            (stack_.back().kind == 'A' ? "AttributeBegin" : "TransformBegin") +
+                            " at " + stack_.back().loc.str());
         state_ = stack_.back().state;
         stack_.pop_back();
         currentObject_.reset();
@@ -764,29 +770,29 @@ void PbrtParser::emitSphere(Sphere s) {
 
 void PbrtParser::objectInstance(const Token& d) {
     std::string name = stringArg(d);
+    // pbrt-v4 refuses nested instancing too ("ObjectInstance can't be called inside instance
+    // definition"); Embree here instances one level.
+    if (currentObject_)
+        throw Error(d.loc, "ObjectInstance \"" + name + "\" inside the definition of \"" +
+                               *currentObject_ + "\": objects cannot be nested");
     auto it = objects_.find(name);
     if (it == objects_.end()) throw Error(d.loc, "undefined object \"" + name + "\"");
-    if (currentObject_ && *currentObject_ == name)
-        throw Error(d.loc, "object \"" + name + "\" instanced inside its own definition");
-    const Transform& t = state_.ctm;
-    // Flattened: each instance is a copy of the object's meshes (docs/pbrt-support.md).
-    for (TriangleMesh m : it->second.meshes) {
-        transformMesh(m, t);
-        if (currentObject_)
-            objects_[*currentObject_].meshes.push_back(std::move(m));
-        else
-            emitMesh(std::move(m));
+    ObjectDefinition& o = it->second;
+    if (o.prototype < 0 && o.meshes.empty() && o.spheres.empty()) return;  // nothing to place
+    const Transform t = mirror_ * state_.ctm;
+    const auto& last = t.m[3];
+    Affine3 toWorld = t.affine();
+    if (last[0] != 0 || last[1] != 0 || last[2] != 0 || last[3] != 1 || !toWorld.inverse()) {
+        diag_.ignored(d.loc, "ObjectInstance \"" + name +
+                                 "\": its transform is singular or projective: instance ignored");
+        return;
     }
-    for (Sphere s : it->second.spheres) {
-        s.center = t.point(s.center);
-        s.radius *= float(std::cbrt(std::abs(t.det3())));
-        if (!(s.radius > 0))
-            throw Error(d.loc, "the instance's transform makes a sphere degenerate");
-        if (currentObject_)
-            objects_[*currentObject_].spheres.push_back(s);
-        else
-            emitSphere(s);
+    // The object's shapes become a prototype at its first instance: Embree keeps them once.
+    if (o.prototype < 0) {
+        o.prototype = int(desc_.prototypes.size());
+        desc_.prototypes.push_back({name, std::move(o.meshes), std::move(o.spheres)});
     }
+    desc_.instances.push_back({o.prototype, toWorld});
 }
 
 }  // namespace

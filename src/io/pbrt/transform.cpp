@@ -49,6 +49,13 @@ Vec3 Transform::normal(Vec3 n) const {
             float(s * (cof[2][0] * n.x + cof[2][1] * n.y + cof[2][2] * n.z))};
 }
 
+Affine3 Transform::affine() const {
+    Affine3 a;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 4; ++c) a.m[r][c] = float(m[r][c]);
+    return a;
+}
+
 double Transform::det3() const {
     return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
            m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +

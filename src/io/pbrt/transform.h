@@ -5,6 +5,7 @@
 
 #include <array>
 
+#include "core/affine.h"
 #include "core/vec3.h"
 
 namespace pm::pbrt {
@@ -23,6 +24,8 @@ struct Transform {
     Vec3 normal(Vec3 n) const;
     /// Determinant of the upper-left 3x3: negative if the transform swaps handedness.
     double det3() const;
+    /// The upper three rows in single precision (the projective row is dropped).
+    Affine3 affine() const;
     /// Throws pm::Error (without a place) if the matrix is singular.
     Transform inverse() const;
 
