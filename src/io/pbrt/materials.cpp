@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "core/error.h"
-#include "io/image_io.h"
+#include "io/pbrt/image_texture.h"
 #include "io/pbrt/spectrum.h"
 
 namespace pm::pbrt {
@@ -182,33 +182,28 @@ void addTexture(Textures& textures, const std::string& name, const std::string& 
             isFloat ? lookup("amount", RGB(0.5f)).r : number(d, "amount", 0.5f, textures);
         value = lookup("tex1", RGB(0)) * (1 - amount) + lookup("tex2", RGB(1)) * amount;
     } else if (cls == "imagemap") {
+        if (!d.has("filename"))
+            throw Error(loc, "imagemap texture \"" + name + "\" needs \"string filename\"");
         std::string file = d.getString("filename", "");
-        std::string ext = std::filesystem::path(file).extension().string();
-        std::transform(ext.begin(), ext.end(), ext.begin(),
-                       [](unsigned char c) { return std::tolower(c); });
-        d.markUsed("filter");
-        d.markUsed("wrap");
-        d.markUsed("encoding");
-        d.markUsed("maxanisotropy");
-        d.markUsed("invert");
-        d.markUsed("uscale");
-        d.markUsed("vscale");
-        d.markUsed("udelta");
-        d.markUsed("vdelta");
-        d.markUsed("mapping");
-        if (ext == ".exr" || ext == ".pfm") {
-            Image image = readImage(resolve(file));
-            RGB sum;
-            for (const RGB& p : image.pixels) sum += p;
-            value = sum / float(std::max<size_t>(1, image.pixels.size()));
-            d.diagnostics().approximated(
-                loc, "image texture \"" + file + "\" approximated by its average colour");
-        } else {
-            d.diagnostics().approximated(
-                loc, "image texture \"" + file +
-                         "\": only .exr and .pfm images can be read; approximated by grey 0.5");
+        // Where and how the image is looked up does not change its average.
+        for (const char* p :
+             {"filter", "wrap", "maxanisotropy", "uscale", "vscale", "udelta", "vdelta", "mapping"})
+            d.markUsed(p);
+        ImageTextureOptions opt;
+        opt.encoding = d.has("encoding")
+                           ? parseEncoding(d.getString("encoding", ""), d.find("encoding")->loc)
+                           : defaultEncoding(file);
+        opt.scale = d.getFloat("scale", 1);
+        opt.invert = d.getBool("invert", false);
+        try {
+            value = averageImageTexture(resolve(file), opt);
+        } catch (const Error& e) {
+            throw Error(loc, "image texture \"" + file + "\": " + e.what());
         }
-        value = value * lookup("scale", RGB(1));
+        // pbrt-v4 reads a float texture's first channel.
+        if (isFloat) value = RGB(value.r);
+        d.diagnostics().approximated(
+            loc, "image texture \"" + file + "\" approximated by its average colour");
     } else {
         d.diagnostics().ignored(
             loc, "texture class \"" + cls + "\" is not supported: \"" + name + "\" is grey 0.5");

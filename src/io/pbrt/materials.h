@@ -19,8 +19,9 @@ struct Textures {
 };
 
 /// Texture "name" "spectrum"|"float" "class" params: evaluates the texture to a constant
-/// (constant: its value; imagemap: the image's average if it is .exr or .pfm, else grey 0.5;
-/// scale and mix of constants) and records it under `name`.
+/// (constant: its value; imagemap: the image's average, io/pbrt/image_texture.h; scale and
+/// mix of constants) and records it under `name`. Throws pm::Error at loc for an image that
+/// cannot be read.
 void addTexture(Textures& textures, const std::string& name, const std::string& kind,
                 const std::string& cls, const ParameterDictionary& params, const FileLoc& loc,
                 const PathResolver& resolve);

@@ -1,7 +1,6 @@
 #include "io/pbrt/pbrt_scene.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -11,8 +10,8 @@
 #include <utility>
 
 #include "core/error.h"
-#include "io/image_io.h"
 #include "io/pbrt/diagnostics.h"
+#include "io/pbrt/image_texture.h"
 #include "io/pbrt/materials.h"
 #include "io/pbrt/parameters.h"
 #include "io/pbrt/shapes.h"
@@ -648,22 +647,16 @@ void PbrtParser::environment(const Token& d, const ParameterDictionary& p, RGB s
     if (p.has("filename")) {
         // Uniform only: an image map becomes its average radiance.
         std::string file = p.getString("filename", "");
-        std::string ext = fs::path(file).extension().string();
-        std::transform(ext.begin(), ext.end(), ext.begin(),
-                       [](unsigned char c) { return char(std::tolower(c)); });
-        if (ext == ".exr" || ext == ".pfm") {
-            Image image = readImage(tokens_->resolve(file));
-            RGB sum;
-            for (const RGB& px : image.pixels) sum += px;
-            L = sum / float(std::max<size_t>(1, image.pixels.size()));
-            diag_.approximated(
-                p.find("filename")->loc,
-                "environment map \"" + file + "\" approximated by its average radiance");
-        } else {
-            diag_.ignored(p.find("filename")->loc,
-                          "environment map \"" + file +
-                              "\": only .exr and .pfm can be read; uniform L is used");
+        const FileLoc& at = p.find("filename")->loc;
+        ImageTextureOptions opt;
+        opt.encoding = defaultEncoding(file);
+        try {
+            L = averageImageTexture(tokens_->resolve(file), opt);
+        } catch (const Error& e) {
+            throw Error(at, "environment map \"" + file + "\": " + e.what());
         }
+        diag_.approximated(at,
+                           "environment map \"" + file + "\" approximated by its average radiance");
     }
     L = L * scale;
     // pbrt: "illuminance" is the irradiance on an upward surface, π L for a uniform sky.
