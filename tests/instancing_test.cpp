@@ -16,6 +16,7 @@
 #include "render/renderer.h"
 #include "scene/scene.h"
 #include "scene/shading_point.h"
+#include "test_scenes.h"
 
 namespace pm {
 namespace {
@@ -107,6 +108,10 @@ std::vector<Ray> probeRays() {
 TEST(Instancing, HitsEqualThoseOfTheFlattenedCopies) {
     Scene a(parse(instanced())), b(parse(flattened()));
     EXPECT_EQ(a.instances().size(), kPlacements.size());
+    // The caustic map aims at the glass sphere and the mirror tile of every instance, as at
+    // each copy's.
+    EXPECT_EQ(projectionTargets(a, true).size(), 2 * kPlacements.size());
+    EXPECT_EQ(projectionTargets(b, true).size(), 2 * kPlacements.size());
     // Both scenes hold the same surfaces, one transformed by Embree per ray, the other per
     // vertex when read: they agree to float rounding (relative 1e-4 of the scene's size).
     int hits = 0, instanceHits = 0, ng = 0;
@@ -159,6 +164,43 @@ TEST(Instancing, RenderEqualsTheFlattenedCopies) {
     }
     EXPECT_GT(mean, 0);
     EXPECT_GE(double(same), 0.98 * double(a.pixels.size()));
+}
+
+TEST(Instancing, PhotonMapperAndSppmSeeTheFlattenedCopies) {
+    // Photons differ between the two (projection maps bound an instance by its placed box, a
+    // copy by its triangles), so the images agree within noise only. Photon-map noise is
+    // correlated between pixels, so σ of an image mean comes from the spread of the means over
+    // seeds: K seeds per scene, the pooled sample variance s² (2K − 2 degrees of freedom); the
+    // difference of the two averages has σ = s √(2 / K); tolerance 4 σ.
+    constexpr int kSeeds = 4;
+    for (Integrator integrator : {Integrator::PhotonMap, Integrator::Sppm}) {
+        auto meanOf = [&](const std::string& text, uint64_t seed) {
+            SceneDescription d = parse(text);
+            d.camera.width = d.camera.height = 16;
+            d.render.integrator = integrator;
+            d.render.photons = 20000;
+            d.render.causticPhotons = 10000;
+            d.render.gatherRays = 16;
+            d.render.spp = 4;
+            d.render.passes = 4;
+            d.render.photonsPerPass = 10000;
+            d.render.seed = seed;
+            Scene scene(std::move(d));
+            return test::imageMean(render(scene, Progress::Style::Quiet).image);
+        };
+        double a[kSeeds], b[kSeeds], avgA = 0, avgB = 0;
+        for (int k = 0; k < kSeeds; ++k) {
+            avgA += (a[k] = meanOf(instanced(), uint64_t(k + 1))) / kSeeds;
+            avgB += (b[k] = meanOf(flattened(), uint64_t(k + 1))) / kSeeds;
+        }
+        double ss = 0;
+        for (int k = 0; k < kSeeds; ++k)
+            ss += (a[k] - avgA) * (a[k] - avgA) + (b[k] - avgB) * (b[k] - avgB);
+        double sigma = std::sqrt(ss / (2 * kSeeds - 2)) * std::sqrt(2.0 / kSeeds);
+        EXPECT_GT(avgB, 0.01);
+        EXPECT_NEAR(avgA, avgB, 4 * sigma)
+            << (integrator == Integrator::Sppm ? "SPPM" : "photon map");
+    }
 }
 
 /// Light reflected toward wo at the hit, by the scene's own direct-light estimate.
