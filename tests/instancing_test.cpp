@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -77,6 +78,36 @@ std::string flattened() {
     std::string s = kHead;
     for (const std::string& p : kPlacements) s += "AttributeBegin " + p + kThing + "AttributeEnd\n";
     return s;
+}
+
+TEST(Instancing, AffineInverseNormalsAndBounds) {
+    Affine3 t;  // a rotation, shear and scale with a translation; det = 6
+    t.m = {{{0, -2, 0, 1}, {1, 0, 1, 2}, {0, 0, 3, 3}}};
+    EXPECT_FLOAT_EQ(t.det(), 6);
+    std::optional<Affine3> inv = t.inverse();
+    ASSERT_TRUE(inv);
+    for (Vec3 p : {Vec3(0, 0, 0), Vec3(1, -2, 3), Vec3(-5, 4, 0.5f)}) {
+        EXPECT_LT(length(inv->point(t.point(p)) - p), 1e-5f);
+        EXPECT_LT(length(t.point(inv->point(p)) - p), 1e-5f);
+    }
+    // A normal carried by the inverse transpose stays perpendicular to the mapped tangents.
+    Vec3 n(0.3f, -0.4f, 0.87f), u = cross(n, Vec3(1, 0, 0)), v = cross(n, u);
+    Vec3 nw = inv->transposedVector(n);
+    EXPECT_NEAR(dot(nw, t.vector(u)), 0, 1e-5f);
+    EXPECT_NEAR(dot(nw, t.vector(v)), 0, 1e-5f);
+    Affine3 flat = t, tiny;
+    flat.m[2][2] = 0;
+    flat.m[1][2] = 0;
+    EXPECT_FALSE(flat.inverse());
+    tiny.m = {{{1e-39f, 0, 0, 0}, {0, 1e-39f, 0, 0}, {0, 0, 1e-39f, 0}}};
+    EXPECT_FALSE(tiny.inverse());  // its inverse overflows float
+    Bounds3 box;
+    box.extend({0, 0, 0});
+    box.extend({1, 1, 1});
+    Bounds3 placed = transformBounds(t, box);
+    EXPECT_EQ(placed.lo, Vec3(-1, 2, 3));
+    EXPECT_EQ(placed.hi, Vec3(1, 4, 6));
+    EXPECT_TRUE(transformBounds(t, Bounds3{}).empty());
 }
 
 TEST(Instancing, PbrtObjectsBecomeOnePrototypeAndItsInstances) {

@@ -35,7 +35,7 @@ struct Affine3 {
                m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
                m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
     }
-    /// The inverse map, or nullopt if L is singular (or not finite).
+    /// The inverse map, or nullopt if L is singular or either map is not finite in floats.
     std::optional<Affine3> inverse() const {
         // Adjugate over the determinant, in double: instances may scale by large factors.
         auto a = [&](int r, int c) { return double(m[r][c]); };
@@ -52,6 +52,10 @@ struct Affine3 {
             for (int c = 0; c < 3; ++c) inv.m[r][c] = float(cof[c][r] / d);
         Vec3 t = inv.vector({m[0][3], m[1][3], m[2][3]});
         for (int r = 0; r < 3; ++r) inv.m[r][3] = -t[r];
+        // A scale near float's limits has an inverse beyond them.
+        for (const auto& row : inv.m)
+            for (float v : row)
+                if (!std::isfinite(v)) return std::nullopt;
         return inv;
     }
 };
