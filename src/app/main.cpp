@@ -22,6 +22,9 @@
 #include "core/image_compare.h"
 #include "core/peak_memory.h"
 #include "default_scene.h"
+#include "distributed/agreement.h"
+#include "distributed/cluster.h"
+#include "distributed/fault_injection.h"
 #include "io/atomic_file.h"
 #include "io/checkpoint.h"
 #include "io/comparison_report.h"
@@ -38,6 +41,13 @@ namespace {
 
 constexpr int kExitError = 1;
 constexpr int kExitUsage = 2;
+
+/// For testing the fault handling of a run on several ranks (hidden options): rank `rank`
+/// fails while loading ("start") or instead of entering its N-th collective operation.
+struct FaultOptions {
+    std::optional<int> rank;
+    std::string at;
+};
 
 /// Options of `photonmap render`; unset optionals leave the scene file's values.
 struct RenderOptions {
@@ -63,6 +73,7 @@ struct RenderOptions {
     std::optional<int64_t> photonsPerPass;
     std::optional<float> initialRadius, alpha;
     std::string checkpoint;
+    FaultOptions fault;
     bool anySppmOption() const {
         return passes || seconds || writeEvery || photonsPerPass || initialRadius || alpha ||
                !checkpoint.empty();
@@ -119,6 +130,32 @@ const CLI::Validator kNonNegativeInteger(
                    : "'" + s + "' is not an integer >= 0";
     },
     ">= 0", "NON_NEGATIVE_INTEGER");
+
+void addFaultOptions(CLI::App& cmd, FaultOptions& f) {
+    // Group "": not listed by --help (docs/distributed.md describes them).
+    cmd.add_option("--fail-rank", f.rank, "Testing: the rank that fails (see --fail-at)")
+        ->group("")
+        ->check(CLI::NonNegativeNumber);
+    cmd.add_option("--fail-at", f.at,
+                   "Testing: 'start' (while loading) or N, instead of its N-th collective")
+        ->group("")
+        ->check(CLI::IsMember({"start"}) | CLI::PositiveNumber);
+}
+
+/// Throws on the rank --fail-at start names.
+void failAtStart(const FaultOptions& f, const pm::Cluster& cluster) {
+    if (f.rank && *f.rank == cluster.rank() && f.at == "start")
+        throw pm::Error("failure injected for testing (--fail-at start)");
+}
+
+/// The cluster a render runs on: `cluster`, or the one failing where --fail-at N says.
+std::optional<pm::FaultInjectingCluster> faultyCluster(const FaultOptions& f,
+                                                       const pm::Cluster& cluster) {
+    std::optional<pm::FaultInjectingCluster> faulty;
+    if (f.rank && !f.at.empty() && f.at != "start")
+        faulty.emplace(cluster, *f.rank, std::stoi(f.at));
+    return faulty;
+}
 
 void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
     cmd.add_option("scene", o.scene,
@@ -197,6 +234,7 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
     cmd.add_option("--checkpoint", o.checkpoint,
                    "SPPM: save the progressive state here (with --write-every and at the end) "
                    "for 'photonmap resume'");
+    addFaultOptions(cmd, o.fault);
     // The statistics written over the image would lose the render silently.
     cmd.callback([&o] {
         namespace fs = std::filesystem;
@@ -304,21 +342,30 @@ struct SppmJob {
     std::optional<double> seconds, writeEvery;
     std::string checkpointPath, stats;
     bool quiet = false;
+    FaultOptions fault;
 };
 
-int runSppm(SppmJob job) {
+/// Every rank runs the passes; rank 0 alone writes the image, checkpoint and stats and prints.
+int runSppm(SppmJob job, const pm::Cluster& cluster) {
     const auto t0 = std::chrono::steady_clock::now();
-    pm::Scene scene(std::move(job.desc));
-    pm::checkMemory(scene, scene.settings().maxMemoryBytes);
-    pm::SppmRenderer sppm(scene);
+    const std::optional<pm::FaultInjectingCluster> faulty = faultyCluster(job.fault, cluster);
+    std::optional<pm::Scene> scenePlace;
+    std::optional<pm::SppmRenderer> sppmPlace;
     pm::SppmCheckpoint& ck = job.checkpoint;
-    if (job.resumed) {
+    pm::agreeOn(cluster, [&] {
+        scenePlace.emplace(std::move(job.desc));
+        pm::checkMemory(*scenePlace, scenePlace->settings().maxMemoryBytes);
+        sppmPlace.emplace(*scenePlace, faulty ? &*faulty : &cluster);
+        if (!job.resumed) return;
         try {
-            sppm.checkState(ck.state);
+            sppmPlace->checkState(ck.state);
         } catch (const pm::Error& e) {
             throw pm::Error(pm::FileLoc{job.checkpointPath}, e.message());
         }
-    } else {
+    });
+    const pm::Scene& scene = *scenePlace;
+    const pm::SppmRenderer& sppm = *sppmPlace;
+    if (!job.resumed) {
         ck.state = sppm.initialState();
         ck.settings = pm::SppmCheckpointSettings::of(scene.camera().desc(), scene.settings(),
                                                      sppm.initialRadius(), job.passes,
@@ -326,6 +373,7 @@ int runSppm(SppmJob job) {
     }
     const float exposure = scene.settings().exposure;
     auto save = [&](const pm::SppmState& state) {
+        if (!cluster.isRoot()) return;
         pm::writeImage(ck.output, sppm.image(state), exposure);
         if (job.checkpointPath.empty()) return;
         // The checkpoint holds a copy of the state: write the one being run.
@@ -345,10 +393,13 @@ int runSppm(SppmJob job) {
     pm::Stats stats;
     {
         // Until the last file is written: a second signal then still ends the process at once.
-        InterruptGuard guard;
+        // Under mpirun the signals are mpirun's way of ending the job: they keep their default.
+        std::optional<InterruptGuard> guard;
+        if (cluster.size() == 1) guard.emplace();
         sppm.run(ck.state, control, pm::Progress::defaultStyle(job.quiet), stats);
         save(ck.state);
     }
+    if (!cluster.isRoot()) return 0;
     stats.totalSeconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     stats.peakMemoryBytes = pm::peakMemoryBytes();
@@ -373,6 +424,7 @@ struct ResumeOptions {
     std::optional<double> seconds, writeEvery;
     std::string stats;
     bool quiet = false;
+    FaultOptions fault;
 };
 
 void addResumeOptions(CLI::App& cmd, ResumeOptions& o) {
@@ -393,36 +445,44 @@ void addResumeOptions(CLI::App& cmd, ResumeOptions& o) {
         ->check(CLI::Range(1, 4096));
     cmd.add_option("--stats", o.stats, "Write statistics as JSON to this file");
     cmd.add_flag("-q,--quiet", o.quiet, "No progress output");
+    addFaultOptions(cmd, o.fault);
 }
 
-int runResume(const ResumeOptions& o) {
+int runResume(const ResumeOptions& o, const pm::Cluster& cluster) {
     SppmJob job;
-    job.checkpoint = pm::readCheckpoint(o.checkpoint);
     job.resumed = true;
     job.checkpointPath = o.checkpoint;
+    job.fault = o.fault;
     pm::SppmCheckpoint& ck = job.checkpoint;
-    if (!o.output.empty()) ck.output = o.output;
-    pm::checkImageWritable(ck.output);
-    pm::checkWritable(o.checkpoint);
-    if (!o.stats.empty()) pm::checkWritable(o.stats);
+    // Every rank reads the checkpoint and the scene; all stop together if any cannot.
+    pm::agreeOn(cluster, [&] {
+        failAtStart(o.fault, cluster);
+        job.checkpoint = pm::readCheckpoint(o.checkpoint);
+        if (!o.output.empty()) ck.output = o.output;
+        if (cluster.isRoot()) {
+            pm::checkImageWritable(ck.output);
+            pm::checkWritable(o.checkpoint);
+            if (!o.stats.empty()) pm::checkWritable(o.stats);
+        }
 
-    const std::string text =
-        ck.scenePath.empty() ? std::string(pm::kDefaultSceneJson) : readText(ck.scenePath);
-    if (pm::fnv1a64(text) != ck.sceneHash)
-        throw pm::Error(
-            pm::FileLoc{o.checkpoint},
-            "was written for another scene: the text of " +
-                (ck.scenePath.empty() ? std::string("the built-in scene") : ck.scenePath) +
-                " has changed since; not resuming");
-    std::vector<std::string> warnings;  // printed by the first run
-    job.desc =
-        ck.scenePath.empty() ? pm::parseScene(text, "<built-in cornell-box.json>",
-                                              std::filesystem::current_path(), &warnings)
-        : isPbrt(ck.scenePath)
-            ? pm::parsePbrtScene(text, ck.scenePath,
-                                 std::filesystem::path(ck.scenePath).parent_path(), &warnings)
-            : pm::parseScene(text, ck.scenePath, std::filesystem::path(ck.scenePath).parent_path(),
-                             &warnings);
+        const std::string text =
+            ck.scenePath.empty() ? std::string(pm::kDefaultSceneJson) : readText(ck.scenePath);
+        if (pm::fnv1a64(text) != ck.sceneHash)
+            throw pm::Error(
+                pm::FileLoc{o.checkpoint},
+                "was written for another scene: the text of " +
+                    (ck.scenePath.empty() ? std::string("the built-in scene") : ck.scenePath) +
+                    " has changed since; not resuming");
+        std::vector<std::string> warnings;  // printed by the first run
+        job.desc =
+            ck.scenePath.empty() ? pm::parseScene(text, "<built-in cornell-box.json>",
+                                                  std::filesystem::current_path(), &warnings)
+            : isPbrt(ck.scenePath)
+                ? pm::parsePbrtScene(text, ck.scenePath,
+                                     std::filesystem::path(ck.scenePath).parent_path(), &warnings)
+                : pm::parseScene(text, ck.scenePath,
+                                 std::filesystem::path(ck.scenePath).parent_path(), &warnings);
+    });
     ck.settings.applyTo(job.desc);
     // Passes in total; with --time alone, as many as the budget allows.
     job.passes = o.passes    ? *o.passes
@@ -441,41 +501,50 @@ int runResume(const ResumeOptions& o) {
 
     std::optional<tbb::global_control> threads;
     if (o.threads) threads.emplace(tbb::global_control::max_allowed_parallelism, *o.threads);
-    return runSppm(std::move(job));
+    return runSppm(std::move(job), cluster);
 }
 
-int runRender(const RenderOptions& o) {
-    // Fail fast on output paths, before any work and without creating a file.
-    pm::checkImageWritable(o.output);
-    if (!o.stats.empty()) pm::checkWritable(o.stats);
-
-    // A directory opens as an empty stream and would read as "invalid JSON".
-    if (!o.scene.empty() && std::filesystem::is_directory(o.scene))
-        throw pm::Error(pm::FileLoc{o.scene}, "is a directory, not a scene file");
+/// Every rank loads the scene and renders its share; rank 0 alone writes files and prints.
+int runRender(const RenderOptions& o, const pm::Cluster& cluster) {
     std::vector<std::string> warnings;
     // Warnings are printed also when loading fails: a misspelled key often explains the error.
     auto printWarnings = [&] {
+        if (!cluster.isRoot()) return;
         for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     };
     pm::SceneDescription desc;
-    try {
-        desc = o.scene.empty()
-                   ? pm::parseScene(pm::kDefaultSceneJson, "<built-in cornell-box.json>",
-                                    std::filesystem::current_path(), &warnings)
-               : isPbrt(o.scene) ? pm::loadPbrtScene(o.scene, &warnings, o.strict)
-                                 : pm::loadScene(o.scene, &warnings);
-    } catch (...) {
+    // All ranks stop together, with one message, if any cannot load the scene.
+    pm::agreeOn(cluster, [&] {
+        failAtStart(o.fault, cluster);
+        // Fail fast on output paths, before any work and without creating a file.
+        if (cluster.isRoot()) {
+            pm::checkImageWritable(o.output);
+            if (!o.stats.empty()) pm::checkWritable(o.stats);
+        }
+
+        // A directory opens as an empty stream and would read as "invalid JSON".
+        if (!o.scene.empty() && std::filesystem::is_directory(o.scene))
+            throw pm::Error(pm::FileLoc{o.scene}, "is a directory, not a scene file");
+        try {
+            desc = o.scene.empty()
+                       ? pm::parseScene(pm::kDefaultSceneJson, "<built-in cornell-box.json>",
+                                        std::filesystem::current_path(), &warnings)
+                   : isPbrt(o.scene) ? pm::loadPbrtScene(o.scene, &warnings, o.strict)
+                                     : pm::loadScene(o.scene, &warnings);
+        } catch (...) {
+            printWarnings();
+            throw;
+        }
         printWarnings();
-        throw;
-    }
-    printWarnings();
-    applyOverrides(o, desc);
+        applyOverrides(o, desc);
+        const bool sppm = desc.render.integrator == pm::Integrator::Sppm;
+        if (sppm && cluster.isRoot() && !o.checkpoint.empty()) pm::checkWritable(o.checkpoint);
+    });
 
     std::optional<tbb::global_control> threads;
     if (o.threads) threads.emplace(tbb::global_control::max_allowed_parallelism, *o.threads);
 
     if (desc.render.integrator == pm::Integrator::Sppm) {
-        if (!o.checkpoint.empty()) pm::checkWritable(o.checkpoint);
         SppmJob job;
         job.checkpoint.scenePath =
             o.scene.empty() ? std::string() : std::filesystem::absolute(o.scene).string();
@@ -492,21 +561,34 @@ int runRender(const RenderOptions& o) {
         job.checkpointPath = o.checkpoint;
         job.stats = o.stats;
         job.quiet = o.quiet;
-        return runSppm(std::move(job));
+        job.fault = o.fault;
+        return runSppm(std::move(job), cluster);
     }
     if (o.anySppmOption())
         throw UsageError(
             "--passes, --time, --photons-per-pass, --initial-radius, --alpha, --write-every and "
             "--checkpoint apply to --integrator sppm only");
 
-    pm::Scene scene(std::move(desc));
+    std::optional<pm::Scene> scenePlace;
+    pm::agreeOn(cluster, [&] {
+        scenePlace.emplace(std::move(desc));
+        pm::checkMemory(*scenePlace, scenePlace->settings().maxMemoryBytes);
+    });
+    const pm::Scene& scene = *scenePlace;
+    const std::optional<pm::FaultInjectingCluster> faulty = faultyCluster(o.fault, cluster);
     pm::RenderResult result;
     {
-        InterruptGuard guard;
-        result = pm::render(scene, pm::Progress::defaultStyle(o.quiet), &gInterrupted);
-        pm::writeImage(o.output, result.image, scene.settings().exposure);
-        if (!o.stats.empty()) pm::writeStatsJson(o.stats, result.stats);
+        // Under mpirun the signals are mpirun's way of ending the job: they keep their default.
+        std::optional<InterruptGuard> guard;
+        if (cluster.size() == 1) guard.emplace();
+        result = pm::render(scene, pm::Progress::defaultStyle(o.quiet), &gInterrupted,
+                            faulty ? &*faulty : &cluster);
+        if (cluster.isRoot()) {
+            pm::writeImage(o.output, result.image, scene.settings().exposure);
+            if (!o.stats.empty()) pm::writeStatsJson(o.stats, result.stats);
+        }
     }
+    if (!cluster.isRoot()) return result.stats.pixelsSkipped > 0 ? 128 + gSignal.load() : 0;
     if (result.stats.pixelsSkipped > 0) {
         // The image of the tiles finished so far is written; the exit code says it is partial.
         const int64_t total = static_cast<int64_t>(result.image.width) * result.image.height;
@@ -575,9 +657,22 @@ int runCompare(const CompareOptions& o) {
     return 0;
 }
 
+/// Reports an error that ended this rank: on several ranks it names the rank and ends them all
+/// (the others may be waiting for this one in a collective).
+int fail(const pm::Cluster& cluster, const char* what) {
+    if (cluster.size() > 1)
+        cluster.abort("photonmap: error: rank " + std::to_string(cluster.rank()) + " of " +
+                      std::to_string(cluster.size()) + ": " + what);
+    std::fprintf(stderr, "photonmap: error: %s\n", what);
+    return kExitError;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+    // Under mpirun, every rank runs this same main (docs/distributed.md).
+    const std::unique_ptr<pm::Cluster> cluster = pm::joinCluster(argc, argv);
+    const bool root = cluster->isRoot();
     CLI::App app{"photonmap: global illumination by photon mapping (Jensen)"};
     app.require_subcommand(1);
     RenderOptions renderOptions;
@@ -595,32 +690,36 @@ int main(int argc, char** argv) {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
         // `photonmap --help` shows every subcommand's options, not only the subcommand names.
+        if (!root) return e.get_exit_code();
         if (app.get_subcommands().empty()) {
             std::cout << app.help("", CLI::AppFormatMode::All);
             return 0;
         }
         return app.exit(e);
     } catch (const CLI::CallForAllHelp& e) {
-        return app.exit(e);
+        return root ? app.exit(e) : e.get_exit_code();
     } catch (const CLI::ParseError& e) {
-        std::fprintf(stderr,
-                     "photonmap: %s\nRun 'photonmap --help' or 'photonmap render --help'.\n",
-                     e.what());
+        // Every rank parses the same command line: rank 0 speaks for all.
+        if (root)
+            std::fprintf(stderr,
+                         "photonmap: %s\nRun 'photonmap --help' or 'photonmap render --help'.\n",
+                         e.what());
         return kExitUsage;
     }
     try {
-        if (render->parsed()) return runRender(renderOptions);
+        if (render->parsed()) return runRender(renderOptions, *cluster);
         if (compare->parsed()) return runCompare(compareOptions);
-        if (resume->parsed()) return runResume(resumeOptions);
+        if (resume->parsed()) return runResume(resumeOptions, *cluster);
     } catch (const UsageError& e) {
-        std::fprintf(stderr, "photonmap: %s\n", e.what());
+        if (root) std::fprintf(stderr, "photonmap: %s\n", e.what());
         return kExitUsage;
-    } catch (const pm::Error& e) {
+    } catch (const pm::ClusterStopped&) {
+        return kExitError;  // rank 0 reports why
+    } catch (const pm::ClusterFailure& e) {
         std::fprintf(stderr, "photonmap: error: %s\n", e.what());
         return kExitError;
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "photonmap: error: %s\n", e.what());
-        return kExitError;
+    } catch (const std::exception& e) {  // pm::Error among them
+        return fail(*cluster, e.what());
     }
     return 0;
 }

@@ -4,6 +4,8 @@
 
 #include <vector>
 
+#include "distributed/cluster.h"
+
 namespace pm {
 namespace {
 
@@ -13,7 +15,11 @@ constexpr float kMinNormalCosine = 0.9f;
 }  // namespace
 
 IrradianceMap::IrradianceMap(const PhotonMap& global, std::span<const SurfacePoint> sites,
-                             const EstimateOptions& options) {
+                             const EstimateOptions& options, const Cluster* cluster) {
+    const LocalCluster local;
+    const Cluster& c = cluster ? *cluster : local;
+    const Share share = shareOf(sites.size(), c.rank(), c.size());
+    sites = sites.subspan(share.begin, share.end - share.begin);
     std::vector<Photon> points(sites.size());
     tbb::parallel_for(tbb::blocked_range<size_t>(0, sites.size(), 1024),
                       [&](const tbb::blocked_range<size_t>& range) {
@@ -25,6 +31,7 @@ IrradianceMap::IrradianceMap(const PhotonMap& global, std::span<const SurfacePoi
                               points[i] = Photon(s.position, s.normal, e, s.normal);
                           }
                       });
+    if (c.size() > 1) points = allgather(c, points);
     points_.append(points);
     points_.build();
 }

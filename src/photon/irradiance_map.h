@@ -12,6 +12,8 @@
 
 namespace pm {
 
+class Cluster;
+
 /// A point on a surface with its unit normal (on the side the photon arrived from).
 struct SurfacePoint {
     Vec3 position;
@@ -22,9 +24,11 @@ class IrradianceMap {
   public:
     IrradianceMap() = default;
     /// Estimates irradiance E = (1 / πr²) Σ ΔΦ_p (eq. 7 with f_r = 1) from `global` at every
-    /// site, in parallel.
+    /// site, in parallel. With a `cluster` of several ranks, each rank estimates a contiguous
+    /// share of the sites and the estimates are gathered in rank order: every rank builds the
+    /// single process's map.
     IrradianceMap(const PhotonMap& global, std::span<const SurfacePoint> sites,
-                  const EstimateOptions& options);
+                  const EstimateOptions& options, const Cluster* cluster = nullptr);
 
     bool empty() const { return points_.empty(); }
     size_t size() const { return points_.size(); }

@@ -2,9 +2,11 @@
 
 #include <tbb/parallel_for.h>
 
+#include <array>
 #include <atomic>
 
 #include "core/rng.h"
+#include "distributed/cluster.h"
 #include "photon/emission.h"
 #include "photon/photon_walk.h"
 #include "scene/scene.h"
@@ -60,10 +62,16 @@ PassOutput concatenate(std::vector<PassOutput>& blocks) {
     return all;
 }
 
-/// Traces every photon of a pass, in parallel blocks joined in a fixed order.
+/// Traces this rank's share of a pass's photons, in parallel blocks joined in a fixed order.
+/// Whole blocks are shared out: a block's irradiance sites (every stride-th photon it stores)
+/// are then the same on any number of ranks.
 PassOutput tracePass(const Scene& scene, const std::vector<PhotonEmitter>& lights, PhotonPass pass,
-                     const PhotonTracingOptions& opt, std::atomic<int64_t>& depthLimited) {
-    std::vector<PhotonBlock> blocks = photonBlocks(lights);
+                     const PhotonTracingOptions& opt, const Cluster& cluster,
+                     std::atomic<int64_t>& depthLimited) {
+    const std::vector<PhotonBlock> all = photonBlocks(lights);
+    const Share share = shareOf(all.size(), cluster.rank(), cluster.size());
+    const std::vector<PhotonBlock> blocks(all.begin() + static_cast<ptrdiff_t>(share.begin),
+                                          all.begin() + static_cast<ptrdiff_t>(share.end));
 
     std::vector<PassOutput> stored(blocks.size());
     tbb::parallel_for(size_t{0}, blocks.size(), [&](size_t bi) {
@@ -122,14 +130,22 @@ std::vector<PhotonEmitter> planPhotonPass(const Scene& scene, const PhotonTracin
     return plan;
 }
 
-PhotonTracingResult tracePhotons(const Scene& scene, const PhotonTracingOptions& opt) {
+PhotonTracingResult tracePhotons(const Scene& scene, const PhotonTracingOptions& opt,
+                                 const Cluster* clusterOrNull) {
+    const LocalCluster local;
+    const Cluster& cluster = clusterOrNull ? *clusterOrNull : local;
     PhotonTracingResult result;
     result.lights.resize(scene.lights().size());
     std::atomic<int64_t> depthLimited{0};
     std::vector<ProjectionMap> maps;
     for (PhotonPass pass : {PhotonPass::Global, PhotonPass::Caustic}) {
         std::vector<PhotonEmitter> plan = planPhotonPass(scene, opt, pass, maps, result.lights);
-        PassOutput out = tracePass(scene, plan, pass, opt, depthLimited);
+        PassOutput out = tracePass(scene, plan, pass, opt, cluster, depthLimited);
+        if (cluster.size() > 1) {
+            // Every rank builds the same maps from all ranks' photons (32 B each).
+            out.photons = allgather(cluster, out.photons);
+            out.sites = allgather(cluster, out.sites);
+        }
         if (pass == PhotonPass::Global) {
             result.global = std::move(out.photons);
             result.irradianceSites = std::move(out.sites);
@@ -138,7 +154,10 @@ PhotonTracingResult tracePhotons(const Scene& scene, const PhotonTracingOptions&
         }
         result.invalidPhotons += out.invalid;
     }
-    result.depthLimited = depthLimited;
+    std::array<int64_t, 2> counts{depthLimited.load(), result.invalidPhotons};
+    cluster.allreduceSum(counts);
+    result.depthLimited = counts[0];
+    result.invalidPhotons = counts[1];
     return result;
 }
 

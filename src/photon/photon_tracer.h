@@ -13,6 +13,7 @@
 
 namespace pm {
 
+class Cluster;
 class Scene;
 
 struct PhotonTracingOptions {
@@ -38,7 +39,11 @@ struct PhotonTracingResult {
 
 /// Traces both passes on all cores. The result depends on the seed only, not on the number of
 /// threads: each photon draws from its own random stream and blocks are joined in order.
-PhotonTracingResult tracePhotons(const Scene& scene, const PhotonTracingOptions& options);
+/// With a `cluster` of several ranks, each rank traces a contiguous run of the blocks and the
+/// stored photons are gathered in rank order: every rank returns what one process would,
+/// bit for bit (n_e per light is the whole budget's, eq. 1).
+PhotonTracingResult tracePhotons(const Scene& scene, const PhotonTracingOptions& options,
+                                 const Cluster* cluster = nullptr);
 
 /// The per-light shares of one pass: projection maps (into `maps`, which the result points
 /// into), budget split by the power each light sends toward its targets (so that all photons

@@ -1,14 +1,19 @@
 #include "render/renderer.h"
 
-#include <tbb/blocked_range2d.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <span>
+#include <type_traits>
+#include <vector>
 
 #include "core/peak_memory.h"
 #include "core/rng.h"
+#include "distributed/cluster.h"
 #include "photon/photon_tracer.h"
 #include "render/light_tracer.h"
 #include "render/memory_estimate.h"
@@ -30,7 +35,7 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-PhotonMaps buildPhotonMaps(const Scene& scene, Stats& stats) {
+PhotonMaps buildPhotonMaps(const Scene& scene, Stats& stats, const Cluster* cluster) {
     const RenderSettings& s = scene.settings();
     PhotonTracingOptions opt;
     opt.globalPhotons = s.photons;
@@ -45,7 +50,7 @@ PhotonMaps buildPhotonMaps(const Scene& scene, Stats& stats) {
     opt.irradianceStride = precompute ? kIrradianceStride : 0;
 
     auto t0 = std::chrono::steady_clock::now();
-    PhotonTracingResult traced = tracePhotons(scene, opt);
+    PhotonTracingResult traced = tracePhotons(scene, opt, cluster);
     stats.photonTracingSeconds = secondsSince(t0);
     stats.lights = traced.lights;
     stats.photonsDepthLimited = traced.depthLimited;
@@ -61,7 +66,7 @@ PhotonMaps buildPhotonMaps(const Scene& scene, Stats& stats) {
     if (!traced.irradianceSites.empty()) {
         auto t2 = std::chrono::steady_clock::now();
         maps.irradiance =
-            IrradianceMap(maps.global, traced.irradianceSites, globalEstimateOptions(s));
+            IrradianceMap(maps.global, traced.irradianceSites, globalEstimateOptions(s), cluster);
         stats.irradianceSeconds = secondsSince(t2);
         stats.irradiancePoints = static_cast<int64_t>(maps.irradiance.size());
     }
@@ -76,22 +81,35 @@ namespace {
 /// a callable RGB(const Ray&, Rng&) holding that tile's own scratch memory. A sample that comes
 /// out NaN or infinite is dropped here, where every integrator's samples pass, and counted in
 /// stats.invalidSamples: one bad path must not turn a pixel (or a bloom filter) into NaN.
+/// The cluster's ranks take the tiles along diagonals (tile (tx, ty) to rank (tx + ty) mod
+/// size; a checkerboard on two): tiles next to each other cost about the same, so each rank
+/// gets an even share of every row, column and region of the image, whatever its width
+/// (docs/distributed.md measures it against a perfect split); rank 0 sums the images.
 template <typename MakeTileLi>
 Image cameraPass(const Scene& scene, Progress::Style progressStyle, const MakeTileLi& makeTileLi,
-                 Stats& stats, const std::atomic<bool>* cancel) {
+                 Stats& stats, const std::atomic<bool>* cancel, const Cluster& cluster) {
     const RenderSettings& s = scene.settings();
     const Camera& camera = scene.camera();
     const int w = camera.width(), h = camera.height();
     Image image(w, h);
-    Progress progress(progressStyle, "camera pass", static_cast<int64_t>(w) * h);
+    const int tilesX = (w + kTileSize - 1) / kTileSize, tilesY = (h + kTileSize - 1) / kTileSize;
+    std::vector<int> tiles;
+    for (int t = 0; t < tilesX * tilesY; ++t)
+        if ((t % tilesX + t / tilesX) % cluster.size() == cluster.rank()) tiles.push_back(t);
+    int64_t myPixels = 0;
+    for (int t : tiles)
+        myPixels += static_cast<int64_t>(std::min(kTileSize, w - t % tilesX * kTileSize)) *
+                    std::min(kTileSize, h - t / tilesX * kTileSize);
+    Progress progress(progressStyle, "camera pass", myPixels);
     const int side = static_cast<int>(std::sqrt(static_cast<float>(s.spp)));
     std::atomic<int64_t> invalid{0}, skipped{0};
 
     tbb::parallel_for(
-        tbb::blocked_range2d<int>(0, h, kTileSize, 0, w, kTileSize),
-        [&](const tbb::blocked_range2d<int>& tile) {
-            const int64_t tilePixels =
-                static_cast<int64_t>(tile.rows().size()) * static_cast<int64_t>(tile.cols().size());
+        size_t{0}, tiles.size(),
+        [&](size_t ti) {
+            const int x0 = tiles[ti] % tilesX * kTileSize, y0 = tiles[ti] / tilesX * kTileSize;
+            const int x1 = std::min(w, x0 + kTileSize), y1 = std::min(h, y0 + kTileSize);
+            const int64_t tilePixels = static_cast<int64_t>(x1 - x0) * (y1 - y0);
             // Interrupted: tiles not yet started stay black (finished ones are kept).
             if (cancel && cancel->load(std::memory_order_relaxed)) {
                 skipped.fetch_add(tilePixels, std::memory_order_relaxed);
@@ -99,8 +117,8 @@ Image cameraPass(const Scene& scene, Progress::Style progressStyle, const MakeTi
                 return;
             }
             auto Li = makeTileLi();
-            for (int y = tile.rows().begin(); y < tile.rows().end(); ++y) {
-                for (int x = tile.cols().begin(); x < tile.cols().end(); ++x) {
+            for (int y = y0; y < y1; ++y) {
+                for (int x = x0; x < x1; ++x) {
                     // Each pixel has its own stream: the image does not depend on scheduling.
                     uint64_t pixel = static_cast<uint64_t>(y) * static_cast<uint64_t>(w) + x;
                     Rng rng(s.seed, streamId(kCameraStream, pixel));
@@ -130,28 +148,37 @@ Image cameraPass(const Scene& scene, Progress::Style progressStyle, const MakeTi
         },
         tbb::simple_partitioner());
     progress.finish();
-    stats.invalidSamples += invalid.load();
-    stats.pixelsSkipped += skipped.load();
+    std::array<int64_t, 2> counts{invalid.load(), skipped.load()};
+    cluster.allreduceSum(counts);
+    stats.invalidSamples += counts[0];
+    stats.pixelsSkipped += counts[1];
+    // Every pixel is some one rank's, zero on the others: the sum is that rank's value exactly.
+    static_assert(std::is_standard_layout_v<RGB> && sizeof(RGB) == 3 * sizeof(float));
+    cluster.reduceSumToRoot(
+        std::span(reinterpret_cast<float*>(image.pixels.data()), 3 * image.pixels.size()));
     return image;
 }
 
 }  // namespace
 
 Image renderImage(const Scene& scene, const PhotonMaps& maps, Progress::Style progress,
-                  Stats& stats, const std::atomic<bool>* cancel) {
+                  Stats& stats, const std::atomic<bool>* cancel, const Cluster* clusterOrNull) {
+    const LocalCluster local;
+    const Cluster& cluster = clusterOrNull ? *clusterOrNull : local;
+    if (!cluster.isRoot()) progress = Progress::Style::Quiet;
     const RenderSettings& s = scene.settings();
     if (s.integrator == Integrator::Light) {
         return traceLightImage(scene, progress, stats);
     }
     if (s.integrator == Integrator::Sppm) {
-        return renderSppm(scene, progress, stats);
+        return renderSppm(scene, progress, stats, &cluster);
     }
     if (s.integrator == Integrator::Path) {
         PathIntegrator path(scene, s);
         return cameraPass(
             scene, progress,
             [&path] { return [&path](const Ray& ray, Rng& rng) { return path.Li(ray, rng); }; },
-            stats, cancel);
+            stats, cancel, cluster);
     }
     PhotonIntegrator photon(scene, maps.global, maps.caustic, maps.irradiance, s);
     return cameraPass(
@@ -161,19 +188,21 @@ Image renderImage(const Scene& scene, const PhotonMaps& maps, Progress::Style pr
                 return photon.Li(ray, rng, scratch);
             };
         },
-        stats, cancel);
+        stats, cancel, cluster);
 }
 
-RenderResult render(const Scene& scene, Progress::Style progress, const std::atomic<bool>* cancel) {
+RenderResult render(const Scene& scene, Progress::Style progress, const std::atomic<bool>* cancel,
+                    const Cluster* cluster) {
     checkMemory(scene, scene.settings().maxMemoryBytes);
     auto t0 = std::chrono::steady_clock::now();
     RenderResult result;
     const Integrator integrator = scene.settings().integrator;
     // The path and light tracers and SPPM build no maps: theirs stay empty.
-    PhotonMaps maps =
-        integrator == Integrator::PhotonMap ? buildPhotonMaps(scene, result.stats) : PhotonMaps{};
+    PhotonMaps maps = integrator == Integrator::PhotonMap
+                          ? buildPhotonMaps(scene, result.stats, cluster)
+                          : PhotonMaps{};
     auto t1 = std::chrono::steady_clock::now();
-    result.image = renderImage(scene, maps, progress, result.stats, cancel);
+    result.image = renderImage(scene, maps, progress, result.stats, cancel, cluster);
     result.stats.cameraSeconds = secondsSince(t1);
     result.stats.totalSeconds = secondsSince(t0);
     result.stats.peakMemoryBytes = peakMemoryBytes();

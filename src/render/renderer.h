@@ -12,6 +12,7 @@
 
 namespace pm {
 
+class Cluster;
 class Scene;
 
 struct PhotonMaps {
@@ -21,8 +22,9 @@ struct PhotonMaps {
 };
 
 /// Traces the photons of scene.settings() and builds both maps; fills the tracing and map
-/// parts of `stats`.
-PhotonMaps buildPhotonMaps(const Scene& scene, Stats& stats);
+/// parts of `stats`. With a `cluster`, the ranks share the tracing and every rank builds the
+/// same maps (photon/photon_tracer.h).
+PhotonMaps buildPhotonMaps(const Scene& scene, Stats& stats, const Cluster* cluster = nullptr);
 
 /// The camera pass over built maps: `spp` jittered samples per pixel, tiles in parallel. The
 /// image depends on the seed only, not on the number of threads. With Integrator::Path the
@@ -33,8 +35,12 @@ PhotonMaps buildPhotonMaps(const Scene& scene, Stats& stats);
 /// With `cancel` set (e.g. by SIGINT), camera tiles not yet started are left black and counted in
 /// stats.pixelsSkipped; finished tiles are kept. (The light tracer and SPPM, which have no
 /// tiles, do not read it here: SPPM takes its own cancellation, render/sppm.h.)
+/// With a `cluster` of several ranks, each rank renders every size-th diagonal of tiles and
+/// the image is summed on rank 0 (the other ranks' images are unspecified), SPPM shares each pass's
+/// photons (render/sppm.h); the light tracer runs whole on every rank.
 Image renderImage(const Scene& scene, const PhotonMaps& maps, Progress::Style progress,
-                  Stats& stats, const std::atomic<bool>* cancel = nullptr);
+                  Stats& stats, const std::atomic<bool>* cancel = nullptr,
+                  const Cluster* cluster = nullptr);
 
 struct RenderResult {
     Image image;
@@ -44,7 +50,9 @@ struct RenderResult {
 /// Everything: photon maps, then the camera pass, with timings and peak memory in the stats.
 /// Throws pm::Error before allocating anything when the render's estimated memory exceeds
 /// settings.maxMemoryBytes or the machine's available memory (render/memory_estimate.h).
+/// With a `cluster`, every rank calls it; rank 0 alone shows progress and gets the image, and
+/// the stats' counts are the whole cluster's (its timings rank 0's).
 RenderResult render(const Scene& scene, Progress::Style progress,
-                    const std::atomic<bool>* cancel = nullptr);
+                    const std::atomic<bool>* cancel = nullptr, const Cluster* cluster = nullptr);
 
 }  // namespace pm

@@ -4,11 +4,13 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <span>
 #include <string>
 
 #include "core/error.h"
@@ -85,12 +87,14 @@ std::optional<VisiblePoint> cameraPath(const Scene& scene, int x, int y, Rng& rn
 /// Kept from pass to pass: allocating them afresh costs page faults (a sixth of the run).
 struct SppmRenderer::PassBuffers {
     explicit PassBuffers(size_t pixels)
-        : found(pixels), deposits(new std::atomic<int64_t>[4 * pixels]) {}
+        : found(pixels), deposits(new std::atomic<int64_t>[4 * pixels]), sums(4 * pixels) {}
     std::vector<std::optional<VisiblePoint>> found;  ///< per pixel
     std::vector<VisiblePoint> vps;
     std::vector<Vec3> positions;
     /// Per visible point j: Φ as fixed point in [3j, 3j + 3), the photon count M at 3n + j.
     std::unique_ptr<std::atomic<int64_t>[]> deposits;
+    /// The deposits summed over the cluster's ranks, in the same layout.
+    std::vector<int64_t> sums;
 };
 
 float sppmDefaultRadius(const Scene& scene) {
@@ -116,7 +120,8 @@ float sppmDefaultRadius(const Scene& scene) {
     return r > 0 && std::isfinite(r) ? r : 1e3f * scene.epsilon();
 }
 
-SppmRenderer::SppmRenderer(const Scene& scene) : scene_(scene) {
+SppmRenderer::SppmRenderer(const Scene& scene, const Cluster* cluster)
+    : scene_(scene), cluster_(cluster ? *cluster : local_) {
     const RenderSettings& s = scene.settings();
     if (s.photonsPerPass < 1) throw Error("sppm: photons per pass must be at least 1");
     if (!(s.alpha > 0 && s.alpha < 1)) throw Error("sppm: alpha must lie in (0, 1)");
@@ -198,6 +203,18 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
             vps.push_back(*v);
         }
     st.pass += 1;
+    if (cluster_.size() > 1) {
+        // The deposits are summed point by point: the ranks must have found the same points
+        // (they do, from the same streams, unless their CPUs round differently).
+        const auto n = static_cast<double>(vps.size());
+        std::array<double, 2> range{n, -n};
+        cluster_.allreduceMax(range);
+        if (range[0] != n || -range[1] != n)
+            throw Error("sppm: the ranks found different visible points (" +
+                        std::to_string(static_cast<int64_t>(-range[1])) + " to " +
+                        std::to_string(static_cast<int64_t>(range[0])) +
+                        "): run all ranks on one kind of CPU");
+    }
     if (vps.empty()) return;
 
     // 2. The grid, and 3. the photons of this pass deposited at the visible points.
@@ -210,7 +227,11 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
     auto fixed = [scale](float v) {
         return static_cast<int64_t>(std::min(static_cast<double>(v) * scale, 0x1p62) + 0.5);
     };
-    const std::vector<PhotonBlock> blocks = photonBlocks(emitters_);
+    // This rank's share of the photons: whole blocks, as the photon tracer shares them.
+    const std::vector<PhotonBlock> all = photonBlocks(emitters_);
+    const Share share = shareOf(all.size(), cluster_.rank(), cluster_.size());
+    const std::vector<PhotonBlock> blocks(all.begin() + static_cast<ptrdiff_t>(share.begin),
+                                          all.begin() + static_cast<ptrdiff_t>(share.end));
     const uint64_t passSeed = streamId(s.seed, pass);
     tbb::parallel_for(size_t{0}, blocks.size(), [&](size_t bi) {
         const PhotonBlock& b = blocks[bi];
@@ -238,11 +259,19 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
         }
     });
 
+    // Integer sums over the ranks are exact: every rank updates from the same numbers.
+    const std::span<int64_t> sums(buffers.sums.data(), 4 * vps.size());
+    tbb::parallel_for(size_t{0}, sums.size(),
+                      [&](size_t k) { sums[k] = phi[k].load(std::memory_order_relaxed); });
+    cluster_.allreduceSum(sums);
+    const int64_t* phiSum = sums.data();
+    const int64_t* hitSum = phiSum + 3 * vps.size();
+
     // 4. The progressive update (Hachisuka & Jensen 2009, eqs. 6, 8 and 11; pbrt-v4):
     // N' = N + αM, r' = r √(N' / (N + M)), τ' = (τ + β Φ) r'² / r².
     const double alpha = s.alpha;
     tbb::parallel_for(size_t{0}, vps.size(), [&](size_t j) {
-        const int64_t m = hits[j].load(std::memory_order_relaxed);
+        const int64_t m = hitSum[j];
         if (m == 0) return;
         const VisiblePoint& vp = vps[j];
         const size_t i = vp.pixel;
@@ -253,7 +282,7 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
         const double shrink = (rNew * rNew) / (r * r);
         const float beta[3] = {vp.beta.r, vp.beta.g, vp.beta.b};
         for (int c = 0; c < 3; ++c) {
-            const double flux = static_cast<double>(phi[3 * j + c].load()) / scale;
+            const double flux = static_cast<double>(phiSum[3 * j + c]) / scale;
             st.flux[i][c] = (st.flux[i][c] + beta[c] * flux) * shrink;
         }
         st.count[i] = nNew;
@@ -264,6 +293,7 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
 void SppmRenderer::run(SppmState& st, const SppmControl& control, Progress::Style progressStyle,
                        Stats& stats) const {
     checkState(st);
+    if (!cluster_.isRoot()) progressStyle = Progress::Style::Quiet;
     const auto t0 = std::chrono::steady_clock::now();
     auto lastSnapshot = t0;
     const int firstPass = st.pass;
@@ -275,8 +305,15 @@ void SppmRenderer::run(SppmState& st, const SppmControl& control, Progress::Styl
     const int64_t photons = std::max<int64_t>(scene_.settings().photonsPerPass, 1);
     while (st.pass < control.passes) {
         // A budget stops the run after at least one pass: an image is never left black.
-        if (control.seconds && st.pass > firstPass && secondsSince(t0) >= *control.seconds) break;
-        if (control.cancel && control.cancel->load()) break;
+        bool stop = control.seconds && st.pass > firstPass && secondsSince(t0) >= *control.seconds;
+        stop = stop || (control.cancel && control.cancel->load());
+        // The ranks' clocks and signals differ: all stop if one would, so none waits alone.
+        if (cluster_.size() > 1) {
+            std::array<double, 1> any{stop ? 1.0 : 0.0};
+            cluster_.allreduceMax(any);
+            stop = any[0] > 0;
+        }
+        if (stop) break;
         const auto tp = std::chrono::steady_clock::now();
         runPass(st, buffers);
         const double passSeconds = secondsSince(tp), elapsed = secondsSince(t0);
@@ -326,8 +363,9 @@ Image SppmRenderer::image(const SppmState& st) const {
     return image;
 }
 
-Image renderSppm(const Scene& scene, Progress::Style progress, Stats& stats) {
-    SppmRenderer sppm(scene);
+Image renderSppm(const Scene& scene, Progress::Style progress, Stats& stats,
+                 const Cluster* cluster) {
+    SppmRenderer sppm(scene, cluster);
     SppmState state = sppm.initialState();
     SppmControl control;
     control.passes = scene.settings().passes;

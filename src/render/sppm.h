@@ -16,6 +16,7 @@
 
 #include "core/image.h"
 #include "core/stats.h"
+#include "distributed/cluster.h"
 #include "photon/photon_walk.h"
 #include "render/progress.h"
 
@@ -55,7 +56,11 @@ float sppmDefaultRadius(const Scene& scene);
 class SppmRenderer {
   public:
     /// Plans the photon emitters (one plan for all passes: the pass changes only the seed).
-    explicit SppmRenderer(const Scene& scene);
+    /// With a `cluster` (which must outlive the renderer) of several ranks, every rank traces
+    /// all the camera paths of a pass, so all hold the same visible points, and a contiguous
+    /// share of its photons; the deposits, exact integers, are summed over the ranks before the
+    /// update. Every rank's state after a pass is then the single process's, bit for bit.
+    explicit SppmRenderer(const Scene& scene, const Cluster* cluster = nullptr);
     // The emitters point into maps_: a copy would point into the original's.
     SppmRenderer(const SppmRenderer&) = delete;
     SppmRenderer& operator=(const SppmRenderer&) = delete;
@@ -66,7 +71,9 @@ class SppmRenderer {
     void checkState(const SppmState& state) const;
     /// Runs passes on `state` until `control` stops it; adds the light statistics and the
     /// photon tracing time to `stats`. The state after pass n is the same however the passes
-    /// were split among runs, and whatever the number of threads.
+    /// were split among runs, and whatever the number of threads (or ranks: on a cluster every
+    /// rank calls it, the ranks stop together when one's budget or cancel says so, and rank 0
+    /// alone shows progress; onSnapshot is called on every rank).
     void run(SppmState& state, const SppmControl& control, Progress::Style progress,
              Stats& stats) const;
     /// L = direct / passes + τ / (passes π r²): photon powers already carry 1/n_e (eq. 1).
@@ -79,6 +86,8 @@ class SppmRenderer {
     void runPass(SppmState& state, PassBuffers& buffers) const;
 
     const Scene& scene_;
+    const LocalCluster local_;
+    const Cluster& cluster_;  ///< local_ unless a cluster was given
     float initialRadius_;
     std::vector<ProjectionMap> maps_;
     std::vector<PhotonEmitter> emitters_;
@@ -87,6 +96,7 @@ class SppmRenderer {
 };
 
 /// render() for Integrator::Sppm: settings().passes passes from the initial state.
-Image renderSppm(const Scene& scene, Progress::Style progress, Stats& stats);
+Image renderSppm(const Scene& scene, Progress::Style progress, Stats& stats,
+                 const Cluster* cluster = nullptr);
 
 }  // namespace pm
