@@ -708,7 +708,8 @@ int main(int argc, char** argv) {
     }
     try {
         if (render->parsed()) return runRender(renderOptions, *cluster);
-        if (compare->parsed()) return runCompare(compareOptions);
+        // Comparing needs no ranks: rank 0 compares, once.
+        if (compare->parsed()) return root ? runCompare(compareOptions) : 0;
         if (resume->parsed()) return runResume(resumeOptions, *cluster);
     } catch (const UsageError& e) {
         if (root) std::fprintf(stderr, "photonmap: %s\n", e.what());
