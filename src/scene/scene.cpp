@@ -200,8 +200,10 @@ Scene::Scene(SceneDescription desc) : desc_(std::move(desc)), camera_(desc_.came
         rtcSetDeviceErrorFunction(device_, embreeError, nullptr);
         // Each prototype is committed once, before the world that instances it (Embree's
         // rule for instanced scenes).
-        for (const Prototype& proto : desc_.prototypes)
+        for (const Prototype& proto : desc_.prototypes) {
             prototypes_.push_back(buildGroup(proto.meshes, proto.spheres));
+            rtcCommitScene(prototypes_.back().scene);
+        }
         world_ = buildGroup(desc_.meshes, desc_.spheres);
         for (size_t i = 0; i < desc_.instances.size(); ++i) {
             const Instance& inst = desc_.instances[i];
@@ -269,7 +271,6 @@ Scene::Group Scene::buildGroup(const std::vector<TriangleMesh>& meshes,
         if (group.geometry.size() <= id) group.geometry.resize(id + 1);
         group.geometry[id] = {-1, -1, -1, 0, -1};
     }
-    rtcCommitScene(group.scene);
     return group;
 }
 

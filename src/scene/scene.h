@@ -80,6 +80,7 @@ class Scene {
         RTCScene scene = nullptr;
         std::vector<GeometryInfo> geometry;
     };
+    /// The geometry attached, not yet committed.
     Group buildGroup(const std::vector<TriangleMesh>& meshes, const std::vector<Sphere>& spheres);
     void release();
 
