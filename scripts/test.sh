@@ -1,7 +1,31 @@
 #!/usr/bin/env bash
-# Builds photonmap (installing what it needs) and runs the whole test suite with ctest.
+# What CI runs (.ci/run): installs what the build needs, then
+#   1. the whole test suite in Release (build/),
+#   2. the whole test suite in Debug under AddressSanitizer, LeakSanitizer and
+#      UndefinedBehaviorSanitizer (CMakePresets.json "asan", build-asan/),
+# each building only the test binary and the CLI it runs, then the MPI build's tests. Prints each
+# stage's time. The ThreadSanitizer preset ("tsan") is not a stage: with Debian's uninstrumented
+# oneTBB its reports are not yet reliable (docs/reliability.md, "ThreadSanitizer").
+# docs/reliability.md ("Sanitizers and CI") says what each stage checks and how long it takes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/build.sh
-ctest --test-dir build --output-on-failure -j "$(nproc)"
+jobs="$(nproc)"
+start=$SECONDS
+stage() {  # stage NAME COMMAND...: runs it and prints how long it took
+    local name="$1" t=$SECONDS
+    shift
+    "$@"
+    echo "test.sh: $name took $((SECONDS - t)) s"
+}
+
+bash scripts/install-deps.sh
+stage "release build" bash -c "cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > /dev/null &&
+    cmake --build build -j $jobs --target photonmap_tests"
+stage "release tests" ctest --test-dir build --output-on-failure -j "$jobs"
+
+stage "asan build" bash -c "cmake --preset asan > /dev/null && cmake --build --preset asan -j $jobs"
+stage "asan tests" ctest --preset asan -j "$jobs"
+
 bash scripts/test-mpi.sh  # the MPI build and its tests (docs/distributed.md)
+
+echo "test.sh: all stages took $((SECONDS - start)) s"
