@@ -37,6 +37,17 @@ TEST(MemoryEstimate, GrowsWithThePhotonsAndCoversWhatTheyTake) {
     EXPECT_GT(estimateMemory(Scene(desc)).bytes, 5 * e.bytes);
 }
 
+TEST(MemoryEstimate, SppmCountsItsPixelStateAndDeposits) {
+    SceneDescription desc = test::shippedScene("cornell-box.json");
+    desc.camera.width = desc.camera.height = 2048;
+    desc.render.integrator = Integrator::Sppm;
+    MemoryEstimate e = estimateMemory(Scene(desc));
+    // Per pixel, what SppmRenderer keeps: 128 B of state and visible point, then the pass's
+    // deposits (4 int64) and their sum over the cluster (4 more): 192 B.
+    EXPECT_GE(static_cast<double>(e.bytes), 2048.0 * 2048 * 192);
+    EXPECT_NE(e.breakdown.find("SPPM deposits"), std::string::npos) << e.breakdown;
+}
+
 TEST(MemoryEstimate, RefusedBeforeAnyAllocation) {
     SceneDescription desc = test::shippedScene("cornell-box.json");
     desc.render.photons = int64_t{1} << 31;

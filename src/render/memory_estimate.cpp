@@ -38,8 +38,7 @@ MemoryEstimate estimateMemory(const Scene& scene) {
         // path without storing).
         float albedo = 0;
         for (const Material& m : scene.materials())
-            for (int c = 0; c < 3; ++c)
-                albedo = std::max(albedo, m.diffuse[c] + m.glossy[c]);
+            for (int c = 0; c < 3; ++c) albedo = std::max(albedo, m.diffuse[c] + m.glossy[c]);
         const double storesPerPath =
             std::min(1.0 / (1.0 - std::min(albedo, 0.95f)), static_cast<double>(s.maxDepth));
         // 32 B per photon and up to one node (8 B) per 8 photons.
@@ -58,6 +57,8 @@ MemoryEstimate estimateMemory(const Scene& scene) {
         // Per pixel: radius, count, flux, direct (radius 4 B, three doubles × 2 + one double)
         // plus the pass's visible point and its grid entry, about 64 B.
         parts.emplace_back("SPPM pixel state", pixels * 128);
+        // The pass's deposits (flux and count, 4 × int64 per pixel) and their sum over ranks.
+        parts.emplace_back("SPPM deposits", pixels * 2 * 4 * sizeof(int64_t));
     }
     MemoryEstimate e;
     std::sort(parts.begin(), parts.end(),
