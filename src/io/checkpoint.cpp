@@ -138,16 +138,16 @@ uint32_t crc32(std::string_view bytes) {
     return c ^ 0xffffffffu;
 }
 
-void writeCheckpoint(const std::filesystem::path& path, const SppmCheckpoint& ck) {
-    const SppmState& st = ck.state;
-    const SppmCheckpointSettings& s = ck.settings;
+void writeCheckpoint(const std::filesystem::path& path, const SppmCheckpoint& checkpoint) {
+    const SppmState& st = checkpoint.state;
+    const SppmCheckpointSettings& s = checkpoint.settings;
     Writer w;
     w.bytes.append(kMagic, sizeof kMagic);
     w.put(kVersion);
     w.put(uint64_t{0});  // total size, set below
-    w.put(ck.scenePath);
-    w.put(ck.sceneHash);
-    w.put(ck.output);
+    w.put(checkpoint.scenePath);
+    w.put(checkpoint.sceneHash);
+    w.put(checkpoint.output);
     w.put(s.width);
     w.put(s.height);
     w.put(s.seed);
