@@ -667,9 +667,8 @@ int fail(const pm::Cluster& cluster, const char* what) {
     return kExitError;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+/// The command line's work; main() only guards it against what escapes.
+int run(int argc, char** argv) {
     // Under mpirun, every rank runs this same main (docs/distributed.md).
     const std::unique_ptr<pm::Cluster> cluster = pm::joinCluster(argc, argv);
     const bool root = cluster->isRoot();
@@ -723,4 +722,19 @@ int main(int argc, char** argv) {
         return fail(*cluster, e.what());
     }
     return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    // Joining the cluster or building the command line can throw (bad_alloc, an MPI start
+    // failure) before run() has a cluster to report through.
+    try {
+        return run(argc, argv);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "photonmap: error: %s\n", e.what());
+    } catch (...) {
+        std::fprintf(stderr, "photonmap: error: unknown exception\n");
+    }
+    return kExitError;
 }

@@ -136,10 +136,10 @@ ObjModel loadObj(const std::filesystem::path& file, std::vector<std::string>* wa
                 auto [it, added] =
                     g.vertexOf.try_emplace(key, static_cast<uint32_t>(g.mesh.positions.size()));
                 if (added) {
-                    const tinyobj::real_t* p = &attrib.vertices[3 * vi];
+                    const tinyobj::real_t* p = &attrib.vertices[3 * static_cast<size_t>(vi)];
                     g.mesh.positions.push_back({p[0], p[1], p[2]});
                     if (g.allNormals) {
-                        const tinyobj::real_t* nn = &attrib.normals[3 * ni];
+                        const tinyobj::real_t* nn = &attrib.normals[3 * static_cast<size_t>(ni)];
                         Vec3 normal{nn[0], nn[1], nn[2]};
                         if (!isFinite(normal) || lengthSquared(normal) == 0)
                             throw Error(FileLoc{name}, "normal " + std::to_string(ni + 1) +

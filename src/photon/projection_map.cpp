@@ -135,8 +135,9 @@ void ProjectionMap::sample(float u0, float u1, float u2, float& s1, float& s2) c
     size_t i = std::min(n - 1, static_cast<size_t>(u0 * static_cast<float>(n)));
     uint32_t cell = occupied_[i];
     float inv = 1.0f / static_cast<float>(resolution_);
-    s1 = std::min((static_cast<float>(cell % resolution_) + u1) * inv, 1.0f - 0x1p-24f);
-    s2 = std::min((static_cast<float>(cell / resolution_) + u2) * inv, 1.0f - 0x1p-24f);
+    const uint32_t column = cell % resolution_, row = cell / resolution_;
+    s1 = std::min((static_cast<float>(column) + u1) * inv, 1.0f - 0x1p-24f);
+    s2 = std::min((static_cast<float>(row) + u2) * inv, 1.0f - 0x1p-24f);
 }
 
 }  // namespace pm

@@ -76,8 +76,9 @@ RGB FinalGather::gather(Vec3 p, Vec3 ng, Vec3 n, int rays, Rng& rng,
     for (int i = 0; i < rays; ++i) {
         float u1 = rng.uniform(), u2 = rng.uniform();
         if (i < side * side) {
-            u1 = (static_cast<float>(i % side) + u1) / static_cast<float>(side);
-            u2 = (static_cast<float>(i / side) + u2) / static_cast<float>(side);
+            const auto column = i % side, row = i / side;  // a stratum of the side² grid
+            u1 = (static_cast<float>(column) + u1) / static_cast<float>(side);
+            u2 = (static_cast<float>(row) + u2) / static_cast<float>(side);
         }
         trace(frame.toWorld(sampleCosineHemisphere(u1, u2)), 1.0f);
     }

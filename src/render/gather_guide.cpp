@@ -36,8 +36,9 @@ float GatherGuide::sample(float u0, float u1, float u2, float& s1, float& s2) co
     float target = u0 * cdf_[n - 1];
     int cell = static_cast<int>(std::upper_bound(cdf_.begin(), cdf_.end(), target) - cdf_.begin());
     cell = std::min(cell, n - 1);
-    s1 = (static_cast<float>(cell % kCells) + u1) / kCells;
-    s2 = (static_cast<float>(cell / kCells) + u2) / kCells;
+    const int column = cell % kCells, row = cell / kCells;
+    s1 = (static_cast<float>(column) + u1) / kCells;
+    s2 = (static_cast<float>(row) + u2) / kCells;
     // Density in the square is prob · n (the cosine distribution's is 1).
     return 1.0f / (prob_[cell] * n);
 }

@@ -27,8 +27,8 @@ class GatherGuide {
     float sample(float u0, float u1, float u2, float& s1, float& s2) const;
 
   private:
-    std::array<float, kCells * kCells> cdf_{};  ///< cumulative cell probabilities
-    std::array<float, kCells * kCells> prob_{};
+    std::array<float, size_t{kCells} * kCells> cdf_{};  ///< cumulative cell probabilities
+    std::array<float, size_t{kCells} * kCells> prob_{};
 };
 
 }  // namespace pm

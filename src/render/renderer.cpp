@@ -127,8 +127,9 @@ Image cameraPass(const Scene& scene, Progress::Style progressStyle, const MakeTi
                         // Jittered: the first ⌊√spp⌋² samples are stratified over the pixel.
                         float jx = rng.uniform(), jy = rng.uniform();
                         if (i < side * side) {
-                            jx = (static_cast<float>(i % side) + jx) / static_cast<float>(side);
-                            jy = (static_cast<float>(i / side) + jy) / static_cast<float>(side);
+                            const auto column = i % side, row = i / side;  // jittered stratum
+                            jx = (static_cast<float>(column) + jx) / static_cast<float>(side);
+                            jy = (static_cast<float>(row) + jy) / static_cast<float>(side);
                         }
                         // A thin lens draws its point (a pinhole draws nothing more).
                         float lu = 0.5f, lv = 0.5f;

@@ -109,8 +109,8 @@ float sppmDefaultRadius(const Scene& scene) {
         }
     float distance;
     if (!distances.empty()) {
-        std::nth_element(distances.begin(), distances.begin() + distances.size() / 2,
-                         distances.end());
+        const auto middle = distances.begin() + static_cast<std::ptrdiff_t>(distances.size() / 2);
+        std::nth_element(distances.begin(), middle, distances.end());
         distance = distances[distances.size() / 2];
     } else {
         distance = length((scene.bounds().lo + scene.bounds().hi) * 0.5f - camera.desc().position);
@@ -225,7 +225,7 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
                       [&](size_t k) { phi[k].store(0, std::memory_order_relaxed); });
     const double scale = fixedScale_;
     auto fixed = [scale](float v) {
-        return static_cast<int64_t>(std::min(static_cast<double>(v) * scale, 0x1p62) + 0.5);
+        return static_cast<int64_t>(std::llround(std::min(static_cast<double>(v) * scale, 0x1p62)));
     };
     // This rank's share of the photons: whole blocks, as the photon tracer shares them.
     const std::vector<PhotonBlock> all = photonBlocks(emitters_);
@@ -250,9 +250,10 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
                                if (dot(d, d) > r * r) return;
                                RGB v = power * vp.sp.f(psp.wo);
                                if (v.isBlack() || !v.isFinite()) return;
-                               phi[3 * j].fetch_add(fixed(v.r), std::memory_order_relaxed);
-                               phi[3 * j + 1].fetch_add(fixed(v.g), std::memory_order_relaxed);
-                               phi[3 * j + 2].fetch_add(fixed(v.b), std::memory_order_relaxed);
+                               std::atomic<int64_t>* pj = phi + 3 * size_t{j};
+                               pj[0].fetch_add(fixed(v.r), std::memory_order_relaxed);
+                               pj[1].fetch_add(fixed(v.g), std::memory_order_relaxed);
+                               pj[2].fetch_add(fixed(v.b), std::memory_order_relaxed);
                                hits[j].fetch_add(1, std::memory_order_relaxed);
                            });
                        });

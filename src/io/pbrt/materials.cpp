@@ -217,7 +217,7 @@ void addTexture(Textures& textures, const std::string& name, const std::string& 
 
 std::optional<Material> convertMaterial(const std::string& type, const ParameterDictionary& d,
                                         const Textures& tex, const FileLoc& loc) {
-    if (type == "interface" || type == "" || type == "none") return std::nullopt;
+    if (type == "interface" || type.empty() || type == "none") return std::nullopt;
     Material m;
     const Diagnostics& diag = d.diagnostics();
     if (type == "diffuse") {

@@ -23,13 +23,13 @@ struct Textures {
 /// mix of constants) and records it under `name`. Throws pm::Error at loc for an image that
 /// cannot be read.
 void addTexture(Textures& textures, const std::string& name, const std::string& kind,
-                const std::string& cls, const ParameterDictionary& params, const FileLoc& loc,
+                const std::string& cls, const ParameterDictionary& d, const FileLoc& loc,
                 const PathResolver& resolve);
 
 /// The material of pbrt type `type`, or nullopt for "interface" (no surface: a medium
 /// boundary). Unknown types become a grey diffuse with an "ignored" diagnostic.
-std::optional<Material> convertMaterial(const std::string& type, const ParameterDictionary& params,
-                                        const Textures& textures, const FileLoc& loc);
+std::optional<Material> convertMaterial(const std::string& type, const ParameterDictionary& d,
+                                        const Textures& tex, const FileLoc& loc);
 
 /// Phong exponent matching a microfacet roughness α (Walter et al. 2007: n = 2/α² − 2).
 float phongExponentFromAlpha(float alpha);

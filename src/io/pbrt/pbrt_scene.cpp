@@ -29,8 +29,9 @@ class TokenStream : public TokenSource {
   public:
     void push(std::string text, const std::string& fileName, const fs::path& dir) {
         if (files_.empty()) mainDir_ = currentDir_ = dir;
-        files_.push_back(
-            {std::make_unique<Tokenizer>(std::move(text), fileName), dir, canonical(fileName)});
+        File file{nullptr, dir, canonical(fileName)};
+        file.tokens = std::make_unique<Tokenizer>(std::move(text), fileName);
+        files_.push_back(std::move(file));
     }
     /// Include / Import (resolve()); refuses cycles.
     void include(const std::string& path, const FileLoc& loc) {

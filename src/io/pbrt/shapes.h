@@ -28,9 +28,8 @@ constexpr int kDiskSegments = 64;
 /// The geometry of Shape "type"; nullopt (after an "ignored" diagnostic) for shapes or
 /// variants that are not supported. Throws pm::Error for malformed data (indices out of range,
 /// counts that do not match, a PLY file that cannot be read).
-std::optional<ShapeGeometry> convertShape(const std::string& type,
-                                          const ParameterDictionary& params,
-                                          const Transform& objectToWorld, bool reverseOrientation,
+std::optional<ShapeGeometry> convertShape(const std::string& type, const ParameterDictionary& d,
+                                          const Transform& objectToWorld, bool reverse,
                                           const FileLoc& loc, const PathResolver& resolve);
 
 /// Applies `t` to a mesh (positions, normals), keeping each triangle's normal the transformed

@@ -17,8 +17,8 @@ double lobe(double lambda, double mu, double sigmaBelow, double sigmaAbove) {
 RGB blackbodyRgb(double kelvin) {
     constexpr double h = 6.62606957e-34, c = 299792458.0, kB = 1.3806488e-23;
     double X = 0, Y = 0, Z = 0;
-    for (double nm = 360; nm <= 830; nm += 1) {
-        double l = nm * 1e-9;
+    for (int wavelength = 360; wavelength <= 830; ++wavelength) {
+        const double nm = wavelength, l = nm * 1e-9;
         double planck =
             2 * h * c * c / (std::pow(l, 5) * (std::exp(h * c / (l * kB * kelvin)) - 1));
         double x = 1.056 * lobe(nm, 599.8, 37.9, 31.0) + 0.362 * lobe(nm, 442.0, 16.0, 26.7) -

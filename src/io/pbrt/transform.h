@@ -19,7 +19,7 @@ struct Transform {
     bool operator==(const Transform&) const = default;
 
     Vec3 point(Vec3 p) const;
-    Vec3 vector(Vec3 v) const;
+    Vec3 vector(Vec3 d) const;
     /// Normals transform by the inverse transpose.
     Vec3 normal(Vec3 n) const;
     /// Determinant of the upper-left 3x3: negative if the transform swaps handedness.
