@@ -3,7 +3,8 @@
 #   1. the whole test suite in Release (build/),
 #   2. the whole test suite in Debug under AddressSanitizer, LeakSanitizer and
 #      UndefinedBehaviorSanitizer (CMakePresets.json "asan", build-asan/),
-# each building only the test binary and the CLI it runs, then the MPI build's tests. Prints each
+# each building only the test binary and the CLI it runs, then the MPI build's tests, then
+# clang-tidy on src/ (scripts/tidy.sh, any finding fails). Prints each
 # stage's time. The ThreadSanitizer preset ("tsan") is not a stage: with Debian's uninstrumented
 # oneTBB its reports are not yet reliable (docs/reliability.md, "ThreadSanitizer").
 # docs/reliability.md ("Sanitizers and CI") says what each stage checks and how long it takes.
@@ -27,5 +28,7 @@ stage "asan build" bash -c "cmake --preset asan > /dev/null && cmake --build --p
 stage "asan tests" ctest --preset asan -j "$jobs"
 
 bash scripts/test-mpi.sh  # the MPI build and its tests (docs/distributed.md)
+
+stage "clang-tidy" bash scripts/tidy.sh  # src/ stays clean (.clang-tidy)
 
 echo "test.sh: all stages took $((SECONDS - start)) s"
