@@ -1,4 +1,4 @@
-// Asserting that a call throws pm::Error with given parts in its message.
+// Asserting that a call throws pm::Error with given parts in its message, or reading its text.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -21,6 +21,17 @@ void expectError(Fn fn, std::initializer_list<std::string> parts) {
             EXPECT_NE(std::string(e.what()).find(part), std::string::npos)
                 << "'" << part << "' not in: " << e.what();
     }
+}
+
+/// The text of the pm::Error that `fn` throws, or "" when it throws none.
+template <typename Fn>
+std::string errorMessage(Fn fn) {
+    try {
+        fn();
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
 }
 
 }  // namespace pm::test

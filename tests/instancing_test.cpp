@@ -12,6 +12,7 @@
 
 #include "core/error.h"
 #include "core/rng.h"
+#include "expect_error.h"
 #include "io/pbrt/pbrt_scene.h"
 #include "photon/projection_map.h"
 #include "render/renderer.h"
@@ -27,12 +28,7 @@ SceneDescription parse(const std::string& text, std::vector<std::string>* warnin
 }
 
 std::string errorOf(const std::string& text) {
-    try {
-        parse(text);
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
+    return test::errorMessage([&] { parse(text); });
 }
 
 const std::string kHead =

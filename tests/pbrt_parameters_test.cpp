@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "expect_error.h"
 #include "io/pbrt/parameters.h"
 #include "io/pbrt/spectrum.h"
 
@@ -35,12 +36,7 @@ std::vector<Parameter> parse(const std::string& text) {
 }
 
 std::string errorOf(const std::string& text) {
-    try {
-        parse(text);
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
+    return test::errorMessage([&] { parse(text); });
 }
 
 TEST(PbrtParameters, EveryType) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "expect_error.h"
 #include "io/pbrt/pbrt_scene.h"
 
 namespace pm {
@@ -62,12 +63,7 @@ class PbrtImageTexture : public ::testing::Test {
         return d.materials.at(size_t(d.spheres.at(0).material)).specular;
     }
     std::string errorOf(const std::string& params) {
-        try {
-            reflectance(params);
-        } catch (const Error& e) {
-            return e.what();
-        }
-        return "";
+        return test::errorMessage([&] { reflectance(params); });
     }
 
     fs::path dir_;

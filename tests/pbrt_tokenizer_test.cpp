@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "expect_error.h"
 #include "io/pbrt/tokenizer.h"
 
 namespace pm::pbrt {
@@ -18,12 +19,7 @@ std::vector<Token> all(const std::string& text) {
 }
 
 std::string errorOf(const std::string& text) {
-    try {
-        all(text);
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
+    return test::errorMessage([&] { all(text); });
 }
 
 TEST(PbrtTokenizer, KindsAndLocations) {
