@@ -19,6 +19,7 @@
 #include "core/error.h"
 #include "io/comparison_report.h"
 #include "io/image_io.h"
+#include "temp_dir.h"
 
 namespace pm {
 namespace {
@@ -216,11 +217,7 @@ std::string readFile(const fs::path& p) {
 class CompareCli : public ::testing::Test {
   protected:
     void SetUp() override {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir_ = fs::temp_directory_path() /
-               ("pm-compare-" + std::to_string(::getpid()) + "-" + info->name());
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
+        dir_ = pm::test::freshTestDirectory("pm-compare");
         RedShift s;
         writeImage(dir_ / "a.pfm", s.a);
         writeImage(dir_ / "b.pfm", s.b);

@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "io/atomic_file.h"
+#include "temp_dir.h"
 
 namespace pm {
 namespace {
@@ -38,13 +39,7 @@ std::vector<std::string> entries(const fs::path& dir) {
 // Every test gets its own empty directory, removed afterwards.
 class ImageIo : public ::testing::Test {
   protected:
-    void SetUp() override {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir_ = fs::temp_directory_path() /
-               ("pm_image_io_" + std::to_string(::getpid()) + "_" + info->name());
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
+    void SetUp() override { dir_ = pm::test::freshTestDirectory("pm_image_io"); }
     void TearDown() override {
         fs::permissions(dir_, fs::perms::owner_all, fs::perm_options::add);
         fs::remove_all(dir_);

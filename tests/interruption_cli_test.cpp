@@ -16,6 +16,7 @@
 
 #include "cli_process.h"
 #include "io/image_io.h"
+#include "temp_dir.h"
 
 namespace {
 
@@ -28,13 +29,7 @@ std::string readFile(const fs::path& p) {
 
 class InterruptCli : public ::testing::Test {
   protected:
-    void SetUp() override {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir_ = fs::temp_directory_path() /
-               ("pm-interrupt-cli-" + std::to_string(getpid()) + "-" + info->name());
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
+    void SetUp() override { dir_ = pm::test::freshTestDirectory("pm-interrupt-cli"); }
     void TearDown() override { fs::remove_all(dir_); }
 
     /// Starts a render long enough to be interrupted in its camera pass (the built-in Cornell

@@ -11,6 +11,8 @@
 #include <iterator>
 #include <string>
 
+#include "temp_dir.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -22,13 +24,7 @@ struct CliResult {
 
 class PbrtCli : public ::testing::Test {
   protected:
-    void SetUp() override {
-        dir_ = fs::temp_directory_path() /
-               ("pm-pbrt-cli-" + std::to_string(getpid()) + "-" +
-                ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
+    void SetUp() override { dir_ = pm::test::freshTestDirectory("pm-pbrt-cli"); }
     void TearDown() override { fs::remove_all(dir_); }
 
     void write(const std::string& name, const std::string& text) {

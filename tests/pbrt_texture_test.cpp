@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "expect_error.h"
 #include "io/pbrt/pbrt_scene.h"
+#include "temp_dir.h"
 
 namespace pm {
 namespace {
@@ -38,11 +39,7 @@ RGB meanOf(F f) {
 class PbrtImageTexture : public ::testing::Test {
   protected:
     void SetUp() override {
-        dir_ = fs::temp_directory_path() /
-               ("pm-pbrt-tex-" + std::to_string(getpid()) + "-" +
-                ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
+        dir_ = pm::test::freshTestDirectory("pm-pbrt-tex");
         ASSERT_TRUE(stbi_write_png((dir_ / "tex.png").c_str(), 2, 2, 3, kCodes.data(), 6));
         ASSERT_TRUE(stbi_write_tga((dir_ / "tex.tga").c_str(), 2, 2, 3, kCodes.data()));
     }

@@ -20,6 +20,7 @@
 #include "cli_process.h"
 #include "io/checkpoint.h"
 #include "io/image_io.h"
+#include "temp_dir.h"
 
 namespace {
 
@@ -41,13 +42,7 @@ std::vector<std::string> split(const std::string& args) {
 
 class SppmCli : public ::testing::Test {
   protected:
-    void SetUp() override {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir_ = fs::temp_directory_path() /
-               ("pm-sppm-cli-" + std::to_string(getpid()) + "-" + info->name());
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
+    void SetUp() override { dir_ = pm::test::freshTestDirectory("pm-sppm-cli"); }
     void TearDown() override { fs::remove_all(dir_); }
 
     pid_t start(const std::string& args) const {
