@@ -25,6 +25,8 @@ endif()
 if(PHOTONMAP_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
+  # The parallel loops on std::thread workers, whose fork and join TSan sees (src/core/parallel.h).
+  add_compile_definitions(PHOTONMAP_STD_THREADS=1)
 endif()
 
 find_package(embree 3 REQUIRED)

@@ -1,13 +1,13 @@
 #include "photon/photon_map.h"
 
 #include <gtest/gtest.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
 
+#include "core/parallel.h"
 #include "core/rng.h"
 
 namespace pm {
@@ -223,7 +223,7 @@ TEST(PhotonMapTest, ConcurrentQueriesMatchSerialOnes) {
     std::vector<PhotonNeighbor> buffer(30);
     for (int i = 0; i < kQueries; ++i)
         serial[i] = map.kNearest(points[i], 30, 1.0f, buffer).maxDistance2;
-    tbb::parallel_for(0, kQueries, [&](int i) {
+    pm::parallelFor(kQueries, [&](size_t i) {
         std::vector<PhotonNeighbor> local(30);
         parallel[i] = map.kNearest(points[i], 30, 1.0f, local).maxDistance2;
     });

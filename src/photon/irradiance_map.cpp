@@ -1,9 +1,8 @@
 #include "photon/irradiance_map.h"
 
-#include <tbb/parallel_for.h>
-
 #include <vector>
 
+#include "core/parallel.h"
 #include "distributed/cluster.h"
 
 namespace pm {
@@ -21,16 +20,15 @@ IrradianceMap::IrradianceMap(const PhotonMap& global, std::span<const SurfacePoi
     const Share share = shareOf(sites.size(), c.rank(), c.size());
     sites = sites.subspan(share.begin, share.end - share.begin);
     std::vector<Photon> points(sites.size());
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, sites.size(), 1024),
-                      [&](const tbb::blocked_range<size_t>& range) {
-                          EstimateScratch scratch;
-                          for (size_t i = range.begin(); i < range.end(); ++i) {
-                              const SurfacePoint& s = sites[i];
-                              RGB e = estimateRadiance(global, s.position, s.normal, options,
-                                                       scratch, [](Vec3) { return RGB(1.0f); });
-                              points[i] = Photon(s.position, s.normal, e, s.normal);
-                          }
-                      });
+    parallelForRanges(sites.size(), 1024, [&](size_t begin, size_t end) {
+        EstimateScratch scratch;
+        for (size_t i = begin; i < end; ++i) {
+            const SurfacePoint& s = sites[i];
+            RGB e = estimateRadiance(global, s.position, s.normal, options, scratch,
+                                     [](Vec3) { return RGB(1.0f); });
+            points[i] = Photon(s.position, s.normal, e, s.normal);
+        }
+    });
     if (c.size() > 1) points = allgather(c, points);
     points_.append(points);
     points_.build();

@@ -1,11 +1,10 @@
 #include "photon/photon_map.h"
 
-#include <tbb/parallel_invoke.h>
-
 #include <algorithm>
 #include <stdexcept>
 
 #include "core/bounds.h"
+#include "core/parallel.h"
 
 namespace pm {
 
@@ -64,8 +63,7 @@ void PhotonMap::buildNode(uint32_t node, uint32_t begin, uint32_t end) {
     const uint32_t left = 2 * node + 1, right = 2 * node + 2;
     if (left >= nodes_.size()) return;  // both children are leaves (the tree is complete)
     if (end - begin > kParallelGrain) {
-        tbb::parallel_invoke([&] { buildNode(left, begin, mid); },
-                             [&] { buildNode(right, mid, end); });
+        parallelInvoke([&] { buildNode(left, begin, mid); }, [&] { buildNode(right, mid, end); });
     } else {
         buildNode(left, begin, mid);
         buildNode(right, mid, end);

@@ -1,10 +1,9 @@
 #include "photon/photon_tracer.h"
 
-#include <tbb/parallel_for.h>
-
 #include <array>
 #include <atomic>
 
+#include "core/parallel.h"
 #include "core/rng.h"
 #include "distributed/cluster.h"
 #include "photon/emission.h"
@@ -74,7 +73,7 @@ PassOutput tracePass(const Scene& scene, const std::vector<PhotonEmitter>& light
                                           all.begin() + static_cast<ptrdiff_t>(share.end));
 
     std::vector<PassOutput> stored(blocks.size());
-    tbb::parallel_for(size_t{0}, blocks.size(), [&](size_t bi) {
+    parallelFor(blocks.size(), [&](size_t bi) {
         const PhotonBlock& b = blocks[bi];
         const PhotonEmitter& lp = lights[b.emitter];
         PassOutput& out = stored[bi];

@@ -1,12 +1,11 @@
 #include "photon/projection_map.h"
 
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <cmath>
 
 #include "core/affine.h"
 #include "core/bounds.h"
+#include "core/parallel.h"
 #include "core/sampling.h"
 #include "scene/scene.h"
 
@@ -84,8 +83,8 @@ ProjectionMap::ProjectionMap(const Light& light, const std::vector<BoundingSpher
     const float spread = light.projectionSpread();
     // Cells are independent: mark them in parallel, then list the occupied ones in order.
     std::vector<uint8_t> marked(static_cast<size_t>(resolution) * resolution, 0);
-    tbb::parallel_for(0, resolution * resolution, [&](int cell) {
-        const int x = cell % resolution, y = cell / resolution;
+    parallelFor(marked.size(), [&](size_t i) {
+        const int cell = static_cast<int>(i), x = cell % resolution, y = cell / resolution;
         // Bound the cell: a cone of directions, or a disc of origins for directional light.
         auto warp = [&](float u, float v) {
             EmittedPhoton e = light.emit(u, v, 0.5f, 0.5f);

@@ -1,12 +1,11 @@
 #include "render/light_tracer.h"
 
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
 #include "core/error.h"
+#include "core/parallel.h"
 #include "photon/photon_tracer.h"
 #include "scene/scene.h"
 
@@ -83,7 +82,7 @@ Image traceLightImage(const Scene& scene, Progress::Style progressStyle, Stats& 
         size_t n = std::min(kBlocksPerGroup, blocks.size() - g);
         std::vector<std::vector<Splat>> splats(n);
         std::vector<int64_t> limited(n, 0), invalid(n, 0);
-        tbb::parallel_for(size_t{0}, n, [&](size_t i) {
+        parallelFor(n, [&](size_t i) {
             const PhotonBlock& b = blocks[g + i];
             const PhotonEmitter& em = emitters[b.emitter];
             for (int64_t p = b.begin; p < b.end; ++p) {

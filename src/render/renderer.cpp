@@ -1,7 +1,5 @@
 #include "render/renderer.h"
 
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -11,6 +9,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "core/parallel.h"
 #include "core/peak_memory.h"
 #include "core/rng.h"
 #include "distributed/cluster.h"
@@ -104,50 +103,47 @@ Image cameraPass(const Scene& scene, Progress::Style progressStyle, const MakeTi
     const int side = static_cast<int>(std::sqrt(static_cast<float>(s.spp)));
     std::atomic<int64_t> invalid{0}, skipped{0};
 
-    tbb::parallel_for(
-        size_t{0}, tiles.size(),
-        [&](size_t ti) {
-            const int x0 = tiles[ti] % tilesX * kTileSize, y0 = tiles[ti] / tilesX * kTileSize;
-            const int x1 = std::min(w, x0 + kTileSize), y1 = std::min(h, y0 + kTileSize);
-            const int64_t tilePixels = static_cast<int64_t>(x1 - x0) * (y1 - y0);
-            // Interrupted: tiles not yet started stay black (finished ones are kept).
-            if (cancel && cancel->load(std::memory_order_relaxed)) {
-                skipped.fetch_add(tilePixels, std::memory_order_relaxed);
-                progress.advance(tilePixels);
-                return;
-            }
-            auto Li = makeTileLi();
-            for (int y = y0; y < y1; ++y) {
-                for (int x = x0; x < x1; ++x) {
-                    // Each pixel has its own stream: the image does not depend on scheduling.
-                    uint64_t pixel = static_cast<uint64_t>(y) * static_cast<uint64_t>(w) + x;
-                    Rng rng(s.seed, streamId(kCameraStream, pixel));
-                    RGB sum;
-                    for (int i = 0; i < s.spp; ++i) {
-                        // Jittered: the first ⌊√spp⌋² samples are stratified over the pixel.
-                        float jx = rng.uniform(), jy = rng.uniform();
-                        if (i < side * side) {
-                            const auto column = i % side, row = i / side;  // jittered stratum
-                            jx = (static_cast<float>(column) + jx) / static_cast<float>(side);
-                            jy = (static_cast<float>(row) + jy) / static_cast<float>(side);
-                        }
-                        // A thin lens draws its point (a pinhole draws nothing more).
-                        float lu = 0.5f, lv = 0.5f;
-                        if (!camera.isPinhole()) lu = rng.uniform(), lv = rng.uniform();
-                        Ray ray = camera.generateRay(static_cast<float>(x) + jx,
-                                                     static_cast<float>(y) + jy, lu, lv);
-                        RGB L = Li(ray, rng);
-                        if (L.isFinite())
-                            sum += L;
-                        else
-                            invalid.fetch_add(1, std::memory_order_relaxed);
-                    }
-                    image.at(x, y) = sum / static_cast<float>(s.spp);
-                }
-            }
+    parallelForEachTask(tiles.size(), [&](size_t ti) {
+        const int x0 = tiles[ti] % tilesX * kTileSize, y0 = tiles[ti] / tilesX * kTileSize;
+        const int x1 = std::min(w, x0 + kTileSize), y1 = std::min(h, y0 + kTileSize);
+        const int64_t tilePixels = static_cast<int64_t>(x1 - x0) * (y1 - y0);
+        // Interrupted: tiles not yet started stay black (finished ones are kept).
+        if (cancel && cancel->load(std::memory_order_relaxed)) {
+            skipped.fetch_add(tilePixels, std::memory_order_relaxed);
             progress.advance(tilePixels);
-        },
-        tbb::simple_partitioner());
+            return;
+        }
+        auto Li = makeTileLi();
+        for (int y = y0; y < y1; ++y) {
+            for (int x = x0; x < x1; ++x) {
+                // Each pixel has its own stream: the image does not depend on scheduling.
+                uint64_t pixel = static_cast<uint64_t>(y) * static_cast<uint64_t>(w) + x;
+                Rng rng(s.seed, streamId(kCameraStream, pixel));
+                RGB sum;
+                for (int i = 0; i < s.spp; ++i) {
+                    // Jittered: the first ⌊√spp⌋² samples are stratified over the pixel.
+                    float jx = rng.uniform(), jy = rng.uniform();
+                    if (i < side * side) {
+                        const auto column = i % side, row = i / side;  // jittered stratum
+                        jx = (static_cast<float>(column) + jx) / static_cast<float>(side);
+                        jy = (static_cast<float>(row) + jy) / static_cast<float>(side);
+                    }
+                    // A thin lens draws its point (a pinhole draws nothing more).
+                    float lu = 0.5f, lv = 0.5f;
+                    if (!camera.isPinhole()) lu = rng.uniform(), lv = rng.uniform();
+                    Ray ray = camera.generateRay(static_cast<float>(x) + jx,
+                                                 static_cast<float>(y) + jy, lu, lv);
+                    RGB L = Li(ray, rng);
+                    if (L.isFinite())
+                        sum += L;
+                    else
+                        invalid.fetch_add(1, std::memory_order_relaxed);
+                }
+                image.at(x, y) = sum / static_cast<float>(s.spp);
+            }
+        }
+        progress.advance(tilePixels);
+    });
     progress.finish();
     std::array<int64_t, 2> counts{invalid.load(), skipped.load()};
     cluster.allreduceSum(counts);

@@ -1,8 +1,5 @@
 #include "render/sppm.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -14,6 +11,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/parallel.h"
 #include "core/rng.h"
 #include "core/sampling.h"
 #include "photon/photon_tracer.h"
@@ -178,18 +176,18 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
 
     // 1. Camera paths, one per pixel, each from its own stream of (seed, pass, pixel).
     std::vector<std::optional<VisiblePoint>>& found = buffers.found;
-    tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
-        for (int y = rows.begin(); y < rows.end(); ++y)
-            for (int x = 0; x < w; ++x) {
-                const size_t i = static_cast<size_t>(y) * w + x;
-                Rng rng(s.seed, streamId(streamId(kCameraStream, pass), i));
-                RGB L;
-                found[i] = cameraPath(scene_, x, y, rng, L);
-                if (!L.isFinite()) continue;  // dropped, as the path tracer drops it
-                st.direct[i][0] += L.r;
-                st.direct[i][1] += L.g;
-                st.direct[i][2] += L.b;
-            }
+    parallelFor(static_cast<size_t>(h), [&](size_t row) {
+        const int y = static_cast<int>(row);
+        for (int x = 0; x < w; ++x) {
+            const size_t i = static_cast<size_t>(y) * w + x;
+            Rng rng(s.seed, streamId(streamId(kCameraStream, pass), i));
+            RGB L;
+            found[i] = cameraPath(scene_, x, y, rng, L);
+            if (!L.isFinite()) continue;  // dropped, as the path tracer drops it
+            st.direct[i][0] += L.r;
+            st.direct[i][1] += L.g;
+            st.direct[i][2] += L.b;
+        }
     });
     std::vector<VisiblePoint>& vps = buffers.vps;
     std::vector<Vec3>& positions = buffers.positions;
@@ -221,8 +219,7 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
     const VisiblePointGrid grid(positions, maxRadius);
     std::atomic<int64_t>* phi = buffers.deposits.get();
     std::atomic<int64_t>* hits = phi + 3 * vps.size();
-    tbb::parallel_for(size_t{0}, 4 * vps.size(),
-                      [&](size_t k) { phi[k].store(0, std::memory_order_relaxed); });
+    parallelFor(4 * vps.size(), [&](size_t k) { phi[k].store(0, std::memory_order_relaxed); });
     const double scale = fixedScale_;
     auto fixed = [scale](float v) {
         return static_cast<int64_t>(std::llround(std::min(static_cast<double>(v) * scale, 0x1p62)));
@@ -233,7 +230,7 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
     const std::vector<PhotonBlock> blocks(all.begin() + static_cast<ptrdiff_t>(share.begin),
                                           all.begin() + static_cast<ptrdiff_t>(share.end));
     const uint64_t passSeed = streamId(s.seed, pass);
-    tbb::parallel_for(size_t{0}, blocks.size(), [&](size_t bi) {
+    parallelFor(blocks.size(), [&](size_t bi) {
         const PhotonBlock& b = blocks[bi];
         const PhotonEmitter& em = emitters_[b.emitter];
         for (int64_t p = b.begin; p < b.end; ++p) {
@@ -262,8 +259,7 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
 
     // Integer sums over the ranks are exact: every rank updates from the same numbers.
     const std::span<int64_t> sums(buffers.sums.data(), 4 * vps.size());
-    tbb::parallel_for(size_t{0}, sums.size(),
-                      [&](size_t k) { sums[k] = phi[k].load(std::memory_order_relaxed); });
+    parallelFor(sums.size(), [&](size_t k) { sums[k] = phi[k].load(std::memory_order_relaxed); });
     cluster_.allreduceSum(sums);
     const int64_t* phiSum = sums.data();
     const int64_t* hitSum = phiSum + 3 * vps.size();
@@ -271,7 +267,7 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
     // 4. The progressive update (Hachisuka & Jensen 2009, eqs. 6, 8 and 11; pbrt-v4):
     // N' = N + αM, r' = r √(N' / (N + M)), τ' = (τ + β Φ) r'² / r².
     const double alpha = s.alpha;
-    tbb::parallel_for(size_t{0}, vps.size(), [&](size_t j) {
+    parallelFor(vps.size(), [&](size_t j) {
         const int64_t m = hitSum[j];
         if (m == 0) return;
         const VisiblePoint& vp = vps[j];
@@ -353,7 +349,7 @@ Image SppmRenderer::image(const SppmState& st) const {
     Image image(st.width, st.height);
     if (st.pass == 0) return image;
     const double passes = st.pass;
-    tbb::parallel_for(size_t{0}, image.pixels.size(), [&](size_t i) {
+    parallelFor(image.pixels.size(), [&](size_t i) {
         const double r = st.radius[i];
         const double area = passes * kPi * r * r;
         float v[3];

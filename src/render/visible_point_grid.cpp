@@ -1,9 +1,7 @@
 #include "render/visible_point_grid.h"
 
-#include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
-
 #include "core/error.h"
+#include "core/parallel.h"
 
 namespace pm {
 
@@ -18,17 +16,17 @@ VisiblePointGrid::VisiblePointGrid(const std::vector<Vec3>& points, float cell) 
 
     // (slot, index) pairs sorted: unique keys, so the parallel sort's result is one order.
     std::vector<uint64_t> keyed(points.size());
-    tbb::parallel_for(size_t{0}, points.size(), [&](size_t i) {
+    parallelFor(points.size(), [&](size_t i) {
         const Vec3& p = points[i];
         uint64_t slot = slotOf(cellOf(p.x), cellOf(p.y), cellOf(p.z));
         keyed[i] = slot << 32 | static_cast<uint64_t>(i);
     });
-    tbb::parallel_sort(keyed.begin(), keyed.end());
+    parallelSort(keyed);
 
     order_.resize(points.size());
     starts_.assign(slots + 1, 0);
-    tbb::parallel_for(size_t{0}, keyed.size(),
-                      [&](size_t k) { order_[k] = static_cast<uint32_t>(keyed[k] & 0xffffffffu); });
+    parallelFor(keyed.size(),
+                [&](size_t k) { order_[k] = static_cast<uint32_t>(keyed[k] & 0xffffffffu); });
     for (uint64_t key : keyed) ++starts_[(key >> 32) + 1];
     for (uint64_t s = 0; s < slots; ++s) starts_[s + 1] += starts_[s];
 }
