@@ -3,14 +3,12 @@
 // Every run happens in a fresh temporary directory; a failing run must leave it empty.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
@@ -19,10 +17,12 @@
 
 #include "core/image.h"
 #include "io/image_io.h"
+#include "temp_dir.h"
 
 namespace {
 
 namespace fs = std::filesystem;
+using pm::test::readFile;
 
 const fs::path kData = fs::path(PM_SOURCE_DIR) / "tests" / "data" / "cli";
 
@@ -37,11 +37,6 @@ std::string quoted(const fs::path& p) {
     s.insert(s.begin(), '\'');
     s.push_back('\'');
     return s;
-}
-
-std::string readFile(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 void writeFile(const fs::path& p, const std::string& bytes) {
@@ -62,12 +57,8 @@ struct CliRun {
 class Cli : public ::testing::Test {
   protected:
     void SetUp() override {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        std::string name = std::string(info->test_suite_name()) + "-" + info->name();
-        std::replace(name.begin(), name.end(), '/', '-');
-        root_ = fs::temp_directory_path() / ("pm-cli-" + std::to_string(getpid()) + "-" + name);
-        fs::remove_all(root_);
-        fs::create_directories(work());
+        root_ = pm::test::freshTestDirectory("pm-cli");
+        fs::create_directory(work());
     }
     void TearDown() override { fs::remove_all(root_); }
 
@@ -439,8 +430,7 @@ TEST_F(Cli, PhotonsModeRendersADifferentImage) {
 TEST_F(Cli, PhotonCountBeyondTheMachineIsRefusedBeforeAllocating) {
     // 2^31 global photons at ~1/(1 − 0.8) stores each, 33 B apiece: ~350 GB, far beyond any
     // test machine. The refusal comes before tracing: no file, and the process stays small.
-    CliRun r = run(
-        "render -o out.png --photons 2147483648 --width 16 --height 16 --spp 1 --quiet");
+    CliRun r = run("render -o out.png --photons 2147483648 --width 16 --height 16 --spp 1 --quiet");
     EXPECT_EQ(r.exitCode, 1) << r.err;
     EXPECT_TRUE(std::regex_search(
         r.err, std::regex("needs an estimated [0-9.]+ (GB|TB) of memory \\(global photons")))

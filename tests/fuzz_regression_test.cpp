@@ -7,13 +7,12 @@
 
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
 
 #include "core/error.h"
 #include "io/scene_json.h"
+#include "temp_dir.h"
 
 namespace {
 
@@ -62,8 +61,7 @@ TEST_P(FuzzRegression, CliExitsOneWithOneError) {
                             (kRegressions / r.file).string() + "' -q -o out.pfm 2>'" +
                             err.string() + "'";
     const int status = std::system(cmd.c_str());
-    std::ifstream in(err);
-    const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    const std::string text = pm::test::readFile(err);
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << status << ": " << text;
     EXPECT_EQ(text.find("error:"), text.rfind("error:")) << text;
     EXPECT_NE(text.find(r.file + std::string(r.message)), std::string::npos) << text;

@@ -10,8 +10,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -25,6 +23,7 @@ namespace pm {
 namespace {
 
 namespace fs = std::filesystem;
+using test::readFile;
 
 Image constant(int w, int h, RGB value) {
     Image image(w, h);
@@ -208,11 +207,6 @@ TEST(ImageCompare, RelativeErrorImageAndFalseColour) {
 }
 
 // ---- `photonmap compare` end to end ----------------------------------------------------------
-
-std::string readFile(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 class CompareCli : public ::testing::Test {
   protected:

@@ -20,11 +20,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string readBytes(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 void writeBytes(const fs::path& path, const std::string& bytes) {
     std::ofstream(path, std::ios::binary) << bytes;
 }
@@ -88,7 +83,7 @@ TEST_F(ImageIo, PfmRoundTripIsExact) {
 TEST_F(ImageIo, PfmRowsRunBottomToTopLittleEndian) {
     const Image image = testImage();
     writeImage(dir_ / "a.pfm", image);
-    const std::string bytes = readBytes(dir_ / "a.pfm");
+    const std::string bytes = test::readFile(dir_ / "a.pfm");
     const std::string header = "PF\n3 2\n-1.0\n";
     ASSERT_EQ(bytes.size(), header.size() + 3 * 2 * 3 * 4);
     EXPECT_EQ(bytes.substr(0, header.size()), header);
@@ -124,7 +119,7 @@ TEST_F(ImageIo, PfmReadsBigEndianAndOneChannel) {
 
 TEST_F(ImageIo, PfmMalformedFilesAreClearErrors) {
     writeImage(dir_ / "a.pfm", testImage());
-    const std::string good = readBytes(dir_ / "a.pfm");
+    const std::string good = test::readFile(dir_ / "a.pfm");
     const fs::path bad = dir_ / "bad.pfm";
 
     writeBytes(bad, good.substr(0, good.size() - 1));
@@ -154,13 +149,13 @@ TEST_F(ImageIo, ExrRoundTripIsExact) {
     // The extension is matched case-insensitively.
     writeImage(dir_ / "b.EXR", image);
     expectSamePixels(readImage(dir_ / "b.EXR"), image);
-    EXPECT_EQ(readBytes(dir_ / "b.EXR").substr(0, 4), std::string("\x76\x2f\x31\x01", 4));
+    EXPECT_EQ(test::readFile(dir_ / "b.EXR").substr(0, 4), std::string("\x76\x2f\x31\x01", 4));
     EXPECT_EQ(entries(dir_), (std::vector<std::string>{"a.exr", "b.EXR"}));
 }
 
 TEST_F(ImageIo, ExrMalformedFileIsAClearError) {
     writeImage(dir_ / "a.exr", testImage());
-    const std::string good = readBytes(dir_ / "a.exr");
+    const std::string good = test::readFile(dir_ / "a.exr");
     writeBytes(dir_ / "bad.exr", good.substr(0, good.size() / 2));
     const std::string message = errorOf([&] { readImage(dir_ / "bad.exr"); });
     EXPECT_EQ(message.rfind((dir_ / "bad.exr").string() + ": cannot read OpenEXR file: ", 0), 0u)
@@ -174,7 +169,7 @@ TEST_F(ImageIo, PngAppliesExposureSrgbAndClamp) {
     image.at(0, 1) = RGB(0.02f, 0.18f, 1e9f);                                     // 0.04, 0.36
     image.at(1, 1) = RGB(0.0f);
     writeImage(dir_ / "a.png", image, 1.0f);
-    const std::string bytes = readBytes(dir_ / "a.png");
+    const std::string bytes = test::readFile(dir_ / "a.png");
     EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
 
     int w = 0, h = 0, comp = 0;
@@ -269,7 +264,7 @@ TEST_F(ImageIo, AtomicWriteKeepsOldFileWhenWriterThrows) {
         });
     });
     EXPECT_EQ(message, target.string() + ": cannot write: encoder exploded");
-    EXPECT_EQ(readBytes(target), "old");
+    EXPECT_EQ(test::readFile(target), "old");
     EXPECT_EQ(entries(dir_), std::vector<std::string>{"out.pfm"});
 
     // A pm::Error from the writer passes through unchanged.
@@ -277,7 +272,7 @@ TEST_F(ImageIo, AtomicWriteKeepsOldFileWhenWriterThrows) {
                   writeFileAtomically(target, [](const fs::path&) { throw Error("custom"); });
               }),
               "custom");
-    EXPECT_EQ(readBytes(target), "old");
+    EXPECT_EQ(test::readFile(target), "old");
     EXPECT_EQ(entries(dir_), std::vector<std::string>{"out.pfm"});
 }
 
@@ -285,7 +280,7 @@ TEST_F(ImageIo, AtomicWriteReplacesContent) {
     const fs::path target = dir_ / "stats.json";
     writeBytes(target, "a much longer old content");
     writeFileAtomically(target, std::string_view("new"));
-    EXPECT_EQ(readBytes(target), "new");
+    EXPECT_EQ(test::readFile(target), "new");
     writeImage(dir_ / "out.pfm", testImage());
     writeImage(dir_ / "out.pfm", Image(1, 1));  // replaces the 3x2 image
     EXPECT_EQ(readImage(dir_ / "out.pfm").width, 1);

@@ -12,7 +12,6 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <iterator>
 #include <string>
 #include <vector>
 
@@ -22,10 +21,12 @@
 #include "io/pbrt/pbrt_scene.h"
 #include "io/ply_reader.h"
 #include "io/scene_json.h"
+#include "temp_dir.h"
 
 namespace {
 
 namespace fs = std::filesystem;
+using pm::test::readFile;
 
 enum class Format { Json, Pbrt, Ply, Obj, Checkpoint };
 
@@ -65,11 +66,6 @@ void load(Format f, const fs::path& file) {
             pm::readCheckpoint(file);
             return;
     }
-}
-
-std::string readFile(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 void writeFile(const fs::path& p, const std::string& bytes) {

@@ -11,12 +11,12 @@
 
 #include <chrono>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "temp_dir.h"
 
 namespace pm {
 namespace {
@@ -67,8 +67,7 @@ Job photonmap(int ranks, const std::string& args, const fs::path& dir) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     run.exitCode = status == -1 ? -1 : WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-    std::ifstream f(log);
-    run.err.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+    run.err = test::readFile(log);
     return run;
 }
 
@@ -78,20 +77,9 @@ size_t occurrences(const std::string& text, const std::string& part) {
     return n;
 }
 
-std::string fileBytes(const fs::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-}
-
 class MpiFaults : public ::testing::Test {
   protected:
-    void SetUp() override {
-        dir_ = fs::temp_directory_path() /
-               ("pm_mpi_faults_" + std::to_string(getpid()) + "_" +
-                ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
+    void SetUp() override { dir_ = test::freshTestDirectory("pm-mpi-faults"); }
     void TearDown() override { fs::remove_all(dir_); }
     fs::path dir_;
     const std::string scene_ = std::string(PM_SOURCE_DIR) + "/scenes/cornell-box.json";
@@ -163,10 +151,10 @@ TEST_F(MpiFaults, SppmCheckpointSurvivesAFailedRankAndResumesOnOtherRankCounts) 
     ASSERT_EQ(three.exitCode, 0) << three.err;
     Job one = photonmap(0, "resume ck1.bin -o one.pfm --passes 8 -q", dir_);
     ASSERT_EQ(one.exitCode, 0) << one.err;
-    const std::string reference = fileBytes(dir_ / "ref.pfm");
+    const std::string reference = test::readFile(dir_ / "ref.pfm");
     EXPECT_FALSE(reference.empty());
-    EXPECT_EQ(fileBytes(dir_ / "three.pfm"), reference);
-    EXPECT_EQ(fileBytes(dir_ / "one.pfm"), reference);
+    EXPECT_EQ(test::readFile(dir_ / "three.pfm"), reference);
+    EXPECT_EQ(test::readFile(dir_ / "one.pfm"), reference);
 }
 
 }  // namespace

@@ -8,7 +8,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <string>
 
 #include "temp_dir.h"
@@ -35,9 +34,7 @@ class PbrtCli : public ::testing::Test {
         std::string cmd = "cd '" + dir_.string() + "' && '" + PM_CLI_PATH + "' " + args + " 2>'" +
                           err.string() + "' >/dev/null";
         int status = std::system(cmd.c_str());
-        std::ifstream in(err);
-        return {WIFEXITED(status) ? WEXITSTATUS(status) : -1,
-                std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>())};
+        return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, pm::test::readFile(err)};
     }
     bool exists(const std::string& name) const { return fs::exists(dir_ / name); }
 

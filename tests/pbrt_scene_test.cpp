@@ -4,7 +4,6 @@
 #include "io/pbrt/pbrt_scene.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -14,6 +13,7 @@
 #include "render/renderer.h"
 #include "render/sppm.h"
 #include "scene/scene.h"
+#include "temp_dir.h"
 #include "test_scenes.h"
 
 namespace pm {
@@ -47,13 +47,7 @@ std::string world(const std::string& body) {
 
 class TempDir {
   public:
-    TempDir() {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        path_ = fs::temp_directory_path() /
-                ("pm-pbrt-" + std::to_string(getpid()) + "-" + info->name());
-        fs::remove_all(path_);
-        fs::create_directories(path_ / "sub");
-    }
+    TempDir() : path_(test::freshTestDirectory("pm-pbrt")) { fs::create_directory(path_ / "sub"); }
     ~TempDir() { fs::remove_all(path_); }
     fs::path write(const std::string& name, const std::string& text) const {
         std::ofstream(path_ / name) << text;

@@ -11,7 +11,6 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -25,13 +24,9 @@
 namespace {
 
 namespace fs = std::filesystem;
+using pm::test::readFile;
 
 const std::string kScene = std::string(PM_SOURCE_DIR) + "/scenes/caustic.json";
-
-std::string readFile(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 std::vector<std::string> split(const std::string& args) {
     std::istringstream in(args);

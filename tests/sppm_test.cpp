@@ -8,7 +8,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <regex>
 
 #include "caustic_window.h"
@@ -19,6 +18,7 @@
 #include "render/renderer.h"
 #include "render/visible_point_grid.h"
 #include "scene/scene.h"
+#include "temp_dir.h"
 #include "test_scenes.h"
 
 namespace pm {
@@ -215,13 +215,7 @@ TEST(Sppm, SceneKeysSetItsSettings) {
 
 class SppmCheckpointTest : public ::testing::Test {
   protected:
-    void SetUp() override {
-        dir_ = fs::temp_directory_path() /
-               ("pm-sppm-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-                "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
+    void SetUp() override { dir_ = test::freshTestDirectory("pm-sppm"); }
     void TearDown() override { fs::remove_all(dir_); }
     fs::path dir_;
 };
@@ -264,11 +258,6 @@ TEST_F(SppmCheckpointTest, SplitRunWithCheckpointEqualsUninterrupted) {
     EXPECT_EQ(resumed.image(read.state).pixels, sppm.image(whole).pixels);
 }
 
-std::string fileBytes(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 void expectRefused(const fs::path& file, const std::string& pattern) {
     try {
         readCheckpoint(file);
@@ -286,7 +275,7 @@ TEST_F(SppmCheckpointTest, TruncatedCorruptedAndForeignFilesAreRefused) {
     runTo(sppm, st, 1);
     const fs::path good = dir_ / "good.ck";
     writeCheckpoint(good, checkpointOf(desc, sppm, st));
-    const std::string bytes = fileBytes(good);
+    const std::string bytes = test::readFile(good);
 
     auto variant = [&](const std::string& name, const std::string& content) {
         fs::path p = dir_ / name;
