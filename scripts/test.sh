@@ -3,10 +3,10 @@
 #   1. the whole test suite in Release (build/),
 #   2. the whole test suite in Debug under AddressSanitizer, LeakSanitizer and
 #      UndefinedBehaviorSanitizer (CMakePresets.json "asan", build-asan/),
+#   3. the suite under ThreadSanitizer but for its seven heaviest accuracy tests
+#      (CMakePresets.json "tsan", build-tsan/),
 # each building only the test binary and the CLI it runs, then the MPI build's tests, then
-# clang-tidy on src/ (scripts/tidy.sh, any finding fails). Prints each
-# stage's time. The ThreadSanitizer preset ("tsan") is not a stage: with Debian's uninstrumented
-# oneTBB its reports are not yet reliable (docs/reliability.md, "ThreadSanitizer").
+# clang-tidy on src/ (scripts/tidy.sh, any finding fails). Prints each stage's time.
 # docs/reliability.md ("Sanitizers and CI") says what each stage checks and how long it takes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,6 +26,10 @@ stage "release tests" ctest --test-dir build --output-on-failure -j "$jobs"
 
 stage "asan build" bash -c "cmake --preset asan > /dev/null && cmake --build --preset asan -j $jobs"
 stage "asan tests" ctest --preset asan -j "$jobs"
+
+stage "tsan build" bash -c "cmake --preset tsan > /dev/null &&
+    cmake --build --preset tsan -j $jobs --target photonmap_tests photonmap"
+stage "tsan tests" ctest --preset tsan -j "$jobs"
 
 bash scripts/test-mpi.sh  # the MPI build and its tests (docs/distributed.md)
 
