@@ -92,8 +92,9 @@ std::string garbage(size_t n, uint32_t seed) {
 // ---- A valid SPPM checkpoint, then broken in one field ----------------------------------------
 
 /// Offsets into a checkpoint written by checkpointOf(): magic (8), version (4), total size (8),
-/// scenePath (4 + 0), sceneHash (8), output (4 + 7 "out.pfm"), width, height ...
-constexpr size_t kVersionAt = 8, kScenePathLenAt = 20, kWidthAt = 20 + 4 + 8 + 4 + 7;
+/// scenePath (4 + 0), scene inputs (count 4 + none), output (4 + 7 "out.pfm"), width, height ...
+constexpr size_t kVersionAt = 8, kScenePathLenAt = 20, kInputsAt = 24,
+                 kWidthAt = 20 + 4 + 4 + 4 + 7;
 
 std::string checkpointOf(int width, int height) {
     pm::SppmCheckpoint ck;
@@ -329,7 +330,12 @@ const std::vector<Malformed>& corpus() {
         {"ObjHugeIndex", Format::Obj, text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99999999999999\n"),
          "refers to vertex"},
         {"ObjHugeVertex", Format::Obj, text("v 1e39 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"),
-         "vertex coordinate is not finite"},
+         ":1: v coordinate '1e39' is not a finite number"},
+        {"ObjNanVertex", Format::Obj, text("v 0 0 0\nv 1 0 0\nv 0 nan 0\nf 1 2 3\n"),
+         ":3: v coordinate 'nan' is not a finite number"},
+        {"ObjWordForANormal", Format::Obj,
+         text("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 one\nf 1//1 2//1 3//1\n"),
+         ":4: vn coordinate 'one' is not a finite number"},
         {"ObjZeroNormal", Format::Obj,
          text("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 0\nf 1//1 2//1 3//1\n"), "normal 1 is zero"},
         {"ObjNormalOutOfRange", Format::Obj,
@@ -363,6 +369,9 @@ const std::vector<Malformed>& corpus() {
          "SPPM checkpoint version 7"},
         {"CheckpointHugeString", Format::Checkpoint,
          [] { return withField(checkpointOf(2, 2), kScenePathLenAt, uint32_t{0xffffffffu}); },
+         "fields overrun the file"},
+        {"CheckpointHugeInputCount", Format::Checkpoint,
+         [] { return withField(checkpointOf(2, 2), kInputsAt, uint32_t{0xffffffffu}); },
          "fields overrun the file"},
         {"CheckpointNegativeWidth", Format::Checkpoint,
          [] { return withField(checkpointOf(2, 2), kWidthAt, int32_t{-2}); },

@@ -148,6 +148,49 @@ TEST_F(SppmCli, BadCheckpointsAreRefused) {
     EXPECT_FALSE(fs::exists(dir_ / "new.pfm"));
 }
 
+// Resume loads the scene again and refuses when any file it reads has changed since the
+// checkpoint: not only the scene file but the meshes and MTL libraries it names, and pbrt
+// Includes. Unchanged, a scene of several files resumes (the paths recorded match).
+TEST_F(SppmCli, ResumeRefusesAnEditedMeshMaterialOrInclude) {
+    const fs::path data = fs::path(PM_SOURCE_DIR) / "tests/data";
+    fs::copy_file(data / "obj/two_materials.obj", dir_ / "m.obj");
+    fs::copy_file(data / "obj/two_materials.mtl", dir_ / "two_materials.mtl");
+    std::ofstream(dir_ / "scene.json") << R"({
+      "camera": {"position": [0.5, -3, 1], "look_at": [0.5, 0.5, 0.3], "up": [0, 0, 1], "fov": 40},
+      "materials": {"floor": {"diffuse": [0.7, 0.7, 0.7]}},
+      "shapes": [
+        {"type": "quad", "corner": [-2, -2, 0], "edge1": [5, 0, 0], "edge2": [0, 5, 0],
+         "material": "floor"},
+        {"type": "obj", "file": "m.obj"}],
+      "lights": [{"type": "point", "position": [0.5, -1, 2], "power": [30, 30, 30]}]})";
+    const std::string render =
+        " --integrator sppm --width 16 --height 12 --photons-per-pass 1000 --passes 1 -q ";
+    ASSERT_EQ(run("render scene.json" + render + "--checkpoint obj.ck -o out.pfm"), 0) << err();
+    ASSERT_EQ(run("resume obj.ck --passes 2 -q -o resumed.pfm"), 0) << err();
+    auto refused = [&](const std::string& checkpoint, const std::string& edited) {
+        EXPECT_EQ(run("resume " + checkpoint + " --passes 3 -q -o new.pfm"), 1) << edited;
+        EXPECT_NE(err().find(checkpoint + ": was written for another scene: "), std::string::npos)
+            << err();
+        EXPECT_NE(err().find(edited + " has changed since"), std::string::npos) << err();
+        EXPECT_FALSE(fs::exists(dir_ / "new.pfm"));
+    };
+    std::ofstream(dir_ / "two_materials.mtl", std::ios::app) << "\n";
+    refused("obj.ck", "two_materials.mtl");
+    fs::copy_file(data / "obj/two_materials.mtl", dir_ / "two_materials.mtl",
+                  fs::copy_options::overwrite_existing);
+    std::ofstream(dir_ / "m.obj", std::ios::app) << "\n";
+    refused("obj.ck", "m.obj");
+
+    fs::copy_file(data / "pbrt/cornell-box.pbrt", dir_ / "box.pbrt");
+    std::ofstream(dir_ / "box.pbrt", std::ios::app) << "\nInclude \"ball.pbrt\"\n";
+    std::ofstream(dir_ / "ball.pbrt")
+        << "Translate 0 0.5 0\nShape \"sphere\" \"float radius\" 0.3\n";
+    ASSERT_EQ(run("render box.pbrt" + render + "--checkpoint pbrt.ck -o out.pfm"), 0) << err();
+    ASSERT_EQ(run("resume pbrt.ck --passes 2 -q -o resumed.pfm"), 0) << err();
+    std::ofstream(dir_ / "ball.pbrt", std::ios::app) << "\n";
+    refused("pbrt.ck", "ball.pbrt");
+}
+
 TEST_F(SppmCli, BadOptionsAreMisuse) {
     for (const char* args : {"--alpha 1", "--alpha 0", "--passes 0", "--time -1", "--time nan",
                              "--photons-per-pass 0", "--initial-radius 0", "--write-every inf"}) {

@@ -224,7 +224,7 @@ SppmCheckpoint checkpointOf(const SceneDescription& desc, const SppmRenderer& sp
                             const SppmState& st) {
     SppmCheckpoint ck;
     ck.scenePath = "/scenes/caustic.json";
-    ck.sceneHash = fnv1a64("scene text");
+    ck.inputs = {{"/scenes/caustic.json", fnv1a64("scene text")}, {"/scenes/m.ply", 7}};
     ck.output = "out.exr";
     ck.settings =
         SppmCheckpointSettings::of(desc.camera, desc.render, sppm.initialRadius(), 4, 0.0);
@@ -248,6 +248,7 @@ TEST_F(SppmCheckpointTest, SplitRunWithCheckpointEqualsUninterrupted) {
     EXPECT_EQ(read.state, half);
     EXPECT_EQ(read.settings, checkpointOf(desc, sppm, half).settings);
     EXPECT_EQ(read.scenePath, "/scenes/caustic.json");
+    EXPECT_EQ(read.inputs, checkpointOf(desc, sppm, half).inputs);
 
     SceneDescription again = test::causticScene();  // the scene file, then the stored settings
     read.settings.applyTo(again);

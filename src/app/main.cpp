@@ -11,9 +11,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <iterator>
 #include <limits>
 #include <optional>
 #include <string>
@@ -327,10 +325,14 @@ bool isPbrt(const std::string& path) {
     return ext == ".pbrt";
 }
 
-std::string readText(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw pm::Error(pm::FileLoc{path}, "cannot read the scene file");
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+constexpr const char* kBuiltInSceneName = "<built-in cornell-box.json>";
+
+/// What a checkpoint records of the scene: every file it was read from, hashed; the built-in
+/// scene's text when there is no scene file.
+std::vector<pm::SceneInput> sceneInputs(const std::string& scenePath,
+                                        const pm::SceneDescription& desc) {
+    if (scenePath.empty()) return {{kBuiltInSceneName, pm::fnv1a64(pm::kDefaultSceneJson)}};
+    return pm::hashSceneInputs(desc.inputs);
 }
 
 /// One SPPM run, fresh or resumed.
@@ -377,7 +379,7 @@ int runSppm(SppmJob job, const pm::Cluster& cluster) {
         pm::writeImage(ck.output, sppm.image(state), exposure);
         if (job.checkpointPath.empty()) return;
         // The checkpoint holds a copy of the state: write the one being run.
-        pm::SppmCheckpoint snapshot{ck.scenePath, ck.sceneHash, ck.output, ck.settings, {}};
+        pm::SppmCheckpoint snapshot{ck.scenePath, ck.inputs, ck.output, ck.settings, {}};
         snapshot.state = state;
         pm::writeCheckpoint(job.checkpointPath, snapshot);
     };
@@ -465,23 +467,12 @@ int runResume(const ResumeOptions& o, const pm::Cluster& cluster) {
             if (!o.stats.empty()) pm::checkWritable(o.stats);
         }
 
-        const std::string text =
-            ck.scenePath.empty() ? std::string(pm::kDefaultSceneJson) : readText(ck.scenePath);
-        if (pm::fnv1a64(text) != ck.sceneHash)
-            throw pm::Error(
-                pm::FileLoc{o.checkpoint},
-                "was written for another scene: the text of " +
-                    (ck.scenePath.empty() ? std::string("the built-in scene") : ck.scenePath) +
-                    " has changed since; not resuming");
         std::vector<std::string> warnings;  // printed by the first run
-        job.desc =
-            ck.scenePath.empty() ? pm::parseScene(text, "<built-in cornell-box.json>",
-                                                  std::filesystem::current_path(), &warnings)
-            : isPbrt(ck.scenePath)
-                ? pm::parsePbrtScene(text, ck.scenePath,
-                                     std::filesystem::path(ck.scenePath).parent_path(), &warnings)
-                : pm::parseScene(text, ck.scenePath,
-                                 std::filesystem::path(ck.scenePath).parent_path(), &warnings);
+        job.desc = ck.scenePath.empty()   ? pm::parseScene(pm::kDefaultSceneJson, kBuiltInSceneName,
+                                                           std::filesystem::current_path(), &warnings)
+                   : isPbrt(ck.scenePath) ? pm::loadPbrtScene(ck.scenePath, &warnings)
+                                          : pm::loadScene(ck.scenePath, &warnings);
+        pm::checkSceneInputs(o.checkpoint, ck.inputs, sceneInputs(ck.scenePath, job.desc));
     });
     ck.settings.applyTo(job.desc);
     // Passes in total; with --time alone, as many as the budget allows.
@@ -526,9 +517,8 @@ int runRender(const RenderOptions& o, const pm::Cluster& cluster) {
         if (!o.scene.empty() && std::filesystem::is_directory(o.scene))
             throw pm::Error(pm::FileLoc{o.scene}, "is a directory, not a scene file");
         try {
-            desc = o.scene.empty()
-                       ? pm::parseScene(pm::kDefaultSceneJson, "<built-in cornell-box.json>",
-                                        std::filesystem::current_path(), &warnings)
+            desc = o.scene.empty()   ? pm::parseScene(pm::kDefaultSceneJson, kBuiltInSceneName,
+                                                      std::filesystem::current_path(), &warnings)
                    : isPbrt(o.scene) ? pm::loadPbrtScene(o.scene, &warnings, o.strict)
                                      : pm::loadScene(o.scene, &warnings);
         } catch (...) {
@@ -548,8 +538,7 @@ int runRender(const RenderOptions& o, const pm::Cluster& cluster) {
         SppmJob job;
         job.checkpoint.scenePath =
             o.scene.empty() ? std::string() : std::filesystem::absolute(o.scene).string();
-        job.checkpoint.sceneHash =
-            pm::fnv1a64(o.scene.empty() ? std::string(pm::kDefaultSceneJson) : readText(o.scene));
+        job.checkpoint.inputs = sceneInputs(o.scene, desc);
         job.checkpoint.output = std::filesystem::absolute(o.output).string();
         // --time alone: as many passes as the budget allows.
         job.passes = o.passes    ? *o.passes

@@ -1,5 +1,6 @@
 #include "io/checkpoint.h"
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cstring>
@@ -8,6 +9,7 @@
 
 #include "core/error.h"
 #include "io/atomic_file.h"
+#include "io/file_bytes.h"
 
 namespace pm {
 namespace {
@@ -15,7 +17,7 @@ namespace {
 static_assert(std::endian::native == std::endian::little, "checkpoints are little-endian");
 
 constexpr char kMagic[8] = {'P', 'M', 'S', 'P', 'P', 'M', 'C', 'K'};
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kVersion = 2;  // 2: a hash of every scene input, not the scene text's
 /// magic, version, total size; the CRC-32 of everything before it ends the file.
 constexpr size_t kHeaderBytes = sizeof kMagic + 4 + 8;
 
@@ -138,6 +140,30 @@ uint32_t crc32(std::string_view bytes) {
     return c ^ 0xffffffffu;
 }
 
+std::vector<SceneInput> hashSceneInputs(const std::vector<std::filesystem::path>& files) {
+    std::vector<SceneInput> inputs;
+    for (const std::filesystem::path& file : files) {
+        const std::string path = std::filesystem::absolute(file).lexically_normal().string();
+        inputs.push_back({path, fnv1a64(readFileBytes(file))});
+    }
+    return inputs;
+}
+
+void checkSceneInputs(const std::filesystem::path& checkpoint,
+                      const std::vector<SceneInput>& recorded, const std::vector<SceneInput>& now) {
+    auto refuse = [&](const std::string& why) {
+        throw Error(FileLoc{checkpoint.string()},
+                    "was written for another scene: " + why + "; not resuming");
+    };
+    for (size_t i = 0; i < std::max(recorded.size(), now.size()); ++i) {
+        if (i == now.size()) refuse("the scene no longer reads " + recorded[i].path);
+        if (i == recorded.size()) refuse("the scene now also reads " + now[i].path);
+        if (recorded[i].path != now[i].path)
+            refuse("the scene now reads " + now[i].path + " where it read " + recorded[i].path);
+        if (recorded[i].hash != now[i].hash) refuse(now[i].path + " has changed since");
+    }
+}
+
 void writeCheckpoint(const std::filesystem::path& path, const SppmCheckpoint& checkpoint) {
     const SppmState& st = checkpoint.state;
     const SppmCheckpointSettings& s = checkpoint.settings;
@@ -146,7 +172,11 @@ void writeCheckpoint(const std::filesystem::path& path, const SppmCheckpoint& ch
     w.put(kVersion);
     w.put(uint64_t{0});  // total size, set below
     w.put(checkpoint.scenePath);
-    w.put(checkpoint.sceneHash);
+    w.put(static_cast<uint32_t>(checkpoint.inputs.size()));
+    for (const SceneInput& in : checkpoint.inputs) {
+        w.put(in.path);
+        w.put(in.hash);
+    }
     w.put(checkpoint.output);
     w.put(s.width);
     w.put(s.height);
@@ -209,7 +239,13 @@ SppmCheckpoint readCheckpoint(const std::filesystem::path& path) {
     Reader r(path, body.substr(kHeaderBytes));
     SppmCheckpoint ck;
     ck.scenePath = r.getString();
-    ck.sceneHash = r.get<uint64_t>();
+    // A count larger than the file holds fails in take() once the bytes run out (each input
+    // takes at least 12).
+    for (auto n = r.get<uint32_t>(); n > 0; --n) {
+        SceneInput& in = ck.inputs.emplace_back();
+        in.path = r.getString();
+        in.hash = r.get<uint64_t>();
+    }
     ck.output = r.getString();
     SppmCheckpointSettings& s = ck.settings;
     s.width = r.get<int>();

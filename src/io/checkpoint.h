@@ -1,13 +1,14 @@
 // SPPM checkpoints: the whole progressive state (render/sppm.h) with what a later process needs
-// to continue it bit for bit: the scene file, a hash of its text, and every setting the passes
-// depend on. Binary, little-endian, with magic, version and a CRC-32; written atomically. The
-// layout is in docs/sppm.md.
+// to continue it bit for bit: the scene file, a hash of every file the scene was read from, and
+// every setting the passes depend on. Binary, little-endian, with magic, version and a CRC-32;
+// written atomically. The layout is in docs/sppm.md.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "render/sppm.h"
 #include "scene/scene_description.h"
@@ -36,10 +37,17 @@ struct SppmCheckpointSettings {
     void applyTo(SceneDescription& desc) const;
 };
 
+/// A file a scene was read from, and the fnv1a64 of its bytes when the checkpoint was written.
+struct SceneInput {
+    std::string path;  ///< absolute, or "<built-in cornell-box.json>"
+    uint64_t hash = 0;
+    bool operator==(const SceneInput&) const = default;
+};
+
 struct SppmCheckpoint {
-    std::string scenePath;   ///< absolute; empty for the built-in scene
-    uint64_t sceneHash = 0;  ///< fnv1a64 of the scene file's text
-    std::string output;      ///< the image path of the run
+    std::string scenePath;           ///< absolute; empty for the built-in scene
+    std::vector<SceneInput> inputs;  ///< SceneDescription::inputs, hashed
+    std::string output;              ///< the image path of the run
     SppmCheckpointSettings settings;
     SppmState state;
 };
@@ -48,6 +56,14 @@ struct SppmCheckpoint {
 uint64_t fnv1a64(std::string_view bytes);
 /// CRC-32 (IEEE 802.3, reflected polynomial 0xEDB88320) of bytes: detects corruption.
 uint32_t crc32(std::string_view bytes);
+
+/// The files (SceneDescription::inputs) with their hashes, read again now. Throws pm::Error
+/// naming a file that can no longer be read.
+std::vector<SceneInput> hashSceneInputs(const std::vector<std::filesystem::path>& files);
+/// Refuses to resume (pm::Error at `checkpoint`) when the scene is read from other files than it
+/// was, or one of them has changed since; names the first such file.
+void checkSceneInputs(const std::filesystem::path& checkpoint,
+                      const std::vector<SceneInput>& recorded, const std::vector<SceneInput>& now);
 
 /// Writes the checkpoint atomically (io/atomic_file.h). Throws pm::Error naming path.
 void writeCheckpoint(const std::filesystem::path& path, const SppmCheckpoint& checkpoint);

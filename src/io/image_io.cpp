@@ -20,6 +20,7 @@
 
 #include "core/error.h"
 #include "io/atomic_file.h"
+#include "io/file_bytes.h"
 
 namespace pm {
 
@@ -161,19 +162,6 @@ void writePfm(const fs::path& path, const Image& image) {
         for (int x = 0; x < image.width; ++x)
             for (int c = 0; c < 3; ++c) appendFloatLE(out, image.at(x, y)[c]);
     writeFileAtomically(path, out);
-}
-
-std::string readFileBytes(const fs::path& path) {
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f) fail(path, "cannot open: " + std::generic_category().message(errno));
-    std::string bytes;
-    char buffer[1 << 16];
-    size_t n;
-    while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0) bytes.append(buffer, n);
-    const int err = std::ferror(f) ? errno : 0;
-    std::fclose(f);
-    if (err != 0) fail(path, "cannot read: " + std::generic_category().message(err));
-    return bytes;
 }
 
 // Header: magic, width, height, scale, separated by white space, then exactly one white space

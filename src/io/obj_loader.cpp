@@ -4,13 +4,16 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <map>
 #include <sstream>
+#include <string_view>
 #include <unordered_map>
 
 #include "core/error.h"
+#include "io/file_bytes.h"
 
 namespace pm {
 namespace {
@@ -59,6 +62,60 @@ struct MeshBuilder {
     std::vector<std::array<tinyobj::index_t, 3>> faces;
 };
 
+bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+
+/// The white-space separated words of a line.
+std::vector<std::string_view> words(std::string_view line) {
+    std::vector<std::string_view> out;
+    size_t i = 0;
+    while (i < line.size()) {
+        while (i < line.size() && isSpace(line[i])) ++i;
+        size_t j = i;
+        while (j < line.size() && !isSpace(line[j])) ++j;
+        if (j > i) out.push_back(line.substr(i, j - i));
+        i = j;
+    }
+    return out;
+}
+
+/// What tinyobjloader does not check: it reads a coordinate that is no number ("nan", "1.0x",
+/// "inf") as 0 without a word. Every word after v, vn and vt must be a finite number. Returns
+/// the MTL libraries the file names (for each mtllib line, the first of its names that exists
+/// beside the file, as tinyobjloader looks them up).
+std::vector<std::filesystem::path> checkObjText(std::string_view text, const std::string& name,
+                                                const std::filesystem::path& dir) {
+    std::vector<std::filesystem::path> libraries;
+    int lineNumber = 0;
+    for (size_t at = 0; at <= text.size();) {
+        const size_t end = std::min(text.find('\n', at), text.size());
+        const std::vector<std::string_view> w = words(text.substr(at, end - at));
+        at = end + 1;
+        ++lineNumber;
+        if (w.empty()) continue;
+        if (w[0] == "v" || w[0] == "vn" || w[0] == "vt") {
+            for (size_t k = 1; k < w.size() && !w[k].starts_with('#'); ++k) {
+                std::string_view number = w[k].starts_with('+') ? w[k].substr(1) : w[k];
+                float v = 0;
+                auto [ptr, ec] = std::from_chars(number.data(), number.data() + number.size(), v);
+                if (ec != std::errc() || ptr != number.data() + number.size() || !std::isfinite(v))
+                    throw Error(FileLoc{name, lineNumber, 0}, std::string(w[0]) + " coordinate '" +
+                                                                  std::string(w[k]) +
+                                                                  "' is not a finite number");
+            }
+        } else if (w[0] == "mtllib") {
+            for (size_t k = 1; k < w.size(); ++k) {
+                std::error_code ec;
+                const std::filesystem::path library = dir / std::string(w[k]);
+                if (std::filesystem::is_regular_file(library, ec)) {
+                    libraries.push_back(library);
+                    break;
+                }
+            }
+        }
+    }
+    return libraries;
+}
+
 }  // namespace
 
 ObjModel loadObj(const std::filesystem::path& file, std::vector<std::string>* warnings) {
@@ -66,6 +123,8 @@ ObjModel loadObj(const std::filesystem::path& file, std::vector<std::string>* wa
     std::error_code ec;
     if (!std::filesystem::is_regular_file(file, ec))
         throw Error(FileLoc{name}, "cannot open OBJ file (no such file)");
+    std::vector<std::filesystem::path> libraries =
+        checkObjText(readFileBytes(file), name, file.parent_path());
 
     tinyobj::ObjReaderConfig config;
     config.triangulate = false;  // triangulated below, after the indices are validated
@@ -81,8 +140,6 @@ ObjModel loadObj(const std::filesystem::path& file, std::vector<std::string>* wa
     const tinyobj::attrib_t& attrib = reader.GetAttrib();
     const auto numPositions = static_cast<int>(attrib.vertices.size() / 3);
     const auto numNormals = static_cast<int>(attrib.normals.size() / 3);
-    for (tinyobj::real_t v : attrib.vertices)
-        if (!std::isfinite(v)) throw Error(FileLoc{name}, "vertex coordinate is not finite");
 
     // Group the fan-triangulated faces by material.
     const auto& mtls = reader.GetMaterials();
@@ -125,6 +182,7 @@ ObjModel loadObj(const std::filesystem::path& file, std::vector<std::string>* wa
                             " faces with fewer than 3 vertices skipped");
 
     ObjModel model;
+    model.materialLibraries = std::move(libraries);
     for (auto& [mat, g] : groups) {
         for (const auto& tri : g.faces)
             for (const auto& v : tri) g.allNormals = g.allNormals && v.normal_index >= 0;

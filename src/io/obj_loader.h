@@ -22,10 +22,13 @@ struct ObjModel {
     std::vector<Material> materials;
     /// Ke of each material (emitted radiance; black for none), parallel to `materials`.
     std::vector<RGB> emission;
+    /// The MTL files read (SceneDescription::inputs).
+    std::vector<std::filesystem::path> materialLibraries;
 };
 
 /// Loads `file` (an MTL it names is looked up beside it). Throws pm::Error naming the file for
-/// a missing or unparsable file, an out-of-range index, a non-finite coordinate, or a file
+/// a missing or unparsable file, an out-of-range index, a coordinate that is no finite number
+/// (with its line), or a file
 /// without triangles. Warnings (missing MTL, ignored texture maps, ...) go to `warnings`.
 ObjModel loadObj(const std::filesystem::path& file, std::vector<std::string>* warnings);
 

@@ -187,7 +187,7 @@ class SceneParser {
     /// What `load` makes of the file `fileValue` names, relative to the scene file's
     /// directory; a loader's error is reported at `fileValue`.
     template <typename Load>
-    auto loadFile(const JsonValue& fileValue, Load load) const;
+    auto loadFile(const JsonValue& fileValue, Load load);
 
     using Reader = void (SceneParser::*)(const JsonObject&);
     /// One explicit table per family (design.md): type name -> reader.
@@ -424,10 +424,12 @@ void SceneParser::mesh(const JsonObject& o) {
 }
 
 template <typename Load>
-auto SceneParser::loadFile(const JsonValue& fileValue, Load load) const {
+auto SceneParser::loadFile(const JsonValue& fileValue, Load load) {
     const std::filesystem::path path = baseDir_ / fileValue.string();
     try {
-        return load(path);
+        auto loaded = load(path);
+        desc_.inputs.push_back(path);
+        return loaded;
     } catch (const Error& e) {
         fileValue.fail(e.what());
     }
@@ -439,6 +441,8 @@ void SceneParser::obj(const JsonObject& o) {
     const int chosen = o.has("material") ? materialOf(o) : -1;
     ObjModel model = loadFile(
         fileValue, [this](const std::filesystem::path& p) { return loadObj(p, warnings_); });
+    desc_.inputs.insert(desc_.inputs.end(), model.materialLibraries.begin(),
+                        model.materialLibraries.end());
     for (TriangleMesh& mesh : model.meshes) {
         // Ke makes the MTL material's faces an area light (unless the shape sets "emission").
         const RGB ke = mesh.material >= 0 ? model.emission[mesh.material] : RGB(0.0f);
@@ -603,7 +607,10 @@ SceneDescription loadScene(const std::filesystem::path& file, std::vector<std::s
     text << in.rdbuf();
     if (in.bad()) throw Error(FileLoc{file.string()}, "cannot read scene file");
     std::filesystem::path dir = file.parent_path();
-    return parseScene(text.str(), file.string(), dir.empty() ? "." : dir, warnings);
+    SceneDescription desc =
+        parseScene(text.str(), file.string(), dir.empty() ? "." : dir, warnings);
+    desc.inputs.insert(desc.inputs.begin(), file);
+    return desc;
 }
 
 }  // namespace pm

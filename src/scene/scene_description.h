@@ -1,6 +1,7 @@
 // Everything a scene file says, as plain data: the parser's output and the Scene's input.
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,9 @@ struct Instance {
 
 struct SceneDescription {
     std::string source;  ///< file the scene came from (for messages), or "<built-in>"
+    /// Every file the scene was read from, in the order read: the scene file, its Includes,
+    /// meshes, MTL libraries, images. What an SPPM checkpoint checks before resuming.
+    std::vector<std::filesystem::path> inputs;
     CameraDesc camera;
     RenderSettings render;
     std::vector<Material> materials;

@@ -57,14 +57,20 @@ class TokenStream : public TokenSource {
         return peeked_ ? &*peeked_ : nullptr;
     }
     /// Relative to the file of the token read last (the directive's, even when a peek has
-    /// already left that file), else to the main file's directory, where pbrt-v4 looks.
-    fs::path resolve(const std::string& path) const {
+    /// already left that file), else to the main file's directory, where pbrt-v4 looks. Every
+    /// file a scene reads is resolved here, so each is recorded as one of its inputs.
+    fs::path resolve(const std::string& path) {
         fs::path p(path);
-        if (p.is_absolute()) return p;
-        fs::path here = currentDir_ / p, main = mainDir_ / p;
-        std::error_code ec;
-        return fs::exists(here, ec) || !fs::exists(main, ec) ? here : main;
+        if (!p.is_absolute()) {
+            fs::path here = currentDir_ / p, main = mainDir_ / p;
+            std::error_code ec;
+            p = fs::exists(here, ec) || !fs::exists(main, ec) ? here : main;
+        }
+        inputs_.push_back(p);
+        return p;
     }
+    /// The files resolve() gave, in order (SceneDescription::inputs).
+    std::vector<fs::path> takeInputs() { return std::move(inputs_); }
 
   private:
     static std::string canonical(const std::string& p) {
@@ -89,6 +95,7 @@ class TokenStream : public TokenSource {
     std::vector<File> files_;
     std::optional<Token> peeked_;
     fs::path peekedDir_, currentDir_, mainDir_;
+    std::vector<fs::path> inputs_;
 };
 
 /// An AreaLightSource "diffuse" in force.
@@ -804,6 +811,7 @@ SceneDescription parsePbrtScene(std::string_view text, const std::string& fileNa
         throw Error(FileLoc{fileName}, e.message());
     }
     desc.source = fileName;
+    desc.inputs = tokens.takeInputs();
     return desc;
 }
 
@@ -811,7 +819,10 @@ SceneDescription loadPbrtScene(const std::filesystem::path& file,
                                std::vector<std::string>* warnings, bool strict) {
     std::string text = readSceneText(file.string(), FileLoc{file.string()});
     fs::path dir = file.parent_path();
-    return parsePbrtScene(text, file.string(), dir.empty() ? "." : dir, warnings, strict);
+    SceneDescription desc =
+        parsePbrtScene(text, file.string(), dir.empty() ? "." : dir, warnings, strict);
+    desc.inputs.insert(desc.inputs.begin(), file);
+    return desc;
 }
 
 }  // namespace pm
