@@ -14,6 +14,7 @@
 
 #include "core/error.h"
 #include "io/file_bytes.h"
+#include "io/words.h"
 
 namespace pm {
 namespace {
@@ -61,22 +62,6 @@ struct MeshBuilder {
     bool allNormals = true;
     std::vector<std::array<tinyobj::index_t, 3>> faces;
 };
-
-bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r'; }
-
-/// The white-space separated words of a line.
-std::vector<std::string_view> words(std::string_view line) {
-    std::vector<std::string_view> out;
-    size_t i = 0;
-    while (i < line.size()) {
-        while (i < line.size() && isSpace(line[i])) ++i;
-        size_t j = i;
-        while (j < line.size() && !isSpace(line[j])) ++j;
-        if (j > i) out.push_back(line.substr(i, j - i));
-        i = j;
-    }
-    return out;
-}
 
 /// What tinyobjloader does not check: it reads a coordinate that is no number ("nan", "1.0x",
 /// "inf") as 0 without a word. Every word after v, vn and vt must be a finite number. Returns

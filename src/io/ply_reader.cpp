@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "io/words.h"
 
 namespace pm {
 namespace {
@@ -72,28 +73,12 @@ struct Header {
     int endLine = 0;       ///< the end_header line
 };
 
-bool isSpace(char c) {
-    return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';
-}
-
 /// A piece of the input fit for a message: at most 24 characters, unprintable ones as '?'.
 std::string shown(std::string_view s) {
     std::string out(s.substr(0, 24));
     for (char& c : out)
         if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
     return "'" + out + (s.size() > 24 ? "...'" : "'");
-}
-
-std::vector<std::string_view> words(std::string_view line) {
-    std::vector<std::string_view> out;
-    size_t i = 0;
-    while (i < line.size()) {
-        while (i < line.size() && isSpace(line[i])) ++i;
-        size_t start = i;
-        while (i < line.size() && !isSpace(line[i])) ++i;
-        if (i > start) out.push_back(line.substr(start, i - start));
-    }
-    return out;
 }
 
 std::string knownTypes() {
