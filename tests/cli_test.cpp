@@ -23,6 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using pm::test::readFile;
+using pm::test::writeFile;
 
 const fs::path kData = fs::path(PM_SOURCE_DIR) / "tests" / "data" / "cli";
 
@@ -37,10 +38,6 @@ std::string quoted(const fs::path& p) {
     s.insert(s.begin(), '\'');
     s.push_back('\'');
     return s;
-}
-
-void writeFile(const fs::path& p, const std::string& bytes) {
-    std::ofstream(p, std::ios::binary) << bytes;
 }
 
 size_t count(const std::string& text, const std::string& what) {

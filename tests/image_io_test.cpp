@@ -19,10 +19,7 @@ namespace pm {
 namespace {
 
 namespace fs = std::filesystem;
-
-void writeBytes(const fs::path& path, const std::string& bytes) {
-    std::ofstream(path, std::ios::binary) << bytes;
-}
+using pm::test::writeFile;
 
 std::vector<std::string> entries(const fs::path& dir) {
     std::vector<std::string> names;
@@ -107,7 +104,7 @@ TEST_F(ImageIo, PfmReadsBigEndianAndOneChannel) {
         std::memcpy(&bits, &v, 4);
         for (int shift = 24; shift >= 0; shift -= 8) bytes.push_back(char(bits >> shift));
     }
-    writeBytes(dir_ / "g.pfm", bytes);
+    writeFile(dir_ / "g.pfm", bytes);
     const Image image = readImage(dir_ / "g.pfm");
     ASSERT_EQ(image.width, 2);
     ASSERT_EQ(image.height, 2);
@@ -122,21 +119,21 @@ TEST_F(ImageIo, PfmMalformedFilesAreClearErrors) {
     const std::string good = test::readFile(dir_ / "a.pfm");
     const fs::path bad = dir_ / "bad.pfm";
 
-    writeBytes(bad, good.substr(0, good.size() - 1));
+    writeFile(bad, good.substr(0, good.size() - 1));
     EXPECT_EQ(errorOf([&] { readImage(bad); }),
               bad.string() + ": truncated PFM: expected 72 bytes of pixel data, found 71");
-    writeBytes(bad, "PF\n3 2\n-1.0");
+    writeFile(bad, "PF\n3 2\n-1.0");
     EXPECT_EQ(errorOf([&] { readImage(bad); }), bad.string() + ": truncated PFM: no pixel data");
-    writeBytes(bad, "P6\n3 2\n255\n");
+    writeFile(bad, "P6\n3 2\n255\n");
     EXPECT_NE(errorOf([&] { readImage(bad); }).find("not a PFM file"), std::string::npos);
-    writeBytes(bad, "PF\n3 x\n-1.0\n");
+    writeFile(bad, "PF\n3 x\n-1.0\n");
     EXPECT_EQ(errorOf([&] { readImage(bad); }),
               bad.string() + ": malformed PFM header: bad height 'x'");
-    writeBytes(bad, "PF\n0 2\n-1.0\n");
+    writeFile(bad, "PF\n0 2\n-1.0\n");
     EXPECT_NE(errorOf([&] { readImage(bad); }).find("bad size 0x2"), std::string::npos);
-    writeBytes(bad, "PF\n3 2\n0\n");
+    writeFile(bad, "PF\n3 2\n0\n");
     EXPECT_NE(errorOf([&] { readImage(bad); }).find("scale must be"), std::string::npos);
-    writeBytes(bad, "");
+    writeFile(bad, "");
     EXPECT_NE(errorOf([&] { readImage(bad); }).find("missing 'PF' or 'Pf'"), std::string::npos);
     EXPECT_EQ(errorOf([&] { readImage(dir_ / "none.pfm"); }),
               (dir_ / "none.pfm").string() + ": cannot open: No such file or directory");
@@ -156,7 +153,7 @@ TEST_F(ImageIo, ExrRoundTripIsExact) {
 TEST_F(ImageIo, ExrMalformedFileIsAClearError) {
     writeImage(dir_ / "a.exr", testImage());
     const std::string good = test::readFile(dir_ / "a.exr");
-    writeBytes(dir_ / "bad.exr", good.substr(0, good.size() / 2));
+    writeFile(dir_ / "bad.exr", good.substr(0, good.size() / 2));
     const std::string message = errorOf([&] { readImage(dir_ / "bad.exr"); });
     EXPECT_EQ(message.rfind((dir_ / "bad.exr").string() + ": cannot read OpenEXR file: ", 0), 0u)
         << message;
@@ -213,7 +210,7 @@ TEST_F(ImageIo, MissingDirectoryFailsWithoutLeavingFiles) {
     EXPECT_EQ(errorOf([&] { checkImageWritable(target); }), expected);
     EXPECT_EQ(errorOf([&] { writeImage(target, testImage()); }), expected);
     // A regular file where the directory should be.
-    writeBytes(dir_ / "file", "x");
+    writeFile(dir_ / "file", "x");
     const fs::path underFile = dir_ / "file" / "out.pfm";
     EXPECT_EQ(errorOf([&] { writeImage(underFile, testImage()); }),
               underFile.string() + ": '" + (dir_ / "file").string() + "' is not a directory");
@@ -256,7 +253,7 @@ TEST_F(ImageIo, UnwritableDirectoryFailsWithoutLeavingFiles) {
 
 TEST_F(ImageIo, AtomicWriteKeepsOldFileWhenWriterThrows) {
     const fs::path target = dir_ / "out.pfm";
-    writeBytes(target, "old");
+    writeFile(target, "old");
     const std::string message = errorOf([&] {
         writeFileAtomically(target, [](const fs::path& tmp) {
             std::ofstream(tmp, std::ios::binary) << "partial new content";
@@ -278,7 +275,7 @@ TEST_F(ImageIo, AtomicWriteKeepsOldFileWhenWriterThrows) {
 
 TEST_F(ImageIo, AtomicWriteReplacesContent) {
     const fs::path target = dir_ / "stats.json";
-    writeBytes(target, "a much longer old content");
+    writeFile(target, "a much longer old content");
     writeFileAtomically(target, std::string_view("new"));
     EXPECT_EQ(test::readFile(target), "new");
     writeImage(dir_ / "out.pfm", testImage());

@@ -27,6 +27,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using pm::test::readFile;
+using pm::test::writeFile;
 
 enum class Format { Json, Pbrt, Ply, Obj, Checkpoint };
 
@@ -66,10 +67,6 @@ void load(Format f, const fs::path& file) {
             pm::readCheckpoint(file);
             return;
     }
-}
-
-void writeFile(const fs::path& p, const std::string& bytes) {
-    std::ofstream(p, std::ios::binary) << bytes;
 }
 
 std::string repeat(const std::string& s, size_t n) {

@@ -1,4 +1,4 @@
-// Files in tests: a fresh scratch directory per test, and a whole file read back.
+// Files in tests: a fresh scratch directory per test, a whole file written and read back.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -29,6 +29,11 @@ inline std::filesystem::path freshTestDirectory(const std::string& prefix) {
 inline std::string readFile(const std::filesystem::path& p) {
     std::ifstream in(p, std::ios::binary);
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+/// Writes `bytes` to file `p`, replacing it.
+inline void writeFile(const std::filesystem::path& p, const std::string& bytes) {
+    std::ofstream(p, std::ios::binary) << bytes;
 }
 
 }  // namespace pm::test
