@@ -353,6 +353,21 @@ Parts with(std::string Parts::*part, std::string value) {
 std::vector<BadCase> badCases() {
     using P = Parts;
     const std::string sphere = R"({"type": "sphere", "center": [0, 1, 0], "material": "white")";
+    // An inline triangle whose "transform" follows.
+    auto transformed = [](const std::string& transform) {
+        return with(&P::shapes,
+                    R"([{"type": "mesh", "vertices": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], )"
+                    R"("triangles": [[0, 1, 2]], "material": "white", "transform": )" +
+                        transform + "}]")
+            .text();
+    };
+    // The top-level "objects" (placed before "shapes") and the scene's shapes.
+    auto withObjects = [](const std::string& objects, const std::string& shapes) {
+        std::string text = with(&P::shapes, shapes).text();
+        return text.insert(text.find("\"shapes\""), "\"objects\": " + objects + ",\n");
+    };
+    const std::string tri = R"({"type": "mesh", "vertices": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], )"
+                            R"("triangles": [[0, 1, 2]], "material": "white")";
     return {
         {"TrailingComma",
          "{\"camera\": {\"position\": [0, 0, 0,]}}",
@@ -473,7 +488,8 @@ std::vector<BadCase> badCases() {
         {"UnknownShapeType",
          with(&P::shapes, R"([{"type": "cube"}])").text(),
          "\"cube\"",
-         {"shapes[0].type: unknown shape type 'cube' (known: quad, sphere, mesh, obj, ply)"}},
+         {"shapes[0].type: unknown shape type 'cube' (known: quad, sphere, mesh, obj, ply, "
+          "instance)"}},
         {"MissingShapeType",
          with(&P::shapes, R"([{"radius": 1}])").text(),
          "{\"radius",
@@ -510,6 +526,94 @@ std::vector<BadCase> badCases() {
          "[[0, 0, 1]]",
          {"shapes[0].normals: expected one normal per vertex (3), got 1"}},
         {"NoShapes", with(&P::shapes, "[]").text(), "{", {"no shapes"}},
+        {"TransformUnknownOperation",
+         transformed(R"([{"translate": [1, 0, 0]}, {"shear": [1, 0, 0]}])"),
+         "[1, 0, 0]}]}",
+         {"shapes[0].transform[1].shear: unknown transform operation 'shear' (known: translate, "
+          "scale, rotate, matrix)"}},
+        {"TransformTwoOperationsInOne",
+         transformed(R"({"translate": [1, 0, 0], "scale": 2})"),
+         "{\"translate",
+         {"shapes[0].transform: a transform operation has exactly one key", "got 2"}},
+        {"TransformNotAnObject",
+         transformed(R"(["translate"])"),
+         "\"translate\"",
+         {"shapes[0].transform[0]: expected an object, got a string"}},
+        {"TranslateTwoNumbers",
+         transformed(R"({"translate": [1, 2]})"),
+         "[1, 2]",
+         {"shapes[0].transform.translate: expected 3 values, got 2"}},
+        {"ScaleZero",
+         transformed(R"([{"scale": [1, 0, 1]}])"),
+         "[1, 0, 1]",
+         {"shapes[0].transform[0].scale: a scale factor of 0 flattens the shape"}},
+        {"ScaleBeyondFloat",
+         transformed(R"({"scale": 1e39})"),
+         "1e39",
+         {"shapes[0].transform.scale: number 1e+39 is out of range"}},
+        {"RotateZeroAxis",
+         transformed(R"({"rotate": {"axis": [0, 0, 0], "angle": 90}})"),
+         "[0, 0, 0], \"angle",
+         {"shapes[0].transform.rotate.axis: the rotation axis must not be zero"}},
+        {"RotateWithoutAngle",
+         transformed(R"({"rotate": {"axis": [0, 0, 1]}})"),
+         "{\"axis",
+         {"shapes[0].transform.rotate: missing 'angle'"}},
+        {"MatrixFifteenNumbers",
+         transformed(R"({"matrix": [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0]})"),
+         "[1, 0, 0, 0, 0",
+         {"shapes[0].transform.matrix: expected 16 values, got 15"}},
+        {"MatrixProjective",
+         transformed(R"({"matrix": [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 1, 1]})"),
+         "[1, 0, 0, 0, 0",
+         {"shapes[0].transform.matrix: the last row must be 0 0 0 1 (an affine map), got 0 0 1 1"}},
+        {"MatrixSingular",
+         transformed(R"({"matrix": [1, 0, 0, 0, 2, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]})"),
+         "[1, 0, 0, 0, 2",
+         {"shapes[0].transform.matrix: the matrix is singular"}},
+        {"TransformProductBeyondFloat",
+         transformed(R"([{"scale": 1e30}, {"scale": 1e30}])"),
+         "[{\"scale\": 1e30",
+         {"shapes[0].transform: the transform is singular or beyond float range"}},
+        {"QuadTransform",
+         with(&P::shapes,
+              R"([{"type": "quad", "corner": [0, 0, 0], "edge1": [1, 0, 0], "edge2": [0, 1, 0], )"
+              R"("material": "white", "transform": {"scale": 2}}])")
+             .text(),
+         "{\"scale",
+         {"shapes[0].transform: takes no transform (only mesh, obj, ply and instance shapes do): "
+          "write its corner and edges where it goes"}},
+        {"SphereTransform",
+         with(&P::shapes, "[" + sphere + R"(, "radius": 1, "transform": {"scale": 2}}])").text(),
+         "{\"scale",
+         {"shapes[0].transform: takes no transform", "place it with center and radius"}},
+        {"InstanceOfUndefinedObject",
+         withObjects(R"({"thing": [)" + tri + "}]}", R"([{"type": "instance", "object": "thin"}])"),
+         "\"thin\"",
+         {"shapes[0].object: undefined object 'thin' (defined: thing)"}},
+        {"InstanceWithoutObjects",
+         with(&P::shapes, R"([{"type": "instance", "object": "thing"}])").text(),
+         "\"thing\"",
+         {"shapes[0].object: undefined object 'thing' (no objects are defined)"}},
+        {"EmissiveShapeInObject",
+         withObjects(R"({"lamp": [)" + tri + R"(, "emission": [1, 1, 1]}]})",
+                     R"([{"type": "instance", "object": "lamp"}])"),
+         "[1, 1, 1]}]}",
+         {"objects.lamp[0].emission: shapes inside object 'lamp' cannot emit"}},
+        {"InstanceEmits",
+         withObjects(R"({"thing": [)" + tri + "}]}",
+                     R"([{"type": "instance", "object": "thing", "emission": [1, 1, 1]}])"),
+         "[1, 1, 1]",
+         {"shapes[0].emission: an instance cannot emit (instances are no lights)"}},
+        {"InstanceInsideObject",
+         withObjects(R"({"a": [)" + tri + R"(}], "b": [{"type": "instance", "object": "a"}]})",
+                     R"([{"type": "instance", "object": "b"}])"),
+         "{\"type\": \"instance\", \"object\": \"a\"",
+         {"objects.b[0] (instance): an instance inside object 'b': objects cannot be nested"}},
+        {"EmptyObject",
+         withObjects(R"({"thing": []})", R"([{"type": "instance", "object": "thing"}])"),
+         "[]}",
+         {"objects.thing: object 'thing' has no shapes"}},
         {"ObjMissing",
          with(&P::shapes, R"([{"type": "obj", "file": "obj/nope.obj", "material": "white"}])")
              .text(),

@@ -10,6 +10,7 @@
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string_view>
 #include <utility>
@@ -18,7 +19,9 @@
 #include "core/sampling.h"
 #include "io/json_locations.h"
 #include "io/json_reader.h"
+#include "io/json_transform.h"
 #include "io/obj_loader.h"
+#include "io/pbrt/shapes.h"
 #include "io/ply_reader.h"
 
 namespace pm {
@@ -147,6 +150,25 @@ float positive(const JsonValue& v) {
     return x;
 }
 
+/// A mesh shape's optional "transform", applied to every mesh it loads (pbrt's transformMesh:
+/// normals by the inverse transpose, winding swapped by a mirroring transform).
+std::optional<pbrt::Transform> transformOf(const JsonObject& o) {
+    if (!o.has("transform")) return std::nullopt;
+    return jsonTransform(o["transform"]);
+}
+
+void place(TriangleMesh& mesh, const std::optional<pbrt::Transform>& t) {
+    if (t) pbrt::transformMesh(mesh, *t);
+}
+
+/// Quads and spheres are written where they go: "transform" is refused, not ignored.
+void refuseTransform(const JsonObject& o, const char* how) {
+    if (o.has("transform"))
+        o["transform"].fail(std::string("takes no transform (only mesh, obj, ply and instance "
+                                        "shapes do): ") +
+                            how);
+}
+
 /// The names in a table, for "(known: a, b, c)".
 template <typename Table>
 std::string known(const Table& table) {
@@ -173,6 +195,9 @@ class SceneParser {
     void mesh(const JsonObject& o);
     void obj(const JsonObject& o);
     void ply(const JsonObject& o);
+    void instance(const JsonObject& o);
+    /// The top-level "objects": each name's shapes, kept until an instance places them.
+    void objects(const JsonObject& o);
     void pointLight(const JsonObject& o);
     void spotLight(const JsonObject& o);
     void areaLight(const JsonObject& o);
@@ -191,7 +216,7 @@ class SceneParser {
 
     using Reader = void (SceneParser::*)(const JsonObject&);
     /// One explicit table per family (design.md): type name -> reader.
-    static const std::pair<std::string_view, Reader> kShapes[5], kLights[5];
+    static const std::pair<std::string_view, Reader> kShapes[6], kLights[5];
     /// A shape's optional "emission" (radiance) and "two_sided": the shapes its reader just
     /// added, from meshes[firstMesh] and spheres[firstSphere] on, become area lights.
     void shapeEmission(const JsonObject& o, size_t firstMesh, size_t firstSphere);
@@ -202,14 +227,20 @@ class SceneParser {
     std::vector<std::string>* warnings_;
     SceneDescription desc_;
     std::map<std::string, int> materialIndex_;
+    struct ObjectDefinition {
+        Prototype prototype;
+        FileLoc loc;
+        int index = -1;  ///< into desc_.prototypes once instanced
+    };
+    std::map<std::string, ObjectDefinition> objects_;
+    /// The object whose shapes are being read (they go to desc_.meshes and spheres meanwhile).
+    std::optional<std::string> inObject_;
 };
 
-const std::pair<std::string_view, SceneParser::Reader> SceneParser::kShapes[5] = {
-    {"quad", &SceneParser::quad},
-    {"sphere", &SceneParser::sphere},
-    {"mesh", &SceneParser::mesh},
-    {"obj", &SceneParser::obj},
-    {"ply", &SceneParser::ply}};
+const std::pair<std::string_view, SceneParser::Reader> SceneParser::kShapes[6] = {
+    {"quad", &SceneParser::quad}, {"sphere", &SceneParser::sphere},
+    {"mesh", &SceneParser::mesh}, {"obj", &SceneParser::obj},
+    {"ply", &SceneParser::ply},   {"instance", &SceneParser::instance}};
 const std::pair<std::string_view, SceneParser::Reader> SceneParser::kLights[5] = {
     {"point", &SceneParser::pointLight},
     {"spot", &SceneParser::spotLight},
@@ -228,8 +259,12 @@ SceneDescription SceneParser::parse(const JsonValue& rootValue) {
             material(JsonObject(v, "material '" + name + "'"), name);
         }
     }
+    if (root.has("objects")) objects(JsonObject(root["objects"]));
     dispatch(root["shapes"], "shapes", kShapes);
-    if (desc_.meshes.empty() && desc_.spheres.empty())
+    for (const auto& [name, def] : objects_)
+        if (def.index < 0 && warnings_)
+            root.self().ctx.warn(def.loc, "object '" + name + "' is never instanced");
+    if (desc_.meshes.empty() && desc_.spheres.empty() && desc_.instances.empty())
         root.fail("no shapes: there is nothing for the light to fall on");
     dispatch(root["lights"], "lights", kLights);
     if (desc_.lights.empty()) root.fail("no lights: there is nothing to render");
@@ -376,6 +411,7 @@ int SceneParser::materialOf(const JsonObject& shape) const {
 // ---- Shapes --------------------------------------------------------------------------------
 
 void SceneParser::quad(const JsonObject& o) {
+    refuseTransform(o, "write its corner and edges where it goes, or use a mesh");
     Vec3 corner = o["corner"].vec3(), e1 = o["edge1"].vec3(), e2 = o["edge2"].vec3();
     int mat = materialOf(o);
     if (degenerate(e1, e2)) o.fail("degenerate quad: edge1 and edge2 span zero area");
@@ -383,6 +419,7 @@ void SceneParser::quad(const JsonObject& o) {
 }
 
 void SceneParser::sphere(const JsonObject& o) {
+    refuseTransform(o, "place it with center and radius");
     Sphere s;
     s.center = o["center"].vec3();
     s.radius = positive(o["radius"]);
@@ -420,6 +457,7 @@ void SceneParser::mesh(const JsonObject& o) {
         for (size_t i = 0; i < nv; ++i) m.normals.push_back(unitDirection(normals[i]));
     }
     m.material = materialOf(o);
+    place(m, transformOf(o));
     desc_.meshes.push_back(std::move(m));
 }
 
@@ -439,11 +477,13 @@ void SceneParser::obj(const JsonObject& o) {
     JsonValue fileValue = o["file"];
     const std::string file = fileValue.string();
     const int chosen = o.has("material") ? materialOf(o) : -1;
+    const std::optional<pbrt::Transform> transform = transformOf(o);
     ObjModel model = loadFile(
         fileValue, [this](const std::filesystem::path& p) { return loadObj(p, warnings_); });
     desc_.inputs.insert(desc_.inputs.end(), model.materialLibraries.begin(),
                         model.materialLibraries.end());
     for (TriangleMesh& mesh : model.meshes) {
+        place(mesh, transform);
         // Ke makes the MTL material's faces an area light (unless the shape sets "emission").
         const RGB ke = mesh.material >= 0 ? model.emission[mesh.material] : RGB(0.0f);
         if (chosen >= 0) {
@@ -475,7 +515,12 @@ void SceneParser::obj(const JsonObject& o) {
                                                   "' from the MTL file (set \"material\" to "
                                                   "override it)");
         }
-        if (!ke.isBlack() && !o.has("emission")) {
+        if (!ke.isBlack() && !o.has("emission") && inObject_) {
+            if (warnings_)
+                o.self().ctx.warn(fileValue.ctx.loc(fileValue.pointer),
+                                  o.title() + ": the Ke of '" + file + "' inside object '" +
+                                      *inObject_ + "' is ignored (instances are no lights)");
+        } else if (!ke.isBlack() && !o.has("emission")) {
             try {
                 desc_.lights.push_back(Light::meshArea(mesh, ke, false));
             } catch (const Error& e) {
@@ -489,10 +534,55 @@ void SceneParser::obj(const JsonObject& o) {
 
 void SceneParser::ply(const JsonObject& o) {
     const int mat = materialOf(o);
+    const std::optional<pbrt::Transform> transform = transformOf(o);
     TriangleMesh mesh =
         loadFile(o["file"], [](const std::filesystem::path& p) { return readPly(p); });
     mesh.material = mat;
+    place(mesh, transform);
     desc_.meshes.push_back(std::move(mesh));
+}
+
+void SceneParser::objects(const JsonObject& o) {
+    for (const std::string& name : o.keys()) {
+        JsonValue list = o[name];
+        if (name.empty()) list.fail("an object name must not be empty");
+        if (list.arraySize(-1) == 0) list.fail("object '" + name + "' has no shapes");
+        // Its shapes are read as the scene's, then moved out: the readers stay as they are.
+        std::vector<TriangleMesh> meshes = std::exchange(desc_.meshes, {});
+        std::vector<Sphere> spheres = std::exchange(desc_.spheres, {});
+        inObject_ = name;
+        dispatch(list, "shapes", kShapes);
+        inObject_.reset();
+        ObjectDefinition& def = objects_[name];
+        def.prototype = {name, std::move(desc_.meshes), std::move(desc_.spheres)};
+        def.loc = list.ctx.loc(list.pointer);
+        desc_.meshes = std::move(meshes);
+        desc_.spheres = std::move(spheres);
+    }
+}
+
+void SceneParser::instance(const JsonObject& o) {
+    if (inObject_)
+        o.fail("an instance inside object '" + *inObject_ + "': objects cannot be nested");
+    JsonValue nameValue = o["object"];
+    const std::string name = nameValue.string();
+    auto it = objects_.find(name);
+    if (it == objects_.end()) {
+        std::string defined;
+        for (const auto& [n, def] : objects_) defined += (defined.empty() ? "" : ", ") + n;
+        nameValue.fail(
+            "undefined object '" + name + "'" +
+            (defined.empty() ? " (no objects are defined)" : " (defined: " + defined + ")"));
+    }
+    if (o.has("emission")) o["emission"].fail("an instance cannot emit (instances are no lights)");
+    const pbrt::Transform t = transformOf(o).value_or(pbrt::Transform());
+    ObjectDefinition& def = it->second;
+    // The object becomes a prototype at its first instance: Embree keeps its shapes once.
+    if (def.index < 0) {
+        def.index = static_cast<int>(desc_.prototypes.size());
+        desc_.prototypes.push_back(std::move(def.prototype));
+    }
+    desc_.instances.push_back({def.index, t.affine()});
 }
 
 // ---- Lights --------------------------------------------------------------------------------
@@ -541,6 +631,10 @@ void SceneParser::shapeEmission(const JsonObject& o, size_t firstMesh, size_t fi
         if (o.has("two_sided")) o["two_sided"].fail("'two_sided' needs 'emission'");
         return;
     }
+    if (inObject_)
+        o["emission"].fail("shapes inside object '" + *inObject_ +
+                           "' cannot emit (instances are no lights): make the emitter a shape "
+                           "of the scene");
     RGB radiance = o["emission"].nonNegativeRgb();
     warnIfDark(o, radiance, "emission");
     const bool twoSided = o.has("two_sided") && o["two_sided"].boolean();
