@@ -107,19 +107,22 @@ TEST_F(SppmCli, SigintWritesImageAndCheckpointAndExitsZero) {
         << err();
 }
 
-TEST_F(SppmCli, SecondSigintExitsAtOnce) {
-    // Passes of a second or more: the second signal arrives within the pass in flight (or the
-    // final writes, which the handler also covers).
+TEST_F(SppmCli, SecondSignalExitsAtOnce) {
     pid_t pid = start("render " + kScene +
                       " --integrator sppm --width 32 --height 24 --photons-per-pass 1000000 "
                       "--passes 1000 --write-every 0.000001 --checkpoint run.ck -q -o out.pfm");
     ASSERT_TRUE(waitFor("run.ck"));
+    // Both signals wait, pending, while the process is stopped: sent to a running process, the
+    // second could arrive only after it had finished the pass in flight (a pass takes 0.2 s, a
+    // loaded machine can delay the test longer) and exited 0. Two SIGINTs would merge into
+    // one, so the second is a SIGTERM; the handler ends the process at the second, whichever.
+    // (Two threads may take them at once: the second can end it before the first's message.)
+    kill(pid, SIGSTOP);
     kill(pid, SIGINT);
-    // The second once the first was seen (two pending SIGINTs would merge into one).
-    for (int i = 0; i < 12000 && err().find("interrupted") == std::string::npos; ++i)
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    kill(pid, SIGINT);
-    EXPECT_EQ(wait(pid), 130) << err();
+    kill(pid, SIGTERM);
+    kill(pid, SIGCONT);
+    const int status = wait(pid);
+    EXPECT_TRUE(status == 128 + SIGINT || status == 128 + SIGTERM) << status << " " << err();
 }
 
 TEST_F(SppmCli, BadCheckpointsAreRefused) {
