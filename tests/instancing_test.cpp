@@ -16,6 +16,7 @@
 #include "io/pbrt/pbrt_scene.h"
 #include "photon/projection_map.h"
 #include "render/renderer.h"
+#include "same_hit.h"
 #include "scene/scene.h"
 #include "scene/shading_point.h"
 #include "test_scenes.h"
@@ -149,20 +150,11 @@ TEST(Instancing, HitsEqualThoseOfTheFlattenedCopies) {
         EXPECT_EQ(a.occluded(r), b.occluded(r));
         if (!ia) continue;
         ++hits;
-        EXPECT_NEAR(ha.t, hb.t, 1e-3f);
-        EXPECT_LT(length(ha.p - hb.p), 1e-3f);
-        // As wound, not flipped toward the ray: the glass's outside stays outside in mirrored
-        // instances, and the shading normals stay on the geometric normal's side.
-        EXPECT_LT(length(ha.ng - hb.ng), 1e-3f) << "ray " << hits;
-        EXPECT_LT(length(ha.ns - hb.ns), 1e-3f) << "ray " << hits;
-        const Material &ma = a.materials()[size_t(ha.material)],
-                       &mb = b.materials()[size_t(hb.material)];
-        EXPECT_EQ(ma.diffuse, mb.diffuse);
-        EXPECT_EQ(ma.specular, mb.specular);
-        EXPECT_EQ(ma.transmission, mb.transmission);
-        EXPECT_EQ(ha.emitter, hb.emitter);
-        instanceHits += ma.diffuse != RGB(0.5f);  // not the floor
-        ng += dot(ha.ng, r.d) > 0;                // hits from behind the winding: both sides met
+        // The glass's outside stays outside in mirrored instances, and the shading normals
+        // stay on the geometric normal's side.
+        test::expectSameHit(a, ha, b, hb, "ray " + std::to_string(hits));
+        instanceHits += a.materials()[size_t(ha.material)].diffuse != RGB(0.5f);  // not the floor
+        ng += dot(ha.ng, r.d) > 0;  // hits from behind the winding: both sides met
     }
     EXPECT_GT(instanceHits, 500);
     EXPECT_GT(ng, 50);

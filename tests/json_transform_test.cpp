@@ -12,6 +12,7 @@
 #include "core/rng.h"
 #include "core/sampling.h"
 #include "io/scene_json.h"
+#include "same_hit.h"
 #include "scene/scene.h"
 #include "scene/shading_point.h"
 
@@ -272,13 +273,7 @@ TEST(JsonInstances, HitsEqualThoseOfTheMeshesWrittenOutTransformed) {
         ASSERT_EQ(ia, ib) << "ray " << i;
         if (!ia) continue;
         ++hits;
-        EXPECT_NEAR(ha.t, hb.t, 1e-3f);
-        EXPECT_LT(length(ha.p - hb.p), 1e-3f);
-        // As wound, not flipped toward the ray: mirrored instances keep the facing.
-        EXPECT_LT(length(ha.ng - hb.ng), 1e-3f) << "ray " << i;
-        EXPECT_LT(length(ha.ns - hb.ns), 1e-3f) << "ray " << i;
-        EXPECT_EQ(a.materials()[size_t(ha.material)].diffuse,
-                  b.materials()[size_t(hb.material)].diffuse);
+        test::expectSameHit(a, ha, b, hb, "ray " + std::to_string(i));
         behind += dot(ha.ng, r.d) > 0;
     }
     EXPECT_GT(hits, 500);
