@@ -224,7 +224,7 @@ TEST(Instancing, PhotonMapperAndSppmSeeTheFlattenedCopies) {
 
 /// Light reflected toward wo at the hit, by the scene's own direct-light estimate.
 RGB directLight(const Scene& scene, const SurfaceHit& hit, Vec3 wo) {
-    ShadingPoint sp(scene, hit, wo);
+    ShadingPoint sp(scene, hit, wo, TransportMode::Radiance);
     Rng rng(1, 0);
     return sp.sampleDirectLight(rng);
 }

@@ -72,7 +72,7 @@ bool walkPhoton(const Scene& scene, const PhotonEmitter& em, PhotonPass pass, in
         SurfaceHit hit;
         if (!scene.intersect(ray, hit)) return false;
         // Two-sided surfaces: the shading point turns its normals toward the arriving photon.
-        ShadingPoint sp(scene, hit, -ray.d);
+        ShadingPoint sp(scene, hit, -ray.d, TransportMode::Importance);
         if (sp.material().hasDiffuseOrGlossy()) onHit(hit, sp, power, specularPath, depth);
 
         const LocalCoefficients& c = sp.coefficients();

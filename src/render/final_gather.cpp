@@ -25,7 +25,7 @@ RGB FinalGather::radiance(Ray ray, Rng& rng, EstimateScratch& scratch) const {
     for (int depth = 0; depth < maxDepth_; ++depth) {
         SurfaceHit hit;
         if (!scene_.intersect(ray, hit)) return RGB(0.0f);
-        ShadingPoint sp(scene_, hit, -ray.d);
+        ShadingPoint sp(scene_, hit, -ray.d, TransportMode::Radiance);
         const Material& mat = sp.material();
         if (mat.hasDiffuseOrGlossy()) {
             // Precomputed irradiance serves a Lambertian surface only; a glossy one takes the

@@ -54,7 +54,7 @@ RGB PathIntegrator::Li(const Ray& cameraRay, Rng& rng) const {
                 emitted(*env, ray.d, ray.d, env->emittedRadiance(ray.d, ray.d));
             break;
         }
-        ShadingPoint sp(scene_, hit, -ray.d);
+        ShadingPoint sp(scene_, hit, -ray.d, TransportMode::Radiance);
         if (hit.emitter >= 0) {
             const Light& light = scene_.lights()[static_cast<size_t>(hit.emitter)];
             emitted(light, sp.p, hit.ng, light.emittedRadiance(sp.wo, hit.ng));

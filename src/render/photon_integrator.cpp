@@ -68,7 +68,7 @@ RGB PhotonIntegrator::trace(const Ray& ray, int depth, bool emission, Rng& rng,
         const Light* env = scene_.environment();
         return emission && env ? env->emittedRadiance(ray.d, ray.d) : RGB(0.0f);
     }
-    ShadingPoint sp(scene_, hit, -ray.d);
+    ShadingPoint sp(scene_, hit, -ray.d, TransportMode::Radiance);
     RGB L;
     if (emission && hit.emitter >= 0)
         L += scene_.lights()[static_cast<size_t>(hit.emitter)].emittedRadiance(sp.wo, hit.ng);

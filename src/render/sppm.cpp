@@ -57,7 +57,7 @@ std::optional<VisiblePoint> cameraPath(const Scene& scene, int x, int y, Rng& rn
                 L += beta * env->emittedRadiance(ray.d, ray.d);
             break;
         }
-        ShadingPoint sp(scene, hit, -ray.d);
+        ShadingPoint sp(scene, hit, -ray.d, TransportMode::Radiance);
         if (hit.emitter >= 0)
             L += beta *
                  scene.lights()[static_cast<size_t>(hit.emitter)].emittedRadiance(sp.wo, hit.ng);

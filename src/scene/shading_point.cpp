@@ -8,8 +8,8 @@
 
 namespace pm {
 
-ShadingPoint::ShadingPoint(const Scene& scene, const SurfaceHit& hit, Vec3 wo_)
-    : p(hit.p), wo(wo_), scene_(&scene) {
+ShadingPoint::ShadingPoint(const Scene& scene, const SurfaceHit& hit, Vec3 wo_, TransportMode mode)
+    : p(hit.p), wo(wo_), scene_(&scene), mode_(mode) {
     front = dot(wo, hit.ng) > 0;
     ng = front ? hit.ng : -hit.ng;
     ns = front ? hit.ns : -hit.ns;
@@ -21,9 +21,12 @@ SpecularBranch ShadingPoint::reflection() const { return {reflect(wo, ns), coef_
 
 SpecularBranch ShadingPoint::refraction() const {
     Vec3 wt;
-    if (coef_.t.isBlack() || !refract(wo, ns, front ? material_->ior : 1.0f / material_->ior, wt))
-        return {Vec3{}, RGB(0.0f)};
-    return {normalize(wt), coef_.t};
+    const float eta = front ? material_->ior : 1.0f / material_->ior;  // η_t / η_i
+    if (coef_.t.isBlack() || !refract(wo, ns, eta, wt)) return {Vec3{}, RGB(0.0f)};
+    // Radiance entering a denser medium is divided by η², leaving it multiplied (Veach 5.2);
+    // the power a photon carries is not scaled.
+    const float scale = mode_ == TransportMode::Radiance ? 1.0f / (eta * eta) : 1.0f;
+    return {normalize(wt), coef_.t * scale};
 }
 
 SpecularBranch ShadingPoint::sampleSpecular(float u) const {

@@ -25,15 +25,22 @@ struct LobeSample {
     float pdf = 0;
 };
 
+/// What a path carries (Veach's thesis, ch. 5): camera paths carry radiance, which refraction
+/// scales by (η_i / η_t)², being compressed into a narrower cone; photon paths carry
+/// importance's adjoint, power, which refraction does not scale.
+enum class TransportMode { Radiance, Importance };
+
 class ShadingPoint {
   public:
-    /// wo: unit direction from the surface toward the viewer.
-    ShadingPoint(const Scene& scene, const SurfaceHit& hit, Vec3 wo);
+    /// wo: unit direction from the surface toward the viewer (the camera side for Radiance,
+    /// the light's side for Importance).
+    ShadingPoint(const Scene& scene, const SurfaceHit& hit, Vec3 wo, TransportMode mode);
 
     const Material& material() const { return *material_; }
     const LocalCoefficients& coefficients() const { return coef_; }
 
-    /// Mirror reflection and refraction with their weights (weight 0 when absent).
+    /// Mirror reflection and refraction with their weights (weight 0 when absent). In Radiance
+    /// mode refraction's weight carries the factor (η_wo / η_wt)² (pbrt-v4's DielectricBxDF).
     SpecularBranch reflection() const;
     SpecularBranch refraction() const;
     /// One of the two, chosen with probability proportional to its mean weight.
@@ -74,6 +81,7 @@ class ShadingPoint {
   private:
     const Scene* scene_;
     const Material* material_;
+    TransportMode mode_;
     LocalCoefficients coef_;
 };
 
