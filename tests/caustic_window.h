@@ -43,7 +43,7 @@ inline std::vector<bool> directFloorPixels(const Scene& scene) {
                 SurfaceHit hit;
                 Ray r = camera.generateRay(x + dx, y + dy);
                 floor = floor && scene.intersect(r, hit) &&
-                        ShadingPoint(scene, hit, -r.d, TransportMode::Radiance).material().hasDiffuseOrGlossy();
+                        ShadingPoint(scene, hit, -r.d, TransportMode::Radiance).scattersDiffusely();
             }
             mask[static_cast<size_t>(y) * camera.width() + x] = floor;
         }

@@ -77,10 +77,12 @@ class GlossyFloor : public ::testing::Test {
         return desc;
     }
     static double closedForm(const Material& m, Vec3 eye, Vec3 x) {
-        const Vec3 light{0, 0, 1}, n{0, 0, 1};
+        const Vec3 light{0, 0, 1};
         Vec3 wi = normalize(light - x), wo = normalize(eye - x);
         double d2 = dot(light - x, light - x);
-        double f = m.diffuse.g * kInvPi + m.glossyBrdf(wi, wo, n).g;
+        // The floor's normal is +z: world directions are the lobe's local ones.
+        double f = m.diffuse.g * kInvPi +
+                   PhongLobe{m.glossy, m.exponent}.f(wo, wi, TransportMode::Radiance).g;
         return 100.0 / (4 * kPi * d2) * wi.z * f;
     }
     const Vec3 eye{0, -2, 1};

@@ -226,7 +226,7 @@ TEST(Instancing, PhotonMapperAndSppmSeeTheFlattenedCopies) {
 RGB directLight(const Scene& scene, const SurfaceHit& hit, Vec3 wo) {
     ShadingPoint sp(scene, hit, wo, TransportMode::Radiance);
     Rng rng(1, 0);
-    return sp.sampleDirectLight(rng);
+    return sp.directLight(rng);
 }
 
 TEST(Instancing, NormalsOfMirroredRotatedAndScaledInstancesGiveTheClosedForm) {

@@ -1,4 +1,7 @@
-#include "scene/material.h"
+// Jensen's material as a BSDF (src/material/): the seed's Russian roulette over its lobes, the
+// Phong lobe's density and sampler, Fresnel, Snell, the mixture sampler and the geometric-normal
+// rule.
+#include "material/material.h"
 
 #include <gtest/gtest.h>
 
@@ -7,80 +10,96 @@
 
 #include "core/rng.h"
 #include "core/sampling.h"
+#include "material/fresnel.h"
 
 namespace pm {
 namespace {
 
-LocalCoefficients randomCoefficients(Rng& rng) {
-    LocalCoefficients c;
+const Vec3 kUp{0, 0, 1};
+
+/// The BSDF of m at a point of normal +z seen from wo (outside).
+Bsdf bsdfOf(const Material& m, Vec3 wo, TransportMode mode = TransportMode::Importance) {
+    Bsdf b(Frame(kUp), kUp, wo, mode);
+    m.addLobes(b, true);
+    return b;
+}
+
+/// A Jensen material with d + s + g <= 1 per channel: a random total split at two sorted cuts.
+Material randomMaterial(Rng& rng) {
+    Material m;
     for (int ch = 0; ch < 3; ++ch) {
-        // d + s + t + g <= 1 per channel: split a random total at three sorted cuts.
         float total = rng.uniform();
-        float cut[3] = {rng.uniform(), rng.uniform(), rng.uniform()};
-        std::sort(cut, cut + 3);
-        c.d[ch] = total * cut[0];
-        c.s[ch] = total * (cut[1] - cut[0]);
-        c.t[ch] = total * (cut[2] - cut[1]);
-        c.g[ch] = total * (1 - cut[2]);
+        float cut[2] = {rng.uniform(), rng.uniform()};
+        std::sort(cut, cut + 2);
+        m.diffuse[ch] = total * cut[0];
+        m.specular[ch] = total * (cut[1] - cut[0]);
+        m.glossy[ch] = total * (1 - cut[1]);
     }
-    return c;
+    m.exponent = 20;
+    return m;
+}
+
+/// Which of d, s, g an event is.
+int kindOf(LobeFlags f) {
+    return any(f, LobeFlags::Diffuse) ? 0 : any(f, LobeFlags::Specular) ? 1 : 2;
 }
 
 TEST(Material, RouletteProbabilitiesFollowTheSeed) {
+    // ξ swept over [0, 1) in N equal steps: the fraction of steps that end in each event is
+    // P_d, P_s, P_g within 1 / N (seed: P_r = max_c(d + s + g), split by the channel sums).
     Rng rng(7, 1);
-    for (int i = 0; i < 100; ++i) {
-        LocalCoefficients c = randomCoefficients(rng);
-        RouletteProbabilities p = Material::roulette(c);
-        RGB all = c.d + c.s + c.t + c.g;
-        float pr = all.maxComponent();
-        float sum = all.sum();
-        EXPECT_NEAR(p.survival(), pr, 1e-6f);
-        EXPECT_NEAR(p.pd, c.d.sum() / sum * pr, 1e-6f);
-        EXPECT_NEAR(p.ps, c.s.sum() / sum * pr, 1e-6f);
-        EXPECT_NEAR(p.pt, c.t.sum() / sum * pr, 1e-6f);
-        EXPECT_NEAR(p.pg, c.g.sum() / sum * pr, 1e-6f);
+    const int n = 100000;
+    for (int trial = 0; trial < 20; ++trial) {
+        Material m = randomMaterial(rng);
+        Bsdf b = bsdfOf(m, kUp);
+        int events[3] = {0, 0, 0};
+        for (int i = 0; i < n; ++i) {
+            RGB power(1.0f);
+            if (auto s = b.scatter((i + 0.5f) / n, Vec2(0.5f, 0.5f), power))
+                ++events[kindOf(s->flags)];
+        }
+        RGB all = m.diffuse + m.specular + m.glossy;
+        float pr = all.maxComponent(), sum = all.sum();
+        EXPECT_NEAR(events[0] / double(n), m.diffuse.sum() / sum * pr, 2.0 / n);
+        EXPECT_NEAR(events[1] / double(n), m.specular.sum() / sum * pr, 2.0 / n);
+        EXPECT_NEAR(events[2] / double(n), m.glossy.sum() / sum * pr, 2.0 / n);
     }
 }
 
 TEST(Material, MeanSurvivingPowerEqualsCoefficients) {
-    // For each branch X = 1{branch} * c / P: E[X] = c, Var[X] = c^2 (1/P - 1). With N draws the
-    // mean's standard deviation is sqrt(Var / N); we allow 5 of them.
+    // For each event X = 1{event} · c / P: E[X] = c, Var[X] = c² (1/P − 1). With N draws the
+    // mean's standard deviation is √(Var / N); we allow 5 of them. Diffuse and mirror only
+    // (the glossy lobe's weight depends on the direction: the next test).
     Rng rng(11, 2);
     const int n = 400000;
     for (int trial = 0; trial < 5; ++trial) {
-        LocalCoefficients c = randomCoefficients(rng);
-        RouletteProbabilities p = Material::roulette(c);
-        RGB sum[4];
+        Material m = randomMaterial(rng);
+        m.glossy = RGB(0.0f);
+        Bsdf b = bsdfOf(m, normalize(Vec3{0.3f, 0.2f, 0.9f}));
+        RGB sum[2];
+        int count[2] = {0, 0};
         for (int i = 0; i < n; ++i) {
-            Scatter e = Material::choose(p, rng.uniform());
-            if (e == Scatter::Absorbed) continue;
-            sum[static_cast<int>(e)] += Material::survivorScale(c, p, e);
-        }
-        const RGB* coef[4] = {&c.d, &c.s, &c.t, &c.g};
-        const float prob[4] = {p.pd, p.ps, p.pt, p.pg};
-        for (int branch = 0; branch < 4; ++branch) {
-            for (int ch = 0; ch < 3; ++ch) {
-                float expected = (*coef[branch])[ch];
-                float mean = sum[branch][ch] / n;
-                float sigma =
-                    prob[branch] > 0 ? expected * std::sqrt((1 / prob[branch] - 1) / n) : 0.0f;
-                EXPECT_NEAR(mean, expected, 5 * sigma + 1e-7f)
-                    << "trial " << trial << " branch " << branch << " channel " << ch;
+            RGB power(1.0f);
+            float xi = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
+            if (auto s = b.scatter(xi, Vec2(u1, u2), power)) {
+                sum[kindOf(s->flags)] += power;
+                ++count[kindOf(s->flags)];
             }
         }
+        const RGB coef[2] = {m.diffuse, m.specular};
+        for (int k = 0; k < 2; ++k)
+            for (int ch = 0; ch < 3; ++ch) {
+                const double p = count[k] / double(n);
+                const double sigma = p > 0 ? coef[k][ch] * std::sqrt((1 / p - 1) / n) : 0.0;
+                EXPECT_NEAR(sum[k][ch] / n, coef[k][ch], 5 * sigma + 1e-7)
+                    << "trial " << trial << " event " << k << " channel " << ch;
+            }
     }
 }
 
-Material glossyMaterial(float exponent) {
-    Material m;
-    m.glossy = RGB(0.5f);
-    m.exponent = exponent;
-    return m;
-}
-
-/// ∫ phongLobe cos θ dω over the hemisphere by the midpoint rule in (cos θ, φ): the lobe albedo
+/// ∫ lobe cos θ dω over the hemisphere by the midpoint rule in (cos θ, φ): the lobe albedo
 /// per unit g for viewing direction wo (deterministic reference for the sampled estimates).
-double lobeAlbedo(const Material& m, Vec3 wo, Vec3 n) {
+double lobeAlbedo(const PhongLobe& lobe, Vec3 wo) {
     const int nu = 2000, nphi = 800;
     double sum = 0;
     for (int i = 0; i < nu; ++i) {
@@ -89,77 +108,73 @@ double lobeAlbedo(const Material& m, Vec3 wo, Vec3 n) {
         for (int j = 0; j < nphi; ++j) {
             float phi = 2 * kPi * (static_cast<float>(j) + 0.5f) / nphi;
             Vec3 wi{s * std::cos(phi), s * std::sin(phi), c};
-            sum += m.phongLobe(wi, wo, n) * c;
+            sum += lobe.lobe(wo, wi) * c;
         }
     }
     return sum * (1.0 / nu) * (2 * kPi / nphi);
 }
 
 TEST(Material, PhongPdfIntegratesToOneAndSamplesItsMoments) {
-    const Vec3 n{0, 0, 1};
     const Vec3 wo = normalize(Vec3{0.6f, 0.1f, 0.8f});
     for (float exponent : {1.0f, 20.0f, 200.0f}) {
-        Material m = glossyMaterial(exponent);
+        const PhongLobe lobe{RGB(0.5f), exponent};
         Rng rng(3, static_cast<uint64_t>(exponent));
         const int count = 200000;
         // ∫ pdf dω = E[4π pdf(w)] for uniform w; tolerance 5 sample standard deviations.
         double sum = 0, sum2 = 0;
         for (int i = 0; i < count; ++i) {
-            double x =
-                4 * kPi * m.phongPdf(sampleUniformSphere(rng.uniform(), rng.uniform()), wo, n);
+            double x = 4 * kPi *
+                       lobe.pdf(wo, sampleUniformSphere(rng.uniform(), rng.uniform()),
+                                TransportMode::Radiance);
             sum += x;
             sum2 += x * x;
         }
         double mean = sum / count, sigma = std::sqrt((sum2 / count - mean * mean) / count);
         EXPECT_NEAR(mean, 1.0, 5 * sigma) << "n = " << exponent;
 
-        // Samples: E[cos α] = (n + 1) / (n + 2); Var ≤ E[cos² α] − E² = (n+1)/(n+3) − E²; and
-        // f cos θ / pdf is exactly phongWeight.
-        Vec3 mirror = reflect(wo, n);
-        double cosSum = 0;
+        // Samples lie on wo's side, unit, and weigh f cos θ / pdf.
         for (int i = 0; i < count; ++i) {
-            Vec3 wi = m.samplePhong(wo, n, rng.uniform(), rng.uniform());
-            ASSERT_NEAR(length(wi), 1.0f, 1e-4f);
-            cosSum += dot(wi, mirror);
-            if (dot(wi, n) > 0 && m.phongPdf(wi, wo, n) > 1e-3f) {
-                float ratio = m.phongLobe(wi, wo, n) * dot(wi, n) / m.phongPdf(wi, wo, n);
-                ASSERT_NEAR(ratio, m.phongWeight(wi, n), 1e-4f * ratio + 1e-6f);
+            auto s =
+                lobe.sample(wo, 0.5f, Vec2(rng.uniform(), rng.uniform()), TransportMode::Radiance);
+            if (!s) continue;
+            ASSERT_NEAR(length(s->wi), 1.0f, 1e-4f);
+            ASSERT_GT(s->wi.z, 0.0f);
+            if (s->pdf > 1e-3f) {
+                float ratio = s->f.r * s->wi.z / s->pdf;
+                ASSERT_NEAR(ratio, s->weight.r, 1e-4f * ratio + 1e-6f);
             }
         }
-        double e1 = (exponent + 1.0) / (exponent + 2.0), e2 = (exponent + 1.0) / (exponent + 3.0);
-        EXPECT_NEAR(cosSum / count, e1, 5 * std::sqrt((e2 - e1 * e1) / count))
-            << "n = " << exponent;
     }
 }
 
 TEST(Material, GlossyRouletteKeepsMeanPowerAtCoefficientTimesAlbedo) {
-    // A photon surviving as glossy carries g / P_g · phongWeight; its mean over roulette and lobe
-    // is g · albedo(wo). At normal incidence the lobe albedo is exactly 1; at 60° part of the
-    // lobe is below the surface. X ≤ (g / P_g)(n+2)/(n+1): Var ≤ E[X²] ≤ max X · E[X]; 5 σ.
-    const Vec3 n{0, 0, 1};
-    Material m = glossyMaterial(20.0f);
+    // A photon surviving as glossy carries g / P_g · (n+2)/(n+1) cos θ; its mean over roulette
+    // and lobe is g · albedo(wo). At normal incidence the lobe albedo is exactly 1; at 60° part
+    // of the lobe is below the surface. X ≤ (g / P_g)(n+2)/(n+1): Var ≤ E[X²] ≤ max X · E[X];
+    // 5 σ.
+    Material m;
     m.diffuse = RGB(0.3f, 0.2f, 0.1f);
     m.glossy = RGB(0.2f, 0.4f, 0.3f);
+    m.exponent = 20;
     Rng rng(5, 9);
     const int count = 400000;
     for (Vec3 wo : {Vec3{0, 0, 1}, normalize(Vec3{std::sqrt(3.0f), 0, 1})}) {
-        LocalCoefficients c = m.local(wo.z, true);
-        RouletteProbabilities p = Material::roulette(c);
-        EXPECT_NEAR(p.survival(), 0.6f, 1e-6f);  // max_c(d + g) = 0.2 + 0.4 (green)
+        Bsdf b = bsdfOf(m, wo);
+        const float pg = m.glossy.sum() / (m.diffuse + m.glossy).sum() * 0.6f;  // P_r = 0.6
         RGB sum;
         for (int i = 0; i < count; ++i) {
+            RGB power(1.0f);
             float xi = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
-            if (Material::choose(p, xi) != Scatter::Glossy) continue;
-            Vec3 wi = m.samplePhong(wo, n, u1, u2);
-            sum += Material::survivorScale(c, p, Scatter::Glossy) * m.phongWeight(wi, n);
+            auto s = b.scatter(xi, Vec2(u1, u2), power);
+            if (s && any(s->flags, LobeFlags::Glossy)) sum += power;
         }
-        const double albedo = lobeAlbedo(m, wo, n);
+        const double albedo = lobeAlbedo(PhongLobe{m.glossy, m.exponent}, wo);
         if (wo.z == 1) {
             EXPECT_NEAR(albedo, 1.0, 1e-3);  // the quadrature itself
         }
         for (int ch = 0; ch < 3; ++ch) {
             double expected = m.glossy[ch] * albedo;
-            double maxX = m.glossy[ch] / p.pg * (22.0 / 21.0);
+            double maxX = m.glossy[ch] / pg * (22.0 / 21.0);
             double sigma = std::sqrt(maxX * expected / count);
             EXPECT_NEAR(sum[ch] / count, expected, 5 * sigma) << "wo.z " << wo.z << " ch " << ch;
         }
@@ -169,18 +184,27 @@ TEST(Material, GlossyRouletteKeepsMeanPowerAtCoefficientTimesAlbedo) {
     }
 }
 
-TEST(Material, FresnelMovesReflectanceFromTransmission) {
+TEST(Material, FresnelSplitsTheDielectricIntoReflectionAndRefraction) {
     Material glass;
     glass.transmission = RGB(1.0f);
     glass.ior = 1.5f;
     // Normal incidence: F = ((n - 1) / (n + 1))^2 = 0.04.
-    LocalCoefficients c = glass.local(1.0f, true);
-    EXPECT_NEAR(c.s.g, 0.04f, 1e-5f);
-    EXPECT_NEAR(c.t.g, 0.96f, 1e-5f);
+    std::array<SpecularBranch, 2 * Bsdf::kMaxLobes> branches;
+    Bsdf b = bsdfOf(glass, kUp);
+    ASSERT_EQ(b.specularBranches(branches), 2);
+    EXPECT_NEAR(branches[0].weight.g, 0.04f, 1e-5f);
+    EXPECT_NEAR(branches[1].weight.g, 0.96f, 1e-5f);
+    EXPECT_NEAR(branches[1].wi.z, -1.0f, 1e-6f);
+    // Radiance entering the glass is divided by η², the power of a photon is not.
+    Bsdf r = bsdfOf(glass, kUp, TransportMode::Radiance);
+    ASSERT_EQ(r.specularBranches(branches), 2);
+    EXPECT_NEAR(branches[1].weight.g, 0.96f / 2.25f, 1e-5f);
     // Beyond the critical angle from inside, everything reflects.
-    LocalCoefficients tir = glass.local(0.2f, false);
-    EXPECT_FLOAT_EQ(tir.s.r, 1.0f);
-    EXPECT_FLOAT_EQ(tir.t.r, 0.0f);
+    Bsdf inside(Frame(kUp), kUp, normalize(Vec3{1, 0, 0.2f}), TransportMode::Importance);
+    glass.addLobes(inside, false);
+    ASSERT_EQ(inside.specularBranches(branches), 1);
+    EXPECT_FLOAT_EQ(branches[0].weight.r, 1.0f);
+    EXPECT_NEAR(fresnelDielectric(0.2f, 1 / 1.5f), 1.0f, 0.0f);
 }
 
 TEST(Material, RefractionObeysSnell) {
@@ -192,6 +216,62 @@ TEST(Material, RefractionObeysSnell) {
     EXPECT_NEAR(sinT, std::sin(0.78539816f) / 1.5f, 1e-5f);
     EXPECT_LT(wt.z, 0.0f);
     EXPECT_LT(wt.x, 0.0f);
+}
+
+TEST(Material, MixtureSampleWeightIsFCosOverPdfAndPdfIntegratesToOne) {
+    // Diffuse + glossy: every sample's weight is the mixture's f cos θ / pdf, and the mixture
+    // pdf over the sphere integrates to 1 less what the Phong lobe puts below the surface
+    // (counted exactly by the lobe's own pdf). 5 σ of the uniform-sphere estimate.
+    Material m;
+    m.diffuse = RGB(0.4f, 0.3f, 0.2f);
+    m.glossy = RGB(0.3f, 0.3f, 0.5f);
+    m.exponent = 10;
+    const Vec3 wo = normalize(Vec3{0.5f, -0.2f, 0.8f});
+    Bsdf b = bsdfOf(m, wo, TransportMode::Radiance);
+    Rng rng(21, 4);
+    const int count = 200000;
+    double sum = 0, sum2 = 0, below = 0;
+    const float pd = m.diffuse.average() / (m.diffuse + m.glossy).average();
+    const PhongLobe phong{m.glossy, m.exponent};
+    for (int i = 0; i < count; ++i) {
+        Vec3 w = sampleUniformSphere(rng.uniform(), rng.uniform());
+        double x = 4 * kPi * b.pdf(w);
+        sum += x;
+        sum2 += x * x;
+        if (w.z <= 0) below += 4 * kPi * (1 - pd) * phong.pdf(wo, w, TransportMode::Radiance);
+    }
+    const double mean = sum / count, sigma = std::sqrt((sum2 / count - mean * mean) / count);
+    EXPECT_NEAR(mean, 1.0 - below / count, 5 * sigma);
+    for (int i = 0; i < 1000; ++i) {
+        auto s = b.sample(LobeFlags::NonDelta, rng.uniform(), rng.uniform(),
+                          Vec2(rng.uniform(), rng.uniform()));
+        if (!s) continue;
+        RGB expected = b.f(s->wi) * (s->wi.z / b.pdf(s->wi));
+        for (int ch = 0; ch < 3; ++ch)
+            ASSERT_NEAR(s->weight[ch], expected[ch], 1e-4f * expected[ch] + 1e-6f);
+    }
+}
+
+TEST(Material, ShadingNormalNeverLetsLightThroughTheSurface) {
+    // A shading normal tilted 30° from the geometric one: a direction above the shading
+    // normal's horizon but below the true surface gets no reflection, and none is sampled.
+    Material m;
+    m.diffuse = RGB(0.8f);
+    const Vec3 ns = normalize(Vec3{0.5f, 0, 0.866f});
+    const Vec3 wo = normalize(Vec3{0.3f, 0.4f, 0.5f});
+    Bsdf b(Frame(ns), kUp, wo, TransportMode::Radiance);
+    m.addLobes(b, true);
+    const Vec3 leak = normalize(Vec3{0.9f, 0, -0.2f});  // above ns, below ng
+    ASSERT_GT(dot(leak, ns), 0.0f);
+    EXPECT_TRUE(b.f(leak).isBlack());
+    Rng rng(2, 2);
+    for (int i = 0; i < 10000; ++i) {
+        auto s = b.sample(LobeFlags::All, rng.uniform(), rng.uniform(),
+                          Vec2(rng.uniform(), rng.uniform()));
+        if (s) {
+            ASSERT_GT(s->wi.z, 0.0f);
+        }
+    }
 }
 
 }  // namespace

@@ -10,7 +10,7 @@
 #include "core/sampling.h"
 #include "io/scene_json.h"
 #include "render/renderer.h"
-#include "scene/material.h"
+#include "material/fresnel.h"
 #include "scene/scene.h"
 
 namespace pm {

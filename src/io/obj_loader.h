@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "scene/material.h"
+#include "material/material.h"
 #include "scene/shape.h"
 
 namespace pm {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "core/frame.h"
@@ -73,37 +74,20 @@ bool walkPhoton(const Scene& scene, const PhotonEmitter& em, PhotonPass pass, in
         if (!scene.intersect(ray, hit)) return false;
         // Two-sided surfaces: the shading point turns its normals toward the arriving photon.
         ShadingPoint sp(scene, hit, -ray.d, TransportMode::Importance);
-        if (sp.material().hasDiffuseOrGlossy()) onHit(hit, sp, power, specularPath, depth);
+        if (sp.scattersDiffusely()) onHit(hit, sp, power, specularPath, depth);
 
-        const LocalCoefficients& c = sp.coefficients();
-        RouletteProbabilities p = Material::roulette(c);
-        Scatter event = Material::choose(p, rng.uniform());
-        if (event == Scatter::Absorbed) return false;
-        power *= Material::survivorScale(c, p, event);
-
-        Vec3 dir;
-        if (event == Scatter::Diffuse) {
-            // A caustic path ends at its first diffuse bounce.
-            if (pass == PhotonPass::Caustic) return false;
-            float d1 = rng.uniform(), d2 = rng.uniform();
-            dir = Frame(sp.ns).toWorld(sampleCosineHemisphere(d1, d2));
-            specularPath = false;
-        } else if (event == Scatter::Glossy) {
-            // Glossy ends a caustic path like diffuse (treated as the D of L S+ D).
-            if (pass == PhotonPass::Caustic) return false;
-            float g1 = rng.uniform(), g2 = rng.uniform();
-            LobeSample ls = sp.sampleGlossy(g1, g2);
-            // f cos θ / pdf per unit g; 0 below the surface (the lobe's grazing energy loss).
-            if (ls.weight.isBlack()) return false;
-            power *= ls.weight;
-            dir = ls.direction;
-            specularPath = false;
-        } else {
-            // Fresnel set t to 0 under total internal reflection, so refraction exists here.
-            dir = (event == Scatter::Specular ? sp.reflection() : sp.refraction()).direction;
+        // The seed's Russian roulette over the BSDF's lobes (Bsdf::scatter).
+        float xi = rng.uniform(), d1 = rng.uniform(), d2 = rng.uniform();
+        std::optional<LobeSample> s = sp.bsdf().scatter(xi, Vec2(d1, d2), power);
+        if (!s) return false;
+        if (isSpecular(s->flags)) {
             specularPath = depth == 0 || specularPath;
+        } else {
+            // A caustic path ends at its first diffuse or glossy bounce (the D of L S+ D).
+            if (pass == PhotonPass::Caustic) return false;
+            specularPath = false;
         }
-        ray = sp.spawn(dir);
+        ray = sp.spawn(s->wi);
     }
 }
 

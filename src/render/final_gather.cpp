@@ -1,6 +1,7 @@
 #include "render/final_gather.h"
 
 #include <cmath>
+#include <optional>
 
 #include "core/frame.h"
 #include "core/sampling.h"
@@ -26,61 +27,71 @@ RGB FinalGather::radiance(Ray ray, Rng& rng, EstimateScratch& scratch) const {
         SurfaceHit hit;
         if (!scene_.intersect(ray, hit)) return RGB(0.0f);
         ShadingPoint sp(scene_, hit, -ray.d, TransportMode::Radiance);
-        const Material& mat = sp.material();
-        if (mat.hasDiffuseOrGlossy()) {
-            // Precomputed irradiance serves a Lambertian surface only; a glossy one takes the
-            // estimate with the full BRDF toward the ray's origin (eq. 6).
+        if (sp.scattersDiffusely()) {
+            // Precomputed irradiance serves a Lambertian surface only; any other takes the
+            // estimate with its BSDF toward the ray's origin (eq. 6).
             RGB e;
-            if (!mat.hasGlossy() && irradiance_.lookup(sp.p, sp.ns, options_.maxRadius, e))
-                return throughput * mat.diffuseBrdf() * e;
+            if (const LambertianLobe* lambert = sp.bsdf().soleLambertian();
+                lambert && irradiance_.lookup(sp.p, sp.ns, options_.maxRadius, e))
+                return throughput * lambert->albedoValue * kInvPi * e;
             return throughput * estimateRadiance(global_, sp.p, sp.ns, options_, scratch,
                                                  [&sp](Vec3 wp) { return sp.f(wp); });
         }
         // A purely specular surface: follow one of its branches.
-        SpecularBranch branch = sp.sampleSpecular(rng.uniform());
-        if (branch.weight.isBlack()) return RGB(0.0f);
-        throughput *= branch.weight;
-        ray = sp.spawn(branch.direction);
+        const float ul = rng.uniform(), uc = rng.uniform();
+        std::optional<LobeSample> s = sp.bsdf().sample(LobeFlags::Specular, ul, uc, Vec2());
+        if (!s || s->weight.isBlack()) return RGB(0.0f);
+        throughput *= s->weight;
+        ray = sp.spawn(s->wi);
     }
     return RGB(0.0f);
 }
 
-RGB FinalGather::gather(Vec3 p, Vec3 ng, Vec3 n, int rays, Rng& rng,
+RGB FinalGather::gather(const ShadingPoint& sp, int rays, Rng& rng,
                         EstimateScratch& scratch) const {
     if (rays <= 0) return RGB(0.0f);
-    Frame frame(n);
+    const Bsdf& bsdf = sp.bsdf();
+    if (const LambertianLobe* lambert = bsdf.soleLambertian(LobeFlags::Diffuse);
+        lambert && importance_ && !global_.empty())
+        return lambert->albedoValue * gatherGuided(sp, rays, rng, scratch);
+    // Rays from the diffuse lobes' own sampler (cosine-distributed for a Lambertian one), the
+    // first ⌊√M⌋² stratified on a grid.
+    const int side = static_cast<int>(std::sqrt(static_cast<float>(rays)));
     RGB sum;
-    auto trace = [&](Vec3 dir, float weight) {
-        if (dot(dir, ng) <= 0) return;  // below the true surface (shading normal differs)
-        sum += radiance(Ray{p + ng * scene_.epsilon(), dir, 0.0f}, rng, scratch) * weight;
-    };
-    if (importance_ && !global_.empty()) {
-        // Jensen 1995: sample where the nearby photons came from; stratified over the cells.
-        if (scratch.neighbors.size() < options_.photonCount)
-            scratch.neighbors.resize(options_.photonCount);
-        KNearestResult found =
-            global_.kNearest(p, options_.photonCount, options_.maxRadius, scratch.neighbors,
-                             [n](const Photon& ph) { return ph.arrivedFromSideOf(n); });
-        GatherGuide guide(global_, found, frame);
-        for (int i = 0; i < rays; ++i) {
-            float u0 = (static_cast<float>(i) + rng.uniform()) / static_cast<float>(rays);
-            float u1 = rng.uniform(), u2 = rng.uniform();
-            float s1, s2;
-            float weight = guide.sample(u0, u1, u2, s1, s2);
-            trace(frame.toWorld(sampleCosineHemispherePolar(s1, s2)), weight);
-        }
-        return sum / static_cast<float>(rays);
-    }
-    // Stratify the first ⌊√M⌋² rays on a grid; any remaining ones are uniform.
-    int side = static_cast<int>(std::sqrt(static_cast<float>(rays)));
     for (int i = 0; i < rays; ++i) {
+        const float ul = rng.uniform(), uc = rng.uniform();
         float u1 = rng.uniform(), u2 = rng.uniform();
         if (i < side * side) {
             const auto column = i % side, row = i / side;  // a stratum of the side² grid
             u1 = (static_cast<float>(column) + u1) / static_cast<float>(side);
             u2 = (static_cast<float>(row) + u2) / static_cast<float>(side);
         }
-        trace(frame.toWorld(sampleCosineHemisphere(u1, u2)), 1.0f);
+        std::optional<LobeSample> s = bsdf.sample(LobeFlags::Diffuse, ul, uc, Vec2(u1, u2));
+        if (s && !s->weight.isBlack()) sum += s->weight * radiance(sp.spawn(s->wi), rng, scratch);
+    }
+    return sum / static_cast<float>(rays);
+}
+
+RGB FinalGather::gatherGuided(const ShadingPoint& sp, int rays, Rng& rng,
+                              EstimateScratch& scratch) const {
+    // Jensen 1995: sample where the nearby photons came from; stratified over the cells.
+    const Vec3 p = sp.p, n = sp.ns;
+    const Frame frame(n);
+    if (scratch.neighbors.size() < options_.photonCount)
+        scratch.neighbors.resize(options_.photonCount);
+    KNearestResult found =
+        global_.kNearest(p, options_.photonCount, options_.maxRadius, scratch.neighbors,
+                         [n](const Photon& ph) { return ph.arrivedFromSideOf(n); });
+    GatherGuide guide(global_, found, frame);
+    RGB sum;
+    for (int i = 0; i < rays; ++i) {
+        float u0 = (static_cast<float>(i) + rng.uniform()) / static_cast<float>(rays);
+        float u1 = rng.uniform(), u2 = rng.uniform();
+        float s1, s2;
+        float weight = guide.sample(u0, u1, u2, s1, s2);
+        const Vec3 dir = frame.toWorld(sampleCosineHemispherePolar(s1, s2));
+        // Below the true surface (the shading normal differs): nothing.
+        if (dot(dir, sp.ng) > 0) sum += radiance(sp.spawn(dir), rng, scratch) * weight;
     }
     return sum / static_cast<float>(rays);
 }

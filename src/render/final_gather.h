@@ -12,6 +12,7 @@
 namespace pm {
 
 class Scene;
+class ShadingPoint;
 
 class FinalGather {
   public:
@@ -20,11 +21,12 @@ class FinalGather {
     FinalGather(const Scene& scene, const PhotonMap& global, const IrradianceMap& irradiance,
                 const EstimateOptions& options, int maxDepth, bool importance);
 
-    /// Mean incident radiance over the hemisphere around n weighted by cos θ / π, from `rays`
-    /// stratified rays leaving p (offset along ng): cosine-distributed, or importance-sampled
-    /// from the photons and weighted back to that mean. Times the diffuse albedo d it is the
-    /// reflected indirect radiance (f = d/π).
-    RGB gather(Vec3 p, Vec3 ng, Vec3 n, int rays, Rng& rng, EstimateScratch& scratch) const;
+    /// Indirect light reflected toward sp.wo by the diffuse lobes of sp's BSDF, from `rays`
+    /// stratified rays sampled from those lobes, each weighted f |cos θ| / pdf. A lone
+    /// Lambertian lobe R is R times the mean incident radiance over the hemisphere weighted by
+    /// cos θ / π: its rays are cosine-distributed, or importance-sampled from the photons and
+    /// weighted back to that mean.
+    RGB gather(const ShadingPoint& sp, int rays, Rng& rng, EstimateScratch& scratch) const;
 
     /// Radiance leaving the first diffuse or glossy surface along `ray` toward its origin,
     /// following mirrors and glass (one branch chosen by Russian roulette). Light sources seen
@@ -32,6 +34,10 @@ class FinalGather {
     RGB radiance(Ray ray, Rng& rng, EstimateScratch& scratch) const;
 
   private:
+    /// The mean incident radiance over the hemisphere weighted by cos θ / π, by rays
+    /// importance-sampled from the photons and weighted back (see gather()).
+    RGB gatherGuided(const ShadingPoint& sp, int rays, Rng& rng, EstimateScratch& scratch) const;
+
     const Scene& scene_;
     const PhotonMap& global_;
     const IrradianceMap& irradiance_;

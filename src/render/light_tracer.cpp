@@ -34,9 +34,9 @@ bool connect(const Scene& scene, const ShadingPoint& sp, const RGB& power,
     Vec3 toCamera = camera.desc().position - sp.p;
     float d = length(toCamera);
     Vec3 w = toCamera / d;
-    // The geometric normal faces the photon: a camera behind the surface sees none of it.
-    float cosX = dot(sp.ng, w);
-    if (!(cosX > 0)) return true;
+    // The BSDF answers 0 for a camera on a side it does not scatter to (behind a reflecting
+    // surface, say).
+    float cosX = std::abs(dot(sp.ng, w));
     RGB f = sp.f(w);
     if (f.isBlack()) return true;
     Ray shadow = sp.spawn(w);

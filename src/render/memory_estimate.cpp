@@ -10,6 +10,7 @@
 #include "core/peak_memory.h"
 #include "photon/irradiance_map.h"
 #include "photon/photon.h"
+#include "render/sppm.h"
 #include "scene/scene.h"
 
 namespace pm {
@@ -54,9 +55,7 @@ MemoryEstimate estimateMemory(const Scene& scene) {
                                    global / 4 * (sizeof(SurfacePoint) + sizeof(Photon) + 1.0));
         }
     } else if (s.integrator == Integrator::Sppm) {
-        // Per pixel: radius, count, flux, direct (radius 4 B, three doubles × 2 + one double)
-        // plus the pass's visible point and its grid entry, about 64 B.
-        parts.emplace_back("SPPM pixel state", pixels * 128);
+        parts.emplace_back("SPPM pixel state", pixels * static_cast<double>(sppmBytesPerPixel()));
         // The pass's deposits (flux and count, 4 × int64 per pixel) and their sum over ranks.
         parts.emplace_back("SPPM deposits", pixels * 2 * 4 * sizeof(int64_t));
     }

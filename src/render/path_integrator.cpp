@@ -15,13 +15,6 @@ namespace {
 /// light, are never cut.
 constexpr int kRouletteDepth = 3;
 
-/// Veach's power heuristic (β = 2) for strategy a against strategy b, one sample each.
-float powerHeuristic(float pa, float pb) {
-    if (!(pa > 0)) return 0.0f;
-    float r = pb / pa;  // as a ratio: pa² would overflow for near-grazing light samples
-    return 1.0f / (1.0f + r * r);
-}
-
 }  // namespace
 
 PathIntegrator::PathIntegrator(const Scene& scene, const RenderSettings& settings,
@@ -60,34 +53,34 @@ RGB PathIntegrator::Li(const Ray& cameraRay, Rng& rng) const {
             emitted(light, sp.p, hit.ng, light.emittedRadiance(sp.wo, hit.ng));
         }
 
-        // Choose the diffuse + glossy, specular or transmission lobe by its mean weight.
-        const LocalCoefficients& c = sp.coefficients();
-        const float wd = c.d.average() + c.g.average(), ws = c.s.average(), wt = c.t.average();
-        const float total = wd + ws + wt;
+        // Choose the non-delta lobes (diffuse, glossy) or the delta ones (mirror, glass) by
+        // their mean albedo toward wo.
+        const Bsdf& bsdf = sp.bsdf();
+        const float wd = bsdf.albedo(LobeFlags::NonDelta).average();
+        const float ws = bsdf.albedo(LobeFlags::Specular).average();
+        const float total = wd + ws;
         if (!(total > 0)) break;
         const float u = rng.uniform() * total;
-        Vec3 dir;
+        const float uc = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
+        std::optional<LobeSample> s;
         if (u < wd) {
             beta *= total / wd;
             L += beta * directLight(sp, rng);
-            // Diffuse or glossy by the mixture sampler (u / wd is again uniform): the MIS weight
-            // of an emitter hit needs the mixture's pdf.
-            float u1 = rng.uniform(), u2 = rng.uniform();
-            LobeSample ls = sp.sampleDiffuseGlossy(u / wd, u1, u2);
-            if (ls.weight.isBlack()) break;  // below the surface (glossy lobe, shading normal)
-            beta *= ls.weight;
-            dir = ls.direction;
+            // The non-delta mixture (u / wd is again uniform): the MIS weight of an emitter
+            // hit needs the mixture's pdf.
+            s = bsdf.sample(LobeFlags::NonDelta, u / wd, uc, Vec2(u1, u2));
+            if (!s || s->weight.isBlack()) break;
+            beta *= s->weight;
             afterDiffuse = true;
             prevP = sp.p;
-            prevPdf = ls.pdf;
+            prevPdf = s->pdf;
         } else {
-            const bool reflects = u < wd + ws;
-            SpecularBranch b = reflects ? sp.reflection() : sp.refraction();
-            if (b.weight.isBlack()) break;
-            beta *= b.weight * (total / (reflects ? ws : wt));
-            dir = b.direction;
+            s = bsdf.sample(LobeFlags::Specular, (u - wd) / ws, uc, Vec2(u1, u2));
+            if (!s || s->weight.isBlack()) break;
+            beta *= s->weight * (total / ws);
             afterDiffuse = false;
         }
+        const Vec3 dir = s->wi;
         ray = sp.spawn(dir);
 
         // Russian roulette on the throughput: survivors carry 1/q more.

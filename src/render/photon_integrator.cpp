@@ -1,6 +1,8 @@
 #include "render/photon_integrator.h"
 
 #include <algorithm>
+#include <array>
+#include <optional>
 
 #include "core/sampling.h"
 #include "render/final_gather.h"
@@ -72,35 +74,37 @@ RGB PhotonIntegrator::trace(const Ray& ray, int depth, bool emission, Rng& rng,
     RGB L;
     if (emission && hit.emitter >= 0)
         L += scene_.lights()[static_cast<size_t>(hit.emitter)].emittedRadiance(sp.wo, hit.ng);
-    if (sp.material().hasDiffuseOrGlossy()) L += reflected(sp, depth, rng, scratch);
+    if (sp.scattersDiffusely()) L += reflected(sp, depth, rng, scratch);
 
     // Specular reflection and refraction by recursion.
-    if (!sp.material().hasSpecular()) return L;
+    if (!sp.scattersSpecularly()) return L;
     if (depth < kSplitDepth) {
-        for (const SpecularBranch& b : {sp.reflection(), sp.refraction()})
-            if (!b.weight.isBlack())
-                L += b.weight * trace(sp.spawn(b.direction), depth + 1, emission, rng, scratch);
+        std::array<SpecularBranch, 2 * Bsdf::kMaxLobes> branches;
+        const int n = sp.bsdf().specularBranches(branches);
+        for (int i = 0; i < n; ++i)
+            L += branches[i].weight *
+                 trace(sp.spawn(branches[i].wi), depth + 1, emission, rng, scratch);
     } else {
-        SpecularBranch b = sp.sampleSpecular(rng.uniform());
-        if (!b.weight.isBlack())
-            L += b.weight * trace(sp.spawn(b.direction), depth + 1, emission, rng, scratch);
+        const float ul = rng.uniform(), uc = rng.uniform();
+        std::optional<LobeSample> s = sp.bsdf().sample(LobeFlags::Specular, ul, uc, Vec2());
+        if (s && !s->weight.isBlack())
+            L += s->weight * trace(sp.spawn(s->wi), depth + 1, emission, rng, scratch);
     }
     return L;
 }
 
 RGB PhotonIntegrator::reflected(const ShadingPoint& sp, int depth, Rng& rng,
                                 EstimateScratch& scratch) const {
-    // The estimates evaluate f_r(x, w_p, w) per photon (Jensen eq. 6): diffuse + glossy.
+    // The estimates evaluate f_r(x, w_p, w) per photon (Jensen eq. 6): the non-delta lobes.
     auto brdf = [&sp](Vec3 wp) { return sp.f(wp); };
     if (settings_.mode == RenderMode::Photons)
         return estimateRadiance(global_, sp.p, sp.ns, globalOptions_, scratch, brdf);
-    RGB L = sp.sampleDirectLight(rng);
+    RGB L = sp.directLight(rng);
     if (!caustic_.empty())
         L += estimateRadiance(caustic_, sp.p, sp.ns, causticOptions_, scratch, brdf);
-    if (sp.material().hasDiffuse())
-        L += sp.coefficients().d *
-             gather_.gather(sp.p, sp.ng, sp.ns, settings_.gatherRays, rng, scratch);
-    if (sp.material().hasGlossy()) L += glossyIndirect(sp, depth, rng, scratch);
+    if (sp.bsdf().has(LobeFlags::Diffuse))
+        L += gather_.gather(sp, settings_.gatherRays, rng, scratch);
+    if (sp.bsdf().has(LobeFlags::Glossy)) L += glossyIndirect(sp, depth, rng, scratch);
     return L;
 }
 
@@ -110,13 +114,13 @@ RGB PhotonIntegrator::glossyIndirect(const ShadingPoint& sp, int depth, Rng& rng
     // arriving by L S+ is in the caustic estimate: trace(emission = false).
     // One ray per hit: camera samples per pixel average it (a final gather at its next hit
     // already costs as much as the gather here).
-    float u1 = rng.uniform(), u2 = rng.uniform();
-    LobeSample ls = sp.sampleGlossy(u1, u2);
-    if (ls.weight.isBlack()) return RGB(0.0f);
-    Ray ray = sp.spawn(ls.direction);
+    const float ul = rng.uniform(), uc = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
+    std::optional<LobeSample> s = sp.bsdf().sample(LobeFlags::Glossy, ul, uc, Vec2(u1, u2));
+    if (!s || s->weight.isBlack()) return RGB(0.0f);
+    Ray ray = sp.spawn(s->wi);
     RGB Li = depth + 1 < kGlossyTraceDepth ? trace(ray, depth + 1, false, rng, scratch)
                                            : gather_.radiance(ray, rng, scratch);
-    return sp.coefficients().g * ls.weight * Li;
+    return s->weight * Li;
 }
 
 }  // namespace pm

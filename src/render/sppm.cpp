@@ -38,10 +38,10 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 }
 
 /// One camera path of pixel (x, y): emitted light seen directly or through mirrors and glass,
-/// and direct light by light sampling at the visible point, into L; the visible point, if the
-/// path reaches a diffuse or glossy surface. Lobes are chosen by their mean weight as the path
-/// tracer does (render/path_integrator.cpp), so a surface both diffuse and specular is
-/// handled without branching.
+/// and direct light at the visible point (light and BSDF sampling, MIS), into L; the visible
+/// point, if the path reaches a diffuse or glossy surface. Lobes are chosen by their mean
+/// albedo as the path tracer does (render/path_integrator.cpp), so a surface both diffuse and
+/// specular is handled without branching.
 std::optional<VisiblePoint> cameraPath(const Scene& scene, int x, int y, Rng& rng, RGB& L) {
     float jx = rng.uniform(), jy = rng.uniform();
     float lu = 0.5f, lv = 0.5f;  // a thin lens draws its point (a pinhole draws nothing more)
@@ -61,21 +61,22 @@ std::optional<VisiblePoint> cameraPath(const Scene& scene, int x, int y, Rng& rn
         if (hit.emitter >= 0)
             L += beta *
                  scene.lights()[static_cast<size_t>(hit.emitter)].emittedRadiance(sp.wo, hit.ng);
-        const LocalCoefficients& c = sp.coefficients();
-        const float wd = c.d.average() + c.g.average(), ws = c.s.average(), wt = c.t.average();
-        const float total = wd + ws + wt;
+        const Bsdf& bsdf = sp.bsdf();
+        const float wd = bsdf.albedo(LobeFlags::NonDelta).average();
+        const float ws = bsdf.albedo(LobeFlags::Specular).average();
+        const float total = wd + ws;
         if (!(total > 0)) break;
         const float u = rng.uniform() * total;
         if (u < wd) {
             beta *= total / wd;
-            L += beta * sp.sampleDirectLight(rng);
+            L += beta * sp.directLight(rng);
             return VisiblePoint{sp, beta, pixel};
         }
-        const bool reflects = u < wd + ws;
-        SpecularBranch b = reflects ? sp.reflection() : sp.refraction();
-        if (b.weight.isBlack()) break;
-        beta *= b.weight * (total / (reflects ? ws : wt));
-        ray = sp.spawn(b.direction);
+        const float uc = rng.uniform();
+        std::optional<LobeSample> s = bsdf.sample(LobeFlags::Specular, (u - wd) / ws, uc, Vec2());
+        if (!s || s->weight.isBlack()) break;
+        beta *= s->weight * (total / ws);
+        ray = sp.spawn(s->wi);
     }
     return std::nullopt;
 }
@@ -87,13 +88,20 @@ struct SppmRenderer::PassBuffers {
     explicit PassBuffers(size_t pixels)
         : found(pixels), deposits(new std::atomic<int64_t>[4 * pixels]), sums(4 * pixels) {}
     std::vector<std::optional<VisiblePoint>> found;  ///< per pixel
-    std::vector<VisiblePoint> vps;
+    std::vector<const VisiblePoint*> vps;            ///< the found ones, in pixel order
     std::vector<Vec3> positions;
     /// Per visible point j: Φ as fixed point in [3j, 3j + 3), the photon count M at 3n + j.
     std::unique_ptr<std::atomic<int64_t>[]> deposits;
     /// The deposits summed over the cluster's ranks, in the same layout.
     std::vector<int64_t> sums;
 };
+
+size_t sppmBytesPerPixel() {
+    // The state (radius 4 B, three doubles of flux and of direct light, one of count), the
+    // pass's visible point with its BSDF, its pointer and grid entry, and the deposits.
+    return 4 + 7 * sizeof(double) + sizeof(std::optional<VisiblePoint>) + sizeof(void*) +
+           sizeof(Vec3) + 8;
+}
 
 float sppmDefaultRadius(const Scene& scene) {
     const Camera& camera = scene.camera();
@@ -189,7 +197,7 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
             st.direct[i][2] += L.b;
         }
     });
-    std::vector<VisiblePoint>& vps = buffers.vps;
+    std::vector<const VisiblePoint*>& vps = buffers.vps;
     std::vector<Vec3>& positions = buffers.positions;
     vps.clear();
     positions.clear();
@@ -198,7 +206,7 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
         if (v && !v->beta.isBlack() && v->beta.isFinite()) {
             maxRadius = std::max(maxRadius, st.radius[v->pixel]);
             positions.push_back(v->sp.p);
-            vps.push_back(*v);
+            vps.push_back(&*v);
         }
     st.pass += 1;
     if (cluster_.size() > 1) {
@@ -241,7 +249,7 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
                            // Direct light is the camera pass's light sample.
                            if (depth == 0) return;
                            grid.forEachNear(hit.p, [&](uint32_t j) {
-                               const VisiblePoint& vp = vps[j];
+                               const VisiblePoint& vp = *vps[j];
                                const float r = st.radius[vp.pixel];
                                const Vec3 d = vp.sp.p - hit.p;
                                if (dot(d, d) > r * r) return;
@@ -270,7 +278,7 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
     parallelFor(vps.size(), [&](size_t j) {
         const int64_t m = hitSum[j];
         if (m == 0) return;
-        const VisiblePoint& vp = vps[j];
+        const VisiblePoint& vp = *vps[j];
         const size_t i = vp.pixel;
         const double n = st.count[i];
         const double nNew = n + alpha * static_cast<double>(m);

@@ -53,6 +53,10 @@ struct SppmControl {
 /// 8×8 grid of camera rays meets the scene (the distance to the bounds' centre if none does).
 float sppmDefaultRadius(const Scene& scene);
 
+/// Memory a pixel of an SPPM render holds (its state and the pass's visible point), without
+/// the deposits (the memory estimate counts those apart).
+size_t sppmBytesPerPixel();
+
 class SppmRenderer {
   public:
     /// Plans the photon emitters (one plan for all passes: the pass changes only the seed).

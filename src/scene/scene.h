@@ -11,7 +11,7 @@
 #include "core/ray.h"
 #include "scene/camera.h"
 #include "scene/light.h"
-#include "scene/material.h"
+#include "material/material.h"
 #include "scene/render_settings.h"
 #include "scene/scene_description.h"
 

@@ -8,7 +8,7 @@
 #include "core/affine.h"
 #include "scene/camera.h"
 #include "scene/light.h"
-#include "scene/material.h"
+#include "material/material.h"
 #include "scene/render_settings.h"
 #include "scene/shape.h"
 

@@ -8,70 +8,20 @@
 
 namespace pm {
 
+float powerHeuristic(float pa, float pb) {
+    if (!(pa > 0)) return 0.0f;
+    float r = pb / pa;  // as a ratio: pa² would overflow for near-grazing light samples
+    return 1.0f / (1.0f + r * r);
+}
+
 ShadingPoint::ShadingPoint(const Scene& scene, const SurfaceHit& hit, Vec3 wo_, TransportMode mode)
-    : p(hit.p), wo(wo_), scene_(&scene), mode_(mode) {
+    : p(hit.p), wo(wo_), scene_(&scene) {
     front = dot(wo, hit.ng) > 0;
     ng = front ? hit.ng : -hit.ng;
     ns = front ? hit.ns : -hit.ns;
     material_ = &scene.materials()[static_cast<size_t>(hit.material)];
-    coef_ = material_->local(std::max(dot(wo, ns), 0.0f), front);
-}
-
-SpecularBranch ShadingPoint::reflection() const { return {reflect(wo, ns), coef_.s}; }
-
-SpecularBranch ShadingPoint::refraction() const {
-    Vec3 wt;
-    const float eta = front ? material_->ior : 1.0f / material_->ior;  // η_t / η_i
-    if (coef_.t.isBlack() || !refract(wo, ns, eta, wt)) return {Vec3{}, RGB(0.0f)};
-    // Radiance entering a denser medium is divided by η², leaving it multiplied (Veach 5.2);
-    // the power a photon carries is not scaled.
-    const float scale = mode_ == TransportMode::Radiance ? 1.0f / (eta * eta) : 1.0f;
-    return {normalize(wt), coef_.t * scale};
-}
-
-SpecularBranch ShadingPoint::sampleSpecular(float u) const {
-    float ps = coef_.s.average(), pt = coef_.t.average();
-    if (ps + pt <= 0) return {Vec3{}, RGB(0.0f)};
-    float probReflect = ps / (ps + pt);
-    SpecularBranch b = u < probReflect ? reflection() : refraction();
-    b.weight = b.weight / (u < probReflect ? probReflect : 1.0f - probReflect);
-    return b;
-}
-
-RGB ShadingPoint::f(Vec3 wi) const {
-    if (dot(wi, ns) <= 0) return RGB(0.0f);
-    return coef_.d * kInvPi + material_->glossyBrdf(wi, wo, ns);
-}
-
-LobeSample ShadingPoint::sampleGlossy(float u1, float u2) const {
-    LobeSample ls;
-    ls.direction = material_->samplePhong(wo, ns, u1, u2);
-    ls.pdf = material_->phongPdf(ls.direction, wo, ns);
-    // Below the true surface too (shading normal differs): weight 0.
-    float w = dot(ls.direction, ng) > 0 ? material_->phongWeight(ls.direction, ns) : 0.0f;
-    ls.weight = RGB(w);
-    return ls;
-}
-
-float ShadingPoint::pdf(Vec3 wi) const {
-    float wd = coef_.d.average(), wg = coef_.g.average();
-    if (!(wd + wg > 0)) return 0.0f;
-    float pd = std::max(dot(wi, ns), 0.0f) * kInvPi;
-    float pg = wg > 0 ? material_->phongPdf(wi, wo, ns) : 0.0f;
-    return (wd * pd + wg * pg) / (wd + wg);
-}
-
-LobeSample ShadingPoint::sampleDiffuseGlossy(float u, float u1, float u2) const {
-    float wd = coef_.d.average(), wg = coef_.g.average();
-    LobeSample ls;
-    if (!(wd + wg > 0)) return ls;
-    ls.direction = u * (wd + wg) < wd ? Frame(ns).toWorld(sampleCosineHemisphere(u1, u2))
-                                      : material_->samplePhong(wo, ns, u1, u2);
-    ls.pdf = pdf(ls.direction);
-    float cosTheta = dot(ls.direction, ns);
-    if (cosTheta <= 0 || dot(ls.direction, ng) <= 0 || !(ls.pdf > 0)) return ls;
-    ls.weight = f(ls.direction) * (cosTheta / ls.pdf);
-    return ls;
+    bsdf_ = Bsdf(Frame(ns), ng, wo, mode);
+    material_->addLobes(bsdf_, front);
 }
 
 Ray ShadingPoint::spawn(Vec3 dir) const {
@@ -81,7 +31,7 @@ Ray ShadingPoint::spawn(Vec3 dir) const {
 
 Ray ShadingPoint::shadowRay(const LightSample& ls) const {
     float eps = scene_->epsilon();
-    Vec3 o = p + ng * eps;
+    Vec3 o = p + ng * (dot(ls.wi, ng) > 0 ? eps : -eps);
     if (!std::isfinite(ls.dist)) return Ray{o, ls.wi, 0.0f};  // directional light
     Vec3 d = p + ls.wi * ls.dist - o;
     float len = length(d);
@@ -91,18 +41,45 @@ Ray ShadingPoint::shadowRay(const LightSample& ls) const {
 float ShadingPoint::sampleVisibleLight(const Light& light, Rng& rng, LightSample& ls) const {
     float u1 = rng.uniform(), u2 = rng.uniform();
     if (!light.sampleLi(p, u1, u2, ls)) return 0.0f;
-    float cosTheta = dot(ls.wi, ns);
-    if (cosTheta <= 0 || dot(ls.wi, ng) <= 0) return 0.0f;
+    // Light from behind reaches wo only through a transmitting lobe.
+    const bool behind = dot(ls.wi, ng) <= 0;
+    if (behind && !any(bsdf_.flags(), LobeFlags::Transmission)) return 0.0f;
+    float cosTheta = std::abs(dot(ls.wi, ns));
+    if (!(cosTheta > 0)) return 0.0f;
     return scene_->occluded(shadowRay(ls)) ? 0.0f : cosTheta;
 }
 
-RGB ShadingPoint::sampleDirectLight(Rng& rng) const {
+RGB ShadingPoint::directLight(Rng& rng) const {
     RGB L;
+    bool anyArea = false;
     for (const Light& light : scene_->lights()) {
+        const bool findable = !light.isDelta();  // a BSDF-sampled ray can hit it too
+        anyArea = anyArea || findable;
         LightSample ls;
         float cosTheta = sampleVisibleLight(light, rng, ls);
-        if (cosTheta > 0) L += ls.radiance * f(ls.wi) * cosTheta;
+        if (cosTheta <= 0) continue;
+        RGB f = bsdf_.f(ls.wi);
+        if (f.isBlack()) continue;
+        float w = findable ? powerHeuristic(ls.pdf, bsdf_.pdf(ls.wi)) : 1.0f;
+        L += ls.radiance * f * (cosTheta * w);
     }
+    if (!anyArea) return L;
+    // The BSDF strategy: one sample of the non-delta lobes; the light it finds, if any, with
+    // the power heuristic against that light's own sampling.
+    const float ul = rng.uniform(), uc = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
+    std::optional<LobeSample> s = bsdf_.sample(LobeFlags::NonDelta, ul, uc, Vec2(u1, u2));
+    if (!s || s->weight.isBlack() || !(s->pdf > 0)) return L;
+    SurfaceHit hit;
+    if (!scene_->intersect(spawn(s->wi), hit)) {
+        if (const Light* env = scene_->environment())
+            L += s->weight * env->emittedRadiance(s->wi, s->wi) *
+                 powerHeuristic(s->pdf, env->pdfLi(p, s->wi, s->wi));
+        return L;
+    }
+    if (hit.emitter < 0) return L;
+    const Light& light = scene_->lights()[static_cast<size_t>(hit.emitter)];
+    RGB Le = light.emittedRadiance(-s->wi, hit.ng);
+    if (!Le.isBlack()) L += s->weight * Le * powerHeuristic(s->pdf, light.pdfLi(p, hit.p, hit.ng));
     return L;
 }
 

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "io/pbrt/parameters.h"
-#include "scene/material.h"
+#include "material/material.h"
 
 namespace pm::pbrt {
 
