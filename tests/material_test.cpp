@@ -20,7 +20,7 @@ const Vec3 kUp{0, 0, 1};
 /// The BSDF of m at a point of normal +z seen from wo (outside).
 Bsdf bsdfOf(const Material& m, Vec3 wo, TransportMode mode = TransportMode::Importance) {
     Bsdf b(Frame(kUp), kUp, wo, mode);
-    m.addLobes(b, true);
+    m.addLobes(b, true, TextureContext{}, TextureSet{});
     return b;
 }
 
@@ -201,7 +201,7 @@ TEST(Material, FresnelSplitsTheDielectricIntoReflectionAndRefraction) {
     EXPECT_NEAR(branches[1].weight.g, 0.96f / 2.25f, 1e-5f);
     // Beyond the critical angle from inside, everything reflects.
     Bsdf inside(Frame(kUp), kUp, normalize(Vec3{1, 0, 0.2f}), TransportMode::Importance);
-    glass.addLobes(inside, false);
+    glass.addLobes(inside, false, TextureContext{}, TextureSet{});
     ASSERT_EQ(inside.specularBranches(branches), 1);
     EXPECT_FLOAT_EQ(branches[0].weight.r, 1.0f);
     EXPECT_NEAR(fresnelDielectric(0.2f, 1 / 1.5f), 1.0f, 0.0f);
@@ -260,7 +260,7 @@ TEST(Material, ShadingNormalNeverLetsLightThroughTheSurface) {
     const Vec3 ns = normalize(Vec3{0.5f, 0, 0.866f});
     const Vec3 wo = normalize(Vec3{0.3f, 0.4f, 0.5f});
     Bsdf b(Frame(ns), kUp, wo, TransportMode::Radiance);
-    m.addLobes(b, true);
+    m.addLobes(b, true, TextureContext{}, TextureSet{});
     const Vec3 leak = normalize(Vec3{0.9f, 0, -0.2f});  // above ns, below ng
     ASSERT_GT(dot(leak, ns), 0.0f);
     EXPECT_TRUE(b.f(leak).isBlack());

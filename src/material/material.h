@@ -8,6 +8,7 @@
 
 #include "core/rgb.h"
 #include "material/bsdf.h"
+#include "texture/texture.h"
 
 namespace pm {
 
@@ -24,9 +25,11 @@ struct Material {
     /// projection maps aim at it).
     bool mayBeSpecular() const { return !specular.isBlack() || !transmission.isBlack(); }
 
-    /// Adds the lobes this material has at a hit to `bsdf`. `front`: wo is on the side the
-    /// geometric normal points to, outside the dielectric.
-    void addLobes(Bsdf& bsdf, bool front) const;
+    /// Adds the lobes this material has at a hit to `bsdf`, its parameters looked up in
+    /// `textures` at `ctx`. `front`: wo is on the side the geometric normal points to, outside
+    /// the dielectric.
+    void addLobes(Bsdf& bsdf, bool front, const TextureContext& ctx,
+                  const TextureSet& textures) const;
 };
 
 }  // namespace pm

@@ -9,9 +9,10 @@
 
 #include "core/bounds.h"
 #include "core/ray.h"
+#include "core/vec2.h"
+#include "material/material.h"
 #include "scene/camera.h"
 #include "scene/light.h"
-#include "material/material.h"
 #include "scene/render_settings.h"
 #include "scene/scene_description.h"
 
@@ -25,6 +26,7 @@ struct SurfaceHit {
     Vec3 ns;  ///< unit shading normal, on the same side as ng
     int material = -1;
     int emitter = -1;  ///< area light index when the surface is a light, else -1
+    Vec2 uv;           ///< texture coordinates of the surface at p
 };
 
 /// Where a shape of the scene came from, per Embree geometry id of the world or of a
@@ -53,6 +55,7 @@ class Scene {
     const Camera& camera() const { return camera_; }
     const RenderSettings& settings() const { return desc_.render; }
     const std::vector<Material>& materials() const { return desc_.materials; }
+    const TextureSet& textures() const { return desc_.textures; }
     const std::vector<Light>& lights() const { return desc_.lights; }
     /// The environment light, seen by every ray that leaves the scene; nullptr if none.
     const Light* environment() const {

@@ -6,11 +6,12 @@
 #include <vector>
 
 #include "core/affine.h"
+#include "material/material.h"
 #include "scene/camera.h"
 #include "scene/light.h"
-#include "material/material.h"
 #include "scene/render_settings.h"
 #include "scene/shape.h"
+#include "texture/texture.h"
 
 namespace pm {
 
@@ -36,6 +37,7 @@ struct SceneDescription {
     CameraDesc camera;
     RenderSettings render;
     std::vector<Material> materials;
+    TextureSet textures;  ///< what the materials' parameters look up
     std::vector<TriangleMesh> meshes;
     std::vector<Sphere> spheres;
     std::vector<Prototype> prototypes;

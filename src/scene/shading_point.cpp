@@ -21,7 +21,12 @@ ShadingPoint::ShadingPoint(const Scene& scene, const SurfaceHit& hit, Vec3 wo_, 
     ns = front ? hit.ns : -hit.ns;
     material_ = &scene.materials()[static_cast<size_t>(hit.material)];
     bsdf_ = Bsdf(Frame(ns), ng, wo, mode);
-    material_->addLobes(bsdf_, front);
+    TextureContext ctx;
+    ctx.p = p;
+    ctx.n = ns;
+    ctx.wo = wo;
+    ctx.uv = hit.uv;
+    material_->addLobes(bsdf_, front, ctx, scene.textures());
 }
 
 Ray ShadingPoint::spawn(Vec3 dir) const {
