@@ -8,33 +8,18 @@ namespace pm {
 Bsdf::Bsdf(const Frame& shading, Vec3 ng, Vec3 wo, TransportMode mode)
     : frame_(shading), ng_(ng), woLocal_(shading.toLocal(wo)), mode_(mode) {}
 
-void Bsdf::add(const Lobe& lobe) {
-    if (count_ == kMaxLobes) return;
-    Entry& e = lobes_[static_cast<size_t>(count_)];
-    e.lobe = lobe;
-    std::visit(
-        [&](const auto& l) {
-            e.flags = l.flags();
-            e.albedo = l.albedo(woLocal_, mode_);
-        },
-        lobe);
-    if (e.albedo.isBlack()) return;
-    flags_ = flags_ | e.flags;
-    ++count_;
-}
-
 RGB Bsdf::albedo(LobeFlags filter) const {
     RGB a;
     for (int i = 0; i < count_; ++i)
-        if (matches(lobes_[i].flags, filter)) a += lobes_[i].albedo;
+        if (matches(entry(i).flags, filter)) a += entry(i).albedo;
     return a;
 }
 
 const LambertianLobe* Bsdf::soleLambertian(LobeFlags filter) const {
     const LambertianLobe* found = nullptr;
     for (int i = 0; i < count_; ++i) {
-        if (isSpecular(lobes_[i].flags) || !matches(lobes_[i].flags, filter)) continue;
-        const auto* l = std::get_if<LambertianLobe>(&lobes_[i].lobe);
+        if (isSpecular(entry(i).flags) || !matches(entry(i).flags, filter)) continue;
+        const auto* l = std::get_if<LambertianLobe>(&entry(i).lobe);
         if (!l || l->transmission || found) return nullptr;
         found = l;
     }
@@ -52,7 +37,7 @@ RGB Bsdf::f(Vec3 wi, LobeFlags filter) const {
     const Vec3 wiLocal = frame_.toLocal(wi);
     RGB sum;
     for (int i = 0; i < count_; ++i) {
-        const Entry& e = lobes_[i];
+        const Entry& e = entry(i);
         if (isSpecular(e.flags) || !matches(e.flags, filter) || !sideAllowed(e.flags, wi)) continue;
         sum += std::visit([&](const auto& l) { return l.f(woLocal_, wiLocal, mode_); }, e.lobe);
     }
@@ -62,7 +47,7 @@ RGB Bsdf::f(Vec3 wi, LobeFlags filter) const {
 float Bsdf::selectionTotal(LobeFlags filter) const {
     float total = 0;
     for (int i = 0; i < count_; ++i)
-        if (matches(lobes_[i].flags, filter)) total += lobes_[i].albedo.average();
+        if (matches(entry(i).flags, filter)) total += entry(i).albedo.average();
     return total;
 }
 
@@ -72,7 +57,7 @@ float Bsdf::pdf(Vec3 wi, LobeFlags filter) const {
     const Vec3 wiLocal = frame_.toLocal(wi);
     float p = 0;
     for (int i = 0; i < count_; ++i) {
-        const Entry& e = lobes_[i];
+        const Entry& e = entry(i);
         if (isSpecular(e.flags) || !matches(e.flags, filter)) continue;
         p += e.albedo.average() / total *
              std::visit([&](const auto& l) { return l.pdf(woLocal_, wiLocal, mode_); }, e.lobe);
@@ -81,7 +66,7 @@ float Bsdf::pdf(Vec3 wi, LobeFlags filter) const {
 }
 
 std::optional<LobeSample> Bsdf::sampleLobe(int i, float uc, Vec2 u) const {
-    const Entry& e = lobes_[i];
+    const Entry& e = entry(i);
     std::optional<LobeSample> s =
         std::visit([&](const auto& l) { return l.sample(woLocal_, uc, u, mode_); }, e.lobe);
     if (!s) return std::nullopt;
@@ -100,7 +85,7 @@ std::optional<LobeSample> Bsdf::sample(LobeFlags filter, float uLobe, float uc, 
     bool found = false;
     float below = 0;
     for (int i = 0; i < count_; ++i) {
-        const Entry& e = lobes_[i];
+        const Entry& e = entry(i);
         if (!matches(e.flags, filter)) continue;
         nonDelta += !isSpecular(e.flags);
         const float a = e.albedo.average();
@@ -110,7 +95,7 @@ std::optional<LobeSample> Bsdf::sample(LobeFlags filter, float uLobe, float uc, 
         }
         below += a;
     }
-    const float prob = lobes_[chosen].albedo.average() / total;
+    const float prob = entry(chosen).albedo.average() / total;
     std::optional<LobeSample> s = sampleLobe(chosen, uc, u);
     if (!s) return std::nullopt;
     if (isSpecular(s->flags) || nonDelta == 1) {
@@ -130,7 +115,7 @@ std::optional<LobeSample> Bsdf::sample(LobeFlags filter, float uLobe, float uc, 
 int Bsdf::specularBranches(std::array<SpecularBranch, 2 * kMaxLobes>& out) const {
     int n = 0;
     for (int i = 0; i < count_; ++i) {
-        const Entry& e = lobes_[i];
+        const Entry& e = entry(i);
         if (!isSpecular(e.flags)) continue;
         const SpecularBranches b = std::visit(
             [&](const auto& l) -> SpecularBranches {
@@ -150,17 +135,13 @@ int Bsdf::specularBranches(std::array<SpecularBranch, 2 * kMaxLobes>& out) const
 }
 
 std::optional<LobeSample> Bsdf::scatter(float xi, Vec2 u, RGB& power) const {
-    RGB sum;
-    float channelSums = 0;
-    for (int i = 0; i < count_; ++i) {
-        sum += lobes_[i].albedo;
-        channelSums += lobes_[i].albedo.sum();
-    }
+    const RGB& sum = albedoSum_;
+    const float channelSums = sum.sum();
     const float pr = std::min(1.0f, sum.maxComponent());  // seed: P_r
     if (!(pr > 0) || !(channelSums > 0)) return std::nullopt;
     float below = 0;
     for (int i = 0; i < count_; ++i) {
-        const Entry& e = lobes_[i];
+        const Entry& e = entry(i);
         const float pj = e.albedo.sum() / channelSums * pr;  // seed: P_d, P_s, P_t
         if (!(xi < below + pj)) {
             below += pj;

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <optional>
+#include <type_traits>
 #include <variant>
 
 #include "core/frame.h"
@@ -37,7 +38,19 @@ class Bsdf {
     Bsdf(const Frame& shading, Vec3 ng, Vec3 wo, TransportMode mode);
 
     /// Adds a lobe (at most kMaxLobes) and its albedo toward wo. Black lobes are dropped.
-    void add(const Lobe& lobe);
+    /// (A template on the lobe's type: no dispatch for what is known where the lobe is made.)
+    template <class L>
+    void add(const L& lobe) {
+        if (count_ == kMaxLobes) return;
+        const RGB albedo = lobe.albedo(woLocal_, mode_);
+        if (albedo.isBlack()) return;
+        Entry& e = slots_.entry[count_++];
+        e.lobe = lobe;
+        e.flags = lobe.flags();
+        e.albedo = albedo;
+        flags_ = flags_ | e.flags;
+        albedoSum_ += albedo;
+    }
 
     int size() const { return count_; }
     /// The union of the lobes' flags.
@@ -79,7 +92,7 @@ class Bsdf {
   private:
     struct Entry {
         Lobe lobe;
-        LobeFlags flags = LobeFlags::None;
+        LobeFlags flags;
         RGB albedo;  ///< toward wo, in mode_
     };
     /// Whether wi (world) on its side of the geometric normal is an event `lobeFlags` can have.
@@ -93,9 +106,19 @@ class Bsdf {
     Vec3 ng_{0, 0, 1};
     Vec3 woLocal_{0, 0, 1};
     TransportMode mode_ = TransportMode::Radiance;
-    std::array<Entry, kMaxLobes> lobes_{};
+    /// The lobes, left uninitialised beyond count_: a BSDF is built at every hit, and a photon
+    /// path's hits meet one or two lobes. (Entry is trivially copyable and destructible.)
+    union Slots {
+        Slots() {}
+        Entry entry[kMaxLobes];
+    } slots_;
+    RGB albedoSum_;  ///< Σ of the lobes' albedos
     int count_ = 0;
     LobeFlags flags_ = LobeFlags::None;
+    const Entry& entry(int i) const { return slots_.entry[i]; }
 };
+
+static_assert(std::is_trivially_copyable_v<Lobe> && std::is_trivially_destructible_v<Lobe>,
+              "Bsdf keeps its lobes in raw slots");
 
 }  // namespace pm

@@ -3,10 +3,12 @@
 namespace pm {
 
 void Material::addLobes(Bsdf& bsdf, bool front, const TextureContext&, const TextureSet&) const {
-    bsdf.add(LambertianLobe{diffuse});
-    bsdf.add(MirrorLobe{specular});
-    bsdf.add(SmoothDielectricLobe{transmission, front ? ior : 1.0f / ior});
-    bsdf.add(PhongLobe{glossy, exponent});
+    // Only the lobes it has: a black one would cost its albedo for nothing (Fresnel's, say).
+    if (!diffuse.isBlack()) bsdf.add(LambertianLobe{diffuse});
+    if (!specular.isBlack()) bsdf.add(MirrorLobe{specular});
+    if (!transmission.isBlack())
+        bsdf.add(SmoothDielectricLobe{transmission, front ? ior : 1.0f / ior});
+    if (!glossy.isBlack()) bsdf.add(PhongLobe{glossy, exponent});
 }
 
 }  // namespace pm

@@ -15,12 +15,14 @@ float powerHeuristic(float pa, float pb) {
 }
 
 ShadingPoint::ShadingPoint(const Scene& scene, const SurfaceHit& hit, Vec3 wo_, TransportMode mode)
-    : p(hit.p), wo(wo_), scene_(&scene) {
-    front = dot(wo, hit.ng) > 0;
-    ng = front ? hit.ng : -hit.ng;
-    ns = front ? hit.ns : -hit.ns;
-    material_ = &scene.materials()[static_cast<size_t>(hit.material)];
-    bsdf_ = Bsdf(Frame(ns), ng, wo, mode);
+    : p(hit.p),
+      wo(wo_),
+      ng(dot(wo_, hit.ng) > 0 ? hit.ng : -hit.ng),
+      ns(dot(wo_, hit.ng) > 0 ? hit.ns : -hit.ns),
+      front(dot(wo_, hit.ng) > 0),
+      scene_(&scene),
+      material_(&scene.materials()[static_cast<size_t>(hit.material)]),
+      bsdf_(Frame(ns), ng, wo, mode) {
     TextureContext ctx;
     ctx.p = p;
     ctx.n = ns;
