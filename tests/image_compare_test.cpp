@@ -119,6 +119,12 @@ TEST(ImageCompare, WorstBlockIsFoundAmongFullBlocksOnly) {
     EXPECT_NEAR(c.worstBlock->relative, 0.2, 1e-6);
     // Squared error per channel: 256 * 0.04 + 4 + 99^2, over 48 * 40 pixels.
     EXPECT_NEAR(c.rmse, std::sqrt((256 * 0.04 + 4 + 99 * 99) / (48 * 40)), 1e-5);
+    // Clamped to [0, 1], only the 20% block differs: 1.2 and 3 and 100 are all 1 against 1.
+    EXPECT_EQ(c.clampMax, 1);
+    EXPECT_EQ(c.clampedRmse, 0);
+    // Clamped to [0, 2]: the block's 0.2 and the pixel's 1 (3 → 2) and 1 (100 → 2).
+    const ImageComparison c2 = compareImages(a, b, 2.0);
+    EXPECT_NEAR(c2.clampedRmse, std::sqrt((256 * 0.04 + 1 + 1) / (48 * 40)), 1e-5);
 }
 
 TEST(ImageCompare, SignsAndBlackReference) {
@@ -259,6 +265,25 @@ TEST_F(CompareCli, PrintsWritesJsonAndErrorImage) {
     EXPECT_EQ(png[3 * 20], 253);
     EXPECT_EQ(png[3 * 20 + 1], 231);
     stbi_image_free(png);
+}
+
+TEST_F(CompareCli, ClampSetsTheClampedRmse) {
+    // Red 1.5 against 1 in the right half: clamped to [0, 1] both are 1; to [0, 2] the RMSE.
+    Run r = run("a.pfm b.pfm --json c.json");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("clamped RMSE (values clamped to [0, 1]): 0\n"), std::string::npos)
+        << r.out;
+    r = run("a.pfm b.pfm --json c.json --clamp 2");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    // G (2) and B (4 → 2) agree; R differs by 0.5 in half the pixels.
+    EXPECT_NE(r.out.find("clamped RMSE (values clamped to [0, 2]): 0.204124"), std::string::npos)
+        << r.out;
+    const nlohmann::json j = nlohmann::json::parse(readFile(dir_ / "c.json"));
+    EXPECT_NEAR(j["clamped_rmse"].get<double>(), std::sqrt(1.0 / 24), 1e-12);
+    EXPECT_EQ(j["clamp_max"].get<double>(), 2);
+    r = run("a.pfm b.pfm --clamp 0");
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("--clamp"), std::string::npos) << r.err;
 }
 
 TEST_F(CompareCli, ErrorMaxFixesTheRamp) {

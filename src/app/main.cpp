@@ -605,6 +605,7 @@ struct CompareOptions {
     std::string a, b;
     std::string errorImage, json;
     std::optional<double> errorMax;
+    double clamp = 1;
 };
 
 void addCompareOptions(CLI::App& cmd, CompareOptions& o) {
@@ -617,6 +618,10 @@ void addCompareOptions(CLI::App& cmd, CompareOptions& o) {
                    "Relative error at the top of the error image's ramp (default: the largest)")
         ->check(kFinitePositive);
     cmd.add_option("--json", o.json, "Write the numbers as JSON to this file");
+    cmd.add_option(
+           "--clamp", o.clamp,
+           "Clamp values to [0, MAX] for the clamped RMSE (default 1: what a display shows)")
+        ->check(kFinitePositive);
 }
 
 int runCompare(const CompareOptions& o) {
@@ -629,7 +634,7 @@ int runCompare(const CompareOptions& o) {
     if (a.width != b.width || a.height != b.height)
         throw pm::Error(o.a + " is " + size(a) + " but " + o.b + " is " + size(b) +
                         ": compare needs images of one size");
-    const pm::ImageComparison c = pm::compareImages(a, b);
+    const pm::ImageComparison c = pm::compareImages(a, b, o.clamp);
     std::string text = pm::comparisonText(c, o.a, o.b);
     nlohmann::json json = pm::comparisonToJson(c, o.a, o.b);
     if (!o.errorImage.empty()) {

@@ -68,20 +68,26 @@ std::vector<BlockError> blockErrors(const Image& a, const Image& b) {
     return blocks;
 }
 
-ImageComparison compareImages(const Image& a, const Image& b) {
+ImageComparison compareImages(const Image& a, const Image& b, double clampMax) {
     checkSameSize(a, b);
     ImageComparison c;
+    c.clampMax = clampMax;
     c.width = a.width;
     c.height = a.height;
     c.epsilon = relativeEpsilon(b);
 
     // Sums per channel in double: a 4k image has 10^7 values, beyond float's 24-bit mantissa.
     std::array<double, 3> squared{}, sumA{}, sumB{}, sumRelative{};
+    double clampedSquared = 0;
     for (size_t i = 0; i < a.pixels.size(); ++i) {
         double pixelRelative = 0;
         for (int ch = 0; ch < 3; ++ch) {
             const double va = a.pixels[i][ch], vb = b.pixels[i][ch];
             squared[ch] += (va - vb) * (va - vb);
+            // NaN clamps to 0 (std::clamp would keep it).
+            const double ca = va > 0 ? std::min(va, clampMax) : 0.0;
+            const double cb = vb > 0 ? std::min(vb, clampMax) : 0.0;
+            clampedSquared += (ca - cb) * (ca - cb);
             sumA[ch] += va;
             sumB[ch] += vb;
             const double rel = pixelRelativeError(a.pixels[i][ch], b.pixels[i][ch], c.epsilon);
@@ -102,6 +108,7 @@ ImageComparison compareImages(const Image& a, const Image& b) {
         c.meanAbsRelativeError[ch] = sumRelative[ch] / count;
     }
     c.rmse = std::sqrt(squaredTotal / (3 * count));
+    c.clampedRmse = std::sqrt(clampedSquared / (3 * count));
 
     const std::vector<BlockError> blocks = blockErrors(a, b);
     c.blocks = static_cast<int>(blocks.size());

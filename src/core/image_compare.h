@@ -33,6 +33,10 @@ struct ImageComparison {
     /// sqrt(mean (A - B)^2) over all pixels and channels, and per channel.
     double rmse = 0;
     std::array<double, 3> rmsePerChannel{};
+    /// The RMSE of the values clamped to [0, clampMax]: what a display shows, so that a few
+    /// fireflies do not decide the comparison.
+    double clampMax = 1;
+    double clampedRmse = 0;
     /// Image means per channel.
     std::array<double, 3> meanA{}, meanB{};
     /// (meanA_c - meanB_c) / |meanB_c|, signed: the relative difference of the image means
@@ -52,8 +56,9 @@ struct ImageComparison {
     std::optional<BlockError> worstBlock;
 };
 
-/// Every metric of A against the reference B. Throws pm::Error if the sizes differ.
-ImageComparison compareImages(const Image& a, const Image& b);
+/// Every metric of A against the reference B, the clamped RMSE with values clamped to
+/// [0, clampMax] (> 0). Throws pm::Error if the sizes differ.
+ImageComparison compareImages(const Image& a, const Image& b, double clampMax = 1);
 
 /// The errors of every full, non-overlapping block, row by row from the top left, for callers
 /// that need to leave some blocks out (e.g. those on a light's edge). Throws pm::Error if the

@@ -47,6 +47,8 @@ nlohmann::json comparisonToJson(const ImageComparison& c, const std::string& pat
         {"height", c.height},
         {"rmse", c.rmse},
         {"rmse_per_channel", triple(c.rmsePerChannel)},
+        {"clamped_rmse", c.clampedRmse},
+        {"clamp_max", c.clampMax},
         {"mean_a", triple(c.meanA)},
         {"mean_b", triple(c.meanB)},
         {"mean_relative_error", triple(c.meanRelativeError)},
@@ -66,6 +68,7 @@ std::string comparisonText(const ImageComparison& c, const std::string& pathA,
            c.height);
     append(s, "RMSE: %.6g (R %.6g, G %.6g, B %.6g)\n", c.rmse, c.rmsePerChannel[0],
            c.rmsePerChannel[1], c.rmsePerChannel[2]);
+    append(s, "clamped RMSE (values clamped to [0, %g]): %.6g\n", c.clampMax, c.clampedRmse);
     append(s, "mean A: R %.6g, G %.6g, B %.6g\n", c.meanA[0], c.meanA[1], c.meanA[2]);
     append(s, "mean B: R %.6g, G %.6g, B %.6g\n", c.meanB[0], c.meanB[1], c.meanB[2]);
     s += "relative error of the means (mean A - mean B) / mean B: " +
