@@ -32,10 +32,13 @@ RGB PathIntegrator::Li(const Ray& cameraRay, Rng& rng) const {
     float prevPdf = 0;
     // Emitted light: in full on camera rays and after mirrors and glass (no light sample
     // can find those paths); after a diffuse bounce as the BSDF strategy's share.
-    auto emitted = [&](const Light& light, Vec3 lightPoint, Vec3 lightNormal, RGB Le) {
+    const LightSampler& sampler = scene_.lightSampler();
+    auto emitted = [&](int index, Vec3 lightPoint, Vec3 lightNormal, RGB Le) {
+        const Light& light = scene_.lights()[static_cast<size_t>(index)];
         float w = 1.0f;
         if (afterDiffuse && direct_ == DirectLighting::Mis)
-            w = powerHeuristic(prevPdf, light.pdfLi(prevP, lightPoint, lightNormal));
+            w = powerHeuristic(prevPdf,
+                               sampler.pmf(index) * light.pdfLi(prevP, lightPoint, lightNormal));
         else if (afterDiffuse && direct_ == DirectLighting::LightSampling)
             w = 0.0f;
         if (w > 0) L += beta * Le * w;
@@ -44,13 +47,14 @@ RGB PathIntegrator::Li(const Ray& cameraRay, Rng& rng) const {
         SurfaceHit hit;
         if (!scene_.intersect(ray, hit)) {
             if (const Light* env = scene_.environment())
-                emitted(*env, ray.d, ray.d, env->emittedRadiance(ray.d, ray.d));
+                emitted(scene_.environmentIndex(), ray.d, ray.d,
+                        env->emittedRadiance(ray.d, ray.d));
             break;
         }
         ShadingPoint sp(scene_, hit, -ray.d, TransportMode::Radiance);
         if (hit.emitter >= 0) {
             const Light& light = scene_.lights()[static_cast<size_t>(hit.emitter)];
-            emitted(light, sp.p, hit.ng, light.emittedRadiance(sp.wo, hit.ng));
+            emitted(hit.emitter, sp.p, hit.ng, light.emittedRadiance(sp.wo, hit.ng));
         }
 
         // Choose the non-delta lobes (diffuse, glossy) or the delta ones (mirror, glass) by
@@ -94,18 +98,21 @@ RGB PathIntegrator::Li(const Ray& cameraRay, Rng& rng) const {
 }
 
 RGB PathIntegrator::directLight(const ShadingPoint& sp, Rng& rng) const {
-    // Reflected radiance through the diffuse + glossy BRDF, L f cos θ / p.
+    // Reflected radiance through the non-delta lobes from the lights the scene's light sampler
+    // picks: Σ L f cos θ / (p pmf).
     RGB L;
-    for (const Light& light : scene_.lights()) {
+    scene_.lightSampler().forEachSample(rng.uniform(), [&](int index, float pmf) {
+        const Light& light = scene_.lights()[static_cast<size_t>(index)];
         const bool findable = !light.isDelta();  // a BSDF-sampled ray can hit it too
-        if (findable && direct_ == DirectLighting::BsdfSampling) continue;
+        if (findable && direct_ == DirectLighting::BsdfSampling) return;
         LightSample ls;
-        float cosTheta = sp.sampleVisibleLight(light, rng, ls);
-        if (cosTheta <= 0) continue;
+        const float cosTheta = sp.sampleVisibleLight(light, rng, ls);
+        if (cosTheta <= 0) return;
         float w = 1.0f;
-        if (findable && direct_ == DirectLighting::Mis) w = powerHeuristic(ls.pdf, sp.pdf(ls.wi));
-        L += ls.radiance * sp.f(ls.wi) * (cosTheta * w);
-    }
+        if (findable && direct_ == DirectLighting::Mis)
+            w = powerHeuristic(pmf * ls.pdf, sp.pdf(ls.wi));
+        L += ls.radiance * sp.f(ls.wi) * (cosTheta * w / pmf);
+    });
     return L;
 }
 

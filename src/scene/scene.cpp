@@ -193,6 +193,8 @@ Scene::Scene(SceneDescription desc) : desc_(std::move(desc)), camera_(desc_.came
                              length(bounds_.diagonal())});
     epsilon_ = std::max(1e-5f * extent, 1e-6f);
     for (Light& l : desc_.lights) l.setSceneBounds(bounds_);
+    lightSampler_ = LightSampler(desc_.lights);
+    for (const Light& l : desc_.lights) findableLights_ = findableLights_ || !l.isDelta();
 
     device_ = rtcNewDevice(nullptr);
     if (!device_) throw Error("Embree: cannot create a device");

@@ -13,6 +13,7 @@
 #include "material/material.h"
 #include "scene/camera.h"
 #include "scene/light.h"
+#include "scene/light_sampler.h"
 #include "scene/render_settings.h"
 #include "scene/scene_description.h"
 
@@ -57,6 +58,12 @@ class Scene {
     const std::vector<Material>& materials() const { return desc_.materials; }
     const TextureSet& textures() const { return desc_.textures; }
     const std::vector<Light>& lights() const { return desc_.lights; }
+    /// Picks the light a shading point samples for direct light.
+    const LightSampler& lightSampler() const { return lightSampler_; }
+    /// Index of the environment light in lights(), or -1.
+    int environmentIndex() const { return environment_; }
+    /// Some light is not a delta light: a BSDF-sampled ray can find it (MIS applies).
+    bool hasFindableLights() const { return findableLights_; }
     /// The environment light, seen by every ray that leaves the scene; nullptr if none.
     const Light* environment() const {
         return environment_ < 0 ? nullptr : &desc_.lights[static_cast<size_t>(environment_)];
@@ -78,6 +85,8 @@ class Scene {
     Bounds3 bounds_;
     float epsilon_ = 1e-4f;
     int environment_ = -1;  ///< index into lights(), or -1
+    LightSampler lightSampler_;
+    bool findableLights_ = false;
     /// The Embree scene of the world or of one prototype, and what its geometry ids are.
     struct Group {
         RTCScene scene = nullptr;

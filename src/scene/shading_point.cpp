@@ -58,35 +58,40 @@ float ShadingPoint::sampleVisibleLight(const Light& light, Rng& rng, LightSample
 
 RGB ShadingPoint::directLight(Rng& rng) const {
     RGB L;
-    bool anyArea = false;
-    for (const Light& light : scene_->lights()) {
-        const bool findable = !light.isDelta();  // a BSDF-sampled ray can hit it too
-        anyArea = anyArea || findable;
+    // The light strategy: the lights the scene's light sampler picks, one sample each.
+    scene_->lightSampler().forEachSample(rng.uniform(), [&](int index, float pmf) {
+        const Light& light = scene_->lights()[static_cast<size_t>(index)];
         LightSample ls;
-        float cosTheta = sampleVisibleLight(light, rng, ls);
-        if (cosTheta <= 0) continue;
-        RGB f = bsdf_.f(ls.wi);
-        if (f.isBlack()) continue;
-        float w = findable ? powerHeuristic(ls.pdf, bsdf_.pdf(ls.wi)) : 1.0f;
-        L += ls.radiance * f * (cosTheta * w);
-    }
-    if (!anyArea) return L;
+        const float cosTheta = sampleVisibleLight(light, rng, ls);
+        const RGB f = cosTheta > 0 ? bsdf_.f(ls.wi) : RGB(0.0f);
+        if (f.isBlack()) return;
+        // A BSDF-sampled ray can find a light that is not a delta light.
+        const float w = light.isDelta() ? 1.0f : powerHeuristic(pmf * ls.pdf, bsdf_.pdf(ls.wi));
+        L += ls.radiance * f * (cosTheta * w / pmf);
+    });
+    if (!scene_->hasFindableLights()) return L;
     // The BSDF strategy: one sample of the non-delta lobes; the light it finds, if any, with
     // the power heuristic against that light's own sampling.
     const float ul = rng.uniform(), uc = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
     std::optional<LobeSample> s = bsdf_.sample(LobeFlags::NonDelta, ul, uc, Vec2(u1, u2));
     if (!s || s->weight.isBlack() || !(s->pdf > 0)) return L;
+    const LightSampler& sampler = scene_->lightSampler();
     SurfaceHit hit;
     if (!scene_->intersect(spawn(s->wi), hit)) {
-        if (const Light* env = scene_->environment())
-            L += s->weight * env->emittedRadiance(s->wi, s->wi) *
-                 powerHeuristic(s->pdf, env->pdfLi(p, s->wi, s->wi));
+        if (const Light* env = scene_->environment()) {
+            const float lightPdf =
+                sampler.pmf(scene_->environmentIndex()) * env->pdfLi(p, s->wi, s->wi);
+            L += s->weight * env->emittedRadiance(s->wi, s->wi) * powerHeuristic(s->pdf, lightPdf);
+        }
         return L;
     }
     if (hit.emitter < 0) return L;
     const Light& light = scene_->lights()[static_cast<size_t>(hit.emitter)];
-    RGB Le = light.emittedRadiance(-s->wi, hit.ng);
-    if (!Le.isBlack()) L += s->weight * Le * powerHeuristic(s->pdf, light.pdfLi(p, hit.p, hit.ng));
+    const RGB Le = light.emittedRadiance(-s->wi, hit.ng);
+    if (!Le.isBlack()) {
+        const float lightPdf = sampler.pmf(hit.emitter) * light.pdfLi(p, hit.p, hit.ng);
+        L += s->weight * Le * powerHeuristic(s->pdf, lightPdf);
+    }
     return L;
 }
 

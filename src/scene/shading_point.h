@@ -43,10 +43,11 @@ class ShadingPoint {
     /// |cos θ| at the shading normal, or 0 when the BSDF cannot scatter it toward wo (behind
     /// a reflecting surface, say) or it is occluded.
     float sampleVisibleLight(const Light& light, Rng& rng, LightSample& ls) const;
-    /// Reflected direct light by one shadow-ray sample per light through the non-delta BSDF,
-    /// Σ L f |cos θ| / p, combined by multiple importance sampling (Veach's power heuristic)
-    /// with one BSDF-sampled ray that finds the area and environment lights. The path tracer
-    /// uses its own continuation ray as that sample instead (render/path_integrator.cpp).
+    /// Reflected direct light through the non-delta BSDF by one shadow-ray sample of one light
+    /// chosen by the scene's light sampler (probability pmf ∝ power), L f |cos θ| / (p pmf),
+    /// combined by multiple importance sampling (Veach's power heuristic) with one
+    /// BSDF-sampled ray that finds the area and environment lights. The path tracer uses its
+    /// own continuation ray as that sample instead (render/path_integrator.cpp).
     RGB directLight(Rng& rng) const;
 
     Vec3 p;
