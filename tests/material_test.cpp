@@ -189,7 +189,7 @@ TEST(Material, FresnelSplitsTheDielectricIntoReflectionAndRefraction) {
     glass.transmission = RGB(1.0f);
     glass.ior = 1.5f;
     // Normal incidence: F = ((n - 1) / (n + 1))^2 = 0.04.
-    std::array<SpecularBranch, 2 * Bsdf::kMaxLobes> branches;
+    Bsdf::BranchList branches;
     Bsdf b = bsdfOf(glass, kUp);
     ASSERT_EQ(b.specularBranches(branches), 2);
     EXPECT_NEAR(branches[0].weight.g, 0.04f, 1e-5f);

@@ -29,6 +29,7 @@ Stats exampleStats() {
     s.invalidPhotons = 5;
     s.invalidSamples = 6;
     s.pixelsSkipped = 7;
+    s.passes = 3;
     s.photonTracingSeconds = 1.5;
     s.mapBuildSeconds = 0.25;
     s.irradianceSeconds = 0.5;
@@ -68,6 +69,7 @@ TEST(StatsJson, HasEveryKeyWithTheGivenValues) {
     EXPECT_EQ(j.at("invalid_photons").get<int64_t>(), 5);
     EXPECT_EQ(j.at("invalid_samples").get<int64_t>(), 6);
     EXPECT_EQ(j.at("pixels_skipped").get<int64_t>(), 7);
+    EXPECT_EQ(j.at("passes").get<int>(), 3);
     const json& t = j.at("times_s");
     EXPECT_EQ(t.at("photon_tracing").get<double>(), 1.5);
     EXPECT_EQ(t.at("map_build").get<double>(), 0.25);
@@ -76,7 +78,7 @@ TEST(StatsJson, HasEveryKeyWithTheGivenValues) {
     EXPECT_EQ(t.at("camera").get<double>(), 7.75);
     EXPECT_EQ(t.at("total").get<double>(), 9.625);
     EXPECT_EQ(j.at("peak_memory_bytes").get<uint64_t>(), uint64_t(3) << 32);
-    EXPECT_EQ(j.size(), 10u);
+    EXPECT_EQ(j.size(), 11u);
 }
 
 TEST(StatsJson, NoLightsIsAnEmptyList) {

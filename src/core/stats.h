@@ -38,6 +38,7 @@ struct Stats {
     double irradianceSeconds = 0;  ///< precomputing irradiance (Christensen)
     int64_t irradiancePoints = 0;  ///< sites with precomputed irradiance
     double cameraSeconds = 0;
+    int passes = 1;  ///< progressive passes averaged into the image
     double totalSeconds = 0;
     size_t peakMemoryBytes = 0;
 };

@@ -33,6 +33,7 @@ nlohmann::json statsToJson(const Stats& stats) {
         {"invalid_photons", stats.invalidPhotons},
         {"invalid_samples", stats.invalidSamples},
         {"pixels_skipped", stats.pixelsSkipped},
+        {"passes", stats.passes},
         {"times_s",
          {
              {"photon_tracing", stats.photonTracingSeconds},

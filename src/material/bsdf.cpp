@@ -112,7 +112,7 @@ std::optional<LobeSample> Bsdf::sample(LobeFlags filter, float uLobe, float uc, 
     return s;
 }
 
-int Bsdf::specularBranches(std::array<SpecularBranch, 2 * kMaxLobes>& out) const {
+int Bsdf::specularBranches(BranchList& out) const {
     int n = 0;
     for (int i = 0; i < count_; ++i) {
         const Entry& e = entry(i);

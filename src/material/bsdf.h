@@ -30,6 +30,8 @@ constexpr bool matches(LobeFlags lobe, LobeFlags filter) {
 class Bsdf {
   public:
     static constexpr int kMaxLobes = 4;
+    /// Room for every branch of the delta lobes (at most 2 per lobe).
+    using BranchList = std::array<SpecularBranch, static_cast<std::size_t>(2 * kMaxLobes)>;
 
     Bsdf() = default;
     /// `shading`: the frame of the shading normal; `ng`: the unit geometric normal on the side
@@ -76,7 +78,7 @@ class Bsdf {
     std::optional<LobeSample> sample(LobeFlags filter, float uLobe, float uc, Vec2 u) const;
     /// Every branch of the delta lobes, world wi, weights not divided by any probability.
     /// Returns their number (at most 2 per lobe).
-    int specularBranches(std::array<SpecularBranch, 2 * kMaxLobes>& out) const;
+    int specularBranches(BranchList& out) const;
 
     /// A photon's scattering by the seed's Russian roulette, extended to every lobe:
     /// P_r = max_c Σ_j a_jc over the lobes' albedos a_j toward wo; lobe j is chosen with
@@ -109,7 +111,8 @@ class Bsdf {
     /// The lobes, left uninitialised beyond count_: a BSDF is built at every hit, and a photon
     /// path's hits meet one or two lobes. (Entry is trivially copyable and destructible.)
     union Slots {
-        Slots() {}
+        // Not = default: that would be deleted, Entry's members having default constructors.
+        Slots() {}  // NOLINT(modernize-use-equals-default)
         Entry entry[kMaxLobes];
     } slots_;
     RGB albedoSum_;  ///< Σ of the lobes' albedos

@@ -54,11 +54,15 @@ bool connect(const Scene& scene, const ShadingPoint& sp, const RGB& power,
 }  // namespace
 
 Image traceLightImage(const Scene& scene, Progress::Style progressStyle, Stats& stats) {
+    return traceLightImage(scene, scene.settings(), progressStyle, stats);
+}
+
+Image traceLightImage(const Scene& scene, const RenderSettings& s, Progress::Style progressStyle,
+                      Stats& stats) {
     // Splatting connects each hit to one camera point; a lens would need a point per splat.
     if (!scene.camera().isPinhole())
         throw Error(FileLoc{scene.source(), 0, 0},
                     "the light tracer needs a pinhole camera (camera.lens_radius 0)");
-    const RenderSettings& s = scene.settings();
     PhotonTracingOptions opt;
     opt.globalPhotons = s.photons;
     opt.projectionMaps = s.projectionMaps;

@@ -8,6 +8,7 @@
 #include "core/image.h"
 #include "core/stats.h"
 #include "render/progress.h"
+#include "scene/render_settings.h"
 
 namespace pm {
 
@@ -20,5 +21,8 @@ class Scene;
 /// lights' global emission part of `stats`. The image depends on the seed only, not on the
 /// number of threads.
 Image traceLightImage(const Scene& scene, Progress::Style progress, Stats& stats);
+/// The same with `settings` (a progressive pass's seed) instead of scene.settings().
+Image traceLightImage(const Scene& scene, const RenderSettings& settings, Progress::Style progress,
+                      Stats& stats);
 
 }  // namespace pm

@@ -79,7 +79,7 @@ RGB PhotonIntegrator::trace(const Ray& ray, int depth, bool emission, Rng& rng,
     // Specular reflection and refraction by recursion.
     if (!sp.scattersSpecularly()) return L;
     if (depth < kSplitDepth) {
-        std::array<SpecularBranch, 2 * Bsdf::kMaxLobes> branches;
+        Bsdf::BranchList branches;
         const int n = sp.bsdf().specularBranches(branches);
         for (int i = 0; i < n; ++i)
             L += branches[i].weight *

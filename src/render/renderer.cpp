@@ -18,6 +18,7 @@
 #include "render/memory_estimate.h"
 #include "render/path_integrator.h"
 #include "render/photon_integrator.h"
+#include "render/progressive.h"
 #include "render/sppm.h"
 #include "scene/scene.h"
 
@@ -35,7 +36,11 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 PhotonMaps buildPhotonMaps(const Scene& scene, Stats& stats, const Cluster* cluster) {
-    const RenderSettings& s = scene.settings();
+    return buildPhotonMaps(scene, scene.settings(), stats, cluster);
+}
+
+PhotonMaps buildPhotonMaps(const Scene& scene, const RenderSettings& s, Stats& stats,
+                           const Cluster* cluster) {
     PhotonTracingOptions opt;
     opt.globalPhotons = s.photons;
     // Photons mode reads the global map only.
@@ -85,9 +90,9 @@ namespace {
 /// gets an even share of every row, column and region of the image, whatever its width
 /// (docs/distributed.md measures it against a perfect split); rank 0 sums the images.
 template <typename MakeTileLi>
-Image cameraPass(const Scene& scene, Progress::Style progressStyle, const MakeTileLi& makeTileLi,
-                 Stats& stats, const std::atomic<bool>* cancel, const Cluster& cluster) {
-    const RenderSettings& s = scene.settings();
+Image cameraPass(const Scene& scene, const RenderSettings& s, Progress::Style progressStyle,
+                 const MakeTileLi& makeTileLi, Stats& stats, const std::atomic<bool>* cancel,
+                 const Cluster& cluster) {
     const Camera& camera = scene.camera();
     const int w = camera.width(), h = camera.height();
     Image image(w, h);
@@ -159,13 +164,18 @@ Image cameraPass(const Scene& scene, Progress::Style progressStyle, const MakeTi
 }  // namespace
 
 Image renderImage(const Scene& scene, const PhotonMaps& maps, Progress::Style progress,
-                  Stats& stats, const std::atomic<bool>* cancel, const Cluster* clusterOrNull) {
+                  Stats& stats, const std::atomic<bool>* cancel, const Cluster* cluster) {
+    return renderImage(scene, scene.settings(), maps, progress, stats, cancel, cluster);
+}
+
+Image renderImage(const Scene& scene, const RenderSettings& s, const PhotonMaps& maps,
+                  Progress::Style progress, Stats& stats, const std::atomic<bool>* cancel,
+                  const Cluster* clusterOrNull) {
     const LocalCluster local;
     const Cluster& cluster = clusterOrNull ? *clusterOrNull : local;
     if (!cluster.isRoot()) progress = Progress::Style::Quiet;
-    const RenderSettings& s = scene.settings();
     if (s.integrator == Integrator::Light) {
-        return traceLightImage(scene, progress, stats);
+        return traceLightImage(scene, s, progress, stats);
     }
     if (s.integrator == Integrator::Sppm) {
         return renderSppm(scene, progress, stats, &cluster);
@@ -173,13 +183,13 @@ Image renderImage(const Scene& scene, const PhotonMaps& maps, Progress::Style pr
     if (s.integrator == Integrator::Path) {
         PathIntegrator path(scene, s);
         return cameraPass(
-            scene, progress,
+            scene, s, progress,
             [&path] { return [&path](const Ray& ray, Rng& rng) { return path.Li(ray, rng); }; },
             stats, cancel, cluster);
     }
     PhotonIntegrator photon(scene, maps.global, maps.caustic, maps.irradiance, s);
     return cameraPass(
-        scene, progress,
+        scene, s, progress,
         [&photon] {
             return [&photon, scratch = EstimateScratch()](const Ray& ray, Rng& rng) mutable {
                 return photon.Li(ray, rng, scratch);
@@ -190,17 +200,17 @@ Image renderImage(const Scene& scene, const PhotonMaps& maps, Progress::Style pr
 
 RenderResult render(const Scene& scene, Progress::Style progress, const std::atomic<bool>* cancel,
                     const Cluster* cluster) {
+    if (scene.settings().integrator != Integrator::Sppm) {
+        // One pass of the progressive renderer (render/progressive.h): pass 0 is this image.
+        ProgressiveControl control;
+        control.cancel = cancel;
+        return renderProgressive(scene, control, progress, cluster);
+    }
     checkMemory(scene, scene.settings().maxMemoryBytes);
     auto t0 = std::chrono::steady_clock::now();
     RenderResult result;
-    const Integrator integrator = scene.settings().integrator;
-    // The path and light tracers and SPPM build no maps: theirs stay empty.
-    PhotonMaps maps = integrator == Integrator::PhotonMap
-                          ? buildPhotonMaps(scene, result.stats, cluster)
-                          : PhotonMaps{};
-    auto t1 = std::chrono::steady_clock::now();
-    result.image = renderImage(scene, maps, progress, result.stats, cancel, cluster);
-    result.stats.cameraSeconds = secondsSince(t1);
+    result.image = renderImage(scene, PhotonMaps{}, progress, result.stats, cancel, cluster);
+    result.stats.cameraSeconds = secondsSince(t0);
     result.stats.totalSeconds = secondsSince(t0);
     result.stats.peakMemoryBytes = peakMemoryBytes();
     return result;

@@ -9,6 +9,7 @@
 #include "photon/irradiance_map.h"
 #include "photon/photon_map.h"
 #include "render/progress.h"
+#include "scene/render_settings.h"
 
 namespace pm {
 
@@ -25,6 +26,9 @@ struct PhotonMaps {
 /// parts of `stats`. With a `cluster`, the ranks share the tracing and every rank builds the
 /// same maps (photon/photon_tracer.h).
 PhotonMaps buildPhotonMaps(const Scene& scene, Stats& stats, const Cluster* cluster = nullptr);
+/// The same with `settings` (a progressive pass's) instead of scene.settings().
+PhotonMaps buildPhotonMaps(const Scene& scene, const RenderSettings& settings, Stats& stats,
+                           const Cluster* cluster = nullptr);
 
 /// The camera pass over built maps: `spp` jittered samples per pixel, tiles in parallel. The
 /// image depends on the seed only, not on the number of threads. With Integrator::Path the
@@ -40,6 +44,10 @@ PhotonMaps buildPhotonMaps(const Scene& scene, Stats& stats, const Cluster* clus
 /// photons (render/sppm.h); the light tracer runs whole on every rank.
 Image renderImage(const Scene& scene, const PhotonMaps& maps, Progress::Style progress,
                   Stats& stats, const std::atomic<bool>* cancel = nullptr,
+                  const Cluster* cluster = nullptr);
+/// The same with `settings` (a progressive pass's) instead of scene.settings().
+Image renderImage(const Scene& scene, const RenderSettings& settings, const PhotonMaps& maps,
+                  Progress::Style progress, Stats& stats, const std::atomic<bool>* cancel = nullptr,
                   const Cluster* cluster = nullptr);
 
 struct RenderResult {
