@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "scene/coordinate_limit.h"
 
 namespace pm {
 namespace {
@@ -187,6 +188,7 @@ Scene::Scene(SceneDescription desc) : desc_(std::move(desc)), camera_(desc_.came
         if (l.type() == LightType::Point || l.type() == LightType::Spot)
             bounds_.extend(l.position());
     if (bounds_.empty()) bounds_.extend(Vec3{0, 0, 0});
+    checkCoordinateLimit();
     // Offsets scale with the scene so that both millimetre and kilometre scenes work.
     float extent = std::max({std::abs(bounds_.lo.x), std::abs(bounds_.lo.y), std::abs(bounds_.lo.z),
                              std::abs(bounds_.hi.x), std::abs(bounds_.hi.y), std::abs(bounds_.hi.z),
@@ -227,6 +229,18 @@ Scene::Scene(SceneDescription desc) : desc_(std::move(desc)), camera_(desc_.came
         release();
         throw;
     }
+}
+
+void Scene::checkCoordinateLimit() const {
+    // The loaders refuse these at their place in the file; this is the check for every other
+    // way a SceneDescription is made, and keeps the rays of every pass traceable.
+    const FileLoc at{desc_.source};
+    if (auto why = coordinateLimitProblem(bounds_, "the scene's")) throw Error(at, *why);
+    const CameraDesc& c = desc_.camera;
+    if (!withinCoordinateLimit(c.position))
+        throw Error(at, beyondCoordinateLimit("the camera position " + formatPoint(c.position)));
+    if (!withinCoordinateLimit(c.lensRadius) || !withinCoordinateLimit(c.focalDistance))
+        throw Error(at, beyondCoordinateLimit("the camera's lens radius or focal distance"));
 }
 
 Scene::Group Scene::buildGroup(const std::vector<TriangleMesh>& meshes,
@@ -289,6 +303,7 @@ void Scene::release() {
 Scene::~Scene() { release(); }
 
 bool Scene::intersect(const Ray& r, SurfaceHit& hit) const {
+    if (!traceable(r)) return false;  // Embree would abort on it; the path ends here
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     RTCRayHit rh;
@@ -356,6 +371,7 @@ bool Scene::intersect(const Ray& r, SurfaceHit& hit) const {
 }
 
 bool Scene::occluded(const Ray& r) const {
+    if (!traceable(r)) return true;  // nothing known to be visible along it: no light through
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     RTCRay ray = toEmbree(r);

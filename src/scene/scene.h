@@ -47,9 +47,11 @@ class Scene {
     Scene(const Scene&) = delete;
     Scene& operator=(const Scene&) = delete;
 
-    /// Closest hit along the ray within [tnear, tfar].
+    /// Closest hit along the ray within [tnear, tfar]. A ray Embree cannot trace (NaN,
+    /// infinite or beyond ±kMaxRayComponent: core/ray.h traceable()) is a miss.
     bool intersect(const Ray& ray, SurfaceHit& hit) const;
-    /// True if anything blocks the ray within [tnear, tfar].
+    /// True if anything blocks the ray within [tnear, tfar], and for a ray Embree cannot
+    /// trace: no light is let through along it.
     bool occluded(const Ray& ray) const;
 
     const Bounds3& bounds() const { return bounds_; }
@@ -95,6 +97,8 @@ class Scene {
     /// The geometry attached, not yet committed.
     Group buildGroup(const std::vector<TriangleMesh>& meshes, const std::vector<Sphere>& spheres);
     void release();
+    /// Throws unless bounds_ and the camera lie within kMaxCoordinate (scene/coordinate_limit.h).
+    void checkCoordinateLimit() const;
 
     RTCDevice device_ = nullptr;
     Group world_;
