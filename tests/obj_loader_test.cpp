@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "expect_error.h"
+#include "temp_dir.h"
 
 namespace pm {
 namespace {
@@ -30,6 +31,18 @@ TEST(ObjLoader, PolygonWithoutNormalsIsFanTriangulatedAndFlat) {
                        mesh.positions[t[2]] - mesh.positions[t[0]]);
         EXPECT_GT(n.z, 0);
     }
+}
+
+TEST(ObjLoader, NormalsOfAnyScaleAreUnit) {
+    // Their squares overflow or underflow a float: normalize() alone gave 0 or NaN.
+    const std::filesystem::path dir = test::freshTestDirectory("pm-obj");
+    test::writeFile(dir / "n.obj",
+                    "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1e30\nvn 0 0 1e-30\nf 1//1 2//2 3//1\n");
+    const ObjModel m = loadObj(dir / "n.obj", nullptr);
+    std::filesystem::remove_all(dir);
+    ASSERT_EQ(m.meshes.size(), 1u);
+    ASSERT_EQ(m.meshes[0].normals.size(), 3u);
+    for (Vec3 n : m.meshes[0].normals) EXPECT_EQ(n, Vec3(0, 0, 1));
 }
 
 TEST(ObjLoader, NormalsAreUnitAndSplitVerticesWhereTheyDiffer) {

@@ -546,5 +546,19 @@ TEST(PbrtScene, BadInputIsAnErrorAtItsPlace) {
               "t.pbrt:4:1: Translate: expected a number, got the end of the file");
 }
 
+TEST(PbrtScene, DirectionsOfAnyScaleAreUnitVectors) {
+    // A camera transform that scales by 1e30, a distant light from 0 to 1e30: normalize()
+    // alone gave 0 (their squares overflow a float), then NaN rays into Embree.
+    const SceneDescription d =
+        parse("Scale 1e-30 1e-30 1e-30 LookAt 0 0 5  0 0 0  0 1 0\nCamera \"perspective\"\n" +
+              world("LightSource \"distant\" \"point3 to\" [0 -1e30 0]\n"
+                    "LightSource \"spot\" \"point3 to\" [0 1e-30 0]"));
+    EXPECT_EQ(d.lights.at(1).direction(), Vec3(0, -1, 0));
+    EXPECT_EQ(d.lights.at(2).direction(), Vec3(0, 1, 0));
+    EXPECT_NEAR(d.camera.position.z, 5, 1e-5f);
+    const Ray r = Camera(d.camera).generateRay(640, 360);
+    EXPECT_NEAR(r.d.z, -1, 1e-5f) << r.d.x << " " << r.d.y << " " << r.d.z;
+}
+
 }  // namespace
 }  // namespace pm

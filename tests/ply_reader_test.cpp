@@ -198,6 +198,18 @@ TEST(PlyReader, NormalsAreReadAndNormalised) {
     EXPECT_TRUE(readPly(kQuadHeader + kQuadData, "quad.ply").normals.empty());
 }
 
+TEST(PlyReader, NormalsOfAnyScaleAreUnit) {
+    // Their squares overflow or underflow a float: normalize() alone gave 0 or NaN.
+    const std::string header =
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+        "property float z\nproperty float nx\nproperty float ny\nproperty float nz\n"
+        "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    const TriangleMesh m =
+        readPly(header + "0 0 0 0 0 1e30\n1 0 0 0 0 1e-30\n0 1 0 0 0 1\n3 0 1 2\n", "n.ply");
+    ASSERT_EQ(m.normals.size(), 3u);
+    for (Vec3 n : m.normals) EXPECT_EQ(n, Vec3(0, 0, 1));
+}
+
 TEST(PlyReader, ShippedFileWithCommentsAndTextureCoordinates) {
     const TriangleMesh m = readPly(kSource / "tests/data/ply/quad_uv.ply");
     ASSERT_EQ(m.positions.size(), 5u);

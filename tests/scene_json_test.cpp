@@ -206,6 +206,25 @@ TEST(SceneJson, InlineMeshKeepsNormalizedNormals) {
     EXPECT_NEAR(d.meshes[0].normals[2].y, 0.6f, 1e-6f);
 }
 
+TEST(SceneJson, DirectionsOfAnyScaleAreUnitVectors) {
+    // Their squares overflow or underflow a float: normalize() alone gave 0 (an abort in
+    // Embree for a light's direction) or "must not be zero".
+    Parts p;
+    p.camera = R"({"position": [0, 1, 3], "look_at": [0, 1, 0], "up": [0, 1e30, 0]})";
+    p.shapes = R"([{"type": "mesh", "vertices": [[0, 0, 0], [1, 0, 0], [0, 1, 0]],
+        "triangles": [[0, 1, 2]], "normals": [[0, 0, 1e30], [0, 0, 1e-30], [0, 0, 1]],
+        "material": "white"}])";
+    p.lights = R"([{"type": "directional", "direction": [0, -1e30, 0], "irradiance": [1, 1, 1]},
+        {"type": "spot", "position": [0, 2, 0], "direction": [0, -1e-30, 0], "angle": 30,
+         "power": [1, 1, 1]}])";
+    SceneDescription d = parse(p.text());
+    EXPECT_EQ(d.lights.at(0).direction(), Vec3(0, -1, 0));
+    EXPECT_EQ(d.lights.at(1).direction(), Vec3(0, -1, 0));
+    for (Vec3 n : d.meshes.at(0).normals) EXPECT_EQ(n, Vec3(0, 0, 1));
+    const Ray r = Camera(d.camera).generateRay(1, 1);
+    EXPECT_TRUE(isFinite(r.d) && std::abs(length(r.d) - 1) < 1e-6f) << r.d.x << " " << r.d.y;
+}
+
 TEST(SceneJson, UnknownKeysWarnWithTheirPlace) {
     Parts p;
     p.shapes =

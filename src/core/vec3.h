@@ -33,6 +33,13 @@ constexpr Vec3 cross(Vec3 a, Vec3 b) {
 constexpr float lengthSquared(Vec3 v) { return dot(v, v); }
 inline float length(Vec3 v) { return std::sqrt(dot(v, v)); }
 inline Vec3 normalize(Vec3 v) { return v / length(v); }
+/// normalize() for directions as scene files write them: scaled by the largest component
+/// first, so that (0, 1e30, 0) and (0, 1e-30, 0) are (0, 1, 0), not 0 or NaN (their squares
+/// overflow or underflow a float). Zero stays zero; not for the hot path.
+inline Vec3 normalizeAnyScale(Vec3 v) {
+    float m = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+    return m > 0 ? normalize(v / m) : v;
+}
 inline Vec3 min(Vec3 a, Vec3 b) {
     return {std::min(a.x, b.x), std::min(a.y, b.y), std::min(a.z, b.z)};
 }

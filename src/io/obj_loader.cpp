@@ -184,10 +184,12 @@ ObjModel loadObj(const std::filesystem::path& file, std::vector<std::string>* wa
                     if (g.allNormals) {
                         const tinyobj::real_t* nn = &attrib.normals[3 * static_cast<size_t>(ni)];
                         Vec3 normal{nn[0], nn[1], nn[2]};
+                        // Of any scale: the square of 1e30 would overflow to a zero normal.
+                        normal = normalizeAnyScale(normal);
                         if (!isFinite(normal) || lengthSquared(normal) == 0)
                             throw Error(FileLoc{name}, "normal " + std::to_string(ni + 1) +
                                                            " is zero or not finite");
-                        g.mesh.normals.push_back(normalize(normal));
+                        g.mesh.normals.push_back(normal);
                     }
                 }
                 out[k] = it->second;

@@ -450,10 +450,11 @@ void readVertices(DataReader& in, const Element& e, const std::vector<Role>& rol
         }
         mesh.positions.push_back(p);
         if (normals) {
-            const Vec3 n(static_cast<float>(v[NX]), static_cast<float>(v[NY]),
-                         static_cast<float>(v[NZ]));
+            // Of any scale: the square of 1e30 would overflow to a zero normal.
+            const Vec3 n = normalizeAnyScale(Vec3(
+                static_cast<float>(v[NX]), static_cast<float>(v[NY]), static_cast<float>(v[NZ])));
             if (!isFinite(n) || !(lengthSquared(n) > 0)) in.fail("normal is zero or not finite");
-            mesh.normals.push_back(normalize(n));
+            mesh.normals.push_back(n);
         }
         if (uvs) {
             const std::array<float, 2> uv{static_cast<float>(v[U]), static_cast<float>(v[V])};

@@ -131,9 +131,10 @@ bool degenerate(Vec3 e1, Vec3 e2) {
 }
 
 Vec3 unitDirection(const JsonValue& v) {
-    Vec3 d = v.vec3();
+    // Of any scale: [0, -1e30, 0] is straight down, not a zero vector Embree aborts on.
+    Vec3 d = normalizeAnyScale(v.vec3());
     if (!(lengthSquared(d) > 0)) v.fail("direction must not be zero");
-    return normalize(d);
+    return d;
 }
 
 /// A reflectance coefficient: three numbers in [0, 1].
@@ -298,7 +299,7 @@ void SceneParser::camera(const JsonObject& o) {
     Vec3 view = c.lookAt - c.position;
     if (!(lengthSquared(view) > 0)) o["look_at"].fail("must differ from camera.position");
     if (o.has("up")) c.up = o["up"].vec3();
-    if (!(length(cross(normalize(view), c.up)) > 1e-4f * length(c.up)))
+    if (!(length(cross(normalize(view), normalizeAnyScale(c.up))) > 1e-4f))
         (o.has("up") ? o["up"] : o["look_at"])
             .fail("'up' must not be zero or parallel to the view direction");
     if (o.has("fov")) {

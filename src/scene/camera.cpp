@@ -10,7 +10,8 @@ namespace pm {
 Camera::Camera(const CameraDesc& desc) : desc_(desc) {
     forward_ = normalize(desc.lookAt - desc.position);
     // Right-handed: right = forward x up, so looking along +y with up +z puts +x on the right.
-    right_ = normalize(cross(forward_, desc.up));
+    // up of any scale: (0, 1e30, 0) would overflow the cross product's length.
+    right_ = normalize(cross(forward_, normalizeAnyScale(desc.up)));
     up_ = cross(right_, forward_);
     // The field of view spans the shorter image axis (pbrt's convention).
     float tanHalf = std::tan(0.5f * desc.fovDeg * kPi / 180.0f);

@@ -448,7 +448,8 @@ void PbrtParser::camera(const Token& d) {
     mirror_ = worldFromCamera.det3() > 0 ? Transform::scale({-1, 1, 1}) : Transform();
     CameraDesc& c = desc_.camera;
     c.position = ours(worldFromCamera.point({0, 0, 0}));
-    c.lookAt = c.position + normalize(oursDir(worldFromCamera.vector({0, 0, 1})));
+    // The camera transform may scale by anything: normalizeAnyScale keeps its axes unit.
+    c.lookAt = c.position + normalizeAnyScale(oursDir(worldFromCamera.vector({0, 0, 1})));
     c.up = oursDir(worldFromCamera.vector({0, 1, 0}));
     if (type != "perspective") {
         diag_.ignored(d.loc, "Camera \"" + type +
@@ -590,6 +591,12 @@ void PbrtParser::lightSource(const Token& d) {
     auto warnDark = [&](RGB c) {
         if (c.isBlack()) diag_.approximated(d.loc, "LightSource \"" + type + "\" emits nothing");
     };
+    // "to" - "from" through the CTM, of any scale, or an error if it is no direction.
+    auto direction = [&](Vec3 from, Vec3 to) {
+        const Vec3 dir = normalizeAnyScale(oursDir(t.vector(to - from)));
+        if (!(lengthSquared(dir) > 0)) throw Error(d.loc, type + ": 'from' and 'to' coincide");
+        return dir;
+    };
     if (type == "point") {
         RGB I = p.getSpectrum("I", SpectrumUse::Illuminant).value_or(RGB(1)) * scale;
         if (power > 0) I = I * (power / (4 * std::numbers::pi_v<float>));
@@ -618,22 +625,19 @@ void PbrtParser::lightSource(const Token& d) {
                 d.loc,
                 "spot light's smooth falloff (conedeltaangle) approximated by a hard cone of " +
                     std::to_string(half) + " degrees");
-        Vec3 dir = t.vector(to - from);
-        if (!(lengthSquared(dir) > 0)) throw Error(d.loc, "spot: 'from' and 'to' coincide");
+        const Vec3 dir = direction(from, to);
         warnDark(I);
         float solidAngle = 2 * std::numbers::pi_v<float> * (1 - std::cos(half * kDeg));
-        desc_.lights.push_back(
-            Light::spot(ours(t.point(from)), normalize(oursDir(dir)), half, I * solidAngle));
+        desc_.lights.push_back(Light::spot(ours(t.point(from)), dir, half, I * solidAngle));
     } else if (type == "distant") {
         RGB L = p.getSpectrum("L", SpectrumUse::Illuminant).value_or(RGB(1)) * scale;
         float illuminance = p.getFloat("illuminance", -1);
         if (illuminance > 0) L = L * illuminance;
         Vec3 from = p.getPoint3("from").value_or(Vec3(0, 0, 0));
         Vec3 to = p.getPoint3("to").value_or(Vec3(0, 0, 1));
-        Vec3 dir = t.vector(to - from);
-        if (!(lengthSquared(dir) > 0)) throw Error(d.loc, "distant: 'from' and 'to' coincide");
+        const Vec3 dir = direction(from, to);
         warnDark(L);
-        desc_.lights.push_back(Light::directional(normalize(oursDir(dir)), L));
+        desc_.lights.push_back(Light::directional(dir, L));
     } else if (type == "infinite") {
         environment(d, p, scale);
     } else {

@@ -10,17 +10,20 @@
 namespace pm::pbrt {
 namespace {
 
+/// A shading normal through t, unit whatever the transform's scale; +z where a degenerate
+/// transform flattens the mesh.
+Vec3 worldNormal(const Transform& t, Vec3 n) {
+    n = normalizeAnyScale(t.normal(n));
+    return lengthSquared(n) > 0 ? n : Vec3(0, 0, 1);
+}
+
 /// Object-space mesh -> world, wound as pbrt orients the surface normal: toward the
 /// shading normals where given, else the winding's, flipped by ReverseOrientation or by a
 /// transform that swaps handedness (pbrt-v4 Triangle::InteractionFromIntersection).
 TriangleMesh toWorld(TriangleMesh mesh, const Transform& t, bool reverse) {
     const bool swaps = t.det3() < 0;
     for (Vec3& p : mesh.positions) p = t.point(p);
-    for (Vec3& n : mesh.normals) {
-        n = t.normal(n);
-        float len = length(n);
-        n = len > 0 ? n / len : Vec3(0, 0, 1);
-    }
+    for (Vec3& n : mesh.normals) n = worldNormal(t, n);
     for (auto& tri : mesh.triangles) {
         const Vec3 &a = mesh.positions[tri[0]], &b = mesh.positions[tri[1]],
                    &c = mesh.positions[tri[2]];
@@ -129,11 +132,7 @@ double ShapeGeometry::area() const {
 
 void transformMesh(TriangleMesh& mesh, const Transform& t) {
     for (Vec3& p : mesh.positions) p = t.point(p);
-    for (Vec3& n : mesh.normals) {
-        n = t.normal(n);
-        float len = length(n);
-        n = len > 0 ? n / len : Vec3(0, 0, 1);  // a degenerate transform flattens the mesh
-    }
+    for (Vec3& n : mesh.normals) n = worldNormal(t, n);
     if (t.det3() < 0)
         for (auto& tri : mesh.triangles) std::swap(tri[1], tri[2]);
 }

@@ -122,11 +122,12 @@ Transform Transform::rotate(double angleDeg, Vec3 axis) {
 }
 
 Transform Transform::lookAt(Vec3 eye, Vec3 look, Vec3 up) {
-    Vec3 d = look - eye;
-    if (!(lengthSquared(d) > 0)) throw Error("LookAt: the eye and the look-at point coincide");
-    Vec3 dir = normalize(d);
-    if (!(lengthSquared(up) > 0)) throw Error("LookAt: the up vector is zero");
-    Vec3 c = cross(normalize(up), dir);
+    // Of any scale: an eye at 1e22 overflows the square of the view's length, not the view.
+    Vec3 dir = normalizeAnyScale(look - eye);
+    if (!(lengthSquared(dir) > 0)) throw Error("LookAt: the eye and the look-at point coincide");
+    const Vec3 unitUp = normalizeAnyScale(up);
+    if (!(lengthSquared(unitUp) > 0)) throw Error("LookAt: the up vector is zero");
+    Vec3 c = cross(unitUp, dir);
     if (!(length(c) > 1e-6f))
         throw Error("LookAt: the up vector is parallel to the view direction");
     // pbrt is left-handed: right = up × dir; the columns of worldFromCamera are right, up,
