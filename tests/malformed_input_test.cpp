@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -148,8 +149,19 @@ const std::string kMaterial = R"("materials": {"m": {"diffuse": [0.5, 0.5, 0.5]}
 const std::string kLight = R"("lights": [{"type": "point", "position": [0, 2, 0],
         "power": [10, 10, 10]}])";
 /// A scene valid except for its shapes: `shapes` is the JSON of the "shapes" array.
-std::string sceneWith(const std::string& shapes) {
-    return "{" + kCamera + ", " + kMaterial + ", " + kLight + ", \"shapes\": " + shapes + "}";
+std::string sceneWith(const std::string& shapes, const std::string& lights = kLight) {
+    return "{" + kCamera + ", " + kMaterial + ", " + lights + ", \"shapes\": " + shapes + "}";
+}
+const std::string kSphere =
+    R"([{"type": "sphere", "center": [0,0,0], "radius": 1, "material": "m"}])";
+
+/// The shipped Cornell box with the first `from` replaced by `to`: the mutation that found
+/// finite coordinates Embree aborts on (issue 16).
+std::string mutatedCornellBox(const std::string& from, const std::string& to) {
+    std::string text = readFile(fs::path(PM_SOURCE_DIR) / "scenes" / "cornell-box.json");
+    const size_t at = text.find(from);
+    if (at == std::string::npos) throw std::runtime_error("'" + from + "' not in the scene");
+    return text.replace(at, from.size(), to);
 }
 
 const std::string kPlyHeader =
@@ -243,6 +255,27 @@ const std::vector<Malformed>& corpus() {
          "cannot open PLY file"},
         {"JsonInvalidUtf8", Format::Json, [] { return sceneWith("[{\"type\": \"sph\xff\xfe\"}]"); },
          "ill-formed UTF-8"},
+        // Finite coordinates beyond ±1e17 (scene/coordinate_limit.h): rays from them abort
+        // Embree; written, or made by a transform.
+        {"JsonCoordinate1e22", Format::Json,
+         [] {
+             return sceneWith(R"([{"type": "sphere", "center": [1e22,0,0], "radius": 1,
+                                    "material": "m"}])");
+         },
+         ":3:75: shapes[0].center[0]: 1e+22 is beyond ±1e17"},
+        {"JsonLightCoordinate1e30", Format::Json,
+         [] {
+             return sceneWith(kSphere, R"("lights": [{"type": "point", "position": [0, 1e30, 0],
+                                           "power": [1, 1, 1]}])");
+         },
+         ":2:130: lights[0].position[1]: 1e+30 is beyond ±1e17"},
+        {"JsonTransformBeyondTheLimit", Format::Json,
+         [] {
+             return sceneWith(R"([{"type": "mesh", "vertices": [[0,0,0],[1,0,0],[0,1,0]],
+                                    "triangles": [[0, 1, 2]], "material": "m",
+                                    "transform": [{"scale": [1e20, 1, 1]}]}])");
+         },
+         "shapes[0].transform: after this transform, a vertex at (1e+20, 0, 0) is beyond"},
 
         // pbrt scene files.
         {"PbrtEmpty", Format::Pbrt, text(""), "no WorldBegin"},
@@ -282,6 +315,12 @@ const std::vector<Malformed>& corpus() {
          text(kPbrtHead + "ObjectBegin \"a\" Shape \"sphere\" ObjectEnd\n"
                           "ObjectBegin \"b\" ObjectInstance \"a\" ObjectEnd\n"),
          "objects cannot be nested"},
+        {"PbrtCoordinateBeyondTheLimit", Format::Pbrt,
+         text(kPbrtHead + "Shape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1e22 0]\n"),
+         ":5:22: \"P\": a vertex at (0, 1e+22, 0) is beyond ±1e17"},
+        {"PbrtScaleBeyondTheLimit", Format::Pbrt,
+         text(kPbrtHead + "Scale 1e15 1e15 1e15 Shape \"sphere\" \"float radius\" 1e5\n"),
+         ":5:22: Shape \"sphere\": the sphere at (0, 0, 0) of radius 1e+20 is beyond ±1e17"},
         {"PbrtNested100000Brackets", Format::Pbrt,
          [] { return kPbrtHead + "Shape \"sphere\" \"float radius\" " + repeat("[", 100000); },
          "["},
@@ -306,6 +345,9 @@ const std::vector<Malformed>& corpus() {
          "truncated data"},
         {"PlyNaNVertex", Format::Ply, text(kPlyHeader + "0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n"),
          "finite"},
+        {"PlyVertexBeyondTheLimit", Format::Ply,
+         text(kPlyHeader + "0 0 0\n1e22 0 0\n0 1 0\n3 0 1 2\n"),
+         "a vertex at (1e+22, 0, 0) is beyond ±1e17"},
         {"PlyIndexOutOfRange", Format::Ply, text(kPlyHeader + "0 0 0\n1 0 0\n0 1 0\n3 0 1 9\n"),
          "vertex index 9"},
         {"PlyNegativeListCount", Format::Ply,
@@ -328,6 +370,8 @@ const std::vector<Malformed>& corpus() {
          "refers to vertex"},
         {"ObjHugeVertex", Format::Obj, text("v 1e39 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"),
          ":1: v coordinate '1e39' is not a finite number"},
+        {"ObjVertexBeyondTheLimit", Format::Obj, text("v 0 0 0\nv -1e22 0 0\nv 0 1 0\nf 1 2 3\n"),
+         ":2: v coordinate '-1e22' is beyond ±1e17"},
         {"ObjNanVertex", Format::Obj, text("v 0 0 0\nv 1 0 0\nv 0 nan 0\nf 1 2 3\n"),
          ":3: v coordinate 'nan' is not a finite number"},
         {"ObjWordForANormal", Format::Obj,
@@ -489,6 +533,17 @@ INSTANTIATE_TEST_SUITE_P(
                 [] { return repeat("[", 100000) + repeat("]", 100000); }, "nested too deeply"},
         CliCase{"JsonGarbage", "render", Format::Json, [] { return garbage(4096, 7); },
                 "invalid JSON"},
+        // The two mutations of the shipped scene that aborted in Embree (exit 134).
+        CliCase{"JsonCornellBoxShape1e22", "render", Format::Json,
+                [] { return mutatedCornellBox("[-1, 0, -1]", "[1e22, 0, -1]"); },
+                ":14:33: shapes[0].corner[0]: 1e+22 is beyond ±1e17"},
+        CliCase{"JsonCornellBoxLight1e30", "render", Format::Json,
+                [] { return mutatedCornellBox("[-0.25, 1.98, -0.25]", "[-0.25, 1e30, -0.25]"); },
+                ":23:40: lights[0].corner[1]: 1e+30 is beyond ±1e17"},
+        CliCase{
+            "PbrtScaleBeyondTheLimit", "render", Format::Pbrt,
+            [] { return kPbrtHead + "LightSource \"point\"\nScale 1e20 1 1 Shape \"sphere\"\n"; },
+            ":6:16: Shape \"sphere\": the sphere at (0, 0, 0) of radius"},
         CliCase{"PbrtSelfInclude", "render", Format::Pbrt,
                 [] { return kPbrtHead + "Include \"case.pbrt\"\n"; }, "Include cycle"},
         CliCase{"CheckpointTruncated", "resume", Format::Checkpoint,

@@ -546,6 +546,46 @@ TEST(PbrtScene, BadInputIsAnErrorAtItsPlace) {
               "t.pbrt:4:1: Translate: expected a number, got the end of the file");
 }
 
+TEST(PbrtScene, CoordinatesBeyondTheLimitAreErrorsAtTheirPlace) {
+    // Finite, but rays from them abort Embree (scene/coordinate_limit.h). The CTM or an
+    // instance transform can make them from small numbers: then the directive is the place.
+    const std::string beyond = " is beyond ±1e17, the largest coordinate a scene can have";
+    EXPECT_EQ(errorOf(world("Shape \"trianglemesh\" \"point3 P\" [0 0 0 1e22 0 0 0 1 0]"))
+                  .rfind("t.pbrt:4:22: \"P\": a vertex at (1e+22, 0, 0)" + beyond, 0),
+              0u);
+    EXPECT_EQ(errorOf(world("Scale 1e20 1e20 1e20 Shape \"sphere\""))
+                  .rfind("t.pbrt:4:22: Shape \"sphere\": the sphere at (0, 0, 0) of radius 1e+20" +
+                             beyond,
+                         0),
+              0u);
+    EXPECT_EQ(
+        errorOf(world("Translate 0 0 1e20 Shape \"trianglemesh\" \"point3 P\" "
+                      "[0 0 0 1 0 0 0 1 0]"))
+            .rfind("t.pbrt:4:20: Shape \"trianglemesh\": a vertex at (0, 0, 1e+20)" + beyond, 0),
+        0u);
+    EXPECT_EQ(errorOf(world("ObjectBegin \"a\" Shape \"sphere\" ObjectEnd\n"
+                            "Translate 0 1e20 0 ObjectInstance \"a\""))
+                  .rfind("t.pbrt:5:20: ObjectInstance \"a\": the corner (-1, 1e+20, -1) of the "
+                         "object's box" +
+                             beyond,
+                         0),
+              0u);
+    EXPECT_EQ(errorOf("LookAt 0 0 1e22  0 0 0  0 1 0\nCamera \"perspective\"\n" + world(""))
+                  .rfind("t.pbrt:2:1: Camera: the camera position (0, 0, 1e+22)" + beyond, 0),
+              0u);
+    EXPECT_EQ(errorOf("Camera \"perspective\" \"float lensradius\" 1e30\n" + world(""))
+                  .rfind("t.pbrt:1:22: Camera: the lens radius 1e+30" + beyond, 0),
+              0u);
+    EXPECT_EQ(
+        errorOf(world("LightSource \"point\" \"point3 from\" [0 1e22 0]"))
+            .rfind("t.pbrt:4:1: LightSource \"point\": the position (0, 1e+22, 0)" + beyond, 0),
+        0u);
+    EXPECT_EQ(
+        errorOf(world("Scale 1e18 1 1 LightSource \"spot\" \"point3 from\" [1 0 0]"))
+            .rfind("t.pbrt:4:16: LightSource \"spot\": the position (-1e+18, 0, 0)" + beyond, 0),
+        0u);
+}
+
 TEST(PbrtScene, DirectionsOfAnyScaleAreUnitVectors) {
     // A camera transform that scales by 1e30, a distant light from 0 to 1e30: normalize()
     // alone gave 0 (their squares overflow a float), then NaN rays into Embree.

@@ -225,6 +225,18 @@ TEST(SceneJson, DirectionsOfAnyScaleAreUnitVectors) {
     EXPECT_TRUE(isFinite(r.d) && std::abs(length(r.d) - 1) < 1e-6f) << r.d.x << " " << r.d.y;
 }
 
+TEST(SceneJson, CoordinatesAtTheLimitAreTaken) {
+    Parts p;
+    p.camera = R"({"position": [0, 1, 1e17], "look_at": [0, 1, -1e17], "lens_radius": 1e17})";
+    p.shapes = R"([{"type": "sphere", "center": [0, 5e16, 0], "radius": 5e16, "material": "white"},
+        {"type": "quad", "corner": [-1e17, 0, -1e17], "edge1": [2e17, 0, 0],
+         "edge2": [0, 0, 2e17], "material": "white"}])";
+    p.lights = R"([{"type": "point", "position": [0, -1e17, 0], "power": [1, 1, 1]}])";
+    SceneDescription d = parse(p.text());
+    EXPECT_EQ(d.spheres.at(0).radius, 5e16f);
+    EXPECT_EQ(d.camera.lensRadius, 1e17f);
+}
+
 TEST(SceneJson, UnknownKeysWarnWithTheirPlace) {
     Parts p;
     p.shapes =
@@ -701,6 +713,105 @@ std::vector<BadCase> badCases() {
          with(&P::lights, R"([{"type": "directional", "direction": [0, -1, 0]}])").text(),
          "{\"type\": \"directional\"",
          {"lights[0] (directional): missing 'irradiance'"}},
+
+        // Coordinates beyond ±1e17 (scene/coordinate_limit.h): finite, but rays from them abort
+        // Embree. Where the value is written; where a sum or a transform makes it, at the shape.
+        {"CameraPositionBeyondTheLimit",
+         with(&P::camera, R"({"position": [0, 1, 1e22], "look_at": [0, 1, 0]})").text(),
+         "1e22",
+         {"camera.position[2]: 1e+22 is beyond ±1e17, the largest coordinate a scene can have"}},
+        {"LookAtBeyondTheLimit",
+         with(&P::camera, R"({"position": [0, 1, 3], "look_at": [-1e30, 1, 0]})").text(),
+         "-1e30",
+         {"camera.look_at[0]: -1e+30 is beyond ±1e17"}},
+        {"LensRadiusBeyondTheLimit",
+         with(&P::camera, R"({"position": [0, 1, 3], "look_at": [0, 1, 0], "lens_radius": 1e30})")
+             .text(),
+         "1e30",
+         {"camera.lens_radius: 1e+30 is beyond ±1e17"}},
+        {"FocalDistanceBeyondTheLimit",
+         with(&P::camera,
+              R"({"position": [0, 1, 3], "look_at": [0, 1, 0], "focal_distance": 2e17})")
+             .text(),
+         "2e17",
+         {"camera.focal_distance: 2e+17 is beyond ±1e17"}},
+        {"SphereCenterBeyondTheLimit",
+         with(&P::shapes,
+              R"([{"type": "sphere", "center": [1e22, 1, 0], "radius": 1, "material": "white"}])")
+             .text(),
+         "1e22",
+         {"shapes[0].center[0]: 1e+22 is beyond ±1e17"}},
+        {"SphereRadiusBeyondTheLimit",
+         with(&P::shapes,
+              R"([{"type": "sphere", "center": [0, 1, 0], "radius": 1e30, "material": "white"}])")
+             .text(),
+         "1e30",
+         {"shapes[0].radius: 1e+30 is beyond ±1e17"}},
+        {"SphereReachesBeyondTheLimit",
+         with(
+             &P::shapes,
+             R"([{"type": "sphere", "center": [0, 9e16, 0], "radius": 9e16, "material": "white"}])")
+             .text(),
+         "{\"type\": \"sphere\"",
+         {"shapes[0] (sphere): the sphere at (0, 9e+16, 0) of radius 9e+16 is beyond ±1e17"}},
+        {"QuadEdgeBeyondTheLimit",
+         with(
+             &P::shapes,
+             R"([{"type": "quad", "corner": [0, 0, 0], "edge1": [1, 0, 0], "edge2": [0, 0, 1e30], "material": "white"}])")
+             .text(),
+         "{\"type\": \"quad\"",
+         {"shapes[0] (quad): a vertex at (1, 0, 1e+30) is beyond ±1e17"}},
+        {"QuadReachesBeyondTheLimit",
+         with(
+             &P::shapes,
+             R"([{"type": "quad", "corner": [9e16, 0, 0], "edge1": [9e16, 0, 0], "edge2": [0, 0, 1], "material": "white"}])")
+             .text(),
+         "{\"type\": \"quad\"",
+         {"shapes[0] (quad): a vertex at (1.8e+17, 0, 0) is beyond ±1e17"}},
+        {"MeshVertexBeyondTheLimit",
+         with(
+             &P::shapes,
+             R"([{"type": "mesh", "vertices": [[0, 0, 0], [1, 0, 0], [0, 1e22, 0]], "triangles": [[0, 1, 2]], "material": "white"}])")
+             .text(),
+         "1e22",
+         {"shapes[0].vertices[2][1]: 1e+22 is beyond ±1e17"}},
+        {"TransformScalesBeyondTheLimit",
+         transformed(R"([{"scale": [1e20, 1e20, 1e20]}])"),
+         "[{\"scale\"",
+         {"shapes[0].transform: after this transform, a vertex at (1e+20, 0, 0) is beyond ±1e17"}},
+        {"InstanceTranslatesBeyondTheLimit",
+         withObjects(
+             R"({"thing": [)" + tri + "}]}",
+             R"([{"type": "instance", "object": "thing", "transform": [{"translate": [0, -1e20, 0]}]}])"),
+         "[{\"translate\"",
+         {"shapes[0].transform: after this transform, the corner (0, -1e+20, 0) of the object's "
+          "box is beyond ±1e17"}},
+        {"PointLightBeyondTheLimit",
+         with(&P::lights, R"([{"type": "point", "position": [0, 1e30, 0], "power": [1, 1, 1]}])")
+             .text(),
+         "1e30",
+         {"lights[0].position[1]: 1e+30 is beyond ±1e17"}},
+        {"SpotLightBeyondTheLimit",
+         with(
+             &P::lights,
+             R"([{"type": "spot", "position": [-2e17, 2, 0], "direction": [0, -1, 0], "angle": 30, "power": [1, 1, 1]}])")
+             .text(),
+         "-2e17",
+         {"lights[0].position[0]: -2e+17 is beyond ±1e17"}},
+        {"AreaLightCornerBeyondTheLimit",
+         with(
+             &P::lights,
+             R"([{"type": "area", "corner": [0, 1e30, 0], "edge1": [0, 0, 1], "edge2": [1, 0, 0], "power": [1, 1, 1]}])")
+             .text(),
+         "1e30",
+         {"lights[0].corner[1]: 1e+30 is beyond ±1e17"}},
+        {"AreaLightReachesBeyondTheLimit",
+         with(
+             &P::lights,
+             R"([{"type": "area", "corner": [0, 2, 6e16], "edge1": [0, 0, 6e16], "edge2": [1, 0, 0], "power": [1, 1, 1]}])")
+             .text(),
+         "{\"type\": \"area\"",
+         {"lights[0] (area): a vertex at (0, 2, 1.2e+17) is beyond ±1e17"}},
     };
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "scene/coordinate_limit.h"
+
 namespace pm {
 namespace {
 
@@ -56,6 +58,12 @@ float JsonValue::number() const {
     return static_cast<float>(v);
 }
 
+float JsonValue::coordinate() const {
+    const float v = number();
+    if (!withinCoordinateLimit(v)) fail(beyondCoordinateLimit(node.dump()));
+    return v;
+}
+
 int64_t JsonValue::integer(int64_t lo, int64_t hi) const {
     if (!node.is_number()) expected("an integer");
     if (node.is_number_unsigned() || node.is_number_integer()) {
@@ -98,6 +106,11 @@ JsonValue JsonValue::operator[](size_t index) const {
 Vec3 JsonValue::vec3() const {
     arraySize(3);
     return {(*this)[0].number(), (*this)[1].number(), (*this)[2].number()};
+}
+
+Vec3 JsonValue::point() const {
+    arraySize(3);
+    return {(*this)[0].coordinate(), (*this)[1].coordinate(), (*this)[2].coordinate()};
 }
 
 RGB JsonValue::nonNegativeRgb() const {

@@ -47,6 +47,9 @@ struct JsonValue {
 
     /// A finite number that fits a float.
     float number() const;
+    /// A number within ±kMaxCoordinate (scene/coordinate_limit.h): a coordinate, an offset or
+    /// a length in the scene, which rays start from or reach.
+    float coordinate() const;
     /// An integer in [lo, hi] (written as an integer or an integral float such as 2e5).
     int64_t integer(int64_t lo, int64_t hi) const;
     bool boolean() const;
@@ -55,6 +58,8 @@ struct JsonValue {
     size_t arraySize(int n) const;
     JsonValue operator[](size_t index) const;
     Vec3 vec3() const;
+    /// Three coordinate()s: a position or an offset in the scene.
+    Vec3 point() const;
     /// Three numbers, each >= 0 (power, radiance, irradiance).
     RGB nonNegativeRgb() const;
 };

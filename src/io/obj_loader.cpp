@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "io/file_bytes.h"
 #include "io/words.h"
+#include "scene/coordinate_limit.h"
 
 namespace pm {
 namespace {
@@ -64,7 +65,8 @@ struct MeshBuilder {
 };
 
 /// What tinyobjloader does not check: it reads a coordinate that is no number ("nan", "1.0x",
-/// "inf") as 0 without a word. Every word after v, vn and vt must be a finite number. Returns
+/// "inf") as 0 without a word. Every word after v, vn and vt must be a finite number, and
+/// after v within the coordinate limit (scene/coordinate_limit.h). Returns
 /// the MTL libraries the file names (for each mtllib line, the first of its names that exists
 /// beside the file, as tinyobjloader looks them up).
 std::vector<std::filesystem::path> checkObjText(std::string_view text, const std::string& name,
@@ -82,10 +84,12 @@ std::vector<std::filesystem::path> checkObjText(std::string_view text, const std
                 std::string_view number = w[k].starts_with('+') ? w[k].substr(1) : w[k];
                 float v = 0;
                 auto [ptr, ec] = std::from_chars(number.data(), number.data() + number.size(), v);
+                const std::string what =
+                    std::string(w[0]) + " coordinate '" + std::string(w[k]) + "'";
                 if (ec != std::errc() || ptr != number.data() + number.size() || !std::isfinite(v))
-                    throw Error(FileLoc{name, lineNumber, 0}, std::string(w[0]) + " coordinate '" +
-                                                                  std::string(w[k]) +
-                                                                  "' is not a finite number");
+                    throw Error(FileLoc{name, lineNumber, 0}, what + " is not a finite number");
+                if (w[0] == "v" && !withinCoordinateLimit(v))
+                    throw Error(FileLoc{name, lineNumber, 0}, beyondCoordinateLimit(what));
             }
         } else if (w[0] == "mtllib") {
             for (size_t k = 1; k < w.size(); ++k) {

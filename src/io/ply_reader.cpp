@@ -16,6 +16,7 @@
 
 #include "core/error.h"
 #include "io/words.h"
+#include "scene/coordinate_limit.h"
 
 namespace pm {
 namespace {
@@ -448,6 +449,8 @@ void readVertices(DataReader& in, const Element& e, const std::vector<Role>& rol
             s << "non-finite coordinates (" << v[X] << ", " << v[Y] << ", " << v[Z] << ")";
             in.fail(s.str());
         }
+        if (!withinCoordinateLimit(p))
+            in.fail(beyondCoordinateLimit("a vertex at " + formatPoint(p)));
         mesh.positions.push_back(p);
         if (normals) {
             // Of any scale: the square of 1e30 would overflow to a zero normal.

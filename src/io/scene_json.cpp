@@ -11,6 +11,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <string_view>
 #include <utility>
@@ -23,6 +24,7 @@
 #include "io/obj_loader.h"
 #include "io/pbrt/shapes.h"
 #include "io/ply_reader.h"
+#include "scene/coordinate_limit.h"
 
 namespace pm {
 namespace {
@@ -149,6 +151,26 @@ float positive(const JsonValue& v) {
     float x = v.number();
     if (!(x > 0)) v.fail("must be > 0, got " + v.node.dump());
     return x;
+}
+
+/// A length in the scene (a radius, a focal distance): > 0 and within the coordinate limit.
+float sceneLength(const JsonValue& v) {
+    v.coordinate();  // refuses a length beyond the limit, at v
+    return positive(v);
+}
+
+/// Refuses shapes beyond the coordinate limit (`why`): at the object's "transform" if it has
+/// one, since the transform put them there, else at the object.
+[[noreturn]] void failBeyondLimit(const JsonObject& o, const std::string& why) {
+    if (o.has("transform")) o["transform"].fail("after this transform, " + why);
+    o.fail(why);
+}
+
+/// Refuses the parallelogram of a quad or an area light at `o` if a vertex lies beyond the
+/// coordinate limit: before degenerate() squares its edges into a misleading "zero area".
+/// (Edges are offsets: each may reach 2e17 across a scene of ±1e17.)
+void requireWithinLimit(const JsonObject& o, const TriangleMesh& parallelogram) {
+    if (auto why = coordinateLimitProblem(std::span(&parallelogram, 1), {})) o.fail(*why);
 }
 
 /// A mesh shape's optional "transform", applied to every mesh it loads (pbrt's transformMesh:
@@ -287,15 +309,21 @@ void SceneParser::dispatch(const JsonValue& list, const char* family, const Tabl
                            " type '" + type + "' (known: " + known(table) + ")");
         const size_t meshes = desc_.meshes.size(), spheres = desc_.spheres.size();
         (this->*(it->second))(o);
-        if (std::string_view(family) == "shapes") shapeEmission(o, meshes, spheres);
+        if (std::string_view(family) == "shapes") {
+            // Each number may be within the limit and their sum or transform not.
+            if (auto why = coordinateLimitProblem(std::span(desc_.meshes).subspan(meshes),
+                                                  std::span(desc_.spheres).subspan(spheres)))
+                failBeyondLimit(o, *why);
+            shapeEmission(o, meshes, spheres);
+        }
         o.warnUnknownKeys();
     }
 }
 
 void SceneParser::camera(const JsonObject& o) {
     CameraDesc& c = desc_.camera;
-    c.position = o["position"].vec3();
-    c.lookAt = o["look_at"].vec3();
+    c.position = o["position"].point();
+    c.lookAt = o["look_at"].point();
     Vec3 view = c.lookAt - c.position;
     if (!(lengthSquared(view) > 0)) o["look_at"].fail("must differ from camera.position");
     if (o.has("up")) c.up = o["up"].vec3();
@@ -311,10 +339,10 @@ void SceneParser::camera(const JsonObject& o) {
     c.height = static_cast<int>(o.integer("height", c.height, 1, 16384));
     if (o.has("lens_radius")) {
         JsonValue v = o["lens_radius"];
-        c.lensRadius = v.number();
+        c.lensRadius = v.coordinate();
         if (!(c.lensRadius >= 0)) v.fail("must be >= 0, got " + v.node.dump());
     }
-    if (o.has("focal_distance")) c.focalDistance = positive(o["focal_distance"]);
+    if (o.has("focal_distance")) c.focalDistance = sceneLength(o["focal_distance"]);
     o.warnUnknownKeys();
 }
 
@@ -413,17 +441,18 @@ int SceneParser::materialOf(const JsonObject& shape) const {
 
 void SceneParser::quad(const JsonObject& o) {
     refuseTransform(o, "write its corner and edges where it goes, or use a mesh");
-    Vec3 corner = o["corner"].vec3(), e1 = o["edge1"].vec3(), e2 = o["edge2"].vec3();
-    int mat = materialOf(o);
+    Vec3 corner = o["corner"].point(), e1 = o["edge1"].vec3(), e2 = o["edge2"].vec3();
+    TriangleMesh quad = makeQuad(corner, e1, e2, materialOf(o));
+    requireWithinLimit(o, quad);
     if (degenerate(e1, e2)) o.fail("degenerate quad: edge1 and edge2 span zero area");
-    desc_.meshes.push_back(makeQuad(corner, e1, e2, mat));
+    desc_.meshes.push_back(std::move(quad));
 }
 
 void SceneParser::sphere(const JsonObject& o) {
     refuseTransform(o, "place it with center and radius");
     Sphere s;
-    s.center = o["center"].vec3();
-    s.radius = positive(o["radius"]);
+    s.center = o["center"].point();
+    s.radius = sceneLength(o["radius"]);
     s.material = materialOf(o);
     desc_.spheres.push_back(s);
 }
@@ -433,7 +462,7 @@ void SceneParser::mesh(const JsonObject& o) {
     JsonValue vertices = o["vertices"];
     const size_t nv = vertices.arraySize(-1);
     if (nv < 3) vertices.fail("a mesh needs at least 3 vertices, got " + std::to_string(nv));
-    for (size_t i = 0; i < nv; ++i) m.positions.push_back(vertices[i].vec3());
+    for (size_t i = 0; i < nv; ++i) m.positions.push_back(vertices[i].point());
     JsonValue triangles = o["triangles"];
     const size_t nt = triangles.arraySize(-1);
     if (nt == 0) triangles.fail("a mesh needs at least one triangle");
@@ -583,6 +612,9 @@ void SceneParser::instance(const JsonObject& o) {
         def.index = static_cast<int>(desc_.prototypes.size());
         desc_.prototypes.push_back(std::move(def.prototype));
     }
+    // The box the Scene places it by (Scene::Scene), so that the two checks agree.
+    const Bounds3 box = transformBounds(t.affine(), boundsOf(desc_.prototypes[size_t(def.index)]));
+    if (auto why = coordinateLimitProblem(box, "the object's")) failBeyondLimit(o, *why);
     desc_.instances.push_back({def.index, t.affine()});
 }
 
@@ -596,11 +628,11 @@ void SceneParser::warnIfDark(const JsonObject& o, RGB power, const char* what) c
 void SceneParser::pointLight(const JsonObject& o) {
     RGB power = o["power"].nonNegativeRgb();
     warnIfDark(o, power, "power");
-    desc_.lights.push_back(Light::point(o["position"].vec3(), power));
+    desc_.lights.push_back(Light::point(o["position"].point(), power));
 }
 
 void SceneParser::spotLight(const JsonObject& o) {
-    Vec3 position = o["position"].vec3();
+    Vec3 position = o["position"].point();
     Vec3 direction = unitDirection(o["direction"]);
     float angle = o["angle"].number();
     if (!(angle > 0 && angle <= 180))
@@ -612,7 +644,8 @@ void SceneParser::spotLight(const JsonObject& o) {
 }
 
 void SceneParser::areaLight(const JsonObject& o) {
-    Vec3 corner = o["corner"].vec3(), e1 = o["edge1"].vec3(), e2 = o["edge2"].vec3();
+    Vec3 corner = o["corner"].point(), e1 = o["edge1"].vec3(), e2 = o["edge2"].vec3();
+    requireWithinLimit(o, makeQuad(corner, e1, e2, -1));  // the Scene's geometry of the light
     if (degenerate(e1, e2)) o.fail("zero-area light: edge1 and edge2 span zero area");
     if (o.has("power") == o.has("radiance"))
         o.fail("needs exactly one of 'power' (W) or 'radiance' (W/(m² sr))");

@@ -32,7 +32,8 @@ inline bool withinCoordinateLimit(Vec3 p) {
 /// "(1e+20, 0, 0)" for messages.
 inline std::string formatPoint(Vec3 p) {
     std::ostringstream s;
-    s << '(' << p.x << ", " << p.y << ", " << p.z << ')';
+    // + 0.0f makes -0 (pbrt's mirrored x) print as 0.
+    s << '(' << p.x + 0.0f << ", " << p.y + 0.0f << ", " << p.z + 0.0f << ')';
     return s.str();
 }
 
@@ -51,8 +52,8 @@ inline std::optional<std::string> coordinateLimitProblem(std::span<const Triangl
             if (!withinCoordinateLimit(p))
                 return beyondCoordinateLimit("a vertex at " + formatPoint(p));
     for (const Sphere& s : spheres) {
-        Vec3 r(s.radius, s.radius, s.radius);
-        if (!withinCoordinateLimit(s.center - r) || !withinCoordinateLimit(s.center + r)) {
+        const Bounds3 b = boundsOf(s);
+        if (!withinCoordinateLimit(b.lo) || !withinCoordinateLimit(b.hi)) {
             std::ostringstream what;
             what << "the sphere at " << formatPoint(s.center) << " of radius " << s.radius;
             return beyondCoordinateLimit(what.str());

@@ -146,15 +146,8 @@ Scene::Scene(SceneDescription desc) : desc_(std::move(desc)), camera_(desc_.came
         environment_ = static_cast<int>(i);
     }
 
-    auto extendBySpheres = [](Bounds3& b, const std::vector<Sphere>& spheres) {
-        for (const Sphere& s : spheres) {
-            b.extend(s.center - Vec3(s.radius, s.radius, s.radius));
-            b.extend(s.center + Vec3(s.radius, s.radius, s.radius));
-        }
-    };
-    for (const TriangleMesh& m : desc_.meshes)
-        for (Vec3 p : m.positions) bounds_.extend(p);
-    extendBySpheres(bounds_, desc_.spheres);
+    for (const TriangleMesh& m : desc_.meshes) bounds_.extend(boundsOf(m));
+    for (const Sphere& s : desc_.spheres) bounds_.extend(boundsOf(s));
     // Instances by the box around their prototype's box: conservative, and one pass over the
     // prototype's vertices however many instances there are.
     std::vector<Bounds3> prototypeBounds;
@@ -163,13 +156,12 @@ Scene::Scene(SceneDescription desc) : desc_(std::move(desc)), camera_(desc_.came
         for (const TriangleMesh& m : proto.meshes) {
             if (m.emitter >= 0)
                 throw Error("prototype \"" + proto.name + "\": a light cannot be instanced");
-            Bounds3& b = shapes.emplace_back();
-            for (Vec3 p : m.positions) b.extend(p);
+            shapes.push_back(boundsOf(m));
         }
         for (const Sphere& s : proto.spheres) {
             if (s.emitter >= 0)
                 throw Error("prototype \"" + proto.name + "\": a light cannot be instanced");
-            extendBySpheres(shapes.emplace_back(), {s});
+            shapes.push_back(boundsOf(s));
         }
         Bounds3& all = prototypeBounds.emplace_back();
         for (const Bounds3& b : shapes) all.extend(b);

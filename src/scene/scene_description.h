@@ -23,6 +23,14 @@ struct Prototype {
     std::vector<Sphere> spheres;       ///< emitter -1
 };
 
+/// The box around a prototype's shapes, in its own space.
+inline Bounds3 boundsOf(const Prototype& prototype) {
+    Bounds3 b;
+    for (const TriangleMesh& m : prototype.meshes) b.extend(boundsOf(m));
+    for (const Sphere& s : prototype.spheres) b.extend(boundsOf(s));
+    return b;
+}
+
 /// A prototype placed in the world.
 struct Instance {
     int prototype = -1;  ///< index into SceneDescription::prototypes

@@ -11,4 +11,18 @@ TriangleMesh makeQuad(Vec3 corner, Vec3 edge1, Vec3 edge2, int material) {
     return mesh;
 }
 
+Bounds3 boundsOf(const TriangleMesh& mesh) {
+    Bounds3 b;
+    for (Vec3 p : mesh.positions) b.extend(p);
+    return b;
+}
+
+Bounds3 boundsOf(const Sphere& sphere) {
+    const Vec3 r(sphere.radius, sphere.radius, sphere.radius);
+    Bounds3 b;
+    b.extend(sphere.center - r);
+    b.extend(sphere.center + r);
+    return b;
+}
+
 }  // namespace pm

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/bounds.h"
 #include "core/vec3.h"
 
 namespace pm {
@@ -33,5 +34,10 @@ struct Sphere {
 /// Appends the two triangles of the parallelogram corner + [0,1]·edge1 + [0,1]·edge2,
 /// wound so that their normal is edge1 × edge2.
 TriangleMesh makeQuad(Vec3 corner, Vec3 edge1, Vec3 edge2, int material);
+
+/// The box around the mesh's vertices.
+Bounds3 boundsOf(const TriangleMesh& mesh);
+/// The box around the sphere.
+Bounds3 boundsOf(const Sphere& sphere);
 
 }  // namespace pm

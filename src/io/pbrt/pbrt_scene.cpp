@@ -7,6 +7,7 @@
 #include <numbers>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <utility>
 
 #include "core/error.h"
@@ -17,6 +18,7 @@
 #include "io/pbrt/shapes.h"
 #include "io/pbrt/tokenizer.h"
 #include "io/pbrt/transform.h"
+#include "scene/coordinate_limit.h"
 
 namespace pm {
 namespace {
@@ -448,6 +450,9 @@ void PbrtParser::camera(const Token& d) {
     mirror_ = worldFromCamera.det3() > 0 ? Transform::scale({-1, 1, 1}) : Transform();
     CameraDesc& c = desc_.camera;
     c.position = ours(worldFromCamera.point({0, 0, 0}));
+    if (!withinCoordinateLimit(c.position))
+        throw Error(d.loc, "Camera: " + beyondCoordinateLimit("the camera position " +
+                                                              formatPoint(c.position)));
     // The camera transform may scale by anything: normalizeAnyScale keeps its axes unit.
     c.lookAt = c.position + normalizeAnyScale(oursDir(worldFromCamera.vector({0, 0, 1})));
     c.up = oursDir(worldFromCamera.vector({0, 1, 0}));
@@ -468,6 +473,17 @@ void PbrtParser::camera(const Token& d) {
     if (lens > 0) {
         c.lensRadius = lens * length(worldFromCamera.vector({1, 0, 0}));
         c.focalDistance = focus * length(worldFromCamera.vector({0, 0, 1}));
+        // World lengths: the camera transform's scale can take them past the limit.
+        auto requireWithinLimit = [&](float v, const char* name, const char* what) {
+            if (withinCoordinateLimit(v)) return;
+            const Parameter* given = p.find(name);
+            std::ostringstream value;
+            value << what << v;
+            throw Error(given ? given->loc : d.loc,
+                        "Camera: " + beyondCoordinateLimit(value.str()));
+        };
+        requireWithinLimit(c.lensRadius, "lensradius", "the lens radius ");
+        requireWithinLimit(c.focalDistance, "focaldistance", "the focal distance ");
     }
     p.reportUnused("Camera \"perspective\"");
 }
@@ -591,6 +607,14 @@ void PbrtParser::lightSource(const Token& d) {
     auto warnDark = [&](RGB c) {
         if (c.isBlack()) diag_.approximated(d.loc, "LightSource \"" + type + "\" emits nothing");
     };
+    // "from" in our world, within the coordinate limit: the CTM may scale it past.
+    auto position = [&](Vec3 from) {
+        const Vec3 p = ours(t.point(from));
+        if (!withinCoordinateLimit(p))
+            throw Error(d.loc, "LightSource \"" + type + "\": " +
+                                   beyondCoordinateLimit("the position " + formatPoint(p)));
+        return p;
+    };
     // "to" - "from" through the CTM, of any scale, or an error if it is no direction.
     auto direction = [&](Vec3 from, Vec3 to) {
         const Vec3 dir = normalizeAnyScale(oursDir(t.vector(to - from)));
@@ -602,8 +626,7 @@ void PbrtParser::lightSource(const Token& d) {
         if (power > 0) I = I * (power / (4 * std::numbers::pi_v<float>));
         Vec3 from = p.getPoint3("from").value_or(Vec3(0, 0, 0));
         warnDark(I);
-        desc_.lights.push_back(
-            Light::point(ours(t.point(from)), I * (4 * std::numbers::pi_v<float>)));
+        desc_.lights.push_back(Light::point(position(from), I * (4 * std::numbers::pi_v<float>)));
     } else if (type == "spot") {
         RGB I = p.getSpectrum("I", SpectrumUse::Illuminant).value_or(RGB(1)) * scale;
         Vec3 from = p.getPoint3("from").value_or(Vec3(0, 0, 0));
@@ -628,7 +651,7 @@ void PbrtParser::lightSource(const Token& d) {
         const Vec3 dir = direction(from, to);
         warnDark(I);
         float solidAngle = 2 * std::numbers::pi_v<float> * (1 - std::cos(half * kDeg));
-        desc_.lights.push_back(Light::spot(ours(t.point(from)), dir, half, I * solidAngle));
+        desc_.lights.push_back(Light::spot(position(from), dir, half, I * solidAngle));
     } else if (type == "distant") {
         RGB L = p.getSpectrum("L", SpectrumUse::Illuminant).value_or(RGB(1)) * scale;
         float illuminance = p.getFloat("illuminance", -1);
@@ -712,7 +735,11 @@ void PbrtParser::shape(const Token& d) {
         convertShape(type, p, state_.ctm, state_.reverseOrientation, d.loc,
                      [this](const std::string& f) { return tokens_->resolve(f); });
     p.reportUnused("Shape \"" + type + "\"");
-    if (g) addGeometry(std::move(*g), d.loc);
+    if (!g) return;
+    // The CTM can take small numbers past the limit; the mirror of x changes no magnitude.
+    if (auto why = coordinateLimitProblem(g->meshes, g->spheres))
+        throw Error(d.loc, "Shape \"" + type + "\": " + *why);
+    addGeometry(std::move(*g), d.loc);
 }
 
 void PbrtParser::addGeometry(ShapeGeometry g, const FileLoc& loc) {
@@ -797,6 +824,10 @@ void PbrtParser::objectInstance(const Token& d) {
         o.prototype = int(desc_.prototypes.size());
         desc_.prototypes.push_back({name, std::move(o.meshes), std::move(o.spheres)});
     }
+    // The box the Scene places it by (Scene::Scene), so that the two checks agree.
+    const Bounds3 box = transformBounds(toWorld, boundsOf(desc_.prototypes[size_t(o.prototype)]));
+    if (auto why = coordinateLimitProblem(box, "the object's"))
+        throw Error(d.loc, "ObjectInstance \"" + name + "\": " + *why);
     desc_.instances.push_back({o.prototype, toWorld});
 }
 

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "io/ply_reader.h"
+#include "scene/coordinate_limit.h"
 
 namespace pm::pbrt {
 namespace {
@@ -80,8 +81,12 @@ TriangleMesh meshFromParams(const ParameterDictionary& d, const FileLoc& loc, in
     TriangleMesh m;
     m.positions = d.getPoint3s("P");
     if (m.positions.empty()) throw Error(loc, "\"point3 P\" is required");
-    for (const Vec3& p : m.positions)
+    for (const Vec3& p : m.positions) {
         if (!isFinite(p)) throw Error(d.find("P")->loc, "\"P\" holds a non-finite value");
+        if (!withinCoordinateLimit(p))
+            throw Error(d.find("P")->loc,
+                        "\"P\": " + beyondCoordinateLimit("a vertex at " + formatPoint(p)));
+    }
     m.triangles = triangleIndices(d, m.positions.size(), loc, perFace);
     m.normals = d.getNormals("N");
     if (!m.normals.empty() && m.normals.size() != m.positions.size())
@@ -157,10 +162,13 @@ std::optional<ShapeGeometry> convertShape(const std::string& type, const Paramet
         }
         Sphere s;
         s.center = objectToWorld.point({0, 0, 0});
-        float ax = length(objectToWorld.vector({r, 0, 0})),
-              ay = length(objectToWorld.vector({0, r, 0})),
-              az = length(objectToWorld.vector({0, 0, r}));
-        s.radius = (ax + ay + az) / 3;
+        // The axes' lengths in double: a float's square overflows under a scale of 1e20.
+        auto axis = [&](int c) {
+            const auto& m = objectToWorld.m;
+            return r * std::hypot(m[0][c], m[1][c], m[2][c]);
+        };
+        const double ax = axis(0), ay = axis(1), az = axis(2);
+        s.radius = float((ax + ay + az) / 3);
         if (!(s.radius > 0) || !std::isfinite(s.radius) || !isFinite(s.center))
             throw Error(loc, "the transform makes the sphere degenerate");
         if (std::max({ax, ay, az}) > 1.0001f * std::min({ax, ay, az}))
