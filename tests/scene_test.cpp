@@ -80,6 +80,29 @@ TEST(Scene, RefusesShapesLightsAndCamerasBeyondTheCoordinateLimit) {
     }
 }
 
+/// A sphere of radius 1 / scale in its own space, placed at radius 1 by `scale`, seen from z;
+/// nothing else but the light.
+SceneDescription scaledInstance(float scale, float cameraZ) {
+    SceneDescription d = unitSquare();
+    d.meshes.clear();
+    d.prototypes.push_back({"ball", {}, {{{0, 0, 0}, 1 / scale, 0}}});
+    Affine3 t;
+    for (int i = 0; i < 3; ++i) t.m[i][i] = scale;
+    d.instances.push_back({0, t});
+    d.camera.position = {0, 0, cameraZ};
+    return d;
+}
+
+TEST(Scene, ASphereInAnInstanceThatShrinksItIsHitFromFar) {
+    // From z = 1e6 the rays lie 1e18 out in the ball's space, with |d| = 1e12: |d|² r² = 1e48
+    // overflowed the sphere intersector's float (a miss) before it worked in double.
+    const Scene scene(scaledInstance(1e-12f, 1e6f));
+    SurfaceHit hit;
+    ASSERT_TRUE(scene.intersect(scene.camera().generateRay(256, 256), hit));
+    EXPECT_NEAR(hit.t, 1e6f - 1, 0.1f);
+    EXPECT_NEAR(hit.p.z, 1, 0.1f);
+}
+
 TEST(Scene, TakesAndTracesASceneAtTheCoordinateLimit) {
     // Directional and environment photons start farthest out (Light::setSceneBounds).
     SceneDescription d = unitSquare();

@@ -16,19 +16,28 @@ namespace {
 
 /// Nearest root of |o + t d - c|² = r² in (tnear, tfar), or -1. Uses the numerically stable
 /// form of the quadratic (pbrt-v4 / Ray Tracing Gems ch. 7) so large, distant spheres stay
-/// exact.
+/// exact; in double, because inside an instance the ray comes scaled by its inverse (|d| up
+/// to 1.8e18) and a · disc overflowed a float, a miss, once |d| · r passed 1.8e19.
 float intersectSphere(const Sphere& s, Vec3 o, Vec3 d, float tnear, float tfar) {
-    Vec3 f = o - s.center;
-    float a = dot(d, d);
-    float b = -dot(f, d);
-    Vec3 l = f + d * (b / a);
-    float disc = s.radius * s.radius - lengthSquared(l);
+    double f[3], e[3];
+    for (int i = 0; i < 3; ++i) {
+        f[i] = double(o[i]) - double(s.center[i]);
+        e[i] = d[i];
+    }
+    auto dot3 = [](const double* x, const double* y) {
+        return x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+    };
+    const double r2 = double(s.radius) * double(s.radius);
+    const double a = dot3(e, e), b = -dot3(f, e);
+    double l[3];
+    for (int i = 0; i < 3; ++i) l[i] = f[i] + e[i] * (b / a);
+    const double disc = r2 - dot3(l, l);
     if (disc < 0) return -1.0f;
-    float q = b + std::copysign(std::sqrt(a * disc), b);
-    float t0 = q / a, t1 = (dot(f, f) - s.radius * s.radius) / q;
+    const double q = b + std::copysign(std::sqrt(a * disc), b);
+    double t0 = q / a, t1 = (dot3(f, f) - r2) / q;
     if (t0 > t1) std::swap(t0, t1);
-    if (t0 > tnear && t0 < tfar) return t0;
-    if (t1 > tnear && t1 < tfar) return t1;
+    if (t0 > tnear && t0 < tfar) return float(t0);
+    if (t1 > tnear && t1 < tfar) return float(t1);
     return -1.0f;
 }
 
