@@ -544,6 +544,25 @@ INSTANTIATE_TEST_SUITE_P(
             "PbrtScaleBeyondTheLimit", "render", Format::Pbrt,
             [] { return kPbrtHead + "LightSource \"point\"\nScale 1e20 1 1 Shape \"sphere\"\n"; },
             ":6:16: Shape \"sphere\": the sphere at (0, 0, 0) of radius"},
+        // Every coordinate within the limit, but Embree inverts the instance's transform in
+        // single precision (here to NaN), and carries the rays into its space (here 1e19 out):
+        // refused when the scene is built, at the instance.
+        CliCase{"JsonInstanceScaleEmbreeCannotInvert", "render", Format::Json,
+                [] {
+                    return sceneWith(R"([{"type": "instance", "object": "big",
+                                          "transform": [{"scale": 1e-16}]}])")
+                        .insert(1, R"("objects": {"big": [{"type": "sphere", "center": [0,0,0],
+                                       "radius": 1e16, "material": "m"}]}, )");
+                },
+                "instance 0 (object 'big'): its transform scales volumes by 1e-48"},
+        CliCase{"PbrtInstanceShrinksALargeObject", "render", Format::Pbrt,
+                [] {
+                    return "LookAt 0 0 1e7  0 0 0  0 1 0\nCamera \"perspective\"\nWorldBegin\n"
+                           "LightSource \"point\"\n"
+                           "ObjectBegin \"big\" Shape \"sphere\" \"float radius\" 1e12 ObjectEnd\n"
+                           "Scale 1e-12 1e-12 1e-12 ObjectInstance \"big\"\n";
+                },
+                ":6:25: instance 0 (object 'big'): its transform shrinks the object so much"},
         CliCase{"PbrtSelfInclude", "render", Format::Pbrt,
                 [] { return kPbrtHead + "Include \"case.pbrt\"\n"; }, "Include cycle"},
         CliCase{"CheckpointTruncated", "resume", Format::Checkpoint,

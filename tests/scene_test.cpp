@@ -88,9 +88,34 @@ SceneDescription scaledInstance(float scale, float cameraZ) {
     d.prototypes.push_back({"ball", {}, {{{0, 0, 0}, 1 / scale, 0}}});
     Affine3 t;
     for (int i = 0; i < 3; ++i) t.m[i][i] = scale;
-    d.instances.push_back({0, t});
+    d.instances.push_back({0, t, {"scene.json", 7, 5}});
     d.camera.position = {0, 0, cameraZ};
     return d;
+}
+
+TEST(Scene, RefusesInstanceTransformsEmbreeCannotInvertInSinglePrecision) {
+    // Embree's float inverse: a determinant of 1e-48 underflows (NaN rays, an abort), one of
+    // 1e39 overflows (an inverse of 0: every ray into the object starts at its origin).
+    for (float scale : {1e-16f, 1e13f}) {
+        const std::string what = test::errorMessage([&] { Scene s(scaledInstance(scale, 10)); });
+        EXPECT_EQ(what.rfind("scene.json:7:5: instance 0 (object 'ball'): its transform scales "
+                             "volumes by ",
+                             0),
+                  0u)
+            << what;
+        EXPECT_NE(what.find("beyond the single-precision range Embree inverts it in"),
+                  std::string::npos)
+            << what;
+    }
+}
+
+TEST(Scene, RefusesAnInstanceWhoseOwnSpaceTheScenesRaysOverflow) {
+    // Rays from z = 2e6 lie 2e18 out in the ball's space (scale 1e-12): Embree aborted there.
+    const std::string what = test::errorMessage([] { Scene s(scaledInstance(1e-12f, 2e6f)); });
+    EXPECT_EQ(what.rfind("scene.json:7:5: instance 0 (object 'ball'): its transform shrinks ", 0),
+              0u)
+        << what;
+    EXPECT_NE(what.find("beyond the ±1.8e18 Embree traces"), std::string::npos) << what;
 }
 
 TEST(Scene, ASphereInAnInstanceThatShrinksItIsHitFromFar) {

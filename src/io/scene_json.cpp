@@ -615,7 +615,10 @@ void SceneParser::instance(const JsonObject& o) {
     // The box the Scene places it by (Scene::Scene), so that the two checks agree.
     const Bounds3 box = transformBounds(t.affine(), boundsOf(desc_.prototypes[size_t(def.index)]));
     if (auto why = coordinateLimitProblem(box, "the object's")) failBeyondLimit(o, *why);
-    desc_.instances.push_back({def.index, t.affine()});
+    // The Scene refuses a transform that takes the scene's rays too far out in the object's
+    // space, or Embree cannot invert (Scene::checkInstanceTransforms): at the transform.
+    const JsonValue placed = o.has("transform") ? o["transform"] : o.self();
+    desc_.instances.push_back({def.index, t.affine(), placed.ctx.loc(placed.pointer)});
 }
 
 // ---- Lights --------------------------------------------------------------------------------

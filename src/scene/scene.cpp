@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include "core/error.h"
@@ -118,6 +119,14 @@ RTCRay toEmbree(const Ray& r) {
     return ray;
 }
 
+/// det of t's linear part in double (Affine3::det() is the float Embree sees).
+double determinant(const Affine3& t) {
+    auto m = [&](int r, int c) { return double(t.m[r][c]); };
+    return m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1)) -
+           m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0)) +
+           m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0));
+}
+
 void checkDevice(RTCDevice device, const char* stage) {
     RTCError err = rtcGetDeviceError(device);
     if (err != RTC_ERROR_NONE)
@@ -198,6 +207,7 @@ Scene::Scene(SceneDescription desc) : desc_(std::move(desc)), camera_(desc_.came
     for (Light& l : desc_.lights) l.setSceneBounds(bounds_);
     lightSampler_ = LightSampler(desc_.lights);
     for (const Light& l : desc_.lights) findableLights_ = findableLights_ || !l.isDelta();
+    checkInstanceTransforms();
 
     device_ = rtcNewDevice(nullptr);
     if (!device_) throw Error("Embree: cannot create a device");
@@ -242,6 +252,57 @@ void Scene::checkCoordinateLimit() const {
         throw Error(at, beyondCoordinateLimit("the camera position " + formatPoint(c.position)));
     if (!withinCoordinateLimit(c.lensRadius) || !withinCoordinateLimit(c.focalDistance))
         throw Error(at, beyondCoordinateLimit("the camera's lens radius or focal distance"));
+}
+
+float Scene::rayReach() const {
+    auto maxAbs = [](Vec3 v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); };
+    float reach = std::max(maxAbs(bounds_.lo), maxAbs(bounds_.hi));
+    const CameraDesc& c = desc_.camera;
+    reach = std::max(reach, maxAbs(c.position) + c.lensRadius);
+    // Light::emit: a disc of radius 1.001 R, up to 2R before the centre (R the bounding radius).
+    for (const Light& l : desc_.lights)
+        if (l.type() == LightType::Directional || l.type() == LightType::Environment)
+            reach = std::max(reach, maxAbs(bounds_.center()) +
+                                        3.01f * std::max(bounds_.boundingRadius(), 1e-6f));
+    return reach * 1.01f;  // and the offsets against self-intersection
+}
+
+void Scene::checkInstanceTransforms() const {
+    const double reach = rayReach();
+    for (size_t i = 0; i < desc_.instances.size(); ++i) {
+        const Instance& inst = desc_.instances[i];
+        std::ostringstream why;
+        why << "instance " << i << " (object '"
+            << desc_.prototypes[static_cast<size_t>(inst.prototype)].name << "'): ";
+        const FileLoc at = inst.loc.file.empty() ? FileLoc{desc_.source} : inst.loc;
+        // Embree inverts the transform itself, in single precision (adjugate / determinant):
+        // a determinant that is no normal float gives an inverse of 0, inf or NaN, or 30% off
+        // (denormal), and rays into the object from nowhere, or NaN rays it aborts on.
+        const float det = inst.toWorld.det();
+        if (!(std::abs(det) >= std::numeric_limits<float>::min()) || !std::isfinite(det)) {
+            why << "its transform scales volumes by " << determinant(inst.toWorld)
+                << ", beyond the single-precision range Embree inverts it in (1.2e-38 to "
+                   "3.4e38): scale the object's coordinates instead";
+            throw Error(at, why.str());
+        }
+        // Embree carries each ray into the object's space (o' = A o + b, d' = A d, A the
+        // inverse of the linear part) and asserts RayK::valid() there too: a transform that
+        // shrinks a large object takes ordinary rays past ±kMaxRayComponent.
+        const Affine3& a = toObject_[i];
+        double farthest = 0;
+        for (const auto& row : a.m) {
+            const double norm =
+                std::abs(double(row[0])) + std::abs(double(row[1])) + std::abs(double(row[2]));
+            farthest = std::max({farthest, norm, norm * reach + std::abs(double(row[3]))});
+        }
+        if (farthest <= kMaxRayComponent) continue;
+        why << "its transform shrinks the object so much that this scene's rays, which start "
+               "up to "
+            << float(reach) << " from the origin, lie up to " << float(farthest)
+            << " out in its own space, beyond the ±1.8e18 Embree traces (write the object's "
+               "coordinates smaller and scale it up less)";
+        throw Error(at, why.str());
+    }
 }
 
 Scene::Group Scene::buildGroup(const std::vector<TriangleMesh>& meshes,

@@ -99,6 +99,12 @@ class Scene {
     void release();
     /// Throws unless bounds_ and the camera lie within kMaxCoordinate (scene/coordinate_limit.h).
     void checkCoordinateLimit() const;
+    /// The largest |component| of a ray origin of this scene: its box, the camera's lens, the
+    /// discs directional and environment photons start from (Light::emit).
+    float rayReach() const;
+    /// Throws unless Embree can invert each instance's transform in single precision and
+    /// carry this scene's rays into its object's space within what it traces.
+    void checkInstanceTransforms() const;
 
     RTCDevice device_ = nullptr;
     Group world_;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/affine.h"
+#include "core/error.h"
 #include "material/material.h"
 #include "scene/camera.h"
 #include "scene/light.h"
@@ -35,6 +36,7 @@ inline Bounds3 boundsOf(const Prototype& prototype) {
 struct Instance {
     int prototype = -1;  ///< index into SceneDescription::prototypes
     Affine3 toWorld;     ///< prototype space → world; invertible
+    FileLoc loc = {};    ///< where the scene file places it (for the Scene's messages), if known
 };
 
 struct SceneDescription {

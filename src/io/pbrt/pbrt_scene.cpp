@@ -828,7 +828,7 @@ void PbrtParser::objectInstance(const Token& d) {
     const Bounds3 box = transformBounds(toWorld, boundsOf(desc_.prototypes[size_t(o.prototype)]));
     if (auto why = coordinateLimitProblem(box, "the object's"))
         throw Error(d.loc, "ObjectInstance \"" + name + "\": " + *why);
-    desc_.instances.push_back({o.prototype, toWorld});
+    desc_.instances.push_back({o.prototype, toWorld, d.loc});
 }
 
 }  // namespace
