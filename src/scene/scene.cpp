@@ -4,9 +4,11 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include "core/error.h"
+#include "scene/coordinate_limit.h"
 
 namespace pm {
 namespace {
@@ -15,19 +17,28 @@ namespace {
 
 /// Nearest root of |o + t d - c|² = r² in (tnear, tfar), or -1. Uses the numerically stable
 /// form of the quadratic (pbrt-v4 / Ray Tracing Gems ch. 7) so large, distant spheres stay
-/// exact.
+/// exact; in double, because inside an instance the ray comes scaled by its inverse (|d| up
+/// to 1.8e18) and a · disc overflowed a float, a miss, once |d| · r passed 1.8e19.
 float intersectSphere(const Sphere& s, Vec3 o, Vec3 d, float tnear, float tfar) {
-    Vec3 f = o - s.center;
-    float a = dot(d, d);
-    float b = -dot(f, d);
-    Vec3 l = f + d * (b / a);
-    float disc = s.radius * s.radius - lengthSquared(l);
+    double f[3], e[3];
+    for (int i = 0; i < 3; ++i) {
+        f[i] = double(o[i]) - double(s.center[i]);
+        e[i] = d[i];
+    }
+    auto dot3 = [](const double* x, const double* y) {
+        return x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+    };
+    const double r2 = double(s.radius) * double(s.radius);
+    const double a = dot3(e, e), b = -dot3(f, e);
+    double l[3];
+    for (int i = 0; i < 3; ++i) l[i] = f[i] + e[i] * (b / a);
+    const double disc = r2 - dot3(l, l);
     if (disc < 0) return -1.0f;
-    float q = b + std::copysign(std::sqrt(a * disc), b);
-    float t0 = q / a, t1 = (dot(f, f) - s.radius * s.radius) / q;
+    const double q = b + std::copysign(std::sqrt(a * disc), b);
+    double t0 = q / a, t1 = (dot3(f, f) - r2) / q;
     if (t0 > t1) std::swap(t0, t1);
-    if (t0 > tnear && t0 < tfar) return t0;
-    if (t1 > tnear && t1 < tfar) return t1;
+    if (t0 > tnear && t0 < tfar) return float(t0);
+    if (t1 > tnear && t1 < tfar) return float(t1);
     return -1.0f;
 }
 
@@ -108,6 +119,14 @@ RTCRay toEmbree(const Ray& r) {
     return ray;
 }
 
+/// det of t's linear part in double (Affine3::det() is the float Embree sees).
+double determinant(const Affine3& t) {
+    auto m = [&](int r, int c) { return double(t.m[r][c]); };
+    return m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1)) -
+           m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0)) +
+           m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0));
+}
+
 void checkDevice(RTCDevice device, const char* stage) {
     RTCError err = rtcGetDeviceError(device);
     if (err != RTC_ERROR_NONE)
@@ -145,15 +164,8 @@ Scene::Scene(SceneDescription desc) : desc_(std::move(desc)), camera_(desc_.came
         environment_ = static_cast<int>(i);
     }
 
-    auto extendBySpheres = [](Bounds3& b, const std::vector<Sphere>& spheres) {
-        for (const Sphere& s : spheres) {
-            b.extend(s.center - Vec3(s.radius, s.radius, s.radius));
-            b.extend(s.center + Vec3(s.radius, s.radius, s.radius));
-        }
-    };
-    for (const TriangleMesh& m : desc_.meshes)
-        for (Vec3 p : m.positions) bounds_.extend(p);
-    extendBySpheres(bounds_, desc_.spheres);
+    for (const TriangleMesh& m : desc_.meshes) bounds_.extend(boundsOf(m));
+    for (const Sphere& s : desc_.spheres) bounds_.extend(boundsOf(s));
     // Instances by the box around their prototype's box: conservative, and one pass over the
     // prototype's vertices however many instances there are.
     std::vector<Bounds3> prototypeBounds;
@@ -162,13 +174,12 @@ Scene::Scene(SceneDescription desc) : desc_(std::move(desc)), camera_(desc_.came
         for (const TriangleMesh& m : proto.meshes) {
             if (m.emitter >= 0)
                 throw Error("prototype \"" + proto.name + "\": a light cannot be instanced");
-            Bounds3& b = shapes.emplace_back();
-            for (Vec3 p : m.positions) b.extend(p);
+            shapes.push_back(boundsOf(m));
         }
         for (const Sphere& s : proto.spheres) {
             if (s.emitter >= 0)
                 throw Error("prototype \"" + proto.name + "\": a light cannot be instanced");
-            extendBySpheres(shapes.emplace_back(), {s});
+            shapes.push_back(boundsOf(s));
         }
         Bounds3& all = prototypeBounds.emplace_back();
         for (const Bounds3& b : shapes) all.extend(b);
@@ -187,6 +198,7 @@ Scene::Scene(SceneDescription desc) : desc_(std::move(desc)), camera_(desc_.came
         if (l.type() == LightType::Point || l.type() == LightType::Spot)
             bounds_.extend(l.position());
     if (bounds_.empty()) bounds_.extend(Vec3{0, 0, 0});
+    checkCoordinateLimit();
     // Offsets scale with the scene so that both millimetre and kilometre scenes work.
     float extent = std::max({std::abs(bounds_.lo.x), std::abs(bounds_.lo.y), std::abs(bounds_.lo.z),
                              std::abs(bounds_.hi.x), std::abs(bounds_.hi.y), std::abs(bounds_.hi.z),
@@ -195,6 +207,7 @@ Scene::Scene(SceneDescription desc) : desc_(std::move(desc)), camera_(desc_.came
     for (Light& l : desc_.lights) l.setSceneBounds(bounds_);
     lightSampler_ = LightSampler(desc_.lights);
     for (const Light& l : desc_.lights) findableLights_ = findableLights_ || !l.isDelta();
+    checkInstanceTransforms();
 
     device_ = rtcNewDevice(nullptr);
     if (!device_) throw Error("Embree: cannot create a device");
@@ -226,6 +239,69 @@ Scene::Scene(SceneDescription desc) : desc_(std::move(desc)), camera_(desc_.came
     } catch (...) {
         release();
         throw;
+    }
+}
+
+void Scene::checkCoordinateLimit() const {
+    // The loaders refuse these at their place in the file; this is the check for every other
+    // way a SceneDescription is made, and keeps the rays of every pass traceable.
+    const FileLoc at{desc_.source};
+    if (auto why = coordinateLimitProblem(bounds_, "the scene's")) throw Error(at, *why);
+    const CameraDesc& c = desc_.camera;
+    if (!withinCoordinateLimit(c.position))
+        throw Error(at, beyondCoordinateLimit("the camera position " + formatPoint(c.position)));
+    if (!withinCoordinateLimit(c.lensRadius) || !withinCoordinateLimit(c.focalDistance))
+        throw Error(at, beyondCoordinateLimit("the camera's lens radius or focal distance"));
+}
+
+float Scene::rayReach() const {
+    auto maxAbs = [](Vec3 v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); };
+    float reach = std::max(maxAbs(bounds_.lo), maxAbs(bounds_.hi));
+    const CameraDesc& c = desc_.camera;
+    reach = std::max(reach, maxAbs(c.position) + c.lensRadius);
+    // Light::emit: a disc of radius 1.001 R, up to 2R before the centre (R the bounding radius).
+    for (const Light& l : desc_.lights)
+        if (l.type() == LightType::Directional || l.type() == LightType::Environment)
+            reach = std::max(reach, maxAbs(bounds_.center()) +
+                                        3.01f * std::max(bounds_.boundingRadius(), 1e-6f));
+    return reach * 1.01f;  // and the offsets against self-intersection
+}
+
+void Scene::checkInstanceTransforms() const {
+    const double reach = rayReach();
+    for (size_t i = 0; i < desc_.instances.size(); ++i) {
+        const Instance& inst = desc_.instances[i];
+        std::ostringstream why;
+        why << "instance " << i << " (object '"
+            << desc_.prototypes[static_cast<size_t>(inst.prototype)].name << "'): ";
+        const FileLoc at = inst.loc.file.empty() ? FileLoc{desc_.source} : inst.loc;
+        // Embree inverts the transform itself, in single precision (adjugate / determinant):
+        // a determinant that is no normal float gives an inverse of 0, inf or NaN, or 30% off
+        // (denormal), and rays into the object from nowhere, or NaN rays it aborts on.
+        const float det = inst.toWorld.det();
+        if (!(std::abs(det) >= std::numeric_limits<float>::min()) || !std::isfinite(det)) {
+            why << "its transform scales volumes by " << determinant(inst.toWorld)
+                << ", beyond the single-precision range Embree inverts it in (1.2e-38 to "
+                   "3.4e38): scale the object's coordinates instead";
+            throw Error(at, why.str());
+        }
+        // Embree carries each ray into the object's space (o' = A o + b, d' = A d, A the
+        // inverse of the linear part) and asserts RayK::valid() there too: a transform that
+        // shrinks a large object takes ordinary rays past ±kMaxRayComponent.
+        const Affine3& a = toObject_[i];
+        double farthest = 0;
+        for (const auto& row : a.m) {
+            const double norm =
+                std::abs(double(row[0])) + std::abs(double(row[1])) + std::abs(double(row[2]));
+            farthest = std::max({farthest, norm, norm * reach + std::abs(double(row[3]))});
+        }
+        if (farthest <= kMaxRayComponent) continue;
+        why << "its transform shrinks the object so much that this scene's rays, which start "
+               "up to "
+            << float(reach) << " from the origin, lie up to " << float(farthest)
+            << " out in its own space, beyond the ±1.8e18 Embree traces (write the object's "
+               "coordinates smaller and scale it up less)";
+        throw Error(at, why.str());
     }
 }
 
@@ -289,6 +365,7 @@ void Scene::release() {
 Scene::~Scene() { release(); }
 
 bool Scene::intersect(const Ray& r, SurfaceHit& hit) const {
+    if (!traceable(r)) return false;  // Embree would abort on it; the path ends here
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     RTCRayHit rh;
@@ -356,6 +433,7 @@ bool Scene::intersect(const Ray& r, SurfaceHit& hit) const {
 }
 
 bool Scene::occluded(const Ray& r) const {
+    if (!traceable(r)) return true;  // nothing known to be visible along it: no light through
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     RTCRay ray = toEmbree(r);

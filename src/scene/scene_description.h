@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/affine.h"
+#include "core/error.h"
 #include "material/material.h"
 #include "scene/camera.h"
 #include "scene/light.h"
@@ -23,10 +24,19 @@ struct Prototype {
     std::vector<Sphere> spheres;       ///< emitter -1
 };
 
+/// The box around a prototype's shapes, in its own space.
+inline Bounds3 boundsOf(const Prototype& prototype) {
+    Bounds3 b;
+    for (const TriangleMesh& m : prototype.meshes) b.extend(boundsOf(m));
+    for (const Sphere& s : prototype.spheres) b.extend(boundsOf(s));
+    return b;
+}
+
 /// A prototype placed in the world.
 struct Instance {
     int prototype = -1;  ///< index into SceneDescription::prototypes
     Affine3 toWorld;     ///< prototype space → world; invertible
+    FileLoc loc = {};    ///< where the scene file places it (for the Scene's messages), if known
 };
 
 struct SceneDescription {

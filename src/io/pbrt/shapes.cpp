@@ -6,9 +6,17 @@
 
 #include "core/error.h"
 #include "io/ply_reader.h"
+#include "scene/coordinate_limit.h"
 
 namespace pm::pbrt {
 namespace {
+
+/// A shading normal through t, unit whatever the transform's scale; +z where a degenerate
+/// transform flattens the mesh.
+Vec3 worldNormal(const Transform& t, Vec3 n) {
+    n = normalizeAnyScale(t.normal(n));
+    return lengthSquared(n) > 0 ? n : Vec3(0, 0, 1);
+}
 
 /// Object-space mesh -> world, wound as pbrt orients the surface normal: toward the
 /// shading normals where given, else the winding's, flipped by ReverseOrientation or by a
@@ -16,11 +24,7 @@ namespace {
 TriangleMesh toWorld(TriangleMesh mesh, const Transform& t, bool reverse) {
     const bool swaps = t.det3() < 0;
     for (Vec3& p : mesh.positions) p = t.point(p);
-    for (Vec3& n : mesh.normals) {
-        n = t.normal(n);
-        float len = length(n);
-        n = len > 0 ? n / len : Vec3(0, 0, 1);
-    }
+    for (Vec3& n : mesh.normals) n = worldNormal(t, n);
     for (auto& tri : mesh.triangles) {
         const Vec3 &a = mesh.positions[tri[0]], &b = mesh.positions[tri[1]],
                    &c = mesh.positions[tri[2]];
@@ -77,8 +81,12 @@ TriangleMesh meshFromParams(const ParameterDictionary& d, const FileLoc& loc, in
     TriangleMesh m;
     m.positions = d.getPoint3s("P");
     if (m.positions.empty()) throw Error(loc, "\"point3 P\" is required");
-    for (const Vec3& p : m.positions)
+    for (const Vec3& p : m.positions) {
         if (!isFinite(p)) throw Error(d.find("P")->loc, "\"P\" holds a non-finite value");
+        if (!withinCoordinateLimit(p))
+            throw Error(d.find("P")->loc,
+                        "\"P\": " + beyondCoordinateLimit("a vertex at " + formatPoint(p)));
+    }
     m.triangles = triangleIndices(d, m.positions.size(), loc, perFace);
     m.normals = d.getNormals("N");
     if (!m.normals.empty() && m.normals.size() != m.positions.size())
@@ -129,11 +137,7 @@ double ShapeGeometry::area() const {
 
 void transformMesh(TriangleMesh& mesh, const Transform& t) {
     for (Vec3& p : mesh.positions) p = t.point(p);
-    for (Vec3& n : mesh.normals) {
-        n = t.normal(n);
-        float len = length(n);
-        n = len > 0 ? n / len : Vec3(0, 0, 1);  // a degenerate transform flattens the mesh
-    }
+    for (Vec3& n : mesh.normals) n = worldNormal(t, n);
     if (t.det3() < 0)
         for (auto& tri : mesh.triangles) std::swap(tri[1], tri[2]);
 }
@@ -158,10 +162,13 @@ std::optional<ShapeGeometry> convertShape(const std::string& type, const Paramet
         }
         Sphere s;
         s.center = objectToWorld.point({0, 0, 0});
-        float ax = length(objectToWorld.vector({r, 0, 0})),
-              ay = length(objectToWorld.vector({0, r, 0})),
-              az = length(objectToWorld.vector({0, 0, r}));
-        s.radius = (ax + ay + az) / 3;
+        // The axes' lengths in double: a float's square overflows under a scale of 1e20.
+        auto axis = [&](int c) {
+            const auto& m = objectToWorld.m;
+            return r * std::hypot(m[0][c], m[1][c], m[2][c]);
+        };
+        const double ax = axis(0), ay = axis(1), az = axis(2);
+        s.radius = float((ax + ay + az) / 3);
         if (!(s.radius > 0) || !std::isfinite(s.radius) || !isFinite(s.center))
             throw Error(loc, "the transform makes the sphere degenerate");
         if (std::max({ax, ay, az}) > 1.0001f * std::min({ax, ay, az}))
