@@ -62,7 +62,7 @@ if(PHOTONMAP_MPI)
   target_link_libraries(pm PRIVATE MPI::MPI_CXX)
 endif()
 
-add_executable(photonmap src/app/main.cpp)
+add_executable(photonmap src/app/main.cpp src/app/interrupt.cpp)
 target_compile_options(photonmap PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(photonmap PRIVATE pm CLI11::CLI11)
 

@@ -1,14 +1,11 @@
 // photonmap: the command line. Parses options, loads the scene, runs the library's pipeline,
 // writes the files. Errors become one message on stderr and exit code 1 (2 for misuse).
 #include <tbb/global_control.h>
-#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <atomic>
 #include <cctype>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -16,6 +13,7 @@
 #include <optional>
 #include <string>
 
+#include "app/interrupt.h"
 #include "core/error.h"
 #include "core/image_compare.h"
 #include "core/peak_memory.h"
@@ -279,45 +277,6 @@ void applyOverrides(const RenderOptions& o, pm::SceneDescription& desc) {
 
 // ---- SPPM runs: time budgets, snapshots, checkpoints, SIGINT -------------------------------
 
-/// Set by the first SIGINT or SIGTERM: the library finishes the work in flight (SPPM: the
-/// pass; the photon mapper: the camera tiles started) and the run writes what it has. A second
-/// signal ends the process at once.
-std::atomic<bool> gInterrupted{false};
-std::atomic<int> gSignal{0};  ///< the first signal received
-static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free,
-              "used from a signal handler");
-
-extern "C" void onInterrupt(int signal) {
-    if (gInterrupted.exchange(true)) _exit(128 + signal);
-    gSignal = signal;
-    const char msg[] =
-        "\nphotonmap: interrupted: finishing the work in flight (Ctrl-C again to quit now)\n";
-    ssize_t ignored = write(STDERR_FILENO, msg, sizeof msg - 1);
-    (void)ignored;
-}
-
-/// The SIGINT and SIGTERM handler while a render is in progress; the previous ones afterwards.
-class InterruptGuard {
-  public:
-    InterruptGuard() {
-        struct sigaction sa {};
-        sa.sa_handler = onInterrupt;
-        sigemptyset(&sa.sa_mask);
-        sigaction(SIGINT, &sa, &previousInt_);
-        sigaction(SIGTERM, &sa, &previousTerm_);
-    }
-    ~InterruptGuard() {
-        sigaction(SIGINT, &previousInt_, nullptr);
-        sigaction(SIGTERM, &previousTerm_, nullptr);
-    }
-    InterruptGuard(const InterruptGuard&) = delete;
-    InterruptGuard& operator=(const InterruptGuard&) = delete;
-
-  private:
-    struct sigaction previousInt_ {};
-    struct sigaction previousTerm_ {};
-};
-
 bool isPbrt(const std::string& path) {
     std::string ext = std::filesystem::path(path).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -387,7 +346,7 @@ int runSppm(SppmJob job, const pm::Cluster& cluster) {
     pm::SppmControl control;
     control.passes = job.passes;
     control.seconds = job.seconds;
-    control.cancel = &gInterrupted;
+    control.cancel = &pm::app::interrupted();
     if (job.writeEvery) {
         control.snapshotSeconds = *job.writeEvery;
         control.onSnapshot = save;
@@ -396,8 +355,8 @@ int runSppm(SppmJob job, const pm::Cluster& cluster) {
     {
         // Until the last file is written: a second signal then still ends the process at once.
         // Under mpirun the signals are mpirun's way of ending the job: they keep their default.
-        std::optional<InterruptGuard> guard;
-        if (cluster.size() == 1) guard.emplace();
+        std::optional<pm::app::InterruptScope> interruptible;
+        if (cluster.size() == 1) interruptible.emplace();
         sppm.run(ck.state, control, pm::Progress::defaultStyle(job.quiet), stats);
         save(ck.state);
     }
@@ -410,7 +369,7 @@ int runSppm(SppmJob job, const pm::Cluster& cluster) {
         std::fprintf(stderr, "wrote %s (%dx%d) after %d passes in %.2f s%s%s\n", ck.output.c_str(),
                      ck.state.width, ck.state.height, ck.state.pass, stats.totalSeconds,
                      job.checkpointPath.empty() ? "" : ", checkpoint ", job.checkpointPath.c_str());
-        if (gInterrupted.load())
+        if (pm::app::interrupted().load())
             std::fprintf(stderr, "interrupted after pass %d%s%s\n", ck.state.pass,
                          job.checkpointPath.empty() ? "" : ": continue with photonmap resume ",
                          job.checkpointPath.c_str());
@@ -568,16 +527,17 @@ int runRender(const RenderOptions& o, const pm::Cluster& cluster) {
     pm::RenderResult result;
     {
         // Under mpirun the signals are mpirun's way of ending the job: they keep their default.
-        std::optional<InterruptGuard> guard;
-        if (cluster.size() == 1) guard.emplace();
-        result = pm::render(scene, pm::Progress::defaultStyle(o.quiet), &gInterrupted,
+        std::optional<pm::app::InterruptScope> interruptible;
+        if (cluster.size() == 1) interruptible.emplace();
+        result = pm::render(scene, pm::Progress::defaultStyle(o.quiet), &pm::app::interrupted(),
                             faulty ? &*faulty : &cluster);
         if (cluster.isRoot()) {
             pm::writeImage(o.output, result.image, scene.settings().exposure);
             if (!o.stats.empty()) pm::writeStatsJson(o.stats, result.stats);
         }
     }
-    if (!cluster.isRoot()) return result.stats.pixelsSkipped > 0 ? 128 + gSignal.load() : 0;
+    if (!cluster.isRoot())
+        return result.stats.pixelsSkipped > 0 ? 128 + pm::app::interruptSignal() : 0;
     if (result.stats.pixelsSkipped > 0) {
         // The image of the tiles finished so far is written; the exit code says it is partial.
         const int64_t total = static_cast<int64_t>(result.image.width) * result.image.height;
@@ -586,7 +546,7 @@ int runRender(const RenderOptions& o, const pm::Cluster& cluster) {
                      "black\n",
                      o.output.c_str(), static_cast<long long>(total - result.stats.pixelsSkipped),
                      static_cast<long long>(total));
-        return 128 + gSignal.load();
+        return 128 + pm::app::interruptSignal();
     }
     if (!o.quiet) {
         std::fprintf(stderr, "wrote %s (%dx%d) in %.2f s", o.output.c_str(), result.image.width,
@@ -724,6 +684,8 @@ int main(int argc, char** argv) {
     // Joining the cluster or building the command line can throw (bad_alloc, an MPI start
     // failure) before run() has a cluster to report through.
     try {
+        // Before anything starts a thread, so that none but its own takes SIGINT or SIGTERM.
+        pm::app::startInterruptWatcher();
         return run(argc, argv);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "photonmap: error: %s\n", e.what());
