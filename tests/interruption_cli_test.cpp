@@ -1,9 +1,8 @@
 // SIGINT and SIGTERM during a photon-mapper render: the image of the tiles finished so far is
 // written (the rest black), with a message and exit code 128 + signal; SIGKILL leaves an
-// earlier output file untouched. Waits are bounded polls, no timing assertions.
+// earlier output file untouched. Every wait is bounded (a child still running past its bound is
+// killed and fails the test); no timing assertions.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <csignal>
@@ -20,6 +19,7 @@
 namespace {
 
 namespace fs = std::filesystem;
+using pm::test::CliProcess;
 using pm::test::readFile;
 
 class InterruptCli : public ::testing::Test {
@@ -29,14 +29,13 @@ class InterruptCli : public ::testing::Test {
 
     /// Starts a render long enough to be interrupted in its camera pass (the built-in Cornell
     /// box, 256², 16 spp: tens of seconds), progress lines on stderr (not a terminal).
-    pid_t startRender() const {
+    CliProcess startRender() const {
         fs::remove(dir_ / "stderr.txt");  // the poll must not read the previous run's lines
-        return pm::test::startCli(
+        return CliProcess(
             "render -o out.pfm --width 256 --height 256 --spp 16 "
             "--photons 20000 --caustic-photons 10000",
             dir_, dir_ / "stderr.txt");
     }
-    static int wait(pid_t pid) { return pm::test::waitCli(pid); }
     std::string err() const { return readFile(dir_ / "stderr.txt"); }
     /// Polls (bounded: 120 s) until the camera pass has reported progress.
     bool waitForCameraPass() const {
@@ -47,16 +46,18 @@ class InterruptCli : public ::testing::Test {
         return false;
     }
 
+    static constexpr std::chrono::seconds kTilesLimit{60};
     fs::path dir_;
 };
 
 TEST_F(InterruptCli, SigintAndSigtermWriteThePartialImage) {
     for (int signal : {SIGINT, SIGTERM}) {
         SCOPED_TRACE(signal);
-        pid_t pid = startRender();
+        CliProcess render = startRender();
         ASSERT_TRUE(waitForCameraPass()) << err();
-        kill(pid, signal);
-        EXPECT_EQ(wait(pid), 128 + signal) << err();
+        render.signal(signal);
+        // The tiles in flight: well under a second, seconds under TSan on a loaded machine.
+        EXPECT_EQ(render.wait(kTilesLimit), 128 + signal) << err();
         EXPECT_NE(err().find("interrupted: wrote out.pfm with"), std::string::npos) << err();
         pm::Image image = pm::readImage(dir_ / "out.pfm");
         EXPECT_EQ(image.width, 256);
@@ -71,10 +72,10 @@ TEST_F(InterruptCli, SigintAndSigtermWriteThePartialImage) {
 TEST_F(InterruptCli, SigkillLeavesTheEarlierOutputUntouched) {
     const std::string earlier = "an earlier render's bytes";
     std::ofstream(dir_ / "out.pfm") << earlier;
-    pid_t pid = startRender();
+    CliProcess render = startRender();
     ASSERT_TRUE(waitForCameraPass()) << err();
-    kill(pid, SIGKILL);
-    EXPECT_EQ(wait(pid), -SIGKILL);
+    render.signal(SIGKILL);
+    EXPECT_EQ(render.wait(std::chrono::seconds(30)), -SIGKILL);
     EXPECT_EQ(readFile(dir_ / "out.pfm"), earlier);
     // No temporary file of the atomic write is left beside it either.
     int files = 0;

@@ -1,11 +1,8 @@
 // The SPPM command line end to end: resume equals an uninterrupted run, a render killed with
 // SIGKILL resumes to the same image, SIGINT ends with image and checkpoint, bad checkpoints are
-// refused (exit 1) and bad options are misuse (exit 2). Waits are bounded polls, no timing
-// assertions.
-#include <fcntl.h>
+// refused (exit 1) and bad options are misuse (exit 2). Every wait is bounded (a child still
+// running past its bound is killed and fails the test); no timing assertions.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <csignal>
@@ -24,6 +21,7 @@
 namespace {
 
 namespace fs = std::filesystem;
+using pm::test::CliProcess;
 using pm::test::readFile;
 
 const std::string kScene = std::string(PM_SOURCE_DIR) + "/scenes/caustic.json";
@@ -40,11 +38,11 @@ class SppmCli : public ::testing::Test {
     void SetUp() override { dir_ = pm::test::freshTestDirectory("pm-sppm-cli"); }
     void TearDown() override { fs::remove_all(dir_); }
 
-    pid_t start(const std::string& args) const {
-        return pm::test::startCli(args, dir_, dir_ / "stderr.txt");
+    CliProcess start(const std::string& args) const {
+        return CliProcess(args, dir_, dir_ / "stderr.txt");
     }
-    static int wait(pid_t pid) { return pm::test::waitCli(pid); }
-    int run(const std::string& args) const { return wait(start(args)); }
+    /// A whole render: small, but seconds under TSan on a loaded machine.
+    int run(const std::string& args) const { return start(args).wait(kRenderLimit); }
     std::string err() const { return readFile(dir_ / "stderr.txt"); }
     /// Polls (bounded: 60 s) until `file` exists.
     bool waitFor(const fs::path& file) const {
@@ -55,6 +53,7 @@ class SppmCli : public ::testing::Test {
         return false;
     }
 
+    static constexpr std::chrono::seconds kRenderLimit{300};
     fs::path dir_;
 };
 
@@ -78,10 +77,10 @@ TEST_F(SppmCli, KilledRenderResumesToTheUninterruptedImage) {
     const std::string run30 = "render " + kSmall + " --passes 30 ";
     ASSERT_EQ(run(run30 + "-o full.pfm"), 0) << err();
     // Checkpoints after every pass; kill once the first one exists.
-    pid_t pid = start(run30 + "--write-every 0.000001 --checkpoint run.ck -o out.pfm");
+    CliProcess render = start(run30 + "--write-every 0.000001 --checkpoint run.ck -o out.pfm");
     ASSERT_TRUE(waitFor("run.ck"));
-    kill(pid, SIGKILL);
-    const int killed = wait(pid);
+    render.signal(SIGKILL);
+    const int killed = render.wait(std::chrono::seconds(30));
     const int passDone = pm::readCheckpoint(dir_ / "run.ck").state.pass;
     EXPECT_GE(passDone, 1);
     // The default target is the first run's 30 passes; -o defaults to its output.
@@ -92,13 +91,14 @@ TEST_F(SppmCli, KilledRenderResumesToTheUninterruptedImage) {
 }
 
 TEST_F(SppmCli, SigintWritesImageAndCheckpointAndExitsZero) {
-    // Unbounded passes; SIGINT once the first checkpoint shows the handler is installed.
-    pid_t pid = start("render " + kSmall +
-                      " --passes 1000000 --write-every 0.000001 "
-                      "--checkpoint run.ck -o out.exr");
+    // Unbounded passes; SIGINT once the first checkpoint shows the render is interruptible.
+    CliProcess render = start("render " + kSmall +
+                              " --passes 1000000 --write-every 0.000001 "
+                              "--checkpoint run.ck -o out.exr");
     ASSERT_TRUE(waitFor("run.ck"));
-    kill(pid, SIGINT);
-    EXPECT_EQ(wait(pid), 0) << err();
+    render.signal(SIGINT);
+    // The pass in flight (~10 ms, seconds under TSan on a loaded machine), then the files.
+    EXPECT_EQ(render.wait(std::chrono::seconds(60)), 0) << err();
     const pm::SppmCheckpoint ck = pm::readCheckpoint(dir_ / "run.ck");
     EXPECT_GE(ck.state.pass, 1);
     EXPECT_EQ(pm::readImage(dir_ / "out.exr").width, 32);
@@ -108,20 +108,22 @@ TEST_F(SppmCli, SigintWritesImageAndCheckpointAndExitsZero) {
 }
 
 TEST_F(SppmCli, SecondSignalExitsAtOnce) {
-    pid_t pid = start("render " + kScene +
-                      " --integrator sppm --width 32 --height 24 --photons-per-pass 1000000 "
-                      "--passes 1000 --write-every 0.000001 --checkpoint run.ck -q -o out.pfm");
+    CliProcess render =
+        start("render " + kScene +
+              " --integrator sppm --width 32 --height 24 --photons-per-pass 1000000 "
+              "--passes 1000 --write-every 0.000001 --checkpoint run.ck -q -o out.pfm");
     ASSERT_TRUE(waitFor("run.ck"));
     // Both signals wait, pending, while the process is stopped: sent to a running process, the
     // second could arrive only after it had finished the pass in flight (a pass takes 0.2 s, a
     // loaded machine can delay the test longer) and exited 0. Two SIGINTs would merge into
     // one, so the second is a SIGTERM; the handler ends the process at the second, whichever.
     // (Two threads may take them at once: the second can end it before the first's message.)
-    kill(pid, SIGSTOP);
-    kill(pid, SIGINT);
-    kill(pid, SIGTERM);
-    kill(pid, SIGCONT);
-    const int status = wait(pid);
+    render.signal(SIGSTOP);
+    render.signal(SIGINT);
+    render.signal(SIGTERM);
+    render.signal(SIGCONT);
+    // At once: not after the pass in flight (seconds under TSan, tens of them when loaded).
+    const int status = render.wait(std::chrono::seconds(30));
     EXPECT_TRUE(status == 128 + SIGINT || status == 128 + SIGTERM) << status << " " << err();
 }
 
