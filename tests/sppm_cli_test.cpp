@@ -116,8 +116,8 @@ TEST_F(SppmCli, SecondSignalExitsAtOnce) {
     // Both signals wait, pending, while the process is stopped: sent to a running process, the
     // second could arrive only after it had finished the pass in flight (a pass takes 0.2 s, a
     // loaded machine can delay the test longer) and exited 0. Two SIGINTs would merge into
-    // one, so the second is a SIGTERM; the handler ends the process at the second, whichever.
-    // (Two threads may take them at once: the second can end it before the first's message.)
+    // one, so the second is a SIGTERM; the process ends at the second, whichever it is. One
+    // thread takes both in turn, so the first's message is always written.
     render.signal(SIGSTOP);
     render.signal(SIGINT);
     render.signal(SIGTERM);
@@ -125,6 +125,34 @@ TEST_F(SppmCli, SecondSignalExitsAtOnce) {
     // At once: not after the pass in flight (seconds under TSan, tens of them when loaded).
     const int status = render.wait(std::chrono::seconds(30));
     EXPECT_TRUE(status == 128 + SIGINT || status == 128 + SIGTERM) << status << " " << err();
+    EXPECT_NE(err().find("interrupted: finishing the work in flight"), std::string::npos) << err();
+}
+
+// The signals reach the thread that waits for them and no other (src/app/interrupt.h): every
+// thread of a render blocks SIGINT and SIGTERM but that one, which sigwait shows unblocked
+// while it waits. (Before, every thread took them; under TSan one could keep both for ever.)
+TEST_F(SppmCli, OneThreadAloneTakesTheSignals) {
+    CliProcess render = start("render " + kSmall +
+                              " --threads 2 --passes 1000000 --write-every 0.000001 "
+                              "--checkpoint run.ck -o out.pfm");
+    ASSERT_TRUE(waitFor("run.ck"));
+    const fs::path tasks = fs::path("/proc") / std::to_string(render.pid()) / "task";
+    const unsigned long long mask = (1ull << (SIGINT - 1)) | (1ull << (SIGTERM - 1));
+    int threads = 0;
+    std::string takers;
+    for (const auto& task : fs::directory_iterator(tasks)) {
+        std::istringstream status(readFile(task.path() / "status"));
+        for (std::string line; std::getline(status, line);) {
+            if (line.rfind("SigBlk:", 0) != 0) continue;
+            ++threads;
+            if ((std::stoull(line.substr(7), nullptr, 16) & mask) != mask)
+                takers += task.path().filename().string() + " ";
+        }
+    }
+    EXPECT_GE(threads, 2);  // at least the main thread and the watcher
+    EXPECT_LE(split(takers).size(), 1u) << "threads not blocking SIGINT and SIGTERM: " << takers;
+    render.signal(SIGINT);
+    EXPECT_EQ(render.wait(std::chrono::seconds(60)), 0) << err();
 }
 
 TEST_F(SppmCli, BadCheckpointsAreRefused) {
