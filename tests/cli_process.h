@@ -18,6 +18,17 @@
 
 namespace pm::test {
 
+/// Polls `done` every 5 ms until it holds (true) or `limit` of wall-clock time has passed (false).
+template <class Done>
+bool pollFor(std::chrono::seconds limit, const Done& done) {
+    const auto deadline = std::chrono::steady_clock::now() + limit;
+    while (!done()) {
+        if (std::chrono::steady_clock::now() > deadline) return false;
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return true;
+}
+
 /// `photonmap ARGS` as a child process. One not waited for is killed (SIGKILL) and reaped when
 /// it goes out of scope, so that a failed assertion leaves no render running on.
 class CliProcess {
@@ -60,21 +71,18 @@ class CliProcess {
     /// running after `limit` is killed, the test fails saying so, and kTimedOut is returned.
     int wait(std::chrono::seconds limit) {
         const pid_t pid = std::exchange(pid_, -1);
-        const auto deadline = std::chrono::steady_clock::now() + limit;
         int status = 0;
-        for (pid_t done; (done = waitpid(pid, &status, WNOHANG)) != pid;) {
-            if (done < 0) {
-                ADD_FAILURE() << "waitpid(" << pid << ") failed";
-                return kTimedOut;
-            }
-            if (std::chrono::steady_clock::now() > deadline) {
-                kill(pid, SIGKILL);
-                waitpid(pid, &status, 0);
-                ADD_FAILURE() << "photonmap (pid " << pid << ") still ran after " << limit.count()
-                              << " s: killed";
-                return kTimedOut;
-            }
-            std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        pid_t done = 0;
+        if (!pollFor(limit, [&] { return (done = waitpid(pid, &status, WNOHANG)) != 0; })) {
+            kill(pid, SIGKILL);
+            waitpid(pid, &status, 0);
+            ADD_FAILURE() << "photonmap (pid " << pid << ") still ran after " << limit.count()
+                          << " s: killed";
+            return kTimedOut;
+        }
+        if (done != pid) {
+            ADD_FAILURE() << "waitpid(" << pid << ") failed";
+            return kTimedOut;
         }
         return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
     }

@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "cli_process.h"
@@ -37,13 +36,10 @@ class InterruptCli : public ::testing::Test {
             dir_, dir_ / "stderr.txt");
     }
     std::string err() const { return readFile(dir_ / "stderr.txt"); }
-    /// Polls (bounded: 120 s) until the camera pass has reported progress.
+    /// Polls until the camera pass has reported progress (minutes under TSan when loaded).
     bool waitForCameraPass() const {
-        for (int i = 0; i < 24000; ++i) {
-            if (err().find("camera pass:") != std::string::npos) return true;
-            std::this_thread::sleep_for(std::chrono::milliseconds(5));
-        }
-        return false;
+        return pm::test::pollFor(std::chrono::seconds(300),
+                                 [&] { return err().find("camera pass:") != std::string::npos; });
     }
 
     static constexpr std::chrono::seconds kTilesLimit{60};

@@ -10,7 +10,6 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "cli_process.h"
@@ -44,13 +43,10 @@ class SppmCli : public ::testing::Test {
     /// A whole render: small, but seconds under TSan on a loaded machine.
     int run(const std::string& args) const { return start(args).wait(kRenderLimit); }
     std::string err() const { return readFile(dir_ / "stderr.txt"); }
-    /// Polls (bounded: 60 s) until `file` exists.
+    /// Polls until `file` exists: the first pass of 1M photons can take a minute and more under
+    /// TSan on a loaded machine.
     bool waitFor(const fs::path& file) const {
-        for (int i = 0; i < 12000; ++i) {
-            if (fs::exists(dir_ / file)) return true;
-            std::this_thread::sleep_for(std::chrono::milliseconds(5));
-        }
-        return false;
+        return pm::test::pollFor(kRenderLimit, [&] { return fs::exists(dir_ / file); });
     }
 
     static constexpr std::chrono::seconds kRenderLimit{300};
