@@ -226,7 +226,7 @@ TEST_F(SppmCli, BadOptionsAreMisuse) {
         EXPECT_EQ(run("render " + kSmall + " -o out.pfm " + args), 2) << args;
         EXPECT_NE(err().find(split(args)[0]), std::string::npos) << err();
     }
-    EXPECT_EQ(run("render " + kScene + " --passes 3 -q -o out.pfm"), 2);
+    EXPECT_EQ(run("render " + kScene + " --checkpoint run.ck -q -o out.pfm"), 2);
     EXPECT_NE(err().find("apply to --integrator sppm only"), std::string::npos) << err();
     EXPECT_EQ(run("resume run.ck --passes 3 --time 1"), 2);
     EXPECT_NE(err().find("excludes"), std::string::npos) << err();

@@ -29,6 +29,7 @@
 #include "io/scene_json.h"
 #include "io/stats_json.h"
 #include "render/memory_estimate.h"
+#include "render/progressive.h"
 #include "render/renderer.h"
 #include "render/sppm.h"
 #include "scene/scene.h"
@@ -63,16 +64,17 @@ struct RenderOptions {
     std::string stats;
     bool quiet = false;
     bool strict = false;
-    // SPPM (--integrator sppm) only.
+    // Progressive rendering (SPPM and the progressive renderer of the other integrators).
     std::optional<int> passes;
     std::optional<double> seconds, writeEvery;
+    std::optional<float> alpha;
+    // SPPM (--integrator sppm) only.
     std::optional<int64_t> photonsPerPass;
-    std::optional<float> initialRadius, alpha;
+    std::optional<float> initialRadius;
     std::string checkpoint;
     FaultOptions fault;
-    bool anySppmOption() const {
-        return passes || seconds || writeEvery || photonsPerPass || initialRadius || alpha ||
-               !checkpoint.empty();
+    bool anySppmOnlyOption() const {
+        return photonsPerPass || initialRadius || !checkpoint.empty();
     }
 };
 
@@ -210,11 +212,11 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
                  "pbrt files: whatever is ignored (unsupported directives, shapes, parameters) is "
                  "an error instead of a warning");
     cmd.add_option("--passes", o.passes,
-                   "SPPM: passes to render (default 64, or unbounded with --time)")
+                   "Passes to render and average (default: 64 for sppm, 1 for the others; "
+                   "unbounded with --time)")
         ->check(CLI::Range(1, 1 << 30));
     cmd.add_option("--time", o.seconds,
-                   "SPPM: wall-clock budget in seconds; no pass starts after it (one always "
-                   "runs)")
+                   "Wall-clock budget in seconds; no pass starts after it (one always runs)")
         ->check(kFinitePositive);
     cmd.add_option("--photons-per-pass", o.photonsPerPass, "SPPM: photons emitted per pass")
         ->check(CLI::Range(int64_t{1}, int64_t{1} << 31));
@@ -222,10 +224,12 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
                    "SPPM: first search radius (default: 2 pixel footprints at the scene's median "
                    "camera distance)")
         ->check(kFinitePositive);
-    cmd.add_option("--alpha", o.alpha, "SPPM: fraction of new photons kept per pass (default 2/3)")
+    cmd.add_option("--alpha", o.alpha,
+                   "Fraction of new photons kept per pass (sppm) or the radii's shrinking from "
+                   "pass to pass (photonmap, Knaus and Zwicker); default 2/3")
         ->check(kOpenUnitInterval);
     cmd.add_option("--write-every", o.writeEvery,
-                   "SPPM: rewrite the image (and checkpoint) every this many seconds")
+                   "Rewrite the image (and the sppm checkpoint) every this many seconds")
         ->check(kFinitePositive);
     cmd.add_option("--checkpoint", o.checkpoint,
                    "SPPM: save the progressive state here (with --write-every and at the end) "
@@ -502,7 +506,7 @@ int runRender(const RenderOptions& o, const pm::Cluster& cluster) {
         // --time alone: as many passes as the budget allows.
         job.passes = o.passes    ? *o.passes
                      : o.seconds ? std::numeric_limits<int>::max()
-                                 : desc.render.passes;
+                                 : desc.render.passCount();
         job.desc = std::move(desc);
         job.seconds = o.seconds;
         job.writeEvery = o.writeEvery;
@@ -512,10 +516,10 @@ int runRender(const RenderOptions& o, const pm::Cluster& cluster) {
         job.fault = o.fault;
         return runSppm(std::move(job), cluster);
     }
-    if (o.anySppmOption())
+    if (o.anySppmOnlyOption())
         throw UsageError(
-            "--passes, --time, --photons-per-pass, --initial-radius, --alpha, --write-every and "
-            "--checkpoint apply to --integrator sppm only");
+            "--photons-per-pass, --initial-radius and --checkpoint apply to --integrator sppm "
+            "only");
 
     std::optional<pm::Scene> scenePlace;
     pm::agreeOn(cluster, [&] {
@@ -529,8 +533,21 @@ int runRender(const RenderOptions& o, const pm::Cluster& cluster) {
         // Under mpirun the signals are mpirun's way of ending the job: they keep their default.
         std::optional<pm::app::InterruptScope> interruptible;
         if (cluster.size() == 1) interruptible.emplace();
-        result = pm::render(scene, pm::Progress::defaultStyle(o.quiet), &pm::app::interrupted(),
-                            faulty ? &*faulty : &cluster);
+        pm::ProgressiveControl control;
+        // --time alone: as many passes as the budget allows.
+        control.passes = o.passes    ? *o.passes
+                         : o.seconds ? std::numeric_limits<int>::max()
+                                     : scene.settings().passCount();
+        control.seconds = o.seconds;
+        control.cancel = &pm::app::interrupted();
+        if (o.writeEvery && cluster.isRoot()) {
+            control.snapshotSeconds = *o.writeEvery;
+            control.onSnapshot = [&](const pm::Image& image, int) {
+                pm::writeImage(o.output, image, scene.settings().exposure);
+            };
+        }
+        result = pm::renderProgressive(scene, control, pm::Progress::defaultStyle(o.quiet),
+                                       faulty ? &*faulty : &cluster);
         if (cluster.isRoot()) {
             pm::writeImage(o.output, result.image, scene.settings().exposure);
             if (!o.stats.empty()) pm::writeStatsJson(o.stats, result.stats);
@@ -549,13 +566,17 @@ int runRender(const RenderOptions& o, const pm::Cluster& cluster) {
         return 128 + pm::app::interruptSignal();
     }
     if (!o.quiet) {
-        std::fprintf(stderr, "wrote %s (%dx%d) in %.2f s", o.output.c_str(), result.image.width,
-                     result.image.height, result.stats.totalSeconds);
+        std::fprintf(stderr, "wrote %s (%dx%d)", o.output.c_str(), result.image.width,
+                     result.image.height);
+        if (result.stats.passes > 1) std::fprintf(stderr, " after %d passes", result.stats.passes);
+        std::fprintf(stderr, " in %.2f s", result.stats.totalSeconds);
         if (scene.settings().integrator == pm::Integrator::PhotonMap)
             std::fprintf(stderr, ": %lld global, %lld caustic photons",
                          static_cast<long long>(result.stats.globalMapPhotons),
                          static_cast<long long>(result.stats.causticMapPhotons));
         std::fprintf(stderr, "\n");
+        if (pm::app::interrupted().load())
+            std::fprintf(stderr, "interrupted after pass %d\n", result.stats.passes);
     }
     return 0;
 }

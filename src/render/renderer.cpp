@@ -201,8 +201,9 @@ Image renderImage(const Scene& scene, const RenderSettings& s, const PhotonMaps&
 RenderResult render(const Scene& scene, Progress::Style progress, const std::atomic<bool>* cancel,
                     const Cluster* cluster) {
     if (scene.settings().integrator != Integrator::Sppm) {
-        // One pass of the progressive renderer (render/progressive.h): pass 0 is this image.
+        // The progressive renderer (render/progressive.h); its pass 0 is the one-pass image.
         ProgressiveControl control;
+        control.passes = scene.settings().passCount();
         control.cancel = cancel;
         return renderProgressive(scene, control, progress, cluster);
     }

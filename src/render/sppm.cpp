@@ -373,7 +373,7 @@ Image renderSppm(const Scene& scene, Progress::Style progress, Stats& stats,
     SppmRenderer sppm(scene, cluster);
     SppmState state = sppm.initialState();
     SppmControl control;
-    control.passes = scene.settings().passes;
+    control.passes = scene.settings().passCount();
     sppm.run(state, control, progress, stats);
     return sppm.image(state);
 }

@@ -99,7 +99,7 @@ class SppmRenderer {
     double fixedScale_;  ///< fixed-point units per watt of deposited flux
 };
 
-/// render() for Integrator::Sppm: settings().passes passes from the initial state.
+/// render() for Integrator::Sppm: settings().passCount() passes from the initial state.
 Image renderSppm(const Scene& scene, Progress::Style progress, Stats& stats,
                  const Cluster* cluster = nullptr);
 

@@ -55,12 +55,18 @@ struct RenderSettings {
     bool precomputeIrradiance = true;
     /// Final-gather rays importance-sampled from the nearby photons' directions (Jensen 1995).
     bool gatherImportance = false;
-    /// Stochastic progressive photon mapping (render/sppm.h): passes, photons emitted per pass,
-    /// the first search radius (unset: sppmDefaultRadius) and the fraction α of new photons kept.
-    int passes = 64;
+    /// Passes to render: SPPM's (render/sppm.h) or, for the other integrators, those of the
+    /// progressive renderer (render/progressive.h), averaged. Unset: passCount().
+    std::optional<int> passes;
+    /// Stochastic progressive photon mapping: photons emitted per pass, the first search radius
+    /// (unset: sppmDefaultRadius); the fraction α of new photons kept, which also sets the
+    /// progressive photon mapper's radius schedule (progressiveRadiusScale).
     int64_t photonsPerPass = 100000;
     std::optional<float> initialRadius;
     float alpha = 2.0f / 3.0f;
+
+    /// The passes to render: `passes`, else 64 for SPPM and one image for the others.
+    int passCount() const { return passes.value_or(integrator == Integrator::Sppm ? 64 : 1); }
 };
 
 }  // namespace pm

@@ -523,9 +523,9 @@ void PbrtParser::integrator(const Token& d) {
         return;
     }
     r.integrator = Integrator::Sppm;
-    r.passes = p.getInt("iterations", r.passes);
-    if (p.has("numiterations")) r.passes = p.getInt("numiterations", r.passes);
-    if (r.passes < 1) throw Error(d.loc, "sppm: iterations must be >= 1");
+    r.passes = p.getInt("iterations", r.passCount());
+    if (p.has("numiterations")) r.passes = p.getInt("numiterations", *r.passes);
+    if (*r.passes < 1) throw Error(d.loc, "sppm: iterations must be >= 1");
     int perPass = p.getInt("photonsperiteration", -1);
     if (perPass > 0) r.photonsPerPass = perPass;
     if (p.has("radius")) {
