@@ -61,6 +61,7 @@ struct RenderOptions {
     std::optional<float> causticMaxRadius;
     bool noPrecompute = false;
     bool gatherImportance = false;
+    bool guideEmission = false;
     std::string stats;
     bool quiet = false;
     bool strict = false;
@@ -197,6 +198,10 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
                  "looking up irradiance precomputed at every 4th photon (Christensen)");
     cmd.add_flag("--gather-importance", o.gatherImportance,
                  "Importance-sample final-gather rays from the photons' directions (Jensen 1995)");
+    cmd.add_flag("--guide-emission", o.guideEmission,
+                 "Emit photons where the camera looks: a pilot of photons finds which parts of "
+                 "each light's emission reach what the camera sees (interiors lit through "
+                 "windows)");
     cmd.add_option("--threads", o.threads, "Worker threads (default: all cores)")
         ->check(CLI::Range(1, 4096));
     cmd.add_option("--seed", o.seed, "Random seed")->check(kNonNegativeInteger);
@@ -270,6 +275,7 @@ void applyOverrides(const RenderOptions& o, pm::SceneDescription& desc) {
                                                        : pm::EstimateFilter::Gaussian;
     if (o.noPrecompute) r.precomputeIrradiance = false;
     if (o.gatherImportance) r.gatherImportance = true;
+    if (o.guideEmission) r.guideEmission = true;
     if (o.seed) r.seed = *o.seed;
     if (o.maxMemory) r.maxMemoryBytes = *o.maxMemory;
     if (o.exposure) r.exposure = *o.exposure;

@@ -25,6 +25,9 @@ struct LightStats {
 struct Stats {
     std::vector<LightStats> lights;
     int64_t globalMapPhotons = 0;
+    /// Of them, those within the estimate radius of a point where the camera looks (camera
+    /// paths' first three non-specular hits: photon/emission_pilot.h).
+    int64_t globalNearCamera = 0;
     int64_t causticMapPhotons = 0;
     int64_t photonsDepthLimited = 0;
     /// Photons whose power came out NaN or infinite: dropped, not stored (nor splatted).

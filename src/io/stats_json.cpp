@@ -26,7 +26,8 @@ nlohmann::json statsToJson(const Stats& stats) {
     }
     return {
         {"lights", std::move(lights)},
-        {"global_map", {{"photons", stats.globalMapPhotons}}},
+        {"global_map",
+         {{"photons", stats.globalMapPhotons}, {"near_camera", stats.globalNearCamera}}},
         {"caustic_map", {{"photons", stats.causticMapPhotons}}},
         {"irradiance_points", stats.irradiancePoints},
         {"photons_depth_limited", stats.photonsDepthLimited},

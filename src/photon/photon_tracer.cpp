@@ -13,6 +13,11 @@
 namespace pm {
 namespace {
 
+/// The guide's cells over the environment's direction sample square, per side.
+constexpr int kEnvironmentDirectionCells = 8;
+/// A guided pass's pilot: this fraction of its photons (photon/emission_pilot.h).
+constexpr int64_t kPilotFraction = 8;
+
 /// Where one block of photons is stored.
 struct PassOutput {
     std::vector<Photon> photons;
@@ -89,6 +94,17 @@ PassOutput tracePass(const Scene& scene, const std::vector<PhotonEmitter>& light
     return concatenate(stored);
 }
 
+/// Photons within the importance radius of a point where the camera looks.
+int64_t countNear(const std::vector<Photon>& photons, const ImportanceIndex& index) {
+    std::atomic<int64_t> near{0};
+    parallelForRanges(photons.size(), 4096, [&](size_t begin, size_t end) {
+        int64_t n = 0;
+        for (size_t i = begin; i < end; ++i) n += index.nearVisible(photons[i].position) ? 1 : 0;
+        near += n;
+    });
+    return near.load();
+}
+
 }  // namespace
 
 std::vector<PhotonEmitter> planPhotonPass(const Scene& scene, const PhotonTracingOptions& opt,
@@ -101,6 +117,9 @@ std::vector<PhotonEmitter> planPhotonPass(const Scene& scene, const PhotonTracin
     for (const Light& light : lights) {
         if (opt.projectionMaps && light.projectable())
             maps.emplace_back(light, targets, opt.projectionResolution);
+        else if (opt.guideEmission && opt.importance && light.type() == LightType::Environment)
+            // Cells of the environment's directions for the guide (kEnvironmentDirectionCells²).
+            maps.push_back(ProjectionMap::all(kEnvironmentDirectionCells));
         else
             maps.push_back(ProjectionMap::all());
         // The RGB power measure is the channel average, in double: three channels near the
@@ -139,6 +158,14 @@ PhotonTracingResult tracePhotons(const Scene& scene, const PhotonTracingOptions&
     std::vector<ProjectionMap> maps;
     for (PhotonPass pass : {PhotonPass::Global, PhotonPass::Caustic}) {
         std::vector<PhotonEmitter> plan = planPhotonPass(scene, opt, pass, maps, result.lights);
+        std::vector<EmissionGuide> guides;
+        if (opt.guideEmission && opt.importance) {
+            const int64_t photons =
+                pass == PhotonPass::Global ? opt.globalPhotons : opt.causticPhotons;
+            // Every rank runs the same pilot (its streams depend on the seed only).
+            guideEmission(scene, plan, guides, pass, *opt.importance, photons / kPilotFraction,
+                          opt.maxDepth, opt.seed);
+        }
         PassOutput out = tracePass(scene, plan, pass, opt, cluster, depthLimited);
         if (cluster.size() > 1) {
             // Every rank builds the same maps from all ranks' photons (32 B each).
@@ -146,6 +173,7 @@ PhotonTracingResult tracePhotons(const Scene& scene, const PhotonTracingOptions&
             out.sites = allgather(cluster, out.sites);
         }
         if (pass == PhotonPass::Global) {
+            if (opt.importance) result.globalNearCamera = countNear(out.photons, *opt.importance);
             result.global = std::move(out.photons);
             result.irradianceSites = std::move(out.sites);
         } else {

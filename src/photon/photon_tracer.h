@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/stats.h"
+#include "photon/emission_pilot.h"
 #include "photon/irradiance_map.h"
 #include "photon/photon.h"
 #include "photon/photon_walk.h"
@@ -26,6 +27,11 @@ struct PhotonTracingOptions {
     /// Every n-th photon stored in the global map also becomes a site for precomputed
     /// irradiance (Christensen: n = 4); 0 for none.
     int irradianceStride = 0;
+    /// Where the camera looks (photon/emission_pilot.h): the stored global photons near it are
+    /// counted; with guideEmission, a pilot of an eighth of each pass's photons guides where
+    /// the pass emits. nullptr: neither.
+    const ImportanceIndex* importance = nullptr;
+    bool guideEmission = false;
 };
 
 struct PhotonTracingResult {
@@ -33,8 +39,9 @@ struct PhotonTracingResult {
     std::vector<Photon> caustic;  ///< diffuse hits after one or more specular bounces only
     std::vector<SurfacePoint> irradianceSites;  ///< every irradianceStride-th global photon
     std::vector<LightStats> lights;
-    int64_t depthLimited = 0;    ///< paths the depth guard ended
-    int64_t invalidPhotons = 0;  ///< hits whose power came out NaN or infinite: not stored
+    int64_t depthLimited = 0;      ///< paths the depth guard ended
+    int64_t invalidPhotons = 0;    ///< hits whose power came out NaN or infinite: not stored
+    int64_t globalNearCamera = 0;  ///< global photons within the importance radius of a point
 };
 
 /// Traces both passes on all cores. The result depends on the seed only, not on the number of

@@ -11,6 +11,7 @@
 #include "core/frame.h"
 #include "core/rng.h"
 #include "core/sampling.h"
+#include "photon/emission_guide.h"
 #include "photon/projection_map.h"
 #include "scene/light.h"
 #include "scene/scene.h"
@@ -30,6 +31,9 @@ struct PhotonEmitter {
     int64_t count;  ///< n_e
     RGB power;      ///< per-photon power: P_light / n_e · cells_objects / cells_total
     uint64_t stream;
+    /// Importance-driven emission (photon/emission_pilot.h): the cells' probabilities, each
+    /// photon's power times its weight; nullptr: uniform over the map's cells.
+    const EmissionGuide* guide = nullptr;
 };
 
 /// A run of photons [begin, end) of one emitter: the unit of parallel work. Blocks are joined
@@ -49,25 +53,48 @@ inline std::vector<PhotonBlock> photonBlocks(const std::vector<PhotonEmitter>& e
     return blocks;
 }
 
-/// Follows one photon from `em` through the scene, drawing from rng. At every hit on a diffuse
+/// A photon leaving a light: its ray, power and the emission cell it left through (0 when
+/// the emitter has no guide).
+struct PhotonStart {
+    Ray ray;
+    RGB power;
+    size_t cell = 0;
+};
+
+/// Emits one photon of `em`, drawing from rng: a cell of the emitter's guide, or of its
+/// projection map, then the light's emission within it.
+inline PhotonStart emitPhoton(const Scene& scene, const PhotonEmitter& em, Rng& rng) {
+    // Declarations are sequenced: the random numbers are drawn in this order on any compiler.
+    float u0 = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
+    float v1 = rng.uniform(), v2 = rng.uniform();
+    float s1, s2;
+    PhotonStart start;
+    start.power = em.power;
+    if (em.guide) {
+        const EmissionGuide::Sample g = em.guide->sample(u0, u1, u2, v1, v2);
+        s1 = g.s1, s2 = g.s2, v1 = g.v1, v2 = g.v2;
+        start.power *= g.weight;
+        start.cell = g.cell;
+    } else {
+        em.map->sample(u0, u1, u2, s1, s2);
+    }
+    EmittedPhoton e = em.light->emit(s1, s2, v1, v2);
+    // tnear: an area light's photons start on its own (absorbing) quad.
+    start.ray = Ray{e.origin, e.direction, scene.epsilon()};
+    return start;
+}
+
+/// Follows a photon from `start` through the scene, drawing from rng. At every hit on a diffuse
 /// or glossy surface it calls onHit(const SurfaceHit&, const ShadingPoint&, const RGB& power,
 /// bool specularPath, int depth) with the power arriving there, whether the path so far is L S+
 /// (light, then specular bounces only) and the bounces before this hit (0: straight from the
 /// light, which SPPM leaves to light sampling). Returns true if the depth guard ended the path.
 template <typename OnHit>
-bool walkPhoton(const Scene& scene, const PhotonEmitter& em, PhotonPass pass, int maxDepth,
-                Rng& rng, OnHit&& onHit) {
-    // Declarations are sequenced: the random numbers are drawn in this order on any compiler.
-    float u0 = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
-    float v1 = rng.uniform(), v2 = rng.uniform();
-    float s1, s2;
-    em.map->sample(u0, u1, u2, s1, s2);
-    EmittedPhoton e = em.light->emit(s1, s2, v1, v2);
-    // tnear: an area light's photons start on its own (absorbing) quad.
-    Ray ray{e.origin, e.direction, scene.epsilon()};
-    RGB power = em.power;
+bool walkPhotonFrom(const Scene& scene, const PhotonStart& start, PhotonPass pass, int maxDepth,
+                    Rng& rng, OnHit&& onHit) {
+    Ray ray = start.ray;
+    RGB power = start.power;
     bool specularPath = false;  // light followed by specular bounces only (L S+)
-
     for (int depth = 0;; ++depth) {
         if (depth >= maxDepth) return true;
         SurfaceHit hit;
@@ -75,7 +102,6 @@ bool walkPhoton(const Scene& scene, const PhotonEmitter& em, PhotonPass pass, in
         // Two-sided surfaces: the shading point turns its normals toward the arriving photon.
         ShadingPoint sp(scene, hit, -ray.d, TransportMode::Importance);
         if (sp.scattersDiffusely()) onHit(hit, sp, power, specularPath, depth);
-
         // The seed's Russian roulette over the BSDF's lobes (Bsdf::scatter).
         float xi = rng.uniform(), d1 = rng.uniform(), d2 = rng.uniform();
         std::optional<LobeSample> s = sp.bsdf().scatter(xi, Vec2(d1, d2), power);
@@ -89,6 +115,14 @@ bool walkPhoton(const Scene& scene, const PhotonEmitter& em, PhotonPass pass, in
         }
         ray = sp.spawn(s->wi);
     }
+}
+
+/// Emits one photon of `em` and follows it (emitPhoton, then walkPhotonFrom).
+template <typename OnHit>
+bool walkPhoton(const Scene& scene, const PhotonEmitter& em, PhotonPass pass, int maxDepth,
+                Rng& rng, OnHit&& onHit) {
+    const PhotonStart start = emitPhoton(scene, em, rng);
+    return walkPhotonFrom(scene, start, pass, maxDepth, rng, onHit);
 }
 
 }  // namespace pm

@@ -129,9 +129,20 @@ ProjectionMap::ProjectionMap(const Light& light, const std::vector<BoundingSpher
         if (marked[cell]) occupied_.push_back(static_cast<uint32_t>(cell));
 }
 
+ProjectionMap ProjectionMap::all(int resolution) {
+    ProjectionMap map;
+    map.resolution_ = resolution;
+    map.occupied_.resize(static_cast<size_t>(resolution) * static_cast<size_t>(resolution));
+    for (size_t c = 0; c < map.occupied_.size(); ++c) map.occupied_[c] = static_cast<uint32_t>(c);
+    return map;
+}
+
 void ProjectionMap::sample(float u0, float u1, float u2, float& s1, float& s2) const {
     size_t n = occupied_.size();
-    size_t i = std::min(n - 1, static_cast<size_t>(u0 * static_cast<float>(n)));
+    sampleCell(std::min(n - 1, static_cast<size_t>(u0 * static_cast<float>(n))), u1, u2, s1, s2);
+}
+
+void ProjectionMap::sampleCell(size_t i, float u1, float u2, float& s1, float& s2) const {
     uint32_t cell = occupied_[i];
     float inv = 1.0f / static_cast<float>(resolution_);
     const uint32_t column = cell % resolution_, row = cell / resolution_;

@@ -30,6 +30,8 @@ class ProjectionMap {
   public:
     /// A map with every cell occupied: emission unchanged (projection maps switched off).
     static ProjectionMap all();
+    /// The same over resolution² cells, to be weighted by an EmissionGuide.
+    static ProjectionMap all(int resolution);
     /// Marks, conservatively, every cell through which a photon could reach a target.
     ProjectionMap(const Light& light, const std::vector<BoundingSphere>& targets, int resolution);
 
@@ -41,6 +43,8 @@ class ProjectionMap {
     }
     /// Uniform point (s1, s2) in the union of occupied cells, from three uniform numbers.
     void sample(float u0, float u1, float u2, float& s1, float& s2) const;
+    /// Uniform point (s1, s2) in the i-th occupied cell.
+    void sampleCell(size_t i, float u1, float u2, float& s1, float& s2) const;
 
   private:
     ProjectionMap() = default;

@@ -27,6 +27,7 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 void accumulate(Stats& run, const Stats& pass) {
     run.lights = pass.lights;
     run.globalMapPhotons = pass.globalMapPhotons;
+    run.globalNearCamera = pass.globalNearCamera;
     run.causticMapPhotons = pass.causticMapPhotons;
     run.irradiancePoints = pass.irradiancePoints;
     run.photonsDepthLimited += pass.photonsDepthLimited;

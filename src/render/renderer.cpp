@@ -27,7 +27,8 @@ namespace {
 
 constexpr int kTileSize = 16;
 constexpr uint64_t kCameraStream = 3;
-constexpr int kIrradianceStride = 4;  ///< Christensen: irradiance at every 4th global photon
+constexpr int kIrradianceStride = 4;     ///< Christensen: irradiance at every 4th global photon
+constexpr int kImportancePaths = 16384;  ///< camera paths that find where the camera looks
 
 double secondsSince(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -52,6 +53,11 @@ PhotonMaps buildPhotonMaps(const Scene& scene, const RenderSettings& s, Stats& s
     const bool precompute =
         s.mode == RenderMode::Full && s.gatherRays > 0 && s.precomputeIrradiance;
     opt.irradianceStride = precompute ? kIrradianceStride : 0;
+    // Where the camera looks, for the photons' statistics and the guided emission.
+    const ImportanceIndex importance(scene, kImportancePaths, s.maxRadius, s.seed,
+                                     s.mode == RenderMode::Full && s.gatherRays > 0);
+    opt.importance = &importance;
+    opt.guideEmission = s.guideEmission;
 
     auto t0 = std::chrono::steady_clock::now();
     PhotonTracingResult traced = tracePhotons(scene, opt, cluster);
@@ -75,6 +81,7 @@ PhotonMaps buildPhotonMaps(const Scene& scene, const RenderSettings& s, Stats& s
         stats.irradiancePoints = static_cast<int64_t>(maps.irradiance.size());
     }
     stats.globalMapPhotons = static_cast<int64_t>(maps.global.size());
+    stats.globalNearCamera = traced.globalNearCamera;
     stats.causticMapPhotons = static_cast<int64_t>(maps.caustic.size());
     return maps;
 }

@@ -55,6 +55,9 @@ struct RenderSettings {
     bool precomputeIrradiance = true;
     /// Final-gather rays importance-sampled from the nearby photons' directions (Jensen 1995).
     bool gatherImportance = false;
+    /// Importance-driven emission (photon/emission_pilot.h): a pilot of photons finds which
+    /// cells of each light's emission reach what the camera sees; the pass emits through them.
+    bool guideEmission = false;
     /// Passes to render: SPPM's (render/sppm.h) or, for the other integrators, those of the
     /// progressive renderer (render/progressive.h), averaged. Unset: passCount().
     std::optional<int> passes;

@@ -1,0 +1,53 @@
+#include "photon/emission_guide.h"
+
+#include <algorithm>
+
+namespace pm {
+
+EmissionGuide::EmissionGuide(const ProjectionMap& map, int vResolution)
+    : map_(&map), vResolution_(vResolution) {
+    const size_t n = static_cast<size_t>(map.cellsOccupied()) * static_cast<size_t>(vResolution) *
+                     static_cast<size_t>(vResolution);
+    setImportance(std::vector<double>(n, 0.0), 1.0);
+}
+
+void EmissionGuide::setImportance(const std::vector<double>& weights, double uniformShare) {
+    const size_t n = weights.size();
+    double total = 0;
+    for (double w : weights) total += w;
+    if (!(total > 0)) uniformShare = 1;
+    cdf_.resize(n);
+    double sum = 0;
+    for (size_t c = 0; c < n; ++c) {
+        sum += uniformShare / static_cast<double>(n) +
+               (uniformShare < 1 ? (1 - uniformShare) * weights[c] / total : 0.0);
+        cdf_[c] = sum;
+    }
+    for (double& c : cdf_) c /= sum;
+    cdf_.back() = 1;
+}
+
+EmissionGuide::Sample EmissionGuide::sample(float u0, float u1, float u2, float v1,
+                                            float v2) const {
+    // The first cell whose cumulative probability exceeds u0 (cells of probability 0 are never
+    // chosen: their interval is empty).
+    const size_t c = std::min(
+        cdf_.size() - 1,
+        static_cast<size_t>(std::upper_bound(cdf_.begin(), cdf_.end(), static_cast<double>(u0)) -
+                            cdf_.begin()));
+    const double p = cdf_[c] - (c > 0 ? cdf_[c - 1] : 0.0);
+    Sample s{};
+    s.cell = c;
+    s.weight = static_cast<float>(1.0 / (static_cast<double>(cdf_.size()) * p));
+    const size_t vCells = static_cast<size_t>(vResolution_) * static_cast<size_t>(vResolution_);
+    map_->sampleCell(c / vCells, u1, u2, s.s1, s.s2);
+    const size_t j = c % vCells;
+    const float inv = 1.0f / static_cast<float>(vResolution_);
+    const auto column = static_cast<float>(j % static_cast<size_t>(vResolution_));
+    const auto row = static_cast<float>(j / static_cast<size_t>(vResolution_));
+    s.v1 = std::min((column + v1) * inv, 1.0f - 0x1p-24f);
+    s.v2 = std::min((row + v2) * inv, 1.0f - 0x1p-24f);
+    return s;
+}
+
+}  // namespace pm

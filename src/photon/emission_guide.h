@@ -1,0 +1,42 @@
+// A light's photon emission over cells with chosen probabilities (importance-driven emission,
+// photon/emission_pilot.h chooses them): each photon carries the ratio of the uniform density
+// to the actual one, Φ_photon = Φ_light / n_e · (cells_objects / cells_total) · (1 / n) / p_cell
+// (Jensen eqs. 1 and 2 with the importance weight: an unbiased change of density).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "photon/projection_map.h"
+
+namespace pm {
+
+/// A light's emission cells, each a projection-map cell (its sample u) times a cell of the
+/// light's second sample v (the position on the environment's disc; one cell for lights whose
+/// photons' direction alone decides where they go), with their selection probabilities.
+class EmissionGuide {
+  public:
+    /// Uniform over the cells: what the pilot samples.
+    EmissionGuide(const ProjectionMap& map, int vResolution);
+    /// Number of cells.
+    size_t cells() const { return cdf_.size(); }
+    /// Sets the cells' probabilities to uniformShare / cells + (1 − uniformShare) · w_c / Σ w
+    /// (uniform if Σ w = 0).
+    void setImportance(const std::vector<double>& weights, double uniformShare);
+    /// A cell drawn by u0 and uniform samples within it from (u1, u2) and (v1, v2).
+    struct Sample {
+        size_t cell;
+        float s1, s2;  ///< the light's direction sample u (Light::emit)
+        float v1, v2;  ///< its position sample v
+        float weight;  ///< (1 / cells) / p_cell: the photon's importance factor
+    };
+    Sample sample(float u0, float u1, float u2, float v1, float v2) const;
+
+  private:
+    const ProjectionMap* map_;
+    int vResolution_;
+    std::vector<double> cdf_;  ///< cumulative probabilities, last = 1
+};
+
+}  // namespace pm
