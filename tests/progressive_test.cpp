@@ -54,6 +54,11 @@ TEST(Progressive, RadiusScheduleIsKnausAndZwickers) {
     EXPECT_NE(s3.seed, s.seed);
     EXPECT_FLOAT_EQ(s3.maxRadius, 0.2f * progressiveRadiusScale(3, s.alpha));
     EXPECT_FLOAT_EQ(*s3.causticMaxRadius, 0.05f * progressiveRadiusScale(3, s.alpha));
+    // k follows r² (k = 100, caustic k 50 by default), never below 8.
+    const float r2 = std::pow(progressiveRadiusScale(3, s.alpha), 2.0f);
+    EXPECT_EQ(s3.k, static_cast<int>(std::lround(100 * r2)));
+    EXPECT_EQ(*s3.causticK, static_cast<int>(std::lround(50 * r2)));
+    EXPECT_EQ(passSettings(s, 1 << 20).k, 8);
     EXPECT_EQ(passSettings(s, 0).seed, s.seed);
 }
 

@@ -43,10 +43,11 @@ EmissionGuide::Sample EmissionGuide::sample(float u0, float u1, float u2, float 
     map_->sampleCell(c / vCells, u1, u2, s.s1, s.s2);
     const size_t j = c % vCells;
     const float inv = 1.0f / static_cast<float>(vResolution_);
-    const auto column = static_cast<float>(j % static_cast<size_t>(vResolution_));
-    const auto row = static_cast<float>(j / static_cast<size_t>(vResolution_));
-    s.v1 = std::min((column + v1) * inv, 1.0f - 0x1p-24f);
-    s.v2 = std::min((row + v2) * inv, 1.0f - 0x1p-24f);
+    // The v cell's column and row (integers), then the sample within it.
+    const size_t column = j % static_cast<size_t>(vResolution_);
+    const size_t row = j / static_cast<size_t>(vResolution_);
+    s.v1 = std::min((static_cast<float>(column) + v1) * inv, 1.0f - 0x1p-24f);
+    s.v2 = std::min((static_cast<float>(row) + v2) * inv, 1.0f - 0x1p-24f);
     return s;
 }
 

@@ -47,6 +47,12 @@ float progressiveRadiusScale(int pass, float alpha) {
     return static_cast<float>(std::sqrt(r2));
 }
 
+namespace {
+/// Fewest photons a progressive pass's k-nearest estimate keeps (fewer make its own bias,
+/// m / (m − 1), large).
+constexpr int kMinPhotons = 8;
+}  // namespace
+
 RenderSettings passSettings(const RenderSettings& settings, int pass) {
     RenderSettings s = settings;
     if (pass == 0) return s;
@@ -55,6 +61,17 @@ RenderSettings passSettings(const RenderSettings& settings, int pass) {
     s.maxRadius *= scale;
     // The caustic map's radius follows the global one's unless set.
     s.causticMaxRadius = settings.causticMaxRadius.value_or(0.25f * settings.maxRadius) * scale;
+    // A k-nearest estimate's radius follows √k on a given density: k shrinks with r², down to
+    // kMinPhotons, so that the estimates' own radius shrinks too, not only their limit.
+    auto shrink = [&](int k) {
+        return std::max(std::min(k, kMinPhotons),
+                        static_cast<int>(std::lround(static_cast<float>(k) * scale * scale)));
+    };
+    s.k = shrink(settings.k);
+    if (settings.causticK)
+        s.causticK = shrink(*settings.causticK);
+    else
+        s.causticK = shrink(std::max(1, settings.k / 2));
     return s;
 }
 

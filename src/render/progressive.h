@@ -40,7 +40,8 @@ float progressiveRadiusScale(int pass, float alpha);
 
 /// The settings of pass p: its own seed (pass 0 keeps the scene's, so that one pass is the
 /// image render() makes) and, for the photon mapper, the estimates' largest radii times
-/// progressiveRadiusScale(p, settings.alpha).
+/// s = progressiveRadiusScale(p, settings.alpha) and their photon counts k times s² (at least
+/// 8): a k-nearest radius shrinks with √k.
 RenderSettings passSettings(const RenderSettings& settings, int pass);
 
 /// Runs passes of scene.settings()'s integrator (not SPPM) as `control` says and returns their
