@@ -1,0 +1,99 @@
+// Piecewise-constant distributions (src/core/piecewise_constant.h): the samplers against their
+// pdfs by χ², the pdfs' normalisation, zero cells never drawn, the uniform fallback.
+#include "core/piecewise_constant.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "chi_square.h"
+#include "core/rng.h"
+
+namespace pm {
+namespace {
+
+TEST(PiecewiseConstant, OneDimensionalSamplesFollowTheTable) {
+    const std::vector<float> f = {1, 0, 3, 0.5f, 0, 2, 7, 0.25f};
+    const PiecewiseConstant1D d(f);
+    EXPECT_NEAR(d.integral(), 13.75 / 8, 1e-9);
+    // 16 bins of half a cell: the density is constant within each.
+    const int bins = 16, n = 200000;
+    std::vector<double> observed(bins, 0), expected(bins, 0);
+    Rng rng(1, 2);
+    for (int i = 0; i < n; ++i) {
+        float pdf = 0;
+        size_t cell = 0;
+        const float x = d.sample(rng.uniform(), &pdf, &cell);
+        ASSERT_GE(x, 0.0f);
+        ASSERT_LT(x, 1.0f);
+        ASSERT_NE(f[cell], 0.0f) << "a cell of zero weight was drawn";
+        EXPECT_EQ(pdf, d.pdf(x));
+        observed[static_cast<size_t>(x * bins)] += 1;
+    }
+    double total = 0;
+    for (int b = 0; b < bins; ++b) {
+        expected[size_t(b)] = n * d.pdf((b + 0.5f) / bins) / bins;
+        total += d.pdf((b + 0.5f) / bins) / bins;
+    }
+    EXPECT_NEAR(total, 1.0, 1e-6);
+    const test::ChiSquare c = test::chiSquare(observed, expected);
+    EXPECT_GT(c.pValue, 1e-3) << "χ² " << c.statistic << " on " << c.dof << " degrees of freedom";
+}
+
+TEST(PiecewiseConstant, DiscreteChoiceLeavesAUniformRemainder) {
+    const std::vector<float> f = {1, 3};
+    const PiecewiseConstant1D d(f);
+    float u = 0.125f;  // a quarter of the first cell's share (1/4)
+    EXPECT_EQ(d.sampleDiscrete(u), 0u);
+    EXPECT_NEAR(u, 0.5f, 1e-6f);
+    u = 0.625f;  // half way through the second cell's [1/4, 1)
+    EXPECT_EQ(d.sampleDiscrete(u), 1u);
+    EXPECT_NEAR(u, 0.5f, 1e-6f);
+    EXPECT_NEAR(d.cellProbability(1), 0.75f, 1e-7f);
+}
+
+TEST(PiecewiseConstant, AllZeroIsUniform) {
+    const std::vector<float> f = {0, 0, 0, 0};
+    const PiecewiseConstant1D d(f);
+    EXPECT_EQ(d.integral(), 0.0);
+    EXPECT_FLOAT_EQ(d.pdf(0.3f), 1.0f);
+    EXPECT_NEAR(d.sample(0.6f), 0.6f, 1e-6f);
+}
+
+TEST(PiecewiseConstant, TwoDimensionalSamplesFollowTheTable) {
+    // 6 × 4 cells, one row and one column black.
+    const size_t nx = 6, ny = 4;
+    std::vector<float> f(nx * ny);
+    Rng values(7, 8);
+    for (size_t i = 0; i < f.size(); ++i) f[i] = values.uniform() * 4;
+    for (size_t x = 0; x < nx; ++x) f[2 * nx + x] = 0;
+    for (size_t y = 0; y < ny; ++y) f[y * nx + 4] = 0;
+    const PiecewiseConstant2D d(f, nx, ny);
+    const int n = 240000;
+    std::vector<double> observed(nx * ny, 0), expected(nx * ny, 0);
+    Rng rng(3, 4);
+    for (int i = 0; i < n; ++i) {
+        float pdf = 0;
+        size_t column = 0, row = 0;
+        const Vec2 p = d.sample({rng.uniform(), rng.uniform()}, &pdf, &column, &row);
+        ASSERT_EQ(column, static_cast<size_t>(p.x * nx));
+        ASSERT_EQ(row, static_cast<size_t>(p.y * ny));
+        EXPECT_FLOAT_EQ(pdf, d.pdf(p));
+        observed[row * nx + column] += 1;
+    }
+    double sum = 0;
+    for (float v : f) sum += v;
+    for (size_t i = 0; i < f.size(); ++i) expected[i] = n * f[i] / sum;
+    // The cells' pdfs integrate to 1 over the square.
+    double total = 0;
+    for (size_t y = 0; y < ny; ++y)
+        for (size_t x = 0; x < nx; ++x) total += d.cellPdf(x, y) / double(nx * ny);
+    EXPECT_NEAR(total, 1.0, 1e-6);
+    const test::ChiSquare c = test::chiSquare(observed, expected);
+    EXPECT_GT(c.pValue, 1e-3) << "χ² " << c.statistic << " on " << c.dof << " degrees of freedom";
+    EXPECT_EQ(observed[2 * nx + 1], 0.0);
+    EXPECT_EQ(observed[1 * nx + 4], 0.0);
+}
+
+}  // namespace
+}  // namespace pm
