@@ -143,7 +143,17 @@ INSTANTIATE_TEST_SUITE_P(
                  R"(degenerate_quad\.json:5:5: shapes\[0\] \(quad\): degenerate quad)"},
         BadScene{"zero_area_light.json",
                  R"(zero_area_light\.json:8:14: lights\[0\] \(area\): zero-area light)"},
-        BadScene{"empty.json", R"(empty\.json:1:1: invalid JSON: .*unexpected end of input)"}));
+        BadScene{"empty.json", R"(empty\.json:1:1: invalid JSON: .*unexpected end of input)"},
+        BadScene{"missing_environment.json",
+                 R"(missing_environment\.json:7:46: lights\[0\]\.file: .*no_such_sky\.exr: )"
+                 R"(cannot read OpenEXR file)"},
+        BadScene{"unreadable_environment.json",
+                 R"(unreadable_environment\.json:7:46: lights\[0\]\.file: .*not_an_image\.png: )"
+                 R"(cannot read the image)"},
+        BadScene{
+            "bad_filter.json",
+            R"(bad_filter\.json:3:54: render\.filter\.sigma: sigma must be a finite number > 0, )"
+            R"(got -0\.5)"}));
 
 TEST_F(Cli, MisspelledFieldIsNamedBesideTheMissingOne) {
     // "raduis" for "radius": the error is that the sphere lacks its radius, and the misspelled
@@ -220,6 +230,9 @@ INSTANTIATE_TEST_SUITE_P(
                       Misuse{"render -o out.png --seed -1", "--seed: '-1' is not an integer >= 0"},
                       Misuse{"render -o out.png --threads 0", "--threads"},
                       Misuse{"render -o out.png --stats ./out.png", "is also the output image"},
+                      Misuse{"render -o out.png --filter catmull-rom",
+                             "--filter: catmull-rom not in {box,triangle,gaussian,mitchell,sinc,"
+                             "lanczos}"},
                       Misuse{"--width 16", "A subcommand is required"}));
 
 TEST_F(Cli, NoArgumentsAtAllIsMisuse) {
@@ -382,7 +395,7 @@ TEST_F(Cli, HelpMentionsEveryOption) {
         "-o,--output",          "--width",   "--height",     "--spp",         "--photons",
         "--caustic-photons",    "--k",       "--max-radius", "--gather-rays", "--mode",
         "--no-projection-maps", "--threads", "--seed",       "--exposure",    "--stats",
-        "--max-memory",         "--quiet"};
+        "--max-memory",         "--quiet",   "--filter"};
     for (const char* args : {"--help", "render --help"}) {
         CliRun r = run(args);
         EXPECT_EQ(r.exitCode, 0) << args;

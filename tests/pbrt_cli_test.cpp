@@ -80,6 +80,32 @@ TEST_F(PbrtCli, BadInputIsExitOneWithThePlace) {
     EXPECT_NE(r.err.find("typo.pbrt:7:31: 'radius' is a float: expected a number, got \"one\""),
               std::string::npos)
         << r.err;
+
+    // A missing environment image, a bad filter: the message names the file and the place.
+    write("sky.pbrt", kScene + "LightSource \"infinite\" \"string filename\" \"sky.exr\"\n");
+    r = run("render sky.pbrt -o out.pfm " + kTiny);
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("sky.pbrt:7:24: environment map \"sky.exr\": "), std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find("sky.exr: cannot read OpenEXR file"), std::string::npos) << r.err;
+    EXPECT_FALSE(exists("out.pfm"));
+    write("filter.pbrt", "PixelFilter \"gaussian\" \"float xradius\" -2\n" + kScene);
+    r = run("render filter.pbrt -o out.pfm " + kTiny);
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("filter.pbrt:1:24: PixelFilter \"gaussian\": xradius must be in (0, 16] "
+                         "pixels, got -2"),
+              std::string::npos)
+        << r.err;
+    EXPECT_FALSE(exists("out.pfm"));
+}
+
+TEST_F(PbrtCli, FilterOptionOverridesTheFile) {
+    // --filter box renders the file's scene as pbrt's default Gaussian would not: a different
+    // image (the same seed).
+    write("s.pbrt", kScene);
+    EXPECT_EQ(run("render s.pbrt -o gauss.pfm " + kTiny).exitCode, 0);
+    EXPECT_EQ(run("render s.pbrt -o box.pfm --filter box " + kTiny).exitCode, 0);
+    EXPECT_NE(pm::test::readFile(dir_ / "gauss.pfm"), pm::test::readFile(dir_ / "box.pfm"));
 }
 
 }  // namespace

@@ -104,12 +104,11 @@ TEST(PbrtScene, EveryDirective) {
     std::vector<std::string> w;
     SceneDescription d = loadPbrtScene(kPbrtData / "every-directive.pbrt", &w);
     // Approximations only, each named by its place.
-    ASSERT_EQ(w.size(), 2u);
-    EXPECT_NE(w[0].find("every-directive.pbrt:7:1: PixelFilter \"gaussian\""), std::string::npos)
-        << w[0];
-    EXPECT_NE(w[1].find(":49:3: coateddiffuse approximated"), std::string::npos) << w[1];
+    ASSERT_EQ(w.size(), 1u);
+    EXPECT_NE(w[0].find(":49:3: coateddiffuse approximated"), std::string::npos) << w[0];
 
     const RenderSettings& r = d.render;
+    EXPECT_EQ(r.filter, PixelFilterDesc::defaults(PixelFilterType::Gaussian));
     EXPECT_EQ(r.integrator, Integrator::Sppm);
     EXPECT_EQ(r.passes, 8);
     EXPECT_EQ(r.photonsPerPass, 5000);
@@ -445,6 +444,57 @@ TEST(PbrtScene, LightsAndTheirUnits) {
     EXPECT_GT(d.lights[2].power().r, d.lights[2].power().b);  // 3000 K is warm
     EXPECT_EQ(d.lights[3].type(), LightType::Directional);
     EXPECT_NEAR(d.lights[3].direction().y, -1, 1e-6);
+}
+
+TEST(PbrtScene, SpotFalloffIsPbrts) {
+    // pbrt-v4's spot: I by a smoothstep in cos θ from cos(coneangle − conedeltaangle) to
+    // cos(coneangle); "power" divides by k_e = 2π ((1 − cos_start) + (cos_start − cos_end) / 2).
+    SceneDescription d = parse(R"(WorldBegin
+        LightSource "spot" "point3 from" [0 5 0] "point3 to" [0 0 0] "float coneangle" 30
+            "float conedeltaangle" 10 "rgb I" [2 2 2]
+        LightSource "spot" "float power" 50
+        Shape "sphere"
+    )");
+    ASSERT_EQ(d.lights.size(), 2u);
+    const float deg = 3.14159265f / 180;
+    const Light& spot = d.lights[0];
+    const double ke =
+        2 * 3.14159265 * ((1 - std::cos(20 * deg)) + (std::cos(20 * deg) - std::cos(30 * deg)) / 2);
+    EXPECT_NEAR(spot.power().g, 2 * ke, 1e-4);
+    EXPECT_EQ(spot.spotFalloff(std::cos(19 * deg)), 1.0f);
+    const float t =
+        (std::cos(25 * deg) - std::cos(30 * deg)) / (std::cos(20 * deg) - std::cos(30 * deg));
+    EXPECT_NEAR(spot.spotFalloff(std::cos(25 * deg)), t * t * (3 - 2 * t), 1e-5);
+    EXPECT_EQ(spot.spotFalloff(std::cos(30.01f * deg)), 0.0f);
+    EXPECT_NEAR(d.lights[1].power().g, 50, 1e-3);  // power is what leaves, falloff included
+}
+
+TEST(PbrtScene, PixelFilterIsRead) {
+    // pbrt-v4's default when the file names none: Gaussian, radius 1.5, σ 0.5.
+    EXPECT_EQ(parse(world("")).render.filter, PixelFilterDesc::defaults(PixelFilterType::Gaussian));
+    std::vector<std::string> w;
+    SceneDescription d =
+        parse("PixelFilter \"mitchell\" \"float xradius\" 1.5 \"float B\" 0.5\n" + world(""), &w);
+    EXPECT_TRUE(w.empty());
+    EXPECT_EQ(d.render.filter.type, PixelFilterType::Mitchell);
+    EXPECT_EQ(d.render.filter.radius, Vec2(1.5f, 2));
+    EXPECT_EQ(d.render.filter.b, 0.5f);
+    EXPECT_NEAR(d.render.filter.c, 1 / 3.0f, 1e-7f);
+    d = parse("PixelFilter \"triangle\" \"float xradius\" 1 \"float yradius\" 1\n" + world(""));
+    EXPECT_EQ(d.render.filter.radius, Vec2(1, 1));
+    d = parse("PixelFilter \"sinc\" \"float tau\" 2\n" + world(""));
+    EXPECT_EQ(d.render.filter.tau, 2.0f);
+    EXPECT_EQ(d.render.filter.radius, Vec2(4, 4));
+    EXPECT_EQ(
+        errorOf("PixelFilter \"lanczos\"\n" + world("")),
+        "t.pbrt:1:1: PixelFilter \"lanczos\": unknown filter (known: box, gaussian, mitchell, "
+        "sinc, triangle)");
+    EXPECT_EQ(errorOf("PixelFilter \"gaussian\" \"float sigma\" -1\n" + world("")),
+              "t.pbrt:1:24: PixelFilter \"gaussian\": sigma must be a finite number > 0, got -1");
+    EXPECT_EQ(errorOf("PixelFilter \"box\" \"float yradius\" 0\n" + world("")),
+              "t.pbrt:1:19: PixelFilter \"box\": yradius must be in (0, 16] pixels, got 0");
+    EXPECT_EQ(errorOf(world("PixelFilter \"box\"")),
+              "t.pbrt:4:1: PixelFilter is not allowed after WorldBegin");
 }
 
 TEST(PbrtScene, EmissiveShapesAndTheEnvironment) {

@@ -121,17 +121,20 @@ TEST_F(PbrtImageTexture, HdrIsLinear) {
                RGB(0.375f, 0.375f, 0.09375f), 1e-6f);
 }
 
-TEST_F(PbrtImageTexture, EnvironmentMapPngIsItsAverageRadiance) {
+TEST_F(PbrtImageTexture, EnvironmentMapPngIsAnImage) {
+    // Looked up by texel (tests/environment_light_test.cpp): +z is the square's centre, the
+    // pixel (1, 1) of 2 × 2, decoded from sRGB.
     std::string text =
         "WorldBegin\nLightSource \"infinite\" \"string filename\" \"tex.png\"\n"
         "Shape \"sphere\"\n";
     std::vector<std::string> w;
     SceneDescription d = parsePbrtScene(text, "t.pbrt", dir_, &w, false);
     ASSERT_EQ(d.lights.size(), 1u);
-    expectNear(d.lights[0].emittedRadiance({0, 0, 1}, {0, 0, 1}), meanOf(srgbToLinear), 1e-6f);
-    ASSERT_EQ(w.size(), 1u);
-    EXPECT_EQ(w[0],
-              "t.pbrt:2:24: environment map \"tex.png\" approximated by its average radiance");
+    expectNear(d.lights[0].emittedRadiance({0, 0, 1}, {0, 0, 1}),
+               RGB(float(srgbToLinear(10 / 255.0)), float(srgbToLinear(200 / 255.0)),
+                   float(srgbToLinear(60 / 255.0))),
+               1e-6f);
+    EXPECT_TRUE(w.empty());
 }
 
 TEST_F(PbrtImageTexture, UnreadableImagesAreErrorsAtTheTexture) {

@@ -145,7 +145,8 @@ TEST(SceneJson, RenderBlockReadsEverySetting) {
     p.render = R"({"photons": 5, "caustic_photons": 0, "k": 7, "max_radius": 0.25, "spp": 2,
         "gather_rays": 0, "mode": "photons", "projection_maps": false, "max_depth": 9,
         "seed": 1234567890123, "exposure": -1.5, "projection_resolution": 32,
-        "caustic_filter": "gaussian", "caustic_k": 11, "caustic_max_radius": 0.05})";
+        "caustic_filter": "gaussian", "caustic_k": 11, "caustic_max_radius": 0.05,
+        "filter": {"type": "mitchell", "radius": [1, 2], "B": 0.2}})";
     p.camera = R"({"position": [0, 1, 3], "look_at": [0, 1, 0], "up": [0, 0, 1], "fov": 30,
         "width": 64, "height": 2e1})";
     p.camera = R"({"position": [1, 1, 3], "look_at": [0, 1, 0], "up": [0, 1, 0], "fov": 30,
@@ -166,6 +167,10 @@ TEST(SceneJson, RenderBlockReadsEverySetting) {
     EXPECT_EQ(d.render.causticFilter, EstimateFilter::Gaussian);
     EXPECT_EQ(d.render.causticK, 11);
     EXPECT_FLOAT_EQ(d.render.causticMaxRadius.value(), 0.05f);
+    EXPECT_EQ(d.render.filter.type, PixelFilterType::Mitchell);
+    EXPECT_EQ(d.render.filter.radius, Vec2(1, 2));
+    EXPECT_FLOAT_EQ(d.render.filter.b, 0.2f);
+    EXPECT_FLOAT_EQ(d.render.filter.c, 1 / 3.0f);
     EXPECT_EQ(d.camera.width, 64);
     EXPECT_EQ(d.camera.height, 20);  // an integral float is an integer
     EXPECT_FLOAT_EQ(d.camera.fovDeg, 30);
@@ -177,6 +182,7 @@ TEST(SceneJson, DefaultsApplyWhenOptionalKeysAreAbsent) {
     EXPECT_EQ(d.render.photons, defaults.photons);
     EXPECT_EQ(d.render.k, defaults.k);
     EXPECT_EQ(d.render.mode, defaults.mode);
+    EXPECT_EQ(d.render.filter, PixelFilterDesc::defaults(PixelFilterType::Box));
     EXPECT_EQ(d.camera.up, Vec3(0, 1, 0));
     EXPECT_FLOAT_EQ(d.camera.fovDeg, CameraDesc{}.fovDeg);
     EXPECT_EQ(d.camera.width, CameraDesc{}.width);
@@ -703,6 +709,26 @@ std::vector<BadCase> badCases() {
              .text(),
          "200",
          {"lights[0].angle: the half-angle must be in (0, 180] degrees, got 200"}},
+        {"SpotFalloffWiderThanTheCone",
+         with(
+             &P::lights,
+             R"([{"type": "spot", "position": [0, 2, 0], "direction": [0, -1, 0], "angle": 30, "falloff": 40, "power": [1, 1, 1]}])")
+             .text(),
+         "40",
+         {"lights[0].falloff: the falloff must be in [0, angle] degrees, got 40"}},
+        {"FilterUnknown",
+         with(&P::render, R"({"filter": "catmull-rom"})").text(),
+         "\"catmull-rom\"",
+         {"render.filter: unknown pixel filter 'catmull-rom' (known: box, triangle, gaussian, "
+          "mitchell, sinc (or lanczos))"}},
+        {"FilterBadRadius",
+         with(&P::render, R"({"filter": {"type": "gaussian", "radius": [1, 0]}})").text(),
+         "[1, 0]",
+         {"render.filter.radius: yradius must be in (0, 16] pixels, got 0"}},
+        {"FilterWithoutType",
+         with(&P::render, R"({"filter": {"radius": 2}})").text(),
+         "{\"radius\"",
+         {"render.filter: missing 'type'"}},
         {"DirectionalZeroDirection",
          with(&P::lights,
               R"([{"type": "directional", "direction": [0, 0, 0], "irradiance": [1, 1, 1]}])")

@@ -57,6 +57,7 @@ struct RenderOptions {
     std::optional<std::string> integrator, mode;
     bool noProjectionMaps = false;
     std::optional<std::string> causticFilter;
+    std::optional<std::string> filter;
     std::optional<int> causticK;
     std::optional<float> causticMaxRadius;
     bool noPrecompute = false;
@@ -193,6 +194,10 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
         ->check(CLI::PositiveNumber);
     cmd.add_option("--caustic-filter", o.causticFilter, "Caustic estimate filter (default cone)")
         ->check(CLI::IsMember({"box", "cone", "gaussian"}));
+    cmd.add_option("--filter", o.filter,
+                   "Pixel filter, with pbrt-v4's default radius (default: the scene's; box for "
+                   "JSON, gaussian for pbrt)")
+        ->check(CLI::IsMember({"box", "triangle", "gaussian", "mitchell", "sinc", "lanczos"}));
     cmd.add_flag("--no-precompute", o.noPrecompute,
                  "Final gathering estimates from the photons at every gather ray instead of "
                  "looking up irradiance precomputed at every 4th photon (Christensen)");
@@ -273,6 +278,7 @@ void applyOverrides(const RenderOptions& o, pm::SceneDescription& desc) {
         r.causticFilter = *o.causticFilter == "box"    ? pm::EstimateFilter::Box
                           : *o.causticFilter == "cone" ? pm::EstimateFilter::Cone
                                                        : pm::EstimateFilter::Gaussian;
+    if (o.filter) r.filter = pm::PixelFilterDesc::defaults(*pm::pixelFilterType(*o.filter));
     if (o.noPrecompute) r.precomputeIrradiance = false;
     if (o.gatherImportance) r.gatherImportance = true;
     if (o.guideEmission) r.guideEmission = true;

@@ -59,6 +59,14 @@ pbrt::Transform operation(const JsonValue& v) {
 
 }  // namespace
 
+pbrt::Transform jsonRotation(const JsonValue& v) {
+    if (!v.node.is_array()) return rotation(v);
+    pbrt::Transform t;
+    const size_t n = v.arraySize(-1);
+    for (size_t i = 0; i < n; ++i) t = rotation(v[i]) * t;
+    return t;
+}
+
 pbrt::Transform jsonTransform(const JsonValue& v) {
     pbrt::Transform t;
     if (v.node.is_array()) {

@@ -13,4 +13,8 @@ namespace pm {
 /// is not 0 0 0 1, or a product that is singular or beyond float range.
 pbrt::Transform jsonTransform(const JsonValue& v);
 
+/// A rotation: {"axis": v, "angle": degrees}, or an array of them (the first applied first).
+/// Throws pm::Error at the offending value for a zero axis or a malformed entry.
+pbrt::Transform jsonRotation(const JsonValue& v);
+
 }  // namespace pm

@@ -22,6 +22,7 @@
 #include "io/json_reader.h"
 #include "io/json_transform.h"
 #include "io/obj_loader.h"
+#include "io/pbrt/image_texture.h"
 #include "io/pbrt/shapes.h"
 #include "io/ply_reader.h"
 #include "scene/coordinate_limit.h"
@@ -130,6 +131,46 @@ void checkSyntax(std::string_view text, const std::string& fileName) {
 /// A parallelogram with (numerically) zero area: parallel or zero edges.
 bool degenerate(Vec3 e1, Vec3 e2) {
     return !(length(cross(e1, e2)) > 1e-6f * length(e1) * length(e2));
+}
+
+/// The render block's "filter": a name ("gaussian") with pbrt-v4's defaults, or an object with
+/// a "type" and pbrt-v4's parameters ("radius" as one number or [x, y]).
+PixelFilterDesc pixelFilterOf(const JsonValue& v) {
+    auto typeOf = [](const JsonValue& name) {
+        const std::optional<PixelFilterType> t = pixelFilterType(name.string());
+        if (!t)
+            name.fail("unknown pixel filter '" + name.string() + "' (known: " + pixelFilterNames() +
+                      ")");
+        return *t;
+    };
+    if (v.node.is_string()) return PixelFilterDesc::defaults(typeOf(v));
+    JsonObject o(v);
+    PixelFilterDesc f = PixelFilterDesc::defaults(typeOf(o["type"]));
+    if (o.has("radius")) {
+        JsonValue r = o["radius"];
+        if (r.node.is_array()) {
+            r.arraySize(2);
+            f.radius = {r[0].number(), r[1].number()};
+        } else {
+            f.radius = {r.number(), r.number()};
+        }
+    }
+    f.sigma = o.number("sigma", f.sigma);
+    f.b = o.number("B", f.b);
+    f.c = o.number("C", f.c);
+    f.tau = o.number("tau", f.tau);
+    if (std::string problem = pixelFilterProblem(f); !problem.empty()) {
+        // At the offending value where the file gives it.
+        for (const auto& [prefix, key] : {std::pair{"xradius", "radius"},
+                                          {"yradius", "radius"},
+                                          {"sigma", "sigma"},
+                                          {"tau", "tau"},
+                                          {"B", "B"}})
+            if (problem.rfind(prefix, 0) == 0 && o.has(key)) o[key].fail(problem);
+        o.fail(problem);
+    }
+    o.warnUnknownKeys();
+    return f;
 }
 
 Vec3 unitDirection(const JsonValue& v) {
@@ -360,6 +401,7 @@ void SceneParser::render(const JsonObject& o) {
                                                 {{"box", EstimateFilter::Box},
                                                  {"cone", EstimateFilter::Cone},
                                                  {"gaussian", EstimateFilter::Gaussian}});
+    if (o.has("filter")) r.filter = pixelFilterOf(o["filter"]);
     r.spp = static_cast<int>(o.integer("spp", r.spp, 1, 1 << 20));
     r.gatherRays = static_cast<int>(o.integer("gather_rays", r.gatherRays, 0, 1 << 20));
     if (o.has("integrator"))
@@ -642,9 +684,16 @@ void SceneParser::spotLight(const JsonObject& o) {
     if (!(angle > 0 && angle <= 180))
         o["angle"].fail("the half-angle must be in (0, 180] degrees, got " +
                         o["angle"].node.dump());
+    float falloff = 0;
+    if (o.has("falloff")) {
+        falloff = o["falloff"].number();
+        if (!(falloff >= 0 && falloff <= angle))
+            o["falloff"].fail("the falloff must be in [0, angle] degrees, got " +
+                              o["falloff"].node.dump());
+    }
     RGB power = o["power"].nonNegativeRgb();
     warnIfDark(o, power, "power");
-    desc_.lights.push_back(Light::spot(position, direction, angle, power));
+    desc_.lights.push_back(Light::spot(position, direction, angle, power, falloff));
 }
 
 void SceneParser::areaLight(const JsonObject& o) {
@@ -695,9 +744,45 @@ void SceneParser::shapeEmission(const JsonObject& o, size_t firstMesh, size_t fi
 void SceneParser::environmentLight(const JsonObject& o) {
     for (const Light& l : desc_.lights)
         if (l.type() == LightType::Environment) o.fail("only one environment light is allowed");
-    RGB radiance = o["radiance"].nonNegativeRgb();
-    warnIfDark(o, radiance, "radiance");
-    desc_.lights.push_back(Light::environment(radiance));
+    if (!o.has("file")) {
+        for (const char* key : {"rotate", "mapping", "scale"})
+            if (o.has(key)) o[key].fail(std::string("'") + key + "' needs 'file'");
+        RGB radiance = o["radiance"].nonNegativeRgb();
+        warnIfDark(o, radiance, "radiance");
+        desc_.lights.push_back(Light::environment(radiance));
+        return;
+    }
+    if (o.has("radiance")) o["radiance"].fail("give either 'radiance' or 'file', not both");
+    JsonValue fileValue = o["file"];
+    EnvironmentMapping mapping = EnvironmentMapping::Equirectangular;
+    if (o.has("mapping")) {
+        JsonValue m = o["mapping"];
+        const std::string name = m.string();
+        if (name == "equal-area")
+            mapping = EnvironmentMapping::EqualArea;
+        else if (name != "equirectangular")
+            m.fail("unknown mapping '" + name + "' (known: equirectangular, equal-area)");
+    }
+    RGB scale(1.0f);
+    if (o.has("scale")) {
+        JsonValue v = o["scale"];
+        scale = v.node.is_array() ? v.nonNegativeRgb() : RGB(v.number());
+        if (!(scale.r >= 0 && scale.g >= 0 && scale.b >= 0)) v.fail("the scale must be >= 0");
+    }
+    Affine3 rotation;
+    if (o.has("rotate")) rotation = jsonRotation(o["rotate"]).affine();
+    std::shared_ptr<const EnvironmentMap> map =
+        loadFile(fileValue, [&](const std::filesystem::path& path) {
+            Image image = pbrt::readImageFile(path, pbrt::defaultEncoding(path));
+            for (RGB& px : image.pixels) px = px * scale;
+            try {
+                return std::make_shared<const EnvironmentMap>(std::move(image), mapping, rotation);
+            } catch (const Error& e) {
+                throw Error(FileLoc{path.string()}, e.message());
+            }
+        });
+    warnIfDark(o, map->integral(), "the image's radiance");
+    desc_.lights.push_back(Light::environment(std::move(map)));
 }
 
 void SceneParser::directionalLight(const JsonObject& o) {

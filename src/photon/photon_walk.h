@@ -79,6 +79,7 @@ inline PhotonStart emitPhoton(const Scene& scene, const PhotonEmitter& em, Rng& 
         em.map->sample(u0, u1, u2, s1, s2);
     }
     EmittedPhoton e = em.light->emit(s1, s2, v1, v2);
+    start.power *= e.weight;  // an image light's photon carries its own share
     // tnear: an area light's photons start on its own (absorbing) quad.
     start.ray = Ray{e.origin, e.direction, scene.epsilon()};
     return start;

@@ -24,12 +24,15 @@ struct Splat {
 /// pixel's solid angle Ω_pix = A_pix cos³θ_cam; a photon of power Φ arriving at x adds
 /// f_r(x, ω_p, ω_cam) Φ cos θ_x / d² to ∫ L dω (the radiance f Φ / dA it reflects, over the
 /// solid angle dA cos θ_x / d² its area subtends), so it adds
-/// Φ f_r cos θ_x / (d² A_pix cos³θ_cam) to the pixel. Returns false for a NaN or infinite
-/// splat, which it drops.
+/// Φ f_r cos θ_x / (d² A_pix cos³θ_cam) to the pixel. With a pixel filter it adds that times
+/// f(film point − pixel centre) / ∫f to every pixel the filter reaches from the film point
+/// (pbrt-v4's RGBFilm::AddSplat): the camera pass's filtered pixel in expectation. Returns
+/// false for a NaN or infinite splat, which it drops.
 bool connect(const Scene& scene, const ShadingPoint& sp, const RGB& power,
              std::vector<Splat>& out) {
     const Camera& camera = scene.camera();
-    std::optional<FilmPoint> fp = camera.project(sp.p);
+    const PixelFilter& filter = scene.filter();
+    std::optional<FilmPoint> fp = camera.project(sp.p, filter.radius());
     if (!fp) return true;
     Vec3 toCamera = camera.desc().position - sp.p;
     float d = length(toCamera);
@@ -45,9 +48,19 @@ bool connect(const Scene& scene, const ShadingPoint& sp, const RGB& power,
     float c = fp->cosTheta;
     RGB value = power * f * (cosX / (d * d * camera.pixelArea() * c * c * c));
     if (!value.isFinite()) return false;
-    int x = std::min(static_cast<int>(fp->x), camera.width() - 1);
-    int y = std::min(static_cast<int>(fp->y), camera.height() - 1);
-    out.push_back({y * camera.width() + x, value});
+    const Vec2 r = filter.radius();
+    const float norm = 1.0f / filter.integral();
+    // Pixels whose centre (x + 0.5) lies within the radius of the film point.
+    const int x0 = std::max(0, static_cast<int>(std::ceil(fp->x - 0.5f - r.x)));
+    const int x1 = std::min(camera.width() - 1, static_cast<int>(std::floor(fp->x - 0.5f + r.x)));
+    const int y0 = std::max(0, static_cast<int>(std::ceil(fp->y - 0.5f - r.y)));
+    const int y1 = std::min(camera.height() - 1, static_cast<int>(std::floor(fp->y - 0.5f + r.y)));
+    for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) {
+            const float wt = filter.evaluate(
+                {fp->x - (static_cast<float>(x) + 0.5f), fp->y - (static_cast<float>(y) + 0.5f)});
+            if (wt != 0) out.push_back({y * camera.width() + x, value * (wt * norm)});
+        }
     return true;
 }
 

@@ -101,6 +101,7 @@ Image cameraPass(const Scene& scene, const RenderSettings& s, Progress::Style pr
                  const MakeTileLi& makeTileLi, Stats& stats, const std::atomic<bool>* cancel,
                  const Cluster& cluster) {
     const Camera& camera = scene.camera();
+    const PixelFilter& filter = scene.filter();
     const int w = camera.width(), h = camera.height();
     Image image(w, h);
     const int tilesX = (w + kTileSize - 1) / kTileSize, tilesY = (h + kTileSize - 1) / kTileSize;
@@ -131,27 +132,34 @@ Image cameraPass(const Scene& scene, const RenderSettings& s, Progress::Style pr
                 // Each pixel has its own stream: the image does not depend on scheduling.
                 uint64_t pixel = static_cast<uint64_t>(y) * static_cast<uint64_t>(w) + x;
                 Rng rng(s.seed, streamId(kCameraStream, pixel));
+                // Σ w L / Σ w over the pixel's filter-distributed samples (pbrt-v4's film).
                 RGB sum;
+                float weights = 0;
                 for (int i = 0; i < s.spp; ++i) {
-                    // Jittered: the first ⌊√spp⌋² samples are stratified over the pixel.
+                    // Jittered: the first ⌊√spp⌋² samples are stratified over the square the
+                    // filter's sampler warps onto its footprint.
                     float jx = rng.uniform(), jy = rng.uniform();
                     if (i < side * side) {
                         const auto column = i % side, row = i / side;  // jittered stratum
                         jx = (static_cast<float>(column) + jx) / static_cast<float>(side);
                         jy = (static_cast<float>(row) + jy) / static_cast<float>(side);
                     }
+                    const PixelFilter::Sample fs = filter.sample({jx, jy});
                     // A thin lens draws its point (a pinhole draws nothing more).
                     float lu = 0.5f, lv = 0.5f;
                     if (!camera.isPinhole()) lu = rng.uniform(), lv = rng.uniform();
-                    Ray ray = camera.generateRay(static_cast<float>(x) + jx,
-                                                 static_cast<float>(y) + jy, lu, lv);
+                    Ray ray =
+                        camera.generateRay(static_cast<float>(x) + (0.5f + fs.offset.x),
+                                           static_cast<float>(y) + (0.5f + fs.offset.y), lu, lv);
                     RGB L = Li(ray, rng);
+                    // A dropped sample counts as black: it keeps its weight.
+                    weights += fs.weight;
                     if (L.isFinite())
-                        sum += L;
+                        sum += L * fs.weight;
                     else
                         invalid.fetch_add(1, std::memory_order_relaxed);
                 }
-                image.at(x, y) = sum / static_cast<float>(s.spp);
+                image.at(x, y) = weights != 0 ? sum / weights : RGB(0.0f);
             }
         }
         progress.advance(tilePixels);

@@ -41,14 +41,18 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 /// and direct light at the visible point (light and BSDF sampling, MIS), into L; the visible
 /// point, if the path reaches a diffuse or glossy surface. Lobes are chosen by their mean
 /// albedo as the path tracer does (render/path_integrator.cpp), so a surface both diffuse and
-/// specular is handled without branching.
+/// specular is handled without branching. The path starts at an offset from the pixel's centre
+/// drawn from the pixel filter, with the filter's sign (and its normalisation, for filters with
+/// negative lobes) in the throughput: a pass's pixel is one sample of ∫ f L / ∫ f.
 std::optional<VisiblePoint> cameraPath(const Scene& scene, int x, int y, Rng& rng, RGB& L) {
     float jx = rng.uniform(), jy = rng.uniform();
     float lu = 0.5f, lv = 0.5f;  // a thin lens draws its point (a pinhole draws nothing more)
     if (!scene.camera().isPinhole()) lu = rng.uniform(), lv = rng.uniform();
-    Ray ray =
-        scene.camera().generateRay(static_cast<float>(x) + jx, static_cast<float>(y) + jy, lu, lv);
-    RGB beta(1.0f);
+    const PixelFilter& filter = scene.filter();
+    const PixelFilter::Sample fs = filter.sample({jx, jy});
+    Ray ray = scene.camera().generateRay(static_cast<float>(x) + (0.5f + fs.offset.x),
+                                         static_cast<float>(y) + (0.5f + fs.offset.y), lu, lv);
+    RGB beta(fs.weight * filter.signedNormalization());
     const uint32_t pixel = static_cast<uint32_t>(y) * scene.camera().width() + x;
     for (int depth = 0; depth < scene.settings().maxDepth; ++depth) {
         SurfaceHit hit;

@@ -43,7 +43,7 @@ Ray Camera::generateRay(float x, float y, float lensU, float lensV) const {
     return ray;
 }
 
-std::optional<FilmPoint> Camera::project(Vec3 p) const {
+std::optional<FilmPoint> Camera::project(Vec3 p, Vec2 margin) const {
     Vec3 v = p - desc_.position;
     float z = dot(v, forward_);
     if (!(z > 0)) return std::nullopt;
@@ -51,7 +51,8 @@ std::optional<FilmPoint> Camera::project(Vec3 p) const {
     float sx = dot(v, right_) / (z * tanHalfX_), sy = dot(v, up_) / (z * tanHalfY_);
     float w = static_cast<float>(desc_.width), h = static_cast<float>(desc_.height);
     FilmPoint fp{0.5f * (sx + 1.0f) * w, 0.5f * (1.0f - sy) * h, z / length(v)};
-    if (!(fp.x >= 0 && fp.x < w && fp.y >= 0 && fp.y < h)) return std::nullopt;
+    if (!(fp.x >= -margin.x && fp.x < w + margin.x && fp.y >= -margin.y && fp.y < h + margin.y))
+        return std::nullopt;
     return fp;
 }
 

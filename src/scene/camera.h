@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "core/ray.h"
+#include "core/vec2.h"
 #include "core/vec3.h"
 
 namespace pm {
@@ -41,9 +42,9 @@ class Camera {
     Ray generateRay(float x, float y, float lensU = 0.5f, float lensV = 0.5f) const;
     bool isPinhole() const { return !(desc_.lensRadius > 0); }
     /// The inverse of generateRay: where p appears on the film; nullopt when p lies behind the
-    /// camera or outside the image.
-    /// Pinhole cameras only (a thin lens images a point onto a disc).
-    std::optional<FilmPoint> project(Vec3 p) const;
+    /// camera or outside the image grown by `margin` pixels on each side (a pixel filter's
+    /// reach). Pinhole cameras only (a thin lens images a point onto a disc).
+    std::optional<FilmPoint> project(Vec3 p, Vec2 margin = {}) const;
     /// Area of one pixel on the image plane at distance 1 along the forward axis; the pixel's
     /// solid angle is pixelArea() · cos³θ.
     float pixelArea() const;

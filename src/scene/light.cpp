@@ -18,14 +18,59 @@ Light Light::point(Vec3 position, RGB power) {
     return l;
 }
 
-Light Light::spot(Vec3 position, Vec3 direction, float halfAngleDeg, RGB power) {
+Light Light::spot(Vec3 position, Vec3 direction, float halfAngleDeg, RGB power, float falloffDeg) {
     Light l;
     l.type_ = LightType::Spot;
     l.position_ = position;
     l.direction_ = normalize(direction);
     l.cosHalfAngle_ = std::cos(halfAngleDeg * kPi / 180.0f);
+    falloffDeg = std::clamp(falloffDeg, 0.0f, halfAngleDeg);
+    l.cosFalloffStart_ =
+        falloffDeg > 0 ? std::cos((halfAngleDeg - falloffDeg) * kPi / 180.0f) : l.cosHalfAngle_;
     l.power_ = power;
     return l;
+}
+
+namespace {
+
+/// 3t² − 2t³ for t ∈ [0, 1], and its integral from 0, t³ − t⁴/2 (1/2 at t = 1).
+float smoothstep(float t) { return t * t * (3 - 2 * t); }
+float smoothstepIntegral(float t) { return t * t * t * (1 - 0.5f * t); }
+
+/// ∫ spotFalloff dω / 2π over the cone: the inner cone's 1 − cos θ_start plus the band's
+/// (cos θ_start − cos θ_end) / 2 (the smoothstep averages 1/2 over it, in cos θ; pbrt-v4's
+/// SpotLight::Phi, exact).
+float spotSolidAngleOver2Pi(float cosEnd, float cosStart) {
+    return (1 - cosStart) + 0.5f * (cosStart - cosEnd);
+}
+
+}  // namespace
+
+float Light::spotFalloff(float cosTheta) const {
+    if (cosTheta >= cosFalloffStart_) return 1.0f;
+    if (cosTheta < cosHalfAngle_) return 0.0f;
+    return smoothstep((cosTheta - cosHalfAngle_) / (cosFalloffStart_ - cosHalfAngle_));
+}
+
+float Light::sampleSpotCosine(float u) const {
+    // The inverse CDF of cos θ from the axis outward, continuous in u (a projection map grids
+    // u): the inner cone first, as sampleUniformCone, then the band, where the mass outside
+    // cos θ is Δ (1/2 − F(t)) with F the smoothstep's integral, solved for t by Newton's method
+    // kept inside a bisection bracket.
+    const float inner = 1 - cosFalloffStart_, delta = cosFalloffStart_ - cosHalfAngle_;
+    const float m = u * spotSolidAngleOver2Pi(cosHalfAngle_, cosFalloffStart_);
+    if (m <= inner || !(delta > 0)) return std::max(1 - m, cosHalfAngle_);
+    const float target = 0.5f - (m - inner) / delta;  // F(t) = target, t ∈ [0, 1]
+    float lo = 0, hi = 1, t = 0.5f;
+    for (int i = 0; i < 32; ++i) {
+        const float f = smoothstepIntegral(t) - target;
+        if (std::abs(f) < 1e-7f) break;
+        (f < 0 ? lo : hi) = t;
+        const float slope = smoothstep(t);
+        const float next = slope > 0 ? t - f / slope : lo - 1;
+        t = next > lo && next < hi ? next : 0.5f * (lo + hi);
+    }
+    return cosHalfAngle_ + t * delta;
 }
 
 Light Light::area(Vec3 corner, Vec3 edge1, Vec3 edge2, RGB power) {
@@ -73,13 +118,13 @@ void Light::finishArea(RGB radiance) {
     radiance_ = radiance;
     double total = 0;
     Bounds3 box;
+    std::vector<float> areas;
     for (const EmitterTriangle& t : triangles_) {
-        total += 0.5 * static_cast<double>(length(cross(t.e1, t.e2)));
-        cdf_.push_back(static_cast<float>(total));
+        areas.push_back(0.5f * length(cross(t.e1, t.e2)));
+        total += static_cast<double>(areas.back());
         for (Vec3 p : {t.p0, t.p0 + t.e1, t.p0 + t.e2}) box.extend(p);
     }
-    for (float& c : cdf_) c = static_cast<float>(c / total);
-    cdf_.back() = 1.0f;
+    triangleDistribution_ = PiecewiseConstant1D(areas);
     area_ = static_cast<float>(total);
     position_ = box.center();
     direction_ = triangles_[0].normal;
@@ -92,14 +137,6 @@ void Light::finishArea(RGB radiance) {
     if (projectable_)
         for (EmitterTriangle& t : triangles_) t.normal = triangles_[0].normal;
     power_ = radiance * (kPi * area_ * (twoSided_ ? 2.0f : 1.0f));  // Φ = π L A per side
-}
-
-size_t Light::pickTriangle(float& u) const {
-    size_t i = static_cast<size_t>(std::upper_bound(cdf_.begin(), cdf_.end(), u) - cdf_.begin());
-    i = std::min(i, cdf_.size() - 1);
-    float lo = i == 0 ? 0.0f : cdf_[i - 1], width = cdf_[i] - lo;
-    u = width > 0 ? std::min((u - lo) / width, 1.0f - 0x1p-24f) : 0.0f;
-    return i;
 }
 
 Light Light::directional(Vec3 direction, RGB irradiance) {
@@ -118,6 +155,12 @@ Light Light::environment(RGB radiance) {
     return l;
 }
 
+Light Light::environment(std::shared_ptr<const EnvironmentMap> map) {
+    Light l = environment(RGB(0.0f));
+    l.envMap_ = std::move(map);
+    return l;
+}
+
 void Light::setSceneBounds(const Bounds3& bounds) {
     if (type_ != LightType::Directional && type_ != LightType::Environment) return;
     // Photons start on a disc perpendicular to their direction, one radius before the scene's
@@ -131,7 +174,8 @@ void Light::setSceneBounds(const Bounds3& bounds) {
         power_ = irradiance_ * area_;
     } else {
         position_ = bounds.center();
-        power_ = radiance_ * (area_ * 4.0f * kPi);
+        // An image: Φ = πR² ∫ L dω (pbrt-v4 ImageInfiniteLight::Phi).
+        power_ = envMap_ ? envMap_->integral() * area_ : radiance_ * (area_ * 4.0f * kPi);
     }
 }
 
@@ -139,8 +183,13 @@ EmittedPhoton Light::emit(float u1, float u2, float v1, float v2) const {
     switch (type_) {
         case LightType::Point:
             return {position_, sampleUniformSphere(u1, u2)};
-        case LightType::Spot:
-            return {position_, Frame(direction_).toWorld(sampleUniformCone(u1, u2, cosHalfAngle_))};
+        case LightType::Spot: {
+            // Directions in proportion to the falloff: every photon carries Φ / n_e.
+            const float z = sampleSpotCosine(u1);
+            const float r = std::sqrt(std::max(0.0f, 1.0f - z * z)), phi = 2.0f * kPi * u2;
+            return {position_,
+                    Frame(direction_).toWorld({r * std::cos(phi), r * std::sin(phi), z})};
+        }
         case LightType::Area: {
             Vec3 origin, normal;
             if (sphere_) {
@@ -162,12 +211,25 @@ EmittedPhoton Light::emit(float u1, float u2, float v1, float v2) const {
             return {origin, Frame(normal).toWorld(sampleCosineHemisphere(u1, u2))};
         }
         case LightType::Environment: {
-            // Direction uniform over the sphere; origin uniform on the disc facing it.
-            Vec3 d = sampleUniformSphere(u1, u2);
+            // Direction uniform over the sphere, or in proportion to the image's radiance
+            // toward the scene; origin uniform on the disc facing it.
+            Vec3 d;
+            RGB weight(1.0f);
+            if (envMap_) {
+                const EnvironmentMap::Sample s = envMap_->sample({u1, u2});
+                d = -s.wi;
+                // L / (p_ω ∫L dω): Φ = πR² ∫L dω and the disc's density 1/πR² cancel.
+                const RGB total = envMap_->integral();
+                for (int c = 0; c < 3; ++c)
+                    weight[c] = total[c] > 0 ? s.radiance[c] / (s.pdf * total[c]) : 0.0f;
+            } else {
+                d = sampleUniformSphere(u1, u2);
+            }
             float x, y;
             sampleConcentricDisk(v1, v2, x, y);
             Frame f(d);
-            return {position_ + (f.s * x + f.t * y) * discRadius_ - d * (2.0f * discRadius_), d};
+            return {position_ + (f.s * x + f.t * y) * discRadius_ - d * (2.0f * discRadius_), d,
+                    weight};
         }
         case LightType::Directional: {
             float x, y;
@@ -193,16 +255,29 @@ bool Light::sampleLi(Vec3 x, float u1, float u2, LightSample& out) const {
             if (type_ == LightType::Point) {
                 out.radiance = power_ / (4.0f * kPi * dist2);  // intensity Φ / 4π over d²
             } else {
-                if (dot(-out.wi, direction_) < cosHalfAngle_) return false;
-                out.radiance = power_ / (2.0f * kPi * (1.0f - cosHalfAngle_) * dist2);
+                // I(θ) = Φ falloff(θ) / ∫ falloff dω, over d².
+                const float falloff = spotFalloff(dot(-out.wi, direction_));
+                if (!(falloff > 0)) return false;
+                out.radiance =
+                    power_ *
+                    (falloff /
+                     (2.0f * kPi * spotSolidAngleOver2Pi(cosHalfAngle_, cosFalloffStart_) * dist2));
             }
             return true;
         }
         case LightType::Area:
             return sphere_ ? sampleSphere(x, u1, u2, out) : sampleTriangles(x, u1, u2, out);
         case LightType::Environment:
-            out.wi = sampleUniformSphere(u1, u2);
             out.dist = std::numeric_limits<float>::infinity();
+            if (envMap_) {
+                const EnvironmentMap::Sample s = envMap_->sample({u1, u2});
+                if (!(s.pdf > 0)) return false;
+                out.wi = s.wi;
+                out.pdf = s.pdf;
+                out.radiance = s.radiance * (1.0f / s.pdf);
+                return true;
+            }
+            out.wi = sampleUniformSphere(u1, u2);
             out.pdf = 1.0f / (4.0f * kPi);
             out.radiance = radiance_ * (4.0f * kPi);
             return true;
@@ -271,7 +346,8 @@ bool Light::sampleSphere(Vec3 x, float u1, float u2, LightSample& out) const {
 }
 
 float Light::pdfLi(Vec3 x, Vec3 lightPoint, Vec3 lightNormal) const {
-    if (type_ == LightType::Environment) return 1.0f / (4.0f * kPi);
+    if (type_ == LightType::Environment)
+        return envMap_ ? envMap_->pdf(lightPoint) : 1.0f / (4.0f * kPi);
     if (type_ != LightType::Area) return 0.0f;
     if (sphere_) {
         float d2 = lengthSquared(position_ - x);
@@ -288,7 +364,7 @@ float Light::pdfLi(Vec3 x, Vec3 lightPoint, Vec3 lightNormal) const {
 }
 
 RGB Light::emittedRadiance(Vec3 w, Vec3 n) const {
-    if (type_ == LightType::Environment) return radiance_;
+    if (type_ == LightType::Environment) return envMap_ ? envMap_->radiance(w) : radiance_;
     if (type_ != LightType::Area || (!twoSided_ && dot(w, n) <= 0)) return RGB(0.0f);
     return radiance_;
 }

@@ -2,11 +2,14 @@
 // emit a photon, and sample incident light at a point for direct lighting.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "core/bounds.h"
+#include "core/piecewise_constant.h"
 #include "core/rgb.h"
 #include "core/vec3.h"
+#include "scene/environment_map.h"
 #include "scene/shape.h"
 
 namespace pm {
@@ -16,14 +19,19 @@ enum class LightType {
     Spot,
     Area,         ///< a diffuse emitter on a surface: a quad, any triangle mesh, or a sphere
     Directional,  ///< parallel light from one direction
-    Environment,  ///< uniform radiance arriving from every direction (an infinite light)
+    Environment,  ///< radiance arriving from every direction (an infinite light), uniform or
+                  ///< from an image
 };
 
-/// A photon leaving a light: origin, unit direction, and the light's whole power Φ. The tracer
-/// divides by n_e (eq. 1) and multiplies by the projection-map factor (eq. 2).
+/// A photon leaving a light: origin, unit direction, and its power relative to the light's
+/// whole power Φ, which the tracer divides by n_e (eq. 1) and multiplies by the projection-map
+/// factor (eq. 2). `weight` is 1 for lights whose emission is sampled exactly in proportion to
+/// their power; an image's photons carry L / (p Φ) per channel (radiance over the density of
+/// the photon's origin and direction, in units of Φ), 1 on average and for a grey image exactly.
 struct EmittedPhoton {
     Vec3 origin;
     Vec3 direction;
+    RGB weight{1.0f};
 };
 
 /// Incident light at a point from one light sample.
@@ -43,8 +51,12 @@ struct EmitterTriangle {
 class Light {
   public:
     static Light point(Vec3 position, RGB power);
-    /// halfAngleDeg in (0, 180]: `power` is what leaves through the cone.
-    static Light spot(Vec3 position, Vec3 direction, float halfAngleDeg, RGB power);
+    /// halfAngleDeg in (0, 180]: `power` is what leaves through the cone. With falloffDeg in
+    /// (0, halfAngleDeg] the intensity falls smoothly to 0 over the outer falloffDeg degrees of
+    /// the cone (pbrt-v4's spot: smoothstep from cos(halfAngle) to cos(halfAngle − falloff)),
+    /// else the cone is hard.
+    static Light spot(Vec3 position, Vec3 direction, float halfAngleDeg, RGB power,
+                      float falloffDeg = 0);
     /// One-sided Lambertian quad emitting toward edge1 × edge2; the light brings its own
     /// (black) geometry to the scene (needsGeometry()).
     static Light area(Vec3 corner, Vec3 edge1, Vec3 edge2, RGB power);
@@ -60,6 +72,8 @@ class Light {
     static Light directional(Vec3 direction, RGB irradiance);
     /// Radiance L arriving from every direction. Needs setSceneBounds() before use.
     static Light environment(RGB radiance);
+    /// Radiance from an environment image. Needs setSceneBounds() before use.
+    static Light environment(std::shared_ptr<const EnvironmentMap> map);
 
     LightType type() const { return type_; }
     /// Point, spot and directional lights: no surface a ray can find, no solid-angle pdf.
@@ -72,6 +86,11 @@ class Light {
     Vec3 position() const { return position_; }
     Vec3 direction() const { return direction_; }
     float cosHalfAngle() const { return cosHalfAngle_; }
+    /// The environment's image, or nullptr (uniform, and every other light).
+    const EnvironmentMap* environmentMap() const { return envMap_.get(); }
+    /// Spot light: intensity toward a direction at cos θ from the axis, relative to the axis's
+    /// (1 inside the inner cone, smoothstep across the falloff band, 0 outside).
+    float spotFalloff(float cosTheta) const;
     /// Unit normal of the first triangle of an area light (the whole light's, for a quad).
     Vec3 normal() const { return triangles_.empty() ? Vec3(0, 0, 1) : triangles_[0].normal; }
     /// Emitting surface area (of one side).
@@ -99,7 +118,8 @@ class Light {
     bool sampleLi(Vec3 x, float u1, float u2, LightSample& out) const;
     /// Solid-angle density with which sampleLi(x, ...) picks the direction toward lightPoint
     /// on this light's surface (normal lightNormal, as the surface is wound), for multiple
-    /// importance sampling; the environment's ignores the point; 0 for the delta lights.
+    /// importance sampling; for the environment lightPoint is the unit direction toward the sky
+    /// (x is ignored); 0 for the delta lights.
     float pdfLi(Vec3 x, Vec3 lightPoint, Vec3 lightNormal) const;
 
     /// Radiance the light sends along w from a point of its surface whose geometric normal
@@ -113,7 +133,9 @@ class Light {
 
   private:
     /// Triangle of the area light that u falls in by area, with u rescaled to [0, 1) in it.
-    size_t pickTriangle(float& u) const;
+    size_t pickTriangle(float& u) const { return triangleDistribution_.sampleDiscrete(u); }
+    /// cos θ of a spot photon's direction from u ∈ [0, 1), with density ∝ spotFalloff.
+    float sampleSpotCosine(float u) const;
     bool sampleTriangles(Vec3 x, float u1, float u2, LightSample& out) const;
     bool sampleSphere(Vec3 x, float u1, float u2, LightSample& out) const;
     void finishArea(RGB radiance);
@@ -124,9 +146,11 @@ class Light {
     RGB radiance_;    ///< area and environment
     Vec3 position_;
     Vec3 direction_{0, 0, -1};
-    float cosHalfAngle_ = -1.0f;
+    float cosHalfAngle_ = -1.0f;     ///< spot: where the intensity reaches 0
+    float cosFalloffStart_ = -1.0f;  ///< spot: where it starts to fall (= cosHalfAngle_: hard)
+    std::shared_ptr<const EnvironmentMap> envMap_;
     std::vector<EmitterTriangle> triangles_;
-    std::vector<float> cdf_;  ///< cumulative triangle areas / total, last = 1
+    PiecewiseConstant1D triangleDistribution_;  ///< by area
     bool sphere_ = false;
     float radius_ = 0;  ///< sphere emitter
     float area_ = 0;

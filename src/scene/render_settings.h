@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <optional>
 
+#include "scene/pixel_filter.h"
+
 namespace pm {
 
 /// How a radiance estimate weighs photons by their distance within the disc (photon/
@@ -33,7 +35,10 @@ struct RenderSettings {
     int k = 100;                      ///< photons per radiance estimate
     float maxRadius = 0.1f;           ///< largest search radius of an estimate (scene units)
     int spp = 4;                      ///< jittered camera samples per pixel
-    int gatherRays = 64;              ///< final-gathering rays per diffuse camera hit
+    /// How camera samples make pixels (scene/pixel_filter.h): box for JSON scenes, pbrt-v4's
+    /// Gaussian (radius 1.5, σ 0.5) unless a pbrt file says otherwise.
+    PixelFilterDesc filter;
+    int gatherRays = 64;  ///< final-gathering rays per diffuse camera hit
     Integrator integrator = Integrator::PhotonMap;
     RenderMode mode = RenderMode::Full;
     bool projectionMaps = true;

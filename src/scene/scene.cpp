@@ -136,7 +136,8 @@ void checkDevice(RTCDevice device, const char* stage) {
 
 }  // namespace
 
-Scene::Scene(SceneDescription desc) : desc_(std::move(desc)), camera_(desc_.camera) {
+Scene::Scene(SceneDescription desc)
+    : desc_(std::move(desc)), camera_(desc_.camera), filter_(desc_.render.filter) {
     // Area lights are geometry too: the camera sees them; photons that hit them are absorbed.
     int black = -1;
     for (size_t i = 0; i < desc_.lights.size(); ++i) {

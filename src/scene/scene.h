@@ -57,6 +57,8 @@ class Scene {
     const Bounds3& bounds() const { return bounds_; }
     const Camera& camera() const { return camera_; }
     const RenderSettings& settings() const { return desc_.render; }
+    /// The pixel filter of settings().filter.
+    const PixelFilter& filter() const { return filter_; }
     const std::vector<Material>& materials() const { return desc_.materials; }
     const TextureSet& textures() const { return desc_.textures; }
     const std::vector<Light>& lights() const { return desc_.lights; }
@@ -84,6 +86,7 @@ class Scene {
   private:
     SceneDescription desc_;
     Camera camera_;
+    PixelFilter filter_;
     Bounds3 bounds_;
     float epsilon_ = 1e-4f;
     int environment_ = -1;  ///< index into lights(), or -1

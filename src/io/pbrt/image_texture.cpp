@@ -24,14 +24,15 @@ std::string lowerExtension(const fs::path& file) {
 }
 
 /// Linear RGB of every pixel, read by stb_image; codes decoded by `encoding`.
-std::vector<RGB> readStbPixels(const fs::path& file, const ColorEncoding& encoding) {
+Image readStbPixels(const fs::path& file, const ColorEncoding& encoding) {
     std::error_code ec;
     if (!fs::is_regular_file(file, ec))
         throw Error(FileLoc{file.string()},
                     fs::exists(file, ec) ? "not a regular file" : "no such file");
     const std::string name = file.string();
     int w = 0, h = 0, channels = 0;
-    std::vector<RGB> pixels;
+    Image image;
+    std::vector<RGB>& pixels = image.pixels;
     auto fill = [&](const auto* data, float toUnit, bool decode) {
         if (!data)
             throw Error(FileLoc{name},
@@ -58,7 +59,9 @@ std::vector<RGB> readStbPixels(const fs::path& file, const ColorEncoding& encodi
             stbi_load(name.c_str(), &w, &h, &channels, 3), release);
         fill(data.get(), 1.0f / 255, true);
     }
-    return pixels;
+    image.width = w;
+    image.height = h;
+    return image;
 }
 
 }  // namespace
@@ -102,11 +105,13 @@ ColorEncoding defaultEncoding(const fs::path& file) {
     return e;
 }
 
+Image readImageFile(const fs::path& file, const ColorEncoding& encoding) {
+    const std::string ext = lowerExtension(file);
+    return ext == ".exr" || ext == ".pfm" ? readImage(file) : readStbPixels(file, encoding);
+}
+
 RGB averageImageTexture(const fs::path& file, const ImageTextureOptions& options) {
-    std::string ext = lowerExtension(file);
-    std::vector<RGB> pixels = ext == ".exr" || ext == ".pfm"
-                                  ? readImage(file).pixels
-                                  : readStbPixels(file, options.encoding);
+    const std::vector<RGB> pixels = readImageFile(file, options.encoding).pixels;
     double sum[3] = {0, 0, 0};
     for (const RGB& p : pixels)
         for (int c = 0; c < 3; ++c) {

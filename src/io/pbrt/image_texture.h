@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/image.h"
 #include "core/rgb.h"
 
 namespace pm::pbrt {
@@ -30,6 +31,11 @@ struct ImageTextureOptions {
     float scale = 1;
     bool invert = false;
 };
+
+/// The image's pixels in linear RGB, top row first: .exr and .pfm as they are, other formats
+/// decoded by `encoding` (alpha dropped, grey copied to all three channels). Throws pm::Error
+/// naming the file if it is missing, truncated or not an image.
+Image readImageFile(const std::filesystem::path& file, const ColorEncoding& encoding);
 
 /// The mean over the image's pixels of each channel's texture value, as pbrt-v4 evaluates an
 /// image texture per texel: v = scale · (linear value), or max(0, 1 − v) if invert; negative

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "core/sphere_mapping.h"
 #include "io/pbrt/diagnostics.h"
 #include "io/pbrt/image_texture.h"
 #include "io/pbrt/materials.h"
@@ -144,12 +145,17 @@ class PbrtParser {
     void camera(const Token& d);
     void film(const Token& d);
     void sampler(const Token& d);
+    void pixelFilter(const Token& d);
     void integrator(const Token& d);
     void material(const Token& d, const std::string& type, const ParameterDictionary& p,
                   const std::string& name);
     void lightSource(const Token& d);
     void areaLightSource(const Token& d);
     void environment(const Token& d, const ParameterDictionary& p, RGB scale);
+    /// pbrt-v4's "illuminance" normalisation of an equal-area image (in the light's space).
+    double upperHemisphereIlluminance(const Image& image) const;
+    /// The orthogonal map from a light's space to our world for the CTM at the light.
+    Affine3 lightRotation(const Transform& ctm, const FileLoc& loc) const;
     void shape(const Token& d);
     void objectInstance(const Token& d);
 
@@ -216,6 +222,8 @@ void PbrtParser::requireWorld(const Token& d, bool inWorld) {
 
 SceneDescription PbrtParser::parse(TokenStream& tokens) {
     tokens_ = &tokens;
+    // pbrt-v4's filter when the file names none.
+    desc_.render.filter = PixelFilterDesc::defaults(PixelFilterType::Gaussian);
     while (std::optional<Token> t = tokens.next()) {
         if (t->kind != TokenKind::Word)
             throw Error(t->loc, "expected a directive, got " + (t->kind == TokenKind::String
@@ -309,15 +317,14 @@ void PbrtParser::directive(const Token& d) {
     } else if (n == "Integrator") {
         requireWorld(d, false);
         integrator(d);
-    } else if (n == "PixelFilter" || n == "Accelerator") {
-        std::string type = stringArg(d);
+    } else if (n == "PixelFilter") {
+        requireWorld(d, false);
+        pixelFilter(d);
+    } else if (n == "Accelerator") {
+        stringArg(d);
         params().markAllUsed();
-        // Approximated, not ignored: every file has them, and the image is still pbrt's.
-        diag_.approximated(d.loc,
-                           n == "PixelFilter"
-                               ? "PixelFilter \"" + type +
-                                     "\": pixels average their jittered samples (a box filter)"
-                               : "Accelerator \"" + type + "\": Embree builds its own BVH");
+        // Approximated, not ignored: every file has one, and the image is still pbrt's.
+        diag_.approximated(d.loc, "Accelerator: Embree builds its own BVH");
     } else if (n == "ColorSpace") {
         std::string space = stringArg(d);
         if (space != "srgb")
@@ -392,6 +399,32 @@ void PbrtParser::directive(const Token& d) {
     } else {
         throw Error(d.loc, "unknown directive '" + n + "'");
     }
+}
+
+void PbrtParser::pixelFilter(const Token& d) {
+    const std::string type = stringArg(d);
+    ParameterDictionary p = params();
+    const std::optional<PixelFilterType> t = pixelFilterType(type);
+    if (!t || type == "lanczos")
+        throw Error(d.loc,
+                    "PixelFilter \"" + type +
+                        "\": unknown filter (known: box, gaussian, mitchell, sinc, triangle)");
+    PixelFilterDesc f = PixelFilterDesc::defaults(*t);
+    f.radius = {p.getFloat("xradius", f.radius.x), p.getFloat("yradius", f.radius.y)};
+    if (*t == PixelFilterType::Gaussian) f.sigma = p.getFloat("sigma", f.sigma);
+    if (*t == PixelFilterType::Mitchell) {
+        f.b = p.getFloat("B", f.b);
+        f.c = p.getFloat("C", f.c);
+    }
+    if (*t == PixelFilterType::Sinc) f.tau = p.getFloat("tau", f.tau);
+    if (std::string problem = pixelFilterProblem(f); !problem.empty()) {
+        FileLoc at = d.loc;  // at the offending parameter where the file gives it
+        for (const char* name : {"xradius", "yradius", "sigma", "B", "tau"})
+            if (problem.rfind(name, 0) == 0 && p.has(name)) at = p.find(name)->loc;
+        throw Error(at, "PixelFilter \"" + type + "\": " + problem);
+    }
+    p.reportUnused("PixelFilter \"" + type + "\"");
+    desc_.render.filter = f;
 }
 
 void PbrtParser::transformDirective(const Token& d) {
@@ -635,23 +668,15 @@ void PbrtParser::lightSource(const Token& d) {
         if (!(cone > 0 && cone <= 180)) throw Error(d.loc, "spot: coneangle must be in (0, 180]");
         delta = std::clamp(delta, 0.0f, cone);
         constexpr float kDeg = std::numbers::pi_v<float> / 180;
-        if (power > 0) {
-            // pbrt's k_e: the cone's solid angle with the falloff band at half weight.
-            float cosEnd = std::cos(cone * kDeg), cosStart = std::cos((cone - delta) * kDeg);
-            float ke = 2 * std::numbers::pi_v<float> * ((1 - cosStart) + (cosStart - cosEnd) / 2);
-            I = I * (power / ke);
-        }
-        // A hard cone at the middle of pbrt's smooth falloff band.
-        float half = cone - delta / 2;
-        if (delta > 0)
-            diag_.approximated(
-                d.loc,
-                "spot light's smooth falloff (conedeltaangle) approximated by a hard cone of " +
-                    std::to_string(half) + " degrees");
+        // pbrt-v4: the intensity I falls by a smoothstep in cos θ from cos(coneangle −
+        // conedeltaangle) to cos(coneangle); its solid-angle integral is k_e =
+        // 2π ((1 − cos_start) + (cos_start − cos_end) / 2), so Φ = I k_e.
+        float cosEnd = std::cos(cone * kDeg), cosStart = std::cos((cone - delta) * kDeg);
+        float ke = 2 * std::numbers::pi_v<float> * ((1 - cosStart) + (cosStart - cosEnd) / 2);
+        if (power > 0) I = I * (power / ke);
         const Vec3 dir = direction(from, to);
         warnDark(I);
-        float solidAngle = 2 * std::numbers::pi_v<float> * (1 - std::cos(half * kDeg));
-        desc_.lights.push_back(Light::spot(position(from), dir, half, I * solidAngle));
+        desc_.lights.push_back(Light::spot(position(from), dir, cone, I * ke, delta));
     } else if (type == "distant") {
         RGB L = p.getSpectrum("L", SpectrumUse::Illuminant).value_or(RGB(1)) * scale;
         float illuminance = p.getFloat("illuminance", -1);
@@ -678,32 +703,105 @@ void PbrtParser::environment(const Token& d, const ParameterDictionary& p, RGB s
             diag_.ignored(d.loc, "a second infinite light is ignored (one environment light)");
             return;
         }
-    RGB L = p.getSpectrum("L", SpectrumUse::Illuminant).value_or(RGB(1));
-    if (p.has("filename")) {
-        // Uniform only: an image map becomes its average radiance.
-        std::string file = p.getString("filename", "");
-        const FileLoc& at = p.find("filename")->loc;
-        ImageTextureOptions opt;
-        opt.encoding = defaultEncoding(file);
-        try {
-            L = averageImageTexture(tokens_->resolve(file), opt);
-        } catch (const Error& e) {
-            throw Error(at, "environment map \"" + file + "\": " + e.what());
-        }
-        diag_.approximated(at,
-                           "environment map \"" + file + "\" approximated by its average radiance");
-    }
-    L = L * scale;
-    // pbrt: "illuminance" is the irradiance on an upward surface, π L for a uniform sky.
-    float illuminance = p.getFloat("illuminance", -1);
-    if (illuminance > 0) L = L * (illuminance / std::numbers::pi_v<float>);
+    // pbrt: "illuminance" E scales the light so that an upward (+z in the light's space)
+    // surface receives E from the upper hemisphere: π L for a uniform sky.
+    const float illuminance = p.getFloat("illuminance", -1);
     if (p.has("portal")) {
         p.markUsed("portal");
         diag_.approximated(p.find("portal")->loc,
-                           "portal is ignored (no effect on a uniform light)");
+                           "portal is ignored: the environment is sampled over the whole sphere "
+                           "(unbiased, noisier through small windows)");
     }
-    if (L.isBlack()) diag_.approximated(d.loc, "LightSource \"infinite\" emits nothing");
-    desc_.lights.push_back(Light::environment(L));
+    if (!p.has("filename")) {
+        RGB L = p.getSpectrum("L", SpectrumUse::Illuminant).value_or(RGB(1)) * scale;
+        if (illuminance > 0) L = L * (illuminance / std::numbers::pi_v<float>);
+        if (L.isBlack()) diag_.approximated(d.loc, "LightSource \"infinite\" emits nothing");
+        desc_.lights.push_back(Light::environment(L));
+        return;
+    }
+    const std::string file = p.getString("filename", "");
+    const FileLoc& at = p.find("filename")->loc;
+    if (p.has("L"))
+        throw Error(p.find("L")->loc,
+                    "infinite: give either \"L\" or \"filename\", not both (as pbrt-v4)");
+    Image image;
+    try {
+        image = readImageFile(tokens_->resolve(file), defaultEncoding(file));
+    } catch (const Error& e) {
+        throw Error(at, "environment map \"" + file + "\": " + e.what());
+    }
+    if (illuminance > 0) {
+        const double e = upperHemisphereIlluminance(image);
+        if (!(e > 0))
+            throw Error(p.find("illuminance")->loc,
+                        "infinite: \"illuminance\" asks to scale an environment map that is "
+                        "black over its upper hemisphere (\"" +
+                            file + "\")");
+        scale = scale * float(illuminance / e);
+    }
+    for (RGB& px : image.pixels) px = px * scale;
+    std::shared_ptr<const EnvironmentMap> map;
+    try {
+        map = std::make_shared<EnvironmentMap>(std::move(image), EnvironmentMapping::EqualArea,
+                                               lightRotation(state_.ctm, d.loc));
+    } catch (const Error& e) {
+        throw Error(at, "environment map \"" + file + "\": " + e.message());
+    }
+    if (map->integral().isBlack())
+        diag_.approximated(d.loc, "LightSource \"infinite\" emits nothing");
+    desc_.lights.push_back(Light::environment(std::move(map)));
+}
+
+double PbrtParser::upperHemisphereIlluminance(const Image& image) const {
+    // pbrt-v4's Light::Create for "infinite": the luminance (sRGB's Y) of each texel whose
+    // centre lies above the horizon, times cos θ, times 2π / N. (2π where the texels' solid angle
+    // would give 4π: pbrt's figure, kept so that a file renders as pbrt renders it.)
+    double sum = 0;
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < image.width; ++x) {
+            const Vec3 w = equalAreaSquareToSphere(
+                {(float(x) + 0.5f) / float(image.width), (float(y) + 0.5f) / float(image.height)});
+            if (w.z <= 0) continue;
+            const RGB& c = image.at(x, y);
+            sum += (0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b) * w.z;
+        }
+    return sum * 2 * std::numbers::pi / (double(image.width) * double(image.height));
+}
+
+Affine3 PbrtParser::lightRotation(const Transform& ctm, const FileLoc& loc) const {
+    // Our world is pbrt's mirrored (mirror_), so the light's space maps to ours by mirror · CTM.
+    // A uniform scale does not change directions; anything else is not a rotation.
+    Affine3 m = (mirror_ * ctm).affine();
+    for (auto& row : m.m) row[3] = 0;
+    const float det = m.det();
+    if (!(std::abs(det) > 0) || !std::isfinite(det))
+        throw Error(loc, "infinite: the light's transform is singular");
+    const float s = std::cbrt(std::abs(det));
+    for (auto& row : m.m)
+        for (int c = 0; c < 3; ++c) row[size_t(c)] /= s;
+    // Columns are the light's axes in the world: orthonormal for a rotation.
+    auto column = [&](int c) {
+        return Vec3(m.m[0][size_t(c)], m.m[1][size_t(c)], m.m[2][size_t(c)]);
+    };
+    Vec3 x = column(0), y = column(1), z = column(2);
+    const float err =
+        std::max({std::abs(dot(x, y)), std::abs(dot(y, z)), std::abs(dot(x, z)),
+                  std::abs(dot(x, x) - 1), std::abs(dot(y, y) - 1), std::abs(dot(z, z) - 1)});
+    if (err > 1e-3f) {
+        diag_.approximated(loc,
+                           "infinite: the light's transform scales unevenly or shears; its "
+                           "nearest rotation is used");
+        // Gram-Schmidt, keeping the handedness of the original.
+        x = normalize(x);
+        y = normalize(y - x * dot(x, y));
+        z = cross(x, y) * (det < 0 ? -1.0f : 1.0f);
+        for (int r = 0; r < 3; ++r) {
+            m.m[size_t(r)][0] = x[r];
+            m.m[size_t(r)][1] = y[r];
+            m.m[size_t(r)][2] = z[r];
+        }
+    }
+    return m;
 }
 
 void PbrtParser::areaLightSource(const Token& d) {
