@@ -148,7 +148,7 @@ INSTANTIATE_TEST_SUITE_P(
                  R"(missing_environment\.json:7:46: lights\[0\]\.file: .*no_such_sky\.exr: )"
                  R"(cannot read OpenEXR file)"},
         BadScene{"unreadable_environment.json",
-                 R"(unreadable_environment\.json:7:46: lights\[0\]\.file: .*not_an_image\.png: )"
+                 R"(unreadable_environment\.json:7:46: lights\[0\]\.file: .*not_an_image\.jpg: )"
                  R"(cannot read the image)"},
         BadScene{
             "bad_filter.json",
