@@ -12,7 +12,9 @@
 namespace pm {
 namespace {
 
-constexpr size_t kBlocksPerGroup = 64;  ///< blocks whose splats are held at once
+/// Blocks whose splats are held at once, for a filter reaching one pixel; a wider filter
+/// splats each connection onto more pixels, and fewer blocks are held.
+constexpr size_t kBlocksPerGroup = 64;
 
 /// One photon's contribution to one pixel.
 struct Splat {
@@ -95,8 +97,11 @@ Image traceLightImage(const Scene& scene, const RenderSettings& s, Progress::Sty
     int64_t depthLimited = 0;
     // Blocks splat in parallel into their own lists, summed into the image in block order: the
     // sums, and so the image, do not depend on scheduling; groups bound the memory.
-    for (size_t g = 0; g < blocks.size(); g += kBlocksPerGroup) {
-        size_t n = std::min(kBlocksPerGroup, blocks.size() - g);
+    const Vec2 reach = scene.filter().radius();
+    const auto footprint = static_cast<size_t>(std::ceil(2 * reach.x) * std::ceil(2 * reach.y));
+    const size_t perGroup = std::max<size_t>(4, kBlocksPerGroup / std::max<size_t>(1, footprint));
+    for (size_t g = 0; g < blocks.size(); g += perGroup) {
+        size_t n = std::min(perGroup, blocks.size() - g);
         std::vector<std::vector<Splat>> splats(n);
         std::vector<int64_t> limited(n, 0), invalid(n, 0);
         parallelFor(n, [&](size_t i) {

@@ -54,7 +54,7 @@ RGB PathIntegrator::Li(const Ray& cameraRay, Rng& rng) const {
         ShadingPoint sp(scene_, hit, -ray.d, TransportMode::Radiance);
         if (hit.emitter >= 0) {
             const Light& light = scene_.lights()[static_cast<size_t>(hit.emitter)];
-            emitted(hit.emitter, sp.p, hit.ng, light.emittedRadiance(sp.wo, hit.ng));
+            emitted(hit.emitter, sp.p, hit.ng, light.emittedRadiance(sp.wo, hit.ng, hit.uv));
         }
 
         // Choose the non-delta lobes (diffuse, glossy) or the delta ones (mirror, glass) by

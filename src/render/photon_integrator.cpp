@@ -73,7 +73,8 @@ RGB PhotonIntegrator::trace(const Ray& ray, int depth, bool emission, Rng& rng,
     ShadingPoint sp(scene_, hit, -ray.d, TransportMode::Radiance);
     RGB L;
     if (emission && hit.emitter >= 0)
-        L += scene_.lights()[static_cast<size_t>(hit.emitter)].emittedRadiance(sp.wo, hit.ng);
+        L += scene_.lights()[static_cast<size_t>(hit.emitter)].emittedRadiance(sp.wo, hit.ng,
+                                                                               hit.uv);
     if (sp.scattersDiffusely()) L += reflected(sp, depth, rng, scratch);
 
     // Specular reflection and refraction by recursion.

@@ -63,8 +63,8 @@ std::optional<VisiblePoint> cameraPath(const Scene& scene, int x, int y, Rng& rn
         }
         ShadingPoint sp(scene, hit, -ray.d, TransportMode::Radiance);
         if (hit.emitter >= 0)
-            L += beta *
-                 scene.lights()[static_cast<size_t>(hit.emitter)].emittedRadiance(sp.wo, hit.ng);
+            L += beta * scene.lights()[static_cast<size_t>(hit.emitter)].emittedRadiance(
+                            sp.wo, hit.ng, hit.uv);
         const Bsdf& bsdf = sp.bsdf();
         const float wd = bsdf.albedo(LobeFlags::NonDelta).average();
         const float ws = bsdf.albedo(LobeFlags::Specular).average();

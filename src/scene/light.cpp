@@ -84,7 +84,8 @@ Light Light::area(Vec3 corner, Vec3 edge1, Vec3 edge2, RGB power) {
     return l;
 }
 
-Light Light::meshArea(const TriangleMesh& mesh, RGB radiance, bool twoSided) {
+Light Light::meshArea(const TriangleMesh& mesh, RGB radiance, bool twoSided,
+                      std::shared_ptr<const Image> image) {
     Light l;
     l.type_ = LightType::Area;
     l.twoSided_ = twoSided;
@@ -93,10 +94,15 @@ Light Light::meshArea(const TriangleMesh& mesh, RGB radiance, bool twoSided) {
         Vec3 e1 = mesh.positions[tri[1]] - p0, e2 = mesh.positions[tri[2]] - p0;
         Vec3 c = cross(e1, e2);
         float len = length(c);
-        if (len > 0 && std::isfinite(len)) l.triangles_.push_back({p0, e1, e2, c / len});
+        if (!(len > 0 && std::isfinite(len))) continue;
+        EmitterTriangle t{p0, e1, e2, c / len, {Vec2(0, 0), Vec2(1, 0), Vec2(1, 1)}};
+        if (!mesh.uvs.empty())
+            for (int k = 0; k < 3; ++k)
+                t.uv[size_t(k)] = {mesh.uvs[tri[k]][0], mesh.uvs[tri[k]][1]};
+        l.triangles_.push_back(t);
     }
     if (l.triangles_.empty()) throw Error("an emitting mesh has no triangle of non-zero area");
-    l.finishArea(radiance);
+    l.finishArea(radiance, std::move(image));
     return l;
 }
 
@@ -114,7 +120,7 @@ Light Light::sphereArea(const Sphere& sphere, RGB radiance) {
     return l;
 }
 
-void Light::finishArea(RGB radiance) {
+void Light::finishArea(RGB radiance, std::shared_ptr<const Image> image) {
     radiance_ = radiance;
     double total = 0;
     Bounds3 box;
@@ -137,6 +143,12 @@ void Light::finishArea(RGB radiance) {
     if (projectable_)
         for (EmitterTriangle& t : triangles_) t.normal = triangles_[0].normal;
     power_ = radiance * (kPi * area_ * (twoSided_ ? 2.0f : 1.0f));  // Φ = π L A per side
+    if (image) {
+        // Φ = π ∫ L dA per side.
+        emissionImage_ =
+            std::make_shared<const EmissionImage>(std::move(image), radiance, triangles_);
+        power_ = emissionImage_->integral() * (kPi * (twoSided_ ? 2.0f : 1.0f));
+    }
 }
 
 Light Light::directional(Vec3 direction, RGB irradiance) {
@@ -192,9 +204,20 @@ EmittedPhoton Light::emit(float u1, float u2, float v1, float v2) const {
         }
         case LightType::Area: {
             Vec3 origin, normal;
+            RGB weight(1.0f);
             if (sphere_) {
                 normal = sampleUniformSphere(v1, v2);
                 origin = position_ + normal * radius_;
+            } else if (emissionImage_) {
+                // In proportion to the radiance: the photon carries π L (sides) / (p_A Φ).
+                const EmissionImage::Point p = emissionImage_->sample(v1, v2);
+                const EmitterTriangle& t = triangles_[p.triangle];
+                origin = t.point(p.b1, p.b2);
+                normal = t.normal;
+                const RGB L = emissionImage_->radiance(t.uvAt(p.b1, p.b2));
+                const float sides = twoSided_ ? 2.0f : 1.0f;
+                for (int c = 0; c < 3; ++c)
+                    weight[c] = power_[c] > 0 ? kPi * sides * L[c] / (p.pdfArea * power_[c]) : 0.0f;
             } else {
                 const EmitterTriangle& t = triangles_[pickTriangle(v1)];
                 // Uniform on the triangle (the square root warp).
@@ -208,7 +231,7 @@ EmittedPhoton Light::emit(float u1, float u2, float v1, float v2) const {
                 u1 = back ? 2.0f * u1 - 1.0f : 2.0f * u1;
                 if (back) normal = -normal;
             }
-            return {origin, Frame(normal).toWorld(sampleCosineHemisphere(u1, u2))};
+            return {origin, Frame(normal).toWorld(sampleCosineHemisphere(u1, u2)), weight};
         }
         case LightType::Environment: {
             // Direction uniform over the sphere, or in proportion to the image's radiance
@@ -293,8 +316,8 @@ bool Light::sampleLi(Vec3 x, float u1, float u2, LightSample& out) const {
 bool Light::sampleTriangles(Vec3 x, float u1, float u2, LightSample& out) const {
     // Uniform by area over all triangles (pdf 1/A): Li / pdf_ω = L · |cos θ_l| · A / d².
     const EmitterTriangle& t = triangles_[pickTriangle(u1)];
-    float su = std::sqrt(u1);
-    Vec3 p = t.p0 + t.e1 * (su * (1.0f - u2)) + t.e2 * (su * u2);
+    const float su = std::sqrt(u1), b1 = su * (1.0f - u2), b2 = su * u2;
+    Vec3 p = t.point(b1, b2);
     Vec3 d = p - x;
     float dist2 = lengthSquared(d);
     if (!(dist2 > 0)) return false;
@@ -305,7 +328,9 @@ bool Light::sampleTriangles(Vec3 x, float u1, float u2, LightSample& out) const 
     if (twoSided_) cosL = std::abs(cosL);
     if (!(cosL > 0)) return false;
     out.pdf = dist2 / (cosL * area_);
-    out.radiance = radiance_ * (1.0f / out.pdf);
+    // An image light too is sampled by area, as pbrt-v4's DiffuseAreaLight::SampleLi.
+    const RGB L = emissionImage_ ? emissionImage_->radiance(t.uvAt(b1, b2)) : radiance_;
+    out.radiance = L * (1.0f / out.pdf);
     return true;
 }
 
@@ -363,10 +388,10 @@ float Light::pdfLi(Vec3 x, Vec3 lightPoint, Vec3 lightNormal) const {
     return dist2 / (cosL * area_);
 }
 
-RGB Light::emittedRadiance(Vec3 w, Vec3 n) const {
+RGB Light::emittedRadiance(Vec3 w, Vec3 n, Vec2 uv) const {
     if (type_ == LightType::Environment) return envMap_ ? envMap_->radiance(w) : radiance_;
     if (type_ != LightType::Area || (!twoSided_ && dot(w, n) <= 0)) return RGB(0.0f);
-    return radiance_;
+    return emissionImage_ ? emissionImage_->radiance(uv) : radiance_;
 }
 
 }  // namespace pm

@@ -6,9 +6,11 @@
 #include <vector>
 
 #include "core/bounds.h"
+#include "core/image.h"
 #include "core/piecewise_constant.h"
 #include "core/rgb.h"
 #include "core/vec3.h"
+#include "scene/emission_image.h"
 #include "scene/environment_map.h"
 #include "scene/shape.h"
 
@@ -42,12 +44,6 @@ struct LightSample {
     float pdf = 0;  ///< that solid-angle pdf; 0 for the delta lights (point, spot, directional)
 };
 
-/// One triangle of an area light, in world space.
-struct EmitterTriangle {
-    Vec3 p0, e1, e2;  ///< p0 + u e1 + v e2, u, v >= 0, u + v <= 1
-    Vec3 normal;      ///< unit e1 × e2: the side a one-sided emitter lights
-};
-
 class Light {
   public:
     static Light point(Vec3 position, RGB power);
@@ -63,8 +59,11 @@ class Light {
     /// A diffuse emitter of radiance L on every triangle of `mesh` (which stays in the scene as
     /// geometry with its own material: set mesh.emitter to this light's index). One-sided
     /// emitters light the side of each triangle's winding normal. Triangles of zero area are
-    /// skipped; throws pm::Error if none is left.
-    static Light meshArea(const TriangleMesh& mesh, RGB radiance, bool twoSided);
+    /// skipped; throws pm::Error if none is left. With an `image`, the radiance at a point is
+    /// `radiance` times the image at the mesh's texture coordinates there (EmissionImage; a
+    /// mesh without uvs has pbrt-v4's (0, 0), (1, 0), (1, 1) on each triangle).
+    static Light meshArea(const TriangleMesh& mesh, RGB radiance, bool twoSided,
+                          std::shared_ptr<const Image> image = nullptr);
     /// A diffuse emitter of radiance L on the outside of `sphere` (set sphere.emitter).
     static Light sphereArea(const Sphere& sphere, RGB radiance);
     /// Parallel light travelling along `direction`; irradiance in W/m² on a perpendicular
@@ -123,8 +122,11 @@ class Light {
     float pdfLi(Vec3 x, Vec3 lightPoint, Vec3 lightNormal) const;
 
     /// Radiance the light sends along w from a point of its surface whose geometric normal
-    /// (as wound; outward for spheres) is n; the environment's along any w.
-    RGB emittedRadiance(Vec3 w, Vec3 n) const;
+    /// (as wound; outward for spheres) is n and texture coordinates uv (SurfaceHit::uv; read by
+    /// an emitter with an image); the environment's along any w.
+    RGB emittedRadiance(Vec3 w, Vec3 n, Vec2 uv = {}) const;
+    /// The area light's image, or nullptr.
+    const EmissionImage* emissionImage() const { return emissionImage_.get(); }
 
     /// The centre the projection map looks from, and how far emission origins spread around it
     /// (the farthest vertex of an area light, 0 for point and spot lights).
@@ -138,7 +140,7 @@ class Light {
     float sampleSpotCosine(float u) const;
     bool sampleTriangles(Vec3 x, float u1, float u2, LightSample& out) const;
     bool sampleSphere(Vec3 x, float u1, float u2, LightSample& out) const;
-    void finishArea(RGB radiance);
+    void finishArea(RGB radiance, std::shared_ptr<const Image> image = nullptr);
 
     LightType type_ = LightType::Point;
     RGB power_;
@@ -149,6 +151,7 @@ class Light {
     float cosHalfAngle_ = -1.0f;     ///< spot: where the intensity reaches 0
     float cosFalloffStart_ = -1.0f;  ///< spot: where it starts to fall (= cosHalfAngle_: hard)
     std::shared_ptr<const EnvironmentMap> envMap_;
+    std::shared_ptr<const EmissionImage> emissionImage_;  ///< area light: radiance over uv
     std::vector<EmitterTriangle> triangles_;
     PiecewiseConstant1D triangleDistribution_;  ///< by area
     bool sphere_ = false;

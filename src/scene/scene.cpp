@@ -418,6 +418,15 @@ bool Scene::intersect(const Ray& r, SurfaceHit& hit) const {
     Vec3 p0 = m.positions[tri[0]], p1 = m.positions[tri[1]], p2 = m.positions[tri[2]];
     hit.ng = normalToWorld(normalize(cross(p1 - p0, p2 - p0)));
     hit.ns = hit.ng;
+    // The mesh's texture coordinates, or pbrt-v4's default (0, 0), (1, 0), (1, 1) at the
+    // triangle's vertices (as EmitterTriangle's), from Embree's barycentrics.
+    const float b1 = rh.hit.u, b2 = rh.hit.v;
+    if (m.uvs.empty()) {
+        hit.uv = Vec2(b1 + b2, b2);
+    } else {
+        const auto uv = [&](int k) { return Vec2(m.uvs[tri[k]][0], m.uvs[tri[k]][1]); };
+        hit.uv = uv(0) * (1 - b1 - b2) + uv(1) * b1 + uv(2) * b2;
+    }
     if (!m.normals.empty()) {
         float u = rh.hit.u, v = rh.hit.v;
         Vec3 n = m.normals[tri[0]] * (1 - u - v) + m.normals[tri[1]] * u + m.normals[tri[2]] * v;

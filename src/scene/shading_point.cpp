@@ -87,7 +87,7 @@ RGB ShadingPoint::directLight(Rng& rng) const {
     }
     if (hit.emitter < 0) return L;
     const Light& light = scene_->lights()[static_cast<size_t>(hit.emitter)];
-    const RGB Le = light.emittedRadiance(-s->wi, hit.ng);
+    const RGB Le = light.emittedRadiance(-s->wi, hit.ng, hit.uv);
     if (!Le.isBlack()) {
         const float lightPdf = sampler.pmf(hit.emitter) * light.pdfLi(p, hit.p, hit.ng);
         L += s->weight * Le * powerHeuristic(s->pdf, lightPdf);

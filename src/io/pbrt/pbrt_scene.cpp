@@ -103,13 +103,17 @@ class TokenStream : public TokenSource {
 
 /// An AreaLightSource "diffuse" in force.
 struct AreaEmission {
-    RGB radiance;  ///< L · scale
+    RGB radiance;                        ///< L · scale, or the scale of `image`
+    std::shared_ptr<const Image> image;  ///< "filename": radiance over the shape's uv
     float power = -1;
     bool twoSided = false;
     FileLoc loc;
 };
 
 constexpr int kInterface = -2;  ///< the "material" of shapes that are no surface
+/// pbrt-v4's Image::Read decodes 8- and 16-bit light images (which take no "encoding") from
+/// sRGB; float images are linear.
+const ColorEncoding kLightImageEncoding{};
 constexpr int kDefaultMaterial = -1;
 
 struct GraphicsState {
@@ -726,7 +730,7 @@ void PbrtParser::environment(const Token& d, const ParameterDictionary& p, RGB s
                     "infinite: give either \"L\" or \"filename\", not both (as pbrt-v4)");
     Image image;
     try {
-        image = readImageFile(tokens_->resolve(file), defaultEncoding(file));
+        image = readImageFile(tokens_->resolve(file), kLightImageEncoding);
     } catch (const Error& e) {
         throw Error(at, "environment map \"" + file + "\": " + e.what());
     }
@@ -813,14 +817,25 @@ void PbrtParser::areaLightSource(const Token& d) {
         return;
     }
     AreaEmission e;
-    e.radiance = p.getSpectrum("L", SpectrumUse::Illuminant).value_or(RGB(1)) * lightScale(p);
     e.power = p.getFloat("power", -1);
     e.twoSided = p.getBool("twosided", false);
     e.loc = d.loc;
     if (p.has("filename")) {
-        p.markUsed("filename");
-        diag_.ignored(p.find("filename")->loc,
-                      "AreaLightSource image (filename) is ignored: uniform L is used");
+        const std::string file = p.getString("filename", "");
+        const FileLoc& at = p.find("filename")->loc;
+        if (p.has("L"))
+            throw Error(p.find("L")->loc,
+                        "AreaLightSource \"diffuse\": give either \"L\" or "
+                        "\"filename\", not both (as pbrt-v4)");
+        try {
+            e.image = std::make_shared<const Image>(
+                readImageFile(tokens_->resolve(file), kLightImageEncoding));
+        } catch (const Error& err) {
+            throw Error(at, "area light image \"" + file + "\": " + err.what());
+        }
+        e.radiance = lightScale(p);
+    } else {
+        e.radiance = p.getSpectrum("L", SpectrumUse::Illuminant).value_or(RGB(1)) * lightScale(p);
     }
     p.reportUnused("AreaLightSource \"diffuse\"");
     state_.emission = e;
@@ -861,13 +876,25 @@ void PbrtParser::addGeometry(ShapeGeometry g, const FileLoc& loc) {
     if (state_.emission) {
         const AreaEmission& e = *state_.emission;
         RGB L = e.radiance;
+        // An image's mean colour and luminance (sRGB's Y), per texel as pbrt-v4's k_e.
+        RGB mean(1.0f);
+        double meanY = 1;
+        if (e.image) {
+            double sum[3] = {0, 0, 0};
+            for (const RGB& c : e.image->pixels)
+                for (int k = 0; k < 3; ++k) sum[k] += c[k];
+            const double n = double(e.image->pixels.size());
+            mean = RGB(float(sum[0] / n), float(sum[1] / n), float(sum[2] / n));
+            meanY = (0.2126 * sum[0] + 0.7152 * sum[1] + 0.0722 * sum[2]) / n;
+        }
+        // pbrt-v4: "power" P scales by P / k_e, k_e = π A (2 if two-sided) · mean Y.
         if (e.power > 0)
-            L = L * float(e.power / (std::numbers::pi * (e.twoSided ? 2 : 1) * g.area()));
+            L = L * float(e.power / (std::numbers::pi * (e.twoSided ? 2 : 1) * g.area() * meanY));
         // Each mesh and sphere is an emitter of its own, and stays a surface of its material.
         for (TriangleMesh& m : g.meshes) {
             transformMesh(m, mirror_);
             try {
-                desc_.lights.push_back(Light::meshArea(m, L, e.twoSided));
+                desc_.lights.push_back(Light::meshArea(m, L, e.twoSided, e.image));
             } catch (const Error& err) {
                 throw Error(loc, err.message());
             }
@@ -877,8 +904,10 @@ void PbrtParser::addGeometry(ShapeGeometry g, const FileLoc& loc) {
         for (Sphere sphere : g.spheres) {
             if (e.twoSided || state_.reverseOrientation)
                 diag_.approximated(loc, "an emissive sphere emits outward only");
+            if (e.image)
+                diag_.approximated(loc, "an area light image on a sphere: its mean colour");
             sphere.center = ours(sphere.center);
-            desc_.lights.push_back(Light::sphereArea(sphere, L));
+            desc_.lights.push_back(Light::sphereArea(sphere, L * mean));
             sphere.emitter = int(desc_.lights.size() - 1);
             desc_.spheres.push_back(sphere);
         }

@@ -93,8 +93,13 @@ TriangleMesh meshFromParams(const ParameterDictionary& d, const FileLoc& loc, in
         throw Error(d.find("N")->loc, "expected one normal per vertex (" +
                                           std::to_string(m.positions.size()) + "), got " +
                                           std::to_string(m.normals.size()));
-    // Texture coordinates and tangents have nothing to drive: materials are uniform.
-    for (const char* p : {"uv", "st", "S", "faceIndices"}) d.markUsed(p);
+    // Texture coordinates drive an area light's image; pbrt-v3's "st" and tangents nothing.
+    m.uvs = d.getPoint2s("uv");
+    if (d.has("uv") && m.uvs.size() != m.positions.size())
+        throw Error(d.find("uv")->loc, "expected one \"uv\" per vertex (" +
+                                           std::to_string(m.positions.size()) + "), got " +
+                                           std::to_string(m.uvs.size()));
+    for (const char* p : {"st", "S", "faceIndices"}) d.markUsed(p);
     return m;
 }
 
