@@ -143,6 +143,55 @@ TEST_F(EnvironmentLight, PhotonPowerAddsUpToPhi) {
                 1e-4f * grey.power().g);
 }
 
+TEST_F(EnvironmentLight, PhotonFluxIntoASphereIsTheClosedForm) {
+    // Every direction sees a sphere of radius r as a disc of area πr², so the flux the
+    // environment sends into it is Φ_s = πr² ∫L dω, wherever it stands inside the scene's
+    // bounds; with nearest-texel lookup on an equal-area image (every texel 4π/N of solid
+    // angle) ∫L dω = 4π · the texels' mean. The photons that hit it (each Φ/n · w) must carry
+    // that: emission directions, disc origins and weights together, against a figure the
+    // sampler does not compute.
+    const int side = 24;
+    Image image(side, side);
+    Rng values(7, 8);
+    double mean[3] = {0, 0, 0};
+    for (RGB& p : image.pixels) {
+        const float v = values.uniform() < 0.2f ? 40.0f : values.uniform();
+        p = RGB(v * values.uniform(), v * values.uniform(), v * values.uniform());
+        for (int c = 0; c < 3; ++c) mean[c] += double(p[c]) / (side * side);
+    }
+    Light light = Light::environment(
+        std::make_shared<const EnvironmentMap>(image, EnvironmentMapping::EqualArea, Affine3()));
+    Bounds3 b;
+    b.extend({0, 0, 0});
+    b.extend({2, 1, 1});
+    light.setSceneBounds(b);
+    const Vec3 centre(1.6f, 0.3f, 0.7f);  // off the bounds' centre
+    const float r = 0.25f;
+    const int n = 400000;
+    double sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0};
+    Rng rng(9, 10);
+    for (int i = 0; i < n; ++i) {
+        const EmittedPhoton e =
+            light.emit(rng.uniform(), rng.uniform(), rng.uniform(), rng.uniform());
+        // The ray o + t d (t > 0) meets the sphere iff its closest approach is within r.
+        const Vec3 oc = centre - e.origin;
+        const float t = dot(oc, e.direction);
+        if (t <= 0 || lengthSquared(oc - e.direction * t) > r * r) continue;
+        for (int c = 0; c < 3; ++c) {
+            const double flux = double(light.power()[c]) / n * e.weight[c];
+            sum[c] += flux;
+            sum2[c] += flux * flux;
+        }
+    }
+    for (int c = 0; c < 3; ++c) {
+        const double expected = kPi * r * r * 4 * kPi * mean[c];
+        // σ of the sum of n draws from its second moment (~2% here; 4σ).
+        const double sigma = std::sqrt(std::max(0.0, sum2[c] - sum[c] * sum[c] / n));
+        EXPECT_NEAR(sum[c], expected, 4 * sigma) << "channel " << c;
+        EXPECT_LT(sigma, 0.03 * expected);
+    }
+}
+
 /// A floor and a sphere under `light`: a directional light of irradiance 2, or the same light
 /// as one bright texel of a 128 × 128 equal-area image.
 std::string sunScene(const std::string& light, Integrator integrator, const char* mode) {
@@ -257,6 +306,22 @@ TEST_F(EnvironmentLight, JsonFileRotateScaleAndErrors) {
     EXPECT_NE(message(R"({"type": "environment", "file": "junk.png"})")
                   .find("junk.png: cannot read the image"),
               std::string::npos);
+}
+
+TEST_F(EnvironmentLight, EightBitImagesAreDecodedFromSrgb) {
+    // pbrt-v4 reads an 8-bit light image as sRGB, whatever its extension (an image texture's
+    // default is sRGB only for .png); JSON does the same. A 4 × 2 uncompressed 24-bit TGA of
+    // code 124, which decodes to 0.2016 (a linear reading would give 124 / 255 = 0.486).
+    std::string tga = {0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 4, 0, 2, 0, 24, 0};
+    tga += std::string(4 * 2 * 3, char(124));
+    test::writeFile(dir_ / "sky.tga", tga);
+    const SceneDescription d = parseScene(
+        R"({"camera": {"position": [0, -3, 0], "look_at": [0, 0, 0], "up": [0, 0, 1]},
+  "materials": {"m": {"diffuse": [0.5, 0.5, 0.5]}},
+  "shapes": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "m"}],
+  "lights": [{"type": "environment", "file": "sky.tga"}]})",
+        "s.json", dir_, nullptr);
+    EXPECT_NEAR(d.lights[0].emittedRadiance({0, 0, 1}, {}).g, 0.2016f, 1e-3f);
 }
 
 TEST_F(EnvironmentLight, PbrtFilenameRotationIlluminanceAndErrors) {

@@ -773,7 +773,7 @@ void SceneParser::environmentLight(const JsonObject& o) {
     if (o.has("rotate")) rotation = jsonRotation(o["rotate"]).affine();
     std::shared_ptr<const EnvironmentMap> map =
         loadFile(fileValue, [&](const std::filesystem::path& path) {
-            Image image = pbrt::readImageFile(path, pbrt::defaultEncoding(path));
+            Image image = pbrt::readImageFile(path, pbrt::kLightImageEncoding);
             for (RGB& px : image.pixels) px = px * scale;
             try {
                 return std::make_shared<const EnvironmentMap>(std::move(image), mapping, rotation);

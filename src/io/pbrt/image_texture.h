@@ -25,6 +25,10 @@ struct ColorEncoding {
 ColorEncoding parseEncoding(const std::string& text, const FileLoc& loc);
 /// pbrt-v4's default (ImageTexture::Create): sRGB for .png files, linear for any other.
 ColorEncoding defaultEncoding(const std::filesystem::path& file);
+/// The encoding of light images (environment maps, area light images): pbrt-v4's Image::Read
+/// decodes their 8- and 16-bit files from sRGB (they take no "encoding"); float images are
+/// linear whatever it says.
+inline const ColorEncoding kLightImageEncoding{};
 
 struct ImageTextureOptions {
     ColorEncoding encoding;

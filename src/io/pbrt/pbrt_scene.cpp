@@ -111,9 +111,6 @@ struct AreaEmission {
 };
 
 constexpr int kInterface = -2;  ///< the "material" of shapes that are no surface
-/// pbrt-v4's Image::Read decodes 8- and 16-bit light images (which take no "encoding") from
-/// sRGB; float images are linear.
-const ColorEncoding kLightImageEncoding{};
 constexpr int kDefaultMaterial = -1;
 
 struct GraphicsState {
