@@ -89,8 +89,9 @@ EmissionImage::Point EmissionImage::sample(float u1, float u2) const {
         1;
     const int s = side_[t];
     const size_t local = cell - firstCell_[t];
-    const float a = (float(local % size_t(s)) + u1) / float(s);
-    const float b = (float(local / size_t(s)) + u2) / float(s);
+    const size_t column = local % size_t(s), row = local / size_t(s);
+    const float a = (float(column) + u1) / float(s);
+    const float b = (float(row) + u2) / float(s);
     Point p{t, 0, 0, 0};
     warp(a, b, p.b1, p.b2);
     p.pdfArea = cells_.cellProbability(cell) * float(s * s) / triangleArea_[t];
