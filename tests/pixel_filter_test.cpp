@@ -145,7 +145,7 @@ SceneDescription edgeScene(const PixelFilterDesc& filter, Integrator integrator)
     SceneDescription d = parseScene(R"({
   "camera": {"position": [0, 0, 1], "look_at": [0, 0, 0], "up": [0, 1, 0], "fov": 40,
              "width": 32, "height": 8},
-  "render": {"spp": 256, "photons": 1000000, "photons_per_pass": 1000, "passes": 1024},
+  "render": {"spp": 256, "photons": 1000000, "photons_per_pass": 1000},
   "materials": {"white": {"diffuse": [0.8, 0.8, 0.8]}},
   "shapes": [{"type": "quad", "corner": [-2, -0.6, 0], "edge1": [2.1037, 0, 0],
               "edge2": [0, 1.2, 0], "material": "white"}],
@@ -154,6 +154,8 @@ SceneDescription edgeScene(const PixelFilterDesc& filter, Integrator integrator)
                                     "edge.json", ".", nullptr);
     d.render.filter = filter;
     d.render.integrator = integrator;
+    // SPPM's passes (every other integrator renders one image: "passes" would repeat it).
+    if (integrator == Integrator::Sppm) d.render.passes = 1024;
     return d;
 }
 
