@@ -19,7 +19,7 @@ namespace {
 /// scenes/furnace.json with a diffuse + glossy sphere: d 0.3, g 0.2, n 20.
 SceneDescription glossyFurnace(Integrator integrator, RenderMode mode, int spp) {
     SceneDescription desc = test::shippedScene("furnace.json");
-    Material& m = desc.materials.at(0);
+    JensenModel& m = test::jensen(desc.materials.at(0));
     m.diffuse = RGB(0.3f);
     m.glossy = RGB(0.2f);
     m.exponent = 20.0f;
@@ -68,7 +68,7 @@ class GlossyFloor : public ::testing::Test {
   protected:
     static SceneDescription floorScene(Integrator integrator, RenderMode mode) {
         SceneDescription desc = test::shippedScene("point-light-plane.json");
-        Material& m = desc.materials.at(0);
+        JensenModel& m = test::jensen(desc.materials.at(0));
         m.diffuse = RGB(0.3f);
         m.glossy = RGB(0.5f);
         m.exponent = 10.0f;
@@ -76,7 +76,7 @@ class GlossyFloor : public ::testing::Test {
         desc.render.mode = mode;
         return desc;
     }
-    static double closedForm(const Material& m, Vec3 eye, Vec3 x) {
+    static double closedForm(const JensenModel& m, Vec3 eye, Vec3 x) {
         const Vec3 light{0, 0, 1};
         Vec3 wi = normalize(light - x), wo = normalize(eye - x);
         double d2 = dot(light - x, light - x);
@@ -101,7 +101,7 @@ TEST_F(GlossyFloor, FullModeAndPathTracerMatchClosedForm) {
     PathIntegrator tracer(path, path.settings());
     Rng rng(5, 6);
     EstimateScratch scratch;
-    const Material& m = full.materials()[0];
+    const JensenModel& m = test::jensen(full.materials()[0]);
     for (float y = -1.75f; y <= 1.0f; y += 0.125f) {
         Vec3 x{0.1f, y, 0};
         Ray ray{eye, normalize(x - eye), 0.0f};
@@ -123,7 +123,7 @@ TEST_F(GlossyFloor, PhotonsModeEstimateWithGlossyBrdfMatchesClosedForm) {
                                 scene.settings());
     Rng rng(5, 7);
     EstimateScratch scratch;
-    const Material& m = scene.materials()[0];
+    const JensenModel& m = test::jensen(scene.materials()[0]);
     const double bias = 1.0 / (scene.settings().k - 1);
     const int points = 128;
     for (float y = -1.75f; y <= 1.0f; y += 0.25f) {
@@ -204,8 +204,8 @@ TEST(Glossy, SceneKeysAndEnergyRule) {
     SceneDescription desc = parseScene(
         scene(R"({"diffuse": [0.3, 0.3, 0.3], "glossy": [0.2, 0.5, 0.7], "exponent": 40})"), "ok",
         ".", nullptr);
-    EXPECT_FLOAT_EQ(desc.materials.at(0).glossy.b, 0.7f);
-    EXPECT_FLOAT_EQ(desc.materials.at(0).exponent, 40.0f);
+    EXPECT_FLOAT_EQ(test::jensen(desc.materials.at(0)).glossy.b, 0.7f);
+    EXPECT_FLOAT_EQ(test::jensen(desc.materials.at(0)).exponent, 40.0f);
     // d + g = 1.1 in the blue channel; an exponent must be > 0.
     EXPECT_THROW(parseScene(scene(R"({"diffuse": [0.3, 0.3, 0.4], "glossy": [0.2, 0.5, 0.7]})"),
                             "bright", ".", nullptr),

@@ -153,7 +153,8 @@ TEST(Instancing, HitsEqualThoseOfTheFlattenedCopies) {
         // The glass's outside stays outside in mirrored instances, and the shading normals
         // stay on the geometric normal's side.
         test::expectSameHit(a, ha, b, hb, "ray " + std::to_string(hits));
-        instanceHits += a.materials()[size_t(ha.material)].diffuse != RGB(0.5f);  // not the floor
+        const JensenModel* floor = a.materials()[size_t(ha.material)].jensen();
+        instanceHits += !floor || floor->diffuse != RGB(0.5f);  // the glass, or not the floor
         ng += dot(ha.ng, r.d) > 0;  // hits from behind the winding: both sides met
     }
     EXPECT_GT(instanceHits, 500);
@@ -239,9 +240,9 @@ TEST(Instancing, NormalsOfMirroredRotatedAndScaledInstancesGiveTheClosedForm) {
     const Vec3 lightPos(0.3f, 6, 4);
     const Vec3 e1(1, 0, 0), e2(0, 1, -1);
     SceneDescription d;
-    Material m;
+    JensenModel m;
     m.diffuse = RGB(rho);
-    d.materials.push_back(m);
+    d.materials.push_back(Material{"", m});
     Prototype tile;
     tile.name = "tile";
     TriangleMesh quad = makeQuad({-0.5f, -0.5f, 0.5f}, e1, e2, 0);

@@ -18,15 +18,15 @@ namespace {
 const Vec3 kUp{0, 0, 1};
 
 /// The BSDF of m at a point of normal +z seen from wo (outside).
-Bsdf bsdfOf(const Material& m, Vec3 wo, TransportMode mode = TransportMode::Importance) {
+Bsdf bsdfOf(const JensenModel& j, Vec3 wo, TransportMode mode = TransportMode::Importance) {
     Bsdf b(Frame(kUp), kUp, wo, mode);
-    m.addLobes(b, true, TextureContext{}, TextureSet{});
+    Material{"", j}.addLobes(b, true, TextureContext{}, TextureSet{});
     return b;
 }
 
 /// A Jensen material with d + s + g <= 1 per channel: a random total split at two sorted cuts.
-Material randomMaterial(Rng& rng) {
-    Material m;
+JensenModel randomMaterial(Rng& rng) {
+    JensenModel m;
     for (int ch = 0; ch < 3; ++ch) {
         float total = rng.uniform();
         float cut[2] = {rng.uniform(), rng.uniform()};
@@ -50,7 +50,7 @@ TEST(Material, RouletteProbabilitiesFollowTheSeed) {
     Rng rng(7, 1);
     const int n = 100000;
     for (int trial = 0; trial < 20; ++trial) {
-        Material m = randomMaterial(rng);
+        JensenModel m = randomMaterial(rng);
         Bsdf b = bsdfOf(m, kUp);
         int events[3] = {0, 0, 0};
         for (int i = 0; i < n; ++i) {
@@ -73,7 +73,7 @@ TEST(Material, MeanSurvivingPowerEqualsCoefficients) {
     Rng rng(11, 2);
     const int n = 400000;
     for (int trial = 0; trial < 5; ++trial) {
-        Material m = randomMaterial(rng);
+        JensenModel m = randomMaterial(rng);
         m.glossy = RGB(0.0f);
         Bsdf b = bsdfOf(m, normalize(Vec3{0.3f, 0.2f, 0.9f}));
         RGB sum[2];
@@ -152,7 +152,7 @@ TEST(Material, GlossyRouletteKeepsMeanPowerAtCoefficientTimesAlbedo) {
     // and lobe is g · albedo(wo). At normal incidence the lobe albedo is exactly 1; at 60° part
     // of the lobe is below the surface. X ≤ (g / P_g)(n+2)/(n+1): Var ≤ E[X²] ≤ max X · E[X];
     // 5 σ.
-    Material m;
+    JensenModel m;
     m.diffuse = RGB(0.3f, 0.2f, 0.1f);
     m.glossy = RGB(0.2f, 0.4f, 0.3f);
     m.exponent = 20;
@@ -185,7 +185,7 @@ TEST(Material, GlossyRouletteKeepsMeanPowerAtCoefficientTimesAlbedo) {
 }
 
 TEST(Material, FresnelSplitsTheDielectricIntoReflectionAndRefraction) {
-    Material glass;
+    JensenModel glass;
     glass.transmission = RGB(1.0f);
     glass.ior = 1.5f;
     // Normal incidence: F = ((n - 1) / (n + 1))^2 = 0.04.
@@ -201,7 +201,7 @@ TEST(Material, FresnelSplitsTheDielectricIntoReflectionAndRefraction) {
     EXPECT_NEAR(branches[1].weight.g, 0.96f / 2.25f, 1e-5f);
     // Beyond the critical angle from inside, everything reflects.
     Bsdf inside(Frame(kUp), kUp, normalize(Vec3{1, 0, 0.2f}), TransportMode::Importance);
-    glass.addLobes(inside, false, TextureContext{}, TextureSet{});
+    Material{"", glass}.addLobes(inside, false, TextureContext{}, TextureSet{});
     ASSERT_EQ(inside.specularBranches(branches), 1);
     EXPECT_FLOAT_EQ(branches[0].weight.r, 1.0f);
     EXPECT_NEAR(fresnelDielectric(0.2f, 1 / 1.5f), 1.0f, 0.0f);
@@ -222,7 +222,7 @@ TEST(Material, MixtureSampleWeightIsFCosOverPdfAndPdfIntegratesToOne) {
     // Diffuse + glossy: every sample's weight is the mixture's f cos θ / pdf, and the mixture
     // pdf over the sphere integrates to 1 less what the Phong lobe puts below the surface
     // (counted exactly by the lobe's own pdf). 5 σ of the uniform-sphere estimate.
-    Material m;
+    JensenModel m;
     m.diffuse = RGB(0.4f, 0.3f, 0.2f);
     m.glossy = RGB(0.3f, 0.3f, 0.5f);
     m.exponent = 10;
@@ -255,12 +255,12 @@ TEST(Material, MixtureSampleWeightIsFCosOverPdfAndPdfIntegratesToOne) {
 TEST(Material, ShadingNormalNeverLetsLightThroughTheSurface) {
     // A shading normal tilted 30° from the geometric one: a direction above the shading
     // normal's horizon but below the true surface gets no reflection, and none is sampled.
-    Material m;
+    JensenModel m;
     m.diffuse = RGB(0.8f);
     const Vec3 ns = normalize(Vec3{0.5f, 0, 0.866f});
     const Vec3 wo = normalize(Vec3{0.3f, 0.4f, 0.5f});
     Bsdf b(Frame(ns), kUp, wo, TransportMode::Radiance);
-    m.addLobes(b, true, TextureContext{}, TextureSet{});
+    Material{"", m}.addLobes(b, true, TextureContext{}, TextureSet{});
     const Vec3 leak = normalize(Vec3{0.9f, 0, -0.2f});  // above ns, below ng
     ASSERT_GT(dot(leak, ns), 0.0f);
     EXPECT_TRUE(b.f(leak).isBlack());

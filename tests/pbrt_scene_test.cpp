@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "io/pbrt/spectrum.h"
 #include "render/renderer.h"
 #include "render/sppm.h"
 #include "scene/scene.h"
@@ -66,7 +67,7 @@ TEST(PbrtScene, CornellBoxMatchesItsJsonTwin) {
     EXPECT_TRUE(warnings.empty()) << warnings[0];
     ASSERT_EQ(p.meshes.size(), 6u);  // the light's quad is a mesh too, black as the JSON's
     EXPECT_EQ(p.meshes[5].emitter, 0);
-    EXPECT_EQ(p.materials[p.meshes[5].material].diffuse, RGB(0));
+    EXPECT_EQ(test::jensen(p.materials[p.meshes[5].material]).diffuse, RGB(0));
     ASSERT_EQ(p.spheres.size(), 2u);
     ASSERT_EQ(p.lights.size(), 1u);
     EXPECT_EQ(p.camera.width, 512);
@@ -89,15 +90,15 @@ TEST(PbrtScene, CornellBoxMatchesItsJsonTwin) {
     for (int s = 0; s < 2; ++s) {
         EXPECT_NEAR(length(p.spheres[s].center - j.spheres[s].center), 0, 1e-6);
         EXPECT_EQ(p.spheres[s].radius, j.spheres[s].radius);
-        const Material &mp = p.materials[p.spheres[s].material],
-                       &mj = j.materials[j.spheres[s].material];
-        EXPECT_EQ(mp.specular, mj.specular);
-        EXPECT_EQ(mp.transmission, mj.transmission);
-        if (!mj.transmission.isBlack()) {
-            EXPECT_EQ(mp.ior, mj.ior);
-        }
     }
-    EXPECT_EQ(p.materials[p.meshes[3].material].diffuse, RGB(0.63f, 0.065f, 0.05f));
+    // pbrt's smooth conductor of reflectance 0.95 for the JSON's mirror of 0.95 (its Fresnel
+    // rises to 1 at grazing angles), its dielectric for the glass.
+    const auto& mirror = std::get<ConductorModel>(p.materials[p.spheres[0].material].model);
+    EXPECT_EQ(mirror.reflectance->value, test::jensen(j.materials[j.spheres[0].material]).specular);
+    EXPECT_EQ(mirror.roughness.u.value, 0.0f);
+    const auto& glass = std::get<DielectricModel>(p.materials[p.spheres[1].material].model);
+    EXPECT_EQ(glass.eta, test::jensen(j.materials[j.spheres[1].material]).ior);
+    EXPECT_EQ(test::jensen(p.materials[p.meshes[3].material]).diffuse, RGB(0.63f, 0.065f, 0.05f));
 }
 
 TEST(PbrtScene, EveryDirective) {
@@ -143,7 +144,8 @@ TEST(PbrtScene, EveryDirective) {
     ASSERT_EQ(d.spheres.size(), 2u);  // gold, glass (the interface sphere is no surface)
     auto mat = [&](int i) { return d.materials.at(i); };
     EXPECT_EQ(d.meshes[0].triangles.size(), 2u);
-    EXPECT_EQ(mat(d.meshes[0].material).diffuse, RGB(0.25f, 0.125f, 0.0625f));  // scale texture
+    EXPECT_EQ(test::jensen(mat(d.meshes[0].material)).diffuse,
+              RGB(0.25f, 0.125f, 0.0625f));  // scale texture
     EXPECT_EQ(d.meshes[1].triangles.size(), 64u);
     Vec3 centre = d.meshes[1].positions.back();  // the fan's centre
     EXPECT_TRUE(near(centre, {-2, 1, 0}));
@@ -151,20 +153,20 @@ TEST(PbrtScene, EveryDirective) {
     Vec3 n = cross(d.meshes[1].positions[t0[1]] - d.meshes[1].positions[t0[0]],
                    d.meshes[1].positions[t0[2]] - d.meshes[1].positions[t0[0]]);
     EXPECT_LT(n.y, 0);  // Rotate 90 about x turned the disk's +z to -y
-    EXPECT_NEAR(mat(d.meshes[1].material).diffuse.r, 0.4f * 0.96f, 1e-6);
+    EXPECT_NEAR(test::jensen(mat(d.meshes[1].material)).diffuse.r, 0.4f * 0.96f, 1e-6);
     const TriangleMesh& tri = d.prototypes[0].meshes.at(0);
     EXPECT_TRUE(near(d.instances[0].toWorld.point(tri.positions[1]), {-0.5f, 0.1f, 2}));
     EXPECT_TRUE(
         near(d.instances[1].toWorld.point(tri.positions[1]), {-1.5f, 0.1f, 2}));  // ConcatTransform
-    EXPECT_EQ(mat(tri.material).diffuse, RGB(0.25f));                             // mix texture
+    EXPECT_EQ(test::jensen(mat(tri.material)).diffuse, RGB(0.25f));               // mix texture
     EXPECT_EQ(d.meshes[2].emitter, 4);
 
     EXPECT_TRUE(near(d.spheres[0].center, {1, 1, 0}));  // TransformBegin/End, Scale 2
     EXPECT_NEAR(d.spheres[0].radius, 0.5f, 1e-6);
-    EXPECT_EQ(mat(d.spheres[0].material).specular, RGB(1.0f, 0.766f, 0.336f));
+    const auto& gold = std::get<ConductorModel>(mat(d.spheres[0].material).model);
+    EXPECT_EQ(gold.eta.value, *pbrt::namedSpectrumRgb("metal-Au-eta"));
     EXPECT_TRUE(near(d.spheres[1].center, {0, 0.5f, -1}));  // Import
-    EXPECT_EQ(mat(d.spheres[1].material).transmission, RGB(1));
-    EXPECT_EQ(mat(d.spheres[1].material).ior, 1.5f);
+    EXPECT_EQ(std::get<DielectricModel>(mat(d.spheres[1].material).model).eta, 1.5f);
     // And it renders (SPPM, two passes).
     d.render.passes = 2;
     d.render.photonsPerPass = 2000;
@@ -332,46 +334,86 @@ TEST(PbrtScene, PlyMeshesResolveFromTheIncludingFileOrTheMainFile) {
     }
 }
 
-TEST(PbrtScene, MaterialsMapToJensensCoefficients) {
+TEST(PbrtScene, MaterialsMapToPbrtV4Models) {
+    std::vector<std::string> w;
     SceneDescription d = parse(world(R"(
         Texture "grey" "spectrum" "constant" "rgb value" [0.2 0.3 0.4]
-        Texture "r" "float" "constant" "float value" 0
+        Texture "r" "float" "constant" "float value" 0.09
         Material "diffuse" "texture reflectance" "grey"
         Shape "sphere"
         Material "conductor" "spectrum eta" "metal-Au-eta" "spectrum k" "metal-Au-k" "texture roughness" "r"
         Shape "sphere"
-        Material "conductor" "rgb eta" [0.2 0.2 0.2] "rgb k" [3 3 3]
+        Material "conductor" "rgb eta" [0.2 0.2 0.2] "rgb k" [3 3 3] "float uroughness" 0.1 "float vroughness" 0.4 "bool remaproughness" false
         Shape "sphere"
-        Material "dielectric" "float eta" 1.33
+        Material "dielectric" "float eta" 1.33 "float roughness" 0.2
         Shape "sphere"
         Material "coateddiffuse" "rgb reflectance" [0.5 0.5 0.5] "float roughness" 0
         Shape "sphere"
         Material "thindielectric"
         Shape "sphere"
-        Material "conductor" "rgb reflectance" [0.9 0.9 0.9] "float roughness" 0.01
+        Material "diffusetransmission" "rgb transmittance" [0.5 0.4 0.3] "float scale" 2
+        Shape "sphere"
+        Material "conductor"
+        Shape "sphere"
+        Material "dielectric" "spectrum eta" "glass-BK7"
         Shape "sphere"
         Material "interface"
         Shape "sphere"
-    )"));
-    ASSERT_EQ(d.spheres.size(), 7u);  // the interface shape is no surface
-    auto m = [&](int s) { return d.materials[d.spheres[s].material]; };
-    EXPECT_EQ(m(0).diffuse, RGB(0.2f, 0.3f, 0.4f));
-    EXPECT_EQ(m(1).specular, RGB(1.0f, 0.766f, 0.336f));  // gold at normal incidence
-    // ((η−1)² + k²) / ((η+1)² + k²) = (0.64 + 9) / (1.44 + 9)
-    EXPECT_NEAR(m(2).specular.g, 9.64f / 10.44f, 1e-6);
-    EXPECT_EQ(m(3).transmission, RGB(1));
-    EXPECT_EQ(m(3).ior, 1.33f);
-    EXPECT_NEAR(m(4).specular.r, 0.04f, 1e-6);  // F0 of η = 1.5
-    EXPECT_NEAR(m(4).diffuse.r, 0.5f * 0.96f, 1e-6);
-    EXPECT_NEAR(m(5).specular.r, 2 * 0.04f / 1.04f, 1e-6);
-    EXPECT_EQ(m(5).ior, 1.0f);
-    // roughness 0.01 -> α = 0.1 -> n = 2/α² − 2 = 198
-    EXPECT_EQ(m(6).glossy, RGB(0.9f));
-    EXPECT_NEAR(m(6).exponent, 198.0f, 1e-2);
-    EXPECT_EQ(d.materials[d.meshes[0].material].diffuse, RGB(0.5f));  // pbrt's default
+    )"),
+                               &w);
+    ASSERT_EQ(d.spheres.size(), 9u);  // the interface shape is no surface
+    auto m = [&](int s) { return d.materials[d.spheres[s].material].model; };
+    EXPECT_EQ(std::get<JensenModel>(m(0)).diffuse, RGB(0.2f, 0.3f, 0.4f));
+    const auto gold = std::get<ConductorModel>(m(1));
+    EXPECT_EQ(gold.eta.value, *pbrt::namedSpectrumRgb("metal-Au-eta"));
+    EXPECT_EQ(gold.k.value, *pbrt::namedSpectrumRgb("metal-Au-k"));
+    EXPECT_FALSE(gold.reflectance);
+    EXPECT_EQ(gold.roughness.u.value, 0.09f);  // the float texture's value, remapped at a hit
+    EXPECT_TRUE(gold.roughness.remap);
+    const auto rgb = std::get<ConductorModel>(m(2));
+    EXPECT_EQ(rgb.k.value, RGB(3));
+    EXPECT_EQ(rgb.roughness.u.value, 0.1f);
+    EXPECT_EQ(rgb.roughness.v.value, 0.4f);
+    EXPECT_FALSE(rgb.roughness.remap);
+    const auto water = std::get<DielectricModel>(m(3));
+    EXPECT_EQ(water.eta, 1.33f);
+    EXPECT_EQ(water.roughness.u.value, 0.2f);
+    // coateddiffuse is approximated until the layered BSDF: diffuse × (1 − F0) and a coat.
+    EXPECT_NEAR(std::get<JensenModel>(m(4)).specular.r, 0.04f, 1e-6);
+    EXPECT_NEAR(std::get<JensenModel>(m(4)).diffuse.r, 0.5f * 0.96f, 1e-6);
+    EXPECT_EQ(std::get<ThinDielectricModel>(m(5)).eta, 1.5f);
+    const auto leaf = std::get<DiffuseTransmissionModel>(m(6));
+    EXPECT_EQ(leaf.reflectance.value, RGB(0.25f));  // pbrt's default
+    EXPECT_EQ(leaf.transmittance.value, RGB(0.5f, 0.4f, 0.3f));
+    EXPECT_EQ(leaf.scale, 2.0f);
+    EXPECT_EQ(std::get<ConductorModel>(m(7)).eta.value, *pbrt::namedSpectrumRgb("metal-Cu-eta"));
+    EXPECT_NEAR(std::get<DielectricModel>(m(8)).eta, 1.5185f, 1e-4f);  // BK7 at 550 nm
+    EXPECT_EQ(std::get<JensenModel>(d.materials[d.meshes[0].material].model).diffuse,
+              RGB(0.5f));  // pbrt's default
+    // Only the coat and the glass's dispersion are approximations.
+    ASSERT_EQ(w.size(), 2u);
+    EXPECT_NE(w[0].find("t.pbrt:15:9: coateddiffuse approximated"), std::string::npos) << w[0];
+    EXPECT_NE(w[1].find("dispersion is not rendered"), std::string::npos) << w[1];
 }
 
-TEST(PbrtScene, PbrtV3MaterialsAreMappedWithAWarning) {
+TEST(PbrtScene, MixPicksNamedMaterialsByAmount) {
+    SceneDescription d = parse(world(R"(
+        MakeNamedMaterial "a" "string type" "diffuse"
+        MakeNamedMaterial "b" "string type" "conductor"
+        MakeNamedMaterial "ab" "string type" "mix" "string materials" ["a" "b"] "float amount" 0.3
+        NamedMaterial "ab"
+        Shape "sphere"
+    )"));
+    const MixModel& mix = std::get<MixModel>(d.materials[d.spheres.at(0).material].model);
+    EXPECT_TRUE(d.materials[mix.materials[0]].jensen());
+    EXPECT_TRUE(std::holds_alternative<ConductorModel>(d.materials[mix.materials[1]].model));
+    EXPECT_EQ(mix.amount.value, 0.3f);
+    EXPECT_EQ(
+        errorOf(world(R"(MakeNamedMaterial "m" "string type" "mix" "string materials" ["a" "b"])")),
+        "t.pbrt:4:43: mix: undefined named material \"a\"");
+}
+
+TEST(PbrtScene, PbrtV3MaterialsMapExactlyOrWithAWarning) {
     std::vector<std::string> w;
     SceneDescription d = parse(world(R"(
         Material "matte" "rgb Kd" [0.1 0.2 0.3]
@@ -380,18 +422,24 @@ TEST(PbrtScene, PbrtV3MaterialsAreMappedWithAWarning) {
         Shape "sphere"
         Material "plastic" "rgb Kd" [0.8 0.8 0.8] "rgb Ks" [0.4 0.4 0.4] "float roughness" 0.01
         Shape "sphere"
+        Material "metal"
+        Shape "sphere"
+        Material "mirror"
+        Shape "sphere"
     )"),
                                &w);
-    auto m = [&](int s) { return d.materials[d.spheres.at(s).material]; };
-    EXPECT_EQ(m(0).diffuse, RGB(0.1f, 0.2f, 0.3f));
-    EXPECT_EQ(m(1).transmission, RGB(1));
-    EXPECT_EQ(m(1).ior, 1.4f);
+    auto m = [&](int s) { return d.materials[d.spheres.at(s).material].model; };
+    EXPECT_EQ(std::get<JensenModel>(m(0)).diffuse, RGB(0.1f, 0.2f, 0.3f));
+    EXPECT_EQ(std::get<DielectricModel>(m(1)).eta, 1.4f);
     // Kd + Ks = 1.2 would reflect more than arrives: both scaled by 1 / 1.2.
-    EXPECT_NEAR(m(2).diffuse.r, 0.8f / 1.2f, 1e-6);
-    EXPECT_NEAR(m(2).glossy.r, 0.4f / 1.2f, 1e-6);
-    EXPECT_NEAR(m(2).exponent, 198.0f, 1e-2);
-    ASSERT_EQ(w.size(), 4u);  // one per v3 material, one for the scaling
-    EXPECT_NE(w[0].find("t.pbrt:5:9: pbrt-v3 material \"matte\""), std::string::npos) << w[0];
+    const auto plastic = std::get<JensenModel>(m(2));
+    EXPECT_NEAR(plastic.diffuse.r, 0.8f / 1.2f, 1e-6);
+    EXPECT_NEAR(plastic.glossy.r, 0.4f / 1.2f, 1e-6);
+    EXPECT_NEAR(plastic.exponent, 198.0f, 1e-2);
+    EXPECT_EQ(std::get<ConductorModel>(m(3)).roughness.u.value, 0.01f);  // v3's default
+    EXPECT_EQ(std::get<JensenModel>(m(4)).specular, RGB(0.9f));
+    ASSERT_EQ(w.size(), 2u);  // plastic, and its scaling
+    EXPECT_NE(w[0].find("t.pbrt:9:9: pbrt-v3 material \"plastic\""), std::string::npos) << w[0];
 }
 
 TEST(PbrtScene, ShapesAndInstances) {

@@ -57,7 +57,8 @@ class PbrtImageTexture : public ::testing::Test {
     RGB reflectance(const std::string& params, std::vector<std::string>* warnings = nullptr) {
         SceneDescription d =
             parse("\"spectrum\" \"imagemap\" " + params, "\"texture reflectance\" \"t\"", warnings);
-        return d.materials.at(size_t(d.spheres.at(0).material)).specular;
+        return std::get<ConductorModel>(d.materials.at(size_t(d.spheres.at(0).material)).model)
+            .reflectance->value;
     }
     std::string errorOf(const std::string& params) {
         return test::errorMessage([&] { reflectance(params); });
@@ -109,7 +110,10 @@ TEST_F(PbrtImageTexture, FloatTexturesReadTheFirstChannel) {
         "\"rgb reflectance\" [1 1 1] \"texture roughness\" \"t\" \"bool remaproughness\" false");
     const Material& m = d.materials.at(size_t(d.spheres.at(0).material));
     float red = (255 + 0 + 128 + 10) / 255.0f / 4;
-    EXPECT_NEAR(m.exponent, 2 / (red * red) - 2, 1e-3f);  // Phong exponent of α = red
+    const Roughness& r = std::get<ConductorModel>(m.model).roughness;
+    EXPECT_NEAR(r.u.value, red, 1e-6f);  // α = red, not remapped
+    EXPECT_NEAR(r.v.value, red, 1e-6f);
+    EXPECT_FALSE(r.remap);
 }
 
 TEST_F(PbrtImageTexture, HdrIsLinear) {

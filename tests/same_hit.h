@@ -21,9 +21,12 @@ inline void expectSameHit(const Scene& a, const SurfaceHit& ha, const Scene& b,
     EXPECT_LT(length(ha.ns - hb.ns), 1e-3f) << what;
     const Material &ma = a.materials()[size_t(ha.material)],
                    &mb = b.materials()[size_t(hb.material)];
-    EXPECT_EQ(ma.diffuse, mb.diffuse) << what;
-    EXPECT_EQ(ma.specular, mb.specular) << what;
-    EXPECT_EQ(ma.transmission, mb.transmission) << what;
+    ASSERT_EQ(ma.model.index(), mb.model.index()) << what;
+    if (const JensenModel* ja = ma.jensen(), *jb = mb.jensen(); ja) {
+        EXPECT_EQ(ja->diffuse, jb->diffuse) << what;
+        EXPECT_EQ(ja->specular, jb->specular) << what;
+        EXPECT_EQ(ja->transmission, jb->transmission) << what;
+    }
     EXPECT_EQ(ha.emitter, hb.emitter) << what;
 }
 

@@ -9,6 +9,11 @@
 
 namespace pm::test {
 
+/// Jensen's coefficients of a material (throws std::bad_variant_access, a test failure, for
+/// another model).
+inline const JensenModel& jensen(const Material& m) { return std::get<JensenModel>(m.model); }
+inline JensenModel& jensen(Material& m) { return std::get<JensenModel>(m.model); }
+
 inline SceneDescription shippedScene(const std::string& name) {
     return loadScene(std::string(PM_SOURCE_DIR) + "/scenes/" + name, nullptr);
 }

@@ -18,6 +18,16 @@ struct Frame {
         s = {1.0f + sign * n.x * n.x * a, sign * b, -sign * n.x};
         t = {b, sign + n.y * n.y * a, -n.y};
     }
+    /// The basis around unit n whose s follows `tangent` projected onto n's plane (Gram–Schmidt),
+    /// t = n × s: a shading frame aligned with ∂p/∂u, so that anisotropic lobes turn with the
+    /// surface. Frame(n) when the tangent is 0 or (nearly) along n.
+    Frame(Vec3 n_, Vec3 tangent) : Frame(n_) {
+        const Vec3 p = tangent - n * dot(n, tangent);
+        const float len2 = lengthSquared(p);
+        if (!(len2 > 1e-12f * lengthSquared(tangent))) return;
+        s = p / std::sqrt(len2);
+        t = cross(n, s);
+    }
     Vec3 toWorld(Vec3 v) const { return s * v.x + t * v.y + n * v.z; }
     Vec3 toLocal(Vec3 v) const { return {dot(v, s), dot(v, t), dot(v, n)}; }
 };

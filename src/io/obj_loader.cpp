@@ -24,8 +24,7 @@ RGB toRgb(const tinyobj::real_t* c) { return {c[0], c[1], c[2]}; }
 
 /// Jensen's coefficients from the MTL fields this renderer understands (see obj_loader.h).
 Material toMaterial(const tinyobj::material_t& m) {
-    Material out;
-    out.name = m.name;
+    JensenModel out;
     out.diffuse = toRgb(m.diffuse);
     const int illum = m.illum;
     const bool mirror = illum == 3 || illum == 5 || illum == 7;
@@ -44,7 +43,7 @@ Material toMaterial(const tinyobj::material_t& m) {
     // through.
     out.transmission = refracts ? filter : filter * (1.0f - m.dissolve);
     out.ior = (m.ior > 0 && m.ior != 1.0f) ? m.ior : 1.5f;
-    return out;
+    return Material{m.name, out};
 }
 
 void addWarnings(const std::string& text, const std::string& file,

@@ -23,6 +23,7 @@
 #include "io/json_transform.h"
 #include "io/obj_loader.h"
 #include "io/pbrt/shapes.h"
+#include "io/pbrt/spectrum.h"
 #include "io/ply_reader.h"
 #include "scene/coordinate_limit.h"
 
@@ -173,6 +174,71 @@ void requireWithinLimit(const JsonObject& o, const TriangleMesh& parallelogram) 
     if (auto why = coordinateLimitProblem(std::span(&parallelogram, 1), {})) o.fail(*why);
 }
 
+/// A colour of a pbrt-style material: three numbers in [0, 1], or one for all three.
+RGB colour(const JsonValue& v) {
+    if (v.node.is_number()) {
+        const float x = v.number();
+        if (x < 0 || x > 1) v.fail("must be in [0, 1], got " + v.node.dump());
+        return RGB(x);
+    }
+    return coefficient(v);
+}
+
+/// pbrt-v4's default conductor, copper (its "metal-Cu-eta" and "metal-Cu-k").
+const struct {
+    RGB eta, k;
+} kCopper = {*pbrt::namedSpectrumRgb("metal-Cu-eta"), *pbrt::namedSpectrumRgb("metal-Cu-k")};
+
+/// A conductor's "eta" or "k": a number (>= 0; > 0 for eta), three, or the name of one of
+/// pbrt-v4's metal spectra ("metal-Au-eta").
+RGB metalSpectrum(const JsonValue& v, const char* which) {
+    if (v.node.is_string()) {
+        const std::string name = v.string();
+        if (std::optional<RGB> rgb = pbrt::namedSpectrumRgb(name);
+            rgb && name.starts_with("metal-") && name.ends_with(std::string("-") + which))
+            return *rgb;
+        v.fail("unknown " + std::string(which) + " spectrum '" + name +
+               "' (known: " + pbrt::namedMetalList(which) + ")");
+    }
+    const bool isEta = std::string_view(which) == "eta";
+    auto check = [&](const JsonValue& x, float f) {
+        if (isEta ? !(f > 0) : !(f >= 0))
+            x.fail(std::string("must be ") + (isEta ? "> 0" : ">= 0") + ", got " + x.node.dump());
+        return f;
+    };
+    if (v.node.is_number()) return RGB(check(v, v.number()));
+    const Vec3 c = v.vec3();
+    for (int i = 0; i < 3; ++i) check(v[static_cast<size_t>(i)], c[i]);
+    return {c.x, c.y, c.z};
+}
+
+/// A dielectric's "eta": a number > 0, or the name of one of pbrt-v4's glass spectra.
+float glassIndex(const JsonValue& v) {
+    if (v.node.is_string()) {
+        const std::string name = v.string();
+        if (std::optional<float> eta = pbrt::namedGlassIndex(name)) return *eta;
+        v.fail("unknown glass spectrum '" + name + "' (known: " + pbrt::namedGlassList() + ")");
+    }
+    return positive(v);
+}
+
+/// pbrt's "roughness" (both), "uroughness", "vroughness" (>= 0) and "remaproughness".
+Roughness roughness(const JsonObject& o) {
+    auto read = [&](const char* key, float fallback) {
+        if (!o.has(key)) return fallback;
+        JsonValue v = o[key];
+        const float r = v.number();
+        if (!(r >= 0)) v.fail("must be >= 0, got " + v.node.dump());
+        return r;
+    };
+    const float both = read("roughness", 0);
+    Roughness r;
+    r.u.value = read("uroughness", both);
+    r.v.value = read("vroughness", both);
+    r.remap = o.boolean("remaproughness", true);
+    return r;
+}
+
 /// A mesh shape's optional "transform", applied to every mesh it loads (pbrt's transformMesh:
 /// normals by the inverse transpose, winding swapped by a mirroring transform).
 std::optional<pbrt::Transform> transformOf(const JsonObject& o) {
@@ -229,8 +295,11 @@ class SceneParser {
 
     /// Index of the material the shape names; throws if it is not defined.
     int materialOf(const JsonObject& shape) const;
-    /// Checks d + s + t <= 1 per channel and adds the material.
+    /// Checks d + s + t <= 1 per channel (Jensen's) and adds the material.
     int addMaterial(Material m, const FileLoc& loc, const std::string& title);
+    /// The mixes' component names to indices, once every material is read; a name that is
+    /// not defined, or a mix containing itself, fails at the name.
+    void resolveMixes();
     void warnIfDark(const JsonObject& o, RGB power, const char* what) const;
     /// What `load` makes of the file `fileValue` names, relative to the scene file's
     /// directory; a loader's error is reported at `fileValue`.
@@ -250,6 +319,12 @@ class SceneParser {
     std::vector<std::string>* warnings_;
     SceneDescription desc_;
     std::map<std::string, int> materialIndex_;
+    struct PendingMix {
+        int index = -1;  ///< the mix's material
+        std::array<std::pair<std::string, FileLoc>, 2> names;
+        std::string title;
+    };
+    std::vector<PendingMix> pendingMixes_;
     struct ObjectDefinition {
         Prototype prototype;
         FileLoc loc;
@@ -281,6 +356,7 @@ SceneDescription SceneParser::parse(const JsonValue& rootValue) {
             JsonValue v = materials[name];
             material(JsonObject(v, "material '" + name + "'"), name);
         }
+        resolveMixes();
     }
     if (root.has("objects")) objects(JsonObject(root["objects"]));
     dispatch(root["shapes"], "shapes", kShapes);
@@ -394,22 +470,113 @@ void SceneParser::render(const JsonObject& o) {
 
 void SceneParser::material(const JsonObject& o, const std::string& name) {
     if (name.empty()) o.fail("a material name must not be empty");
+    const std::string type = o.has("type") ? o["type"].string() : "jensen";
     Material m;
     m.name = name;
-    if (o.has("diffuse")) m.diffuse = coefficient(o["diffuse"]);
-    if (o.has("specular")) m.specular = coefficient(o["specular"]);
-    if (o.has("transmission")) m.transmission = coefficient(o["transmission"]);
-    m.ior = o.has("ior") ? positive(o["ior"]) : 1.5f;
-    if (o.has("glossy")) m.glossy = coefficient(o["glossy"]);
-    if (o.has("exponent")) m.exponent = positive(o["exponent"]);
+    if (type == "jensen") {
+        JensenModel j;
+        if (o.has("diffuse")) j.diffuse = coefficient(o["diffuse"]);
+        if (o.has("specular")) j.specular = coefficient(o["specular"]);
+        if (o.has("transmission")) j.transmission = coefficient(o["transmission"]);
+        j.ior = o.has("ior") ? positive(o["ior"]) : 1.5f;
+        if (o.has("glossy")) j.glossy = coefficient(o["glossy"]);
+        if (o.has("exponent")) j.exponent = positive(o["exponent"]);
+        m.model = j;
+    } else if (type == "diffuse") {
+        JensenModel j;
+        j.diffuse = o.has("reflectance") ? colour(o["reflectance"]) : RGB(0.5f);
+        m.model = j;
+    } else if (type == "conductor") {
+        ConductorModel c;
+        if (o.has("reflectance")) {
+            c.reflectance = RGBParam{colour(o["reflectance"])};
+            for (const char* unused : {"eta", "k"})
+                if (o.has(unused))
+                    o[unused].fail("a conductor takes 'reflectance' or 'eta' and 'k', not both");
+        } else {
+            c.eta = RGBParam{o.has("eta") ? metalSpectrum(o["eta"], "eta") : kCopper.eta};
+            c.k = RGBParam{o.has("k") ? metalSpectrum(o["k"], "k") : kCopper.k};
+        }
+        c.roughness = roughness(o);
+        m.model = c;
+    } else if (type == "dielectric") {
+        DielectricModel d;
+        d.eta = o.has("eta") ? glassIndex(o["eta"]) : 1.5f;
+        d.roughness = roughness(o);
+        m.model = d;
+    } else if (type == "thindielectric") {
+        m.model = ThinDielectricModel{o.has("eta") ? glassIndex(o["eta"]) : 1.5f};
+    } else if (type == "diffusetransmission") {
+        DiffuseTransmissionModel d;
+        if (o.has("reflectance")) d.reflectance = RGBParam{colour(o["reflectance"])};
+        if (o.has("transmittance")) d.transmittance = RGBParam{colour(o["transmittance"])};
+        if (o.has("scale")) {
+            JsonValue v = o["scale"];
+            d.scale = v.number();
+            if (!(d.scale >= 0)) v.fail("must be >= 0, got " + v.node.dump());
+        }
+        m.model = d;
+    } else if (type == "mix") {
+        MixModel mix;
+        JsonValue list = o["materials"];
+        list.arraySize(2);
+        PendingMix pending{static_cast<int>(desc_.materials.size()), {}, o.title()};
+        for (size_t i = 0; i < 2; ++i)
+            pending.names[i] = {list[i].string(), list[i].ctx.loc(list[i].pointer)};
+        if (o.has("amount")) {
+            JsonValue v = o["amount"];
+            mix.amount.value = v.number();
+            if (!(mix.amount.value >= 0 && mix.amount.value <= 1))
+                v.fail("must be in [0, 1], got " + v.node.dump());
+        }
+        m.model = mix;
+        pendingMixes_.push_back(std::move(pending));
+    } else {
+        o["type"].fail("unknown material type '" + type +
+                       "' (known: jensen, diffuse, conductor, dielectric, thindielectric, "
+                       "diffusetransmission, mix)");
+    }
     o.warnUnknownKeys();
     addMaterial(std::move(m), o.loc(), o.title());
 }
 
+void SceneParser::resolveMixes() {
+    for (const PendingMix& p : pendingMixes_) {
+        MixModel& mix = std::get<MixModel>(desc_.materials[static_cast<size_t>(p.index)].model);
+        for (size_t i = 0; i < 2; ++i) {
+            auto it = materialIndex_.find(p.names[i].first);
+            if (it == materialIndex_.end())
+                throw Error(p.names[i].second, p.title + ": undefined material '" +
+                                                   p.names[i].first + "' in 'materials'");
+            mix.materials[i] = it->second;
+        }
+    }
+    // A mix that contains itself, directly or through others, would never resolve.
+    for (const PendingMix& p : pendingMixes_) {
+        std::vector<int> stack{p.index};
+        std::vector<char> seen(desc_.materials.size(), 0);
+        while (!stack.empty()) {
+            const int i = stack.back();
+            stack.pop_back();
+            const auto* mix = std::get_if<MixModel>(&desc_.materials[static_cast<size_t>(i)].model);
+            if (!mix) continue;
+            for (int next : mix->materials) {
+                if (next == p.index)
+                    throw Error(p.names[0].second, p.title + ": the mix contains itself");
+                if (!seen[static_cast<size_t>(next)]) {
+                    seen[static_cast<size_t>(next)] = 1;
+                    stack.push_back(next);
+                }
+            }
+        }
+    }
+}
+
 int SceneParser::addMaterial(Material m, const FileLoc& loc, const std::string& title) {
     static const char* kChannels[] = {"red", "green", "blue"};
-    for (int c = 0; c < 3; ++c) {
-        float sum = m.diffuse[c] + m.specular[c] + m.transmission[c] + m.glossy[c];
+    const JensenModel* j = m.jensen();
+    for (int c = 0; j && c < 3; ++c) {
+        float sum = j->diffuse[c] + j->specular[c] + j->transmission[c] + j->glossy[c];
         // A little slack so that e.g. 0.7 + 0.3 written in decimal is accepted.
         if (sum > 1.0f + 1e-5f) {
             std::ostringstream msg;
@@ -526,9 +693,9 @@ void SceneParser::obj(const JsonObject& o) {
                                   o.title() + ": '" + file +
                                       "' has faces without an MTL material: they get a grey "
                                       "diffuse 0.5 (set \"material\" to choose)");
-            Material grey;
-            grey.name = file + ":<default>";
-            grey.diffuse = RGB(0.5f);
+            JensenModel greyModel;
+            greyModel.diffuse = RGB(0.5f);
+            Material grey{file + ":<default>", greyModel};
             auto it = materialIndex_.find(grey.name);
             mesh.material =
                 it != materialIndex_.end()

@@ -12,14 +12,18 @@
 
 #include "core/frame.h"
 #include "core/vec2.h"
+#include "material/conductor.h"
+#include "material/dielectric.h"
 #include "material/lambertian.h"
 #include "material/lobe.h"
 #include "material/phong.h"
 #include "material/specular.h"
+#include "material/thin_dielectric.h"
 
 namespace pm {
 
-using Lobe = std::variant<LambertianLobe, MirrorLobe, SmoothDielectricLobe, PhongLobe>;
+using Lobe = std::variant<LambertianLobe, MirrorLobe, SmoothDielectricLobe, PhongLobe,
+                          ConductorLobe, DielectricLobe, ThinDielectricLobe>;
 
 /// True if a lobe (or event) of flags `lobe` is among the kinds (diffuse, glossy, specular)
 /// that `filter` names.
@@ -52,12 +56,17 @@ class Bsdf {
         e.albedo = albedo;
         flags_ = flags_ | e.flags;
         albedoSum_ += albedo;
+        nonDeltaTransmission_ =
+            nonDeltaTransmission_ || (!isSpecular(e.flags) && isTransmission(e.flags));
     }
 
     int size() const { return count_; }
     /// The union of the lobes' flags.
     LobeFlags flags() const { return flags_; }
     bool has(LobeFlags kinds) const { return matches(flags_, kinds); }
+    /// A non-delta lobe transmits: light from behind reaches wo diffusely or glossily, so
+    /// photons from both sides count in a radiance estimate.
+    bool transmitsNonDelta() const { return nonDeltaTransmission_; }
     /// Σ of the albedos toward wo of the lobes of the kinds in `filter`.
     RGB albedo(LobeFlags filter = LobeFlags::All) const;
     /// The non-delta lobe of the kinds in `filter` when it is the only one and Lambertian
@@ -118,6 +127,7 @@ class Bsdf {
     RGB albedoSum_;  ///< Σ of the lobes' albedos
     int count_ = 0;
     LobeFlags flags_ = LobeFlags::None;
+    bool nonDeltaTransmission_ = false;
     const Entry& entry(int i) const { return slots_.entry[i]; }
 };
 

@@ -1,14 +1,170 @@
 #include "material/material.h"
 
-namespace pm {
+#include <algorithm>
+#include <bit>
 
-void Material::addLobes(Bsdf& bsdf, bool front, const TextureContext&, const TextureSet&) const {
-    // Only the lobes it has: a black one would cost its albedo for nothing (Fresnel's, say).
-    if (!diffuse.isBlack()) bsdf.add(LambertianLobe{diffuse});
-    if (!specular.isBlack()) bsdf.add(MirrorLobe{specular});
-    if (!transmission.isBlack())
-        bsdf.add(SmoothDielectricLobe{transmission, front ? ior : 1.0f / ior});
-    if (!glossy.isBlack()) bsdf.add(PhongLobe{glossy, exponent});
+#include "core/rng.h"
+#include "material/fresnel.h"
+#include "material/microfacet.h"
+
+namespace pm {
+namespace {
+
+/// The distribution of a roughness at a hit (pbrt-v4: u along ∂p/∂u is α_x).
+TrowbridgeReitz distributionOf(const Roughness& r, const TextureContext& ctx,
+                               const TextureSet& textures) {
+    float u = textures.evaluate(r.u, ctx), v = textures.evaluate(r.v, ctx);
+    if (r.remap) {
+        u = TrowbridgeReitz::roughnessToAlpha(u);
+        v = TrowbridgeReitz::roughnessToAlpha(v);
+    }
+    return {u, v};
+}
+
+/// Whether some hit may see the roughness effectively smooth: a texture may be anywhere.
+bool maybeSmooth(const Roughness& r) {
+    if (r.u.texture >= 0 || r.v.texture >= 0) return true;
+    const float u = r.remap ? TrowbridgeReitz::roughnessToAlpha(r.u.value) : r.u.value;
+    const float v = r.remap ? TrowbridgeReitz::roughnessToAlpha(r.v.value) : r.v.value;
+    return TrowbridgeReitz(u, v).effectivelySmooth();
+}
+
+RGB clamp01(RGB c) {
+    return {std::clamp(c.r, 0.0f, 1.0f), std::clamp(c.g, 0.0f, 1.0f), std::clamp(c.b, 0.0f, 1.0f)};
+}
+
+/// A uniform number in [0, 1) from the bits of (p, wo) and the mix's index: the same hit seen
+/// the same way picks the same component in every pass and integrator.
+float hashUniform(Vec3 p, Vec3 wo, int mix) {
+    uint64_t h = static_cast<uint64_t>(mix);
+    for (float v : {p.x, p.y, p.z, wo.x, wo.y, wo.z}) h = streamId(h, std::bit_cast<uint32_t>(v));
+    return static_cast<float>(h >> 40) * 0x1p-24f;
+}
+
+}  // namespace
+
+bool Material::mayBeSpecular(const std::vector<Material>& all) const {
+    struct Visitor {
+        const std::vector<Material>& all;
+        bool operator()(const JensenModel& m) const {
+            return !m.specular.isBlack() || !m.transmission.isBlack();
+        }
+        bool operator()(const ConductorModel& m) const { return maybeSmooth(m.roughness); }
+        bool operator()(const DielectricModel& m) const {
+            return m.eta == 1 || maybeSmooth(m.roughness);
+        }
+        bool operator()(const ThinDielectricModel&) const { return true; }
+        bool operator()(const DiffuseTransmissionModel&) const { return false; }
+        bool operator()(const MixModel& m) const {
+            for (int i : m.materials)
+                if (all[static_cast<size_t>(i)].mayBeSpecular(all)) return true;
+            return false;
+        }
+    };
+    return std::visit(Visitor{all}, model);
+}
+
+float Material::storingAlbedoBound(const std::vector<Material>& all) const {
+    struct Visitor {
+        const std::vector<Material>& all;
+        float operator()(const JensenModel& m) const {
+            float a = 0;
+            for (int c = 0; c < 3; ++c) a = std::max(a, m.diffuse[c] + m.glossy[c]);
+            return a;
+        }
+        static float bound(const RGBParam& p, float scale) {
+            return p.texture >= 0 ? 1.0f : std::min(1.0f, p.value.maxComponent() * scale);
+        }
+        float operator()(const ConductorModel& m) const {
+            return maybeSmooth(m.roughness) ? 0.0f : 1.0f;
+        }
+        float operator()(const DielectricModel& m) const {
+            return maybeSmooth(m.roughness) || m.eta == 1 ? 0.0f : m.tint.maxComponent();
+        }
+        float operator()(const ThinDielectricModel&) const { return 0.0f; }
+        float operator()(const DiffuseTransmissionModel& m) const {
+            return std::min(1.0f, bound(m.reflectance, m.scale) + bound(m.transmittance, m.scale));
+        }
+        float operator()(const MixModel& m) const {
+            float a = 0;
+            for (int i : m.materials)
+                a = std::max(a, all[static_cast<size_t>(i)].storingAlbedoBound(all));
+            return a;
+        }
+    };
+    return std::visit(Visitor{all}, model);
+}
+
+bool Material::anisotropic() const {
+    if (const auto* c = std::get_if<ConductorModel>(&model)) return !c->roughness.isotropic();
+    if (const auto* d = std::get_if<DielectricModel>(&model)) return !d->roughness.isotropic();
+    return false;
+}
+
+void Material::addLobes(Bsdf& bsdf, bool front, const TextureContext& ctx,
+                        const TextureSet& textures) const {
+    struct Visitor {
+        Bsdf& bsdf;
+        bool front;
+        const TextureContext& ctx;
+        const TextureSet& textures;
+        void operator()(const JensenModel& m) const {
+            // Only the lobes it has: a black one would cost its albedo for nothing (Fresnel's).
+            if (!m.diffuse.isBlack()) bsdf.add(LambertianLobe{m.diffuse});
+            if (!m.specular.isBlack()) bsdf.add(MirrorLobe{m.specular});
+            if (!m.transmission.isBlack())
+                bsdf.add(SmoothDielectricLobe{m.transmission, front ? m.ior : 1.0f / m.ior});
+            if (!m.glossy.isBlack()) bsdf.add(PhongLobe{m.glossy, m.exponent});
+        }
+        void operator()(const ConductorModel& m) const {
+            RGB eta(1.0f), k;
+            if (m.reflectance) {
+                // pbrt-v4: η = 1 and the k that reflects r at normal incidence.
+                const RGB r = textures.evaluate(*m.reflectance, ctx);
+                k = {conductorKFromReflectance(r.r), conductorKFromReflectance(r.g),
+                     conductorKFromReflectance(r.b)};
+            } else {
+                eta = textures.evaluate(m.eta, ctx);
+                k = textures.evaluate(m.k, ctx);
+            }
+            bsdf.add(ConductorLobe{distributionOf(m.roughness, ctx, textures), eta, k});
+        }
+        void operator()(const DielectricModel& m) const {
+            const float eta = front ? m.eta : 1.0f / m.eta;
+            const TrowbridgeReitz d = distributionOf(m.roughness, ctx, textures);
+            if (m.eta == 1 || d.effectivelySmooth())
+                bsdf.add(SmoothDielectricLobe{m.tint, eta});
+            else
+                bsdf.add(DielectricLobe{d, eta, m.tint});
+        }
+        void operator()(const ThinDielectricModel& m) const { bsdf.add(ThinDielectricLobe{m.eta}); }
+        void operator()(const DiffuseTransmissionModel& m) const {
+            bsdf.add(LambertianLobe{clamp01(textures.evaluate(m.reflectance, ctx) * m.scale)});
+            bsdf.add(
+                LambertianLobe{clamp01(textures.evaluate(m.transmittance, ctx) * m.scale), true});
+        }
+        void operator()(const MixModel&) const {}  // resolved before (resolveMaterial)
+    };
+    std::visit(Visitor{bsdf, front, ctx, textures}, model);
+}
+
+const Material& resolveMaterial(const std::vector<Material>& materials, int index,
+                                const TextureContext& ctx, const TextureSet& textures) {
+    const Material* m = &materials[static_cast<size_t>(index)];
+    while (const MixModel* mix = std::get_if<MixModel>(&m->model)) {
+        const float amount = textures.evaluate(mix->amount, ctx);
+        int next;
+        if (amount <= 0)
+            next = mix->materials[0];
+        else if (amount >= 1)
+            next = mix->materials[1];
+        else
+            next =
+                hashUniform(ctx.p, ctx.wo, index) < amount ? mix->materials[1] : mix->materials[0];
+        index = next;
+        m = &materials[static_cast<size_t>(index)];
+    }
+    return *m;
 }
 
 }  // namespace pm

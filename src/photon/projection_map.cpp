@@ -40,7 +40,8 @@ std::vector<std::pair<float, float>> cellBoundary(int x, int y, int res) {
 std::vector<BoundingSphere> projectionTargets(const Scene& scene, bool specularOnly) {
     std::vector<BoundingSphere> targets;
     auto wanted = [&](int material) {
-        return !specularOnly || scene.materials()[static_cast<size_t>(material)].mayBeSpecular();
+        return !specularOnly ||
+               scene.materials()[static_cast<size_t>(material)].mayBeSpecular(scene.materials());
     };
     for (const TriangleMesh& m : scene.meshes()) {
         if (m.emitter >= 0 || !wanted(m.material)) continue;

@@ -49,6 +49,8 @@ struct EstimateScratch {
 /// L_r(x, w) ~ (1 / (pi r^2)) sum_p f_r(x, w_p, w) Delta Phi_p   (Jensen eqs. 6 and 7)
 /// over the photonCount nearest photons within maxRadius that arrived on the side of n
 /// (dot(w_p, n) > 0) and lie on a surface like x's (near its tangent plane, normal close to n);
+/// with `bothSides` (a BSDF that transmits diffusely or glossily) also those that arrived from
+/// behind, stored with the normal on their own side (close to −n);
 /// r is the distance to the farthest of them. Photons from behind are skipped
 /// during the search, not after it, so the estimate still uses photonCount photons and r is the
 /// radius of the disc they fill. `f(Vec3 wp)` returns f_r(x, wp, w) as RGB for the fixed outgoing
@@ -61,16 +63,17 @@ struct EstimateScratch {
 /// cone filter with coneK = 1 gives that photon zero weight and averages exactly f E.
 template <class F>
 RGB estimateRadiance(const PhotonMap& map, Vec3 x, Vec3 n, const EstimateOptions& options,
-                     EstimateScratch& scratch, F&& f) {
+                     EstimateScratch& scratch, F&& f, bool bothSides = false) {
     if (scratch.neighbors.size() < options.photonCount)
         scratch.neighbors.resize(options.photonCount);
     const float thickness = options.maxPlaneDistance, minCosine = options.minNormalCosine;
-    const KNearestResult found = map.kNearest(
-        x, options.photonCount, options.maxRadius, scratch.neighbors,
-        [n, x, thickness, minCosine](const Photon& p) {
-            return p.arrivedFromSideOf(n) && std::abs(dot(p.position - x, n)) <= thickness &&
-                   p.normalWithin(n, minCosine);
-        });
+    const KNearestResult found =
+        map.kNearest(x, options.photonCount, options.maxRadius, scratch.neighbors,
+                     [n, x, thickness, minCosine, bothSides](const Photon& p) {
+                         if (std::abs(dot(p.position - x, n)) > thickness) return false;
+                         if (p.arrivedFromSideOf(n)) return p.normalWithin(n, minCosine);
+                         return bothSides && p.normalWithin(-n, minCosine);
+                     });
     if (found.empty() || found.maxDistance2 <= 0) return RGB(0.0f);
 
     // Σ_p f_r ΔΦ_p w_p / (N π r²): N the filter's normalisation, so that a uniform density is

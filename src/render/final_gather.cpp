@@ -34,8 +34,10 @@ RGB FinalGather::radiance(Ray ray, Rng& rng, EstimateScratch& scratch) const {
             if (const LambertianLobe* lambert = sp.bsdf().soleLambertian();
                 lambert && irradiance_.lookup(sp.p, sp.ns, options_.maxRadius, e))
                 return throughput * lambert->albedoValue * kInvPi * e;
-            return throughput * estimateRadiance(global_, sp.p, sp.ns, options_, scratch,
-                                                 [&sp](Vec3 wp) { return sp.f(wp); });
+            return throughput * estimateRadiance(
+                                    global_, sp.p, sp.ns, options_, scratch,
+                                    [&sp](Vec3 wp) { return sp.f(wp); },
+                                    sp.bsdf().transmitsNonDelta());
         }
         // A purely specular surface: follow one of its branches.
         const float ul = rng.uniform(), uc = rng.uniform();

@@ -39,7 +39,7 @@ MemoryEstimate estimateMemory(const Scene& scene) {
         // path without storing).
         float albedo = 0;
         for (const Material& m : scene.materials())
-            for (int c = 0; c < 3; ++c) albedo = std::max(albedo, m.diffuse[c] + m.glossy[c]);
+            albedo = std::max(albedo, m.storingAlbedoBound(scene.materials()));
         const double storesPerPath =
             std::min(1.0 / (1.0 - std::min(albedo, 0.95f)), static_cast<double>(s.maxDepth));
         // 32 B per photon and up to one node (8 B) per 8 photons.

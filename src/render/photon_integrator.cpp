@@ -98,10 +98,12 @@ RGB PhotonIntegrator::reflected(const ShadingPoint& sp, int depth, Rng& rng,
     // The estimates evaluate f_r(x, w_p, w) per photon (Jensen eq. 6): the non-delta lobes.
     auto brdf = [&sp](Vec3 wp) { return sp.f(wp); };
     if (settings_.mode == RenderMode::Photons)
-        return estimateRadiance(global_, sp.p, sp.ns, globalOptions_, scratch, brdf);
+        return estimateRadiance(global_, sp.p, sp.ns, globalOptions_, scratch, brdf,
+                                sp.bsdf().transmitsNonDelta());
     RGB L = sp.directLight(rng);
     if (!caustic_.empty())
-        L += estimateRadiance(caustic_, sp.p, sp.ns, causticOptions_, scratch, brdf);
+        L += estimateRadiance(caustic_, sp.p, sp.ns, causticOptions_, scratch, brdf,
+                              sp.bsdf().transmitsNonDelta());
     if (sp.bsdf().has(LobeFlags::Diffuse))
         L += gather_.gather(sp, settings_.gatherRays, rng, scratch);
     if (sp.bsdf().has(LobeFlags::Glossy)) L += glossyIndirect(sp, depth, rng, scratch);

@@ -408,6 +408,9 @@ bool Scene::intersect(const Ray& r, SurfaceHit& hit) const {
         hit.p = toWorld ? toWorld->point(p) : p;
         hit.ng = normalToWorld(n);
         hit.ns = hit.ng;
+        // pbrt's sphere: u = φ / 2π about the z axis, so ∂p/∂u ∝ (−y, x, 0).
+        const Vec3 dpdu{-(p.y - s.center.y), p.x - s.center.x, 0.0f};
+        hit.dpdu = toWorld ? toWorld->vector(dpdu) : dpdu;
         hit.material = s.material;
         hit.emitter = s.emitter;
         return true;
@@ -417,6 +420,17 @@ bool Scene::intersect(const Ray& r, SurfaceHit& hit) const {
     Vec3 p0 = m.positions[tri[0]], p1 = m.positions[tri[1]], p2 = m.positions[tri[2]];
     hit.ng = normalToWorld(normalize(cross(p1 - p0, p2 - p0)));
     hit.ns = hit.ng;
+    // ∂p/∂u from the vertices' uv (pbrt's Triangle: solving dp = ∂p/∂u du + ∂p/∂v dv over two
+    // edges); without uv pbrt's default (0, 0), (1, 0), (1, 1), for which it is p1 − p0.
+    Vec3 dpdu = p1 - p0;
+    if (!m.uvs.empty()) {
+        const auto &t0 = m.uvs[tri[0]], &t1 = m.uvs[tri[1]], &t2 = m.uvs[tri[2]];
+        const float du02 = t0[0] - t2[0], dv02 = t0[1] - t2[1];
+        const float du12 = t1[0] - t2[0], dv12 = t1[1] - t2[1];
+        const float det = du02 * dv12 - dv02 * du12;
+        dpdu = std::abs(det) > 1e-9f ? ((p0 - p2) * dv12 - (p1 - p2) * dv02) / det : Vec3();
+    }
+    hit.dpdu = toWorld ? toWorld->vector(dpdu) : dpdu;
     if (!m.normals.empty()) {
         float u = rh.hit.u, v = rh.hit.v;
         Vec3 n = m.normals[tri[0]] * (1 - u - v) + m.normals[tri[1]] * u + m.normals[tri[2]] * v;

@@ -28,6 +28,9 @@ struct SurfaceHit {
     int material = -1;
     int emitter = -1;  ///< area light index when the surface is a light, else -1
     Vec2 uv;           ///< texture coordinates of the surface at p
+    /// ∂p/∂u (not normalised): the tangent the shading frame's x follows, along which
+    /// anisotropic roughness has α_x; 0 where the surface has none.
+    Vec3 dpdu;
 };
 
 /// Where a shape of the scene came from, per Embree geometry id of the world or of a

@@ -7,6 +7,19 @@
 #include "core/sampling.h"
 
 namespace pm {
+namespace {
+
+/// Where the hit's textures are looked up.
+TextureContext textureContext(const SurfaceHit& hit, Vec3 wo, Vec3 ns) {
+    TextureContext ctx;
+    ctx.p = hit.p;
+    ctx.n = ns;
+    ctx.wo = wo;
+    ctx.uv = hit.uv;
+    return ctx;
+}
+
+}  // namespace
 
 float powerHeuristic(float pa, float pb) {
     if (!(pa > 0)) return 0.0f;
@@ -21,14 +34,12 @@ ShadingPoint::ShadingPoint(const Scene& scene, const SurfaceHit& hit, Vec3 wo_, 
       ns(dot(wo_, hit.ng) > 0 ? hit.ns : -hit.ns),
       front(dot(wo_, hit.ng) > 0),
       scene_(&scene),
-      material_(&scene.materials()[static_cast<size_t>(hit.material)]),
-      bsdf_(Frame(ns), ng, wo, mode) {
-    TextureContext ctx;
-    ctx.p = p;
-    ctx.n = ns;
-    ctx.wo = wo;
-    ctx.uv = hit.uv;
-    material_->addLobes(bsdf_, front, ctx, scene.textures());
+      material_(&resolveMaterial(scene.materials(), hit.material, textureContext(hit, wo_, ns),
+                                 scene.textures())),
+      // An isotropic BSDF is the same in every frame about ns: only anisotropic roughness
+      // needs the tangent (pbrt-v4's ∂p/∂u), and the other frames stay as they were.
+      bsdf_(material_->anisotropic() ? Frame(ns, hit.dpdu) : Frame(ns), ng, wo, mode) {
+    material_->addLobes(bsdf_, front, textureContext(hit, wo, ns), scene.textures());
 }
 
 Ray ShadingPoint::spawn(Vec3 dir) const {

@@ -20,6 +20,7 @@ class ShadingPoint {
     /// the light's side for Importance).
     ShadingPoint(const Scene& scene, const SurfaceHit& hit, Vec3 wo, TransportMode mode);
 
+    /// The material seen here (a mix resolved to its component at this hit).
     const Material& material() const { return *material_; }
     const Bsdf& bsdf() const { return bsdf_; }
     /// A non-delta lobe: photons are stored here, estimates and direct light apply.

@@ -6,11 +6,13 @@
 #include "core/error.h"
 #include "io/pbrt/image_texture.h"
 #include "io/pbrt/spectrum.h"
+#include "material/microfacet.h"
 
 namespace pm::pbrt {
 namespace {
 
-/// A colour parameter that may be a value or a texture; `def` if absent.
+/// A colour parameter that may be a value or a texture; `def` if absent. Textures are
+/// constants here (addTexture reduces them), so the parameter is their value.
 RGB colour(const ParameterDictionary& d, const std::string& name, RGB def, const Textures& tex) {
     if (std::optional<std::string> t = d.getTexture(name)) {
         if (auto it = tex.spectrum.find(*t); it != tex.spectrum.end()) return it->second;
@@ -30,14 +32,21 @@ float number(const ParameterDictionary& d, const std::string& name, float def,
     return d.getFloat(name, def);
 }
 
-/// Index of refraction: a float, a constant spectrum, or a named glass (approximated by 1.5).
+/// Index of refraction: a float, a constant spectrum, or a named glass (its index at 550 nm:
+/// pbrt-v4 renders the dispersion, which one index per path cannot).
 float eta(const ParameterDictionary& d, const std::string& name, float def) {
     const Parameter* p = d.find(name);
     if (p && p->type == "spectrum" && !p->strings.empty()) {
         p->used = true;
-        d.diagnostics().approximated(
-            p->loc, "named spectrum \"" + p->strings[0] + "\" for '" + name +
-                        "': dispersion is not rendered, approximated by an index of 1.5");
+        if (std::optional<float> glass = namedGlassIndex(p->strings[0])) {
+            d.diagnostics().approximated(p->loc, "named spectrum \"" + p->strings[0] + "\" for '" +
+                                                     name + "': its index at 550 nm, " +
+                                                     std::to_string(*glass) +
+                                                     " (dispersion is not rendered)");
+            return *glass;
+        }
+        d.diagnostics().approximated(p->loc, "unknown spectrum \"" + p->strings[0] + "\" for '" +
+                                                 name + "': approximated by an index of 1.5");
         return 1.5f;
     }
     float e = d.getFloatOrSpectrum(name).value_or(def);
@@ -45,98 +54,119 @@ float eta(const ParameterDictionary& d, const std::string& name, float def) {
     return e;
 }
 
-/// Microfacet α of a (possibly anisotropic) roughness, as pbrt's remaproughness (α = √r).
-float alphaOf(const ParameterDictionary& d, const Textures& tex, const std::string& prefix,
-              const FileLoc& loc) {
-    float r = number(d, prefix + "roughness", 0, tex);
-    float u = number(d, prefix + "uroughness", r, tex),
-          v = number(d, prefix + "vroughness", r, tex);
-    if (u < 0 || v < 0) throw Error(loc, "roughness must be >= 0");
-    if (u != v) d.diagnostics().approximated(loc, "anisotropic roughness: the mean is used");
-    float rough = 0.5f * (u + v);
-    return d.getBool("remaproughness", true) ? std::sqrt(rough) : rough;
+/// pbrt's "roughness" (both), "uroughness", "vroughness" and "remaproughness".
+Roughness roughnessOf(const ParameterDictionary& d, const Textures& tex,
+                      const std::string& prefix) {
+    auto read = [&](const std::string& name, FloatParam def) {
+        if (!d.has(name)) return def;
+        FloatParam r = floatParam(d, name, def.value, tex);
+        if (r.value < 0) throw Error(d.find(name)->loc, "'" + name + "' must be >= 0");
+        return r;
+    };
+    const FloatParam both = read(prefix + "roughness", FloatParam{0});
+    Roughness r;
+    r.u = read(prefix + "uroughness", both);
+    r.v = read(prefix + "vroughness", both);
+    r.remap = d.getBool("remaproughness", true);
+    return r;
+}
+
+/// pbrt-v4's conductor parameters (after `prefix`): `reflectance`, or `eta` and `k` (rgb,
+/// constant or named metal spectra; copper by default), and the roughness.
+ConductorModel conductorOf(const ParameterDictionary& d, const Textures& tex,
+                           const std::string& prefix, const FileLoc& loc) {
+    ConductorModel c;
+    const std::string eta = prefix + "eta", k = prefix + "k", r = prefix + "reflectance";
+    if (d.has(r)) {
+        if (d.has(eta) || d.has(k))
+            throw Error(loc, "conductor: both '" + r + "' and '" + eta + "'/'" + k +
+                                 "' given (pbrt-v4 takes one or the other)");
+        c.reflectance = colourParam(d, r, RGB(1), tex);
+    } else {
+        auto spectrum = [&](const std::string& name, const char* copper) {
+            if (std::optional<std::string> t = d.getTexture(name)) {
+                if (auto it = tex.spectrum.find(*t); it != tex.spectrum.end())
+                    return RGBParam{it->second};
+                throw Error(d.find(name)->loc, "undefined texture \"" + *t + "\"");
+            }
+            const Parameter* p = d.find(name);
+            if (p && p->type == "float") return RGBParam{RGB(d.getFloat(name, 1))};
+            return RGBParam{
+                d.getSpectrum(name, SpectrumUse::Unbounded).value_or(*namedSpectrumRgb(copper))};
+        };
+        c.eta = spectrum(eta, "metal-Cu-eta");
+        c.k = spectrum(k, "metal-Cu-k");
+    }
+    c.roughness = roughnessOf(d, tex, prefix);
+    return c;
 }
 
 float dielectricF0(float eta) { return (eta - 1) * (eta - 1) / ((eta + 1) * (eta + 1)); }
 
-/// Conductor reflectance at normal incidence: `reflectance`, named metal spectra, or eta/k.
-RGB conductorF0(const ParameterDictionary& d, const Textures& tex, const std::string& prefix,
-                const FileLoc& loc) {
-    if (d.has(prefix + "reflectance")) {
-        d.markUsed(prefix + "eta");
-        d.markUsed(prefix + "k");
-        return colour(d, prefix + "reflectance", RGB(1), tex);
+/// pbrt-v3's materials that pbrt-v4 kept under other names or that map exactly: matte,
+/// mirror, glass (Kr = Kt), metal. nullopt for the others.
+std::optional<MaterialModel> v3Exact(const std::string& type, const ParameterDictionary& d,
+                                     const Textures& tex, const FileLoc& loc) {
+    if (type == "matte") {
+        // Oren–Nayar's sigma = 0 is Lambertian.
+        if (number(d, "sigma", 0, tex) != 0) return std::nullopt;
+        JensenModel j;
+        j.diffuse = colour(d, "Kd", RGB(0.5f), tex);
+        return j;
     }
-    const Parameter* e = d.find(prefix + "eta");
-    const Parameter* k = d.find(prefix + "k");
-    std::string named = "metal-Cu-eta";  // pbrt's default conductor is copper
-    if (e && e->type == "spectrum" && !e->strings.empty()) named = e->strings[0];
-    if (!e || (e->type == "spectrum" && !e->strings.empty()) ||
-        (k && k->type == "spectrum" && !k->strings.empty())) {
-        d.markUsed(prefix + "eta");
-        d.markUsed(prefix + "k");
-        if (std::optional<RGB> f0 = namedMetalReflectance(named)) return *f0;
-        d.diagnostics().approximated(
-            e ? e->loc : loc, "unknown metal spectrum \"" + named + "\": reflectance 0.8 is used");
-        return RGB(0.8f);
+    if (type == "mirror") {
+        // v3's mirror: FresnelNoOp, reflectance Kr at every angle.
+        JensenModel j;
+        j.specular = colour(d, "Kr", RGB(0.9f), tex);
+        return j;
     }
-    auto value = [&](const std::string& name, float def) {
-        const Parameter* p = d.find(name);
-        if (p && p->type == "float") return RGB(d.getFloat(name, def));
-        return d.getSpectrum(name, SpectrumUse::Unbounded).value_or(RGB(def));
+    if (type == "glass") {
+        const RGB kr = colour(d, "Kr", RGB(1), tex), kt = colour(d, "Kt", RGB(1), tex);
+        if (!(kr == kt)) return std::nullopt;
+        DielectricModel g;
+        g.eta = d.has("index") ? eta(d, "index", 1.5f) : eta(d, "eta", 1.5f);
+        g.roughness = roughnessOf(d, tex, "");
+        g.tint = kt;
+        return g;
+    }
+    if (type == "metal") {
+        // v3's default roughness 0.01, remapped.
+        ConductorModel c = conductorOf(d, tex, "", loc);
+        if (!d.has("roughness") && !d.has("uroughness") && !d.has("vroughness"))
+            c.roughness.u.value = c.roughness.v.value = 0.01f;
+        return c;
+    }
+    return std::nullopt;
+}
+
+/// pbrt-v3's materials with no exact counterpart, onto Jensen's coefficients: plastic, uber,
+/// substrate (and matte with sigma, glass with Kr != Kt). false for other names.
+bool v3Approximate(const std::string& type, JensenModel& m, const ParameterDictionary& d,
+                   const Textures& tex) {
+    auto alphaOf = [&]() {
+        const Roughness r = roughnessOf(d, tex, "");
+        const bool given = d.has("roughness") || d.has("uroughness") || d.has("vroughness");
+        const float rough = given ? 0.5f * (r.u.value + r.v.value) : 0.1f;
+        return r.remap ? std::sqrt(rough) : rough;
     };
-    return conductorReflectance(value(prefix + "eta", 1), value(prefix + "k", 0));
-}
-
-/// Mirror if α is 0, else the glossy lobe of matching width (approximated).
-void setConductor(Material& m, RGB f0, float alpha, const ParameterDictionary& d,
-                  const FileLoc& loc) {
-    if (alpha == 0) {
-        m.specular = f0;
-        return;
-    }
-    m.glossy = f0;
-    m.exponent = phongExponentFromAlpha(alpha);
-    d.diagnostics().approximated(loc, "rough conductor (alpha " + std::to_string(alpha) +
-                                          ") approximated by a Phong lobe of exponent " +
-                                          std::to_string(m.exponent));
-}
-
-/// pbrt-v3's materials (matte, mirror, glass, metal, plastic, uber, substrate), which
-/// pbrt-v3 scenes still use: false for other names.
-bool v3Material(const std::string& type, Material& m, const ParameterDictionary& d,
-                const Textures& tex, const FileLoc& loc) {
-    auto glossyOrMirror = [&](RGB ks, float alpha, bool toGlossy) {
-        if (alpha == 0 || !toGlossy) {
+    if (type == "matte") {
+        m.diffuse = colour(d, "Kd", RGB(0.5f), tex);
+    } else if (type == "glass") {
+        m.transmission = colour(d, "Kt", RGB(1), tex);
+        m.ior = d.has("index") ? eta(d, "index", 1.5f) : eta(d, "eta", 1.5f);
+        d.markUsed("Kr");
+        alphaOf();
+    } else if (type == "plastic" || type == "uber" || type == "substrate") {
+        const bool substrate = type == "substrate";
+        m.diffuse = colour(d, "Kd", RGB(substrate ? 0.5f : 0.25f), tex);
+        const float alpha = alphaOf();
+        const RGB ks = colour(d, "Ks", RGB(substrate ? 0.5f : 0.25f), tex);
+        if (alpha == 0) {
             m.specular = ks;
         } else {
             m.glossy = ks;
             m.exponent = phongExponentFromAlpha(alpha);
         }
-    };
-    if (type == "matte") {
-        m.diffuse = colour(d, "Kd", RGB(0.5f), tex);
-        d.markUsed("sigma");
-    } else if (type == "mirror") {
-        m.specular = colour(d, "Kr", RGB(0.9f), tex);
-    } else if (type == "glass") {
-        m.transmission = colour(d, "Kt", RGB(1), tex);
-        m.ior = d.has("index") ? eta(d, "index", 1.5f) : eta(d, "eta", 1.5f);
-        d.markUsed("Kr");  // Fresnel decides the reflection
-        if (alphaOf(d, tex, "", loc) > 0)
-            d.diagnostics().approximated(loc, "rough glass rendered smooth");
-    } else if (type == "metal") {
-        float alpha = d.has("roughness") || d.has("uroughness") || d.has("vroughness")
-                          ? alphaOf(d, tex, "", loc)
-                          : std::sqrt(0.01f);  // v3's default roughness
-        setConductor(m, conductorF0(d, tex, "", loc), alpha, d, loc);
-    } else if (type == "plastic" || type == "uber" || type == "substrate") {
-        const bool substrate = type == "substrate";
-        m.diffuse = colour(d, "Kd", RGB(substrate ? 0.5f : 0.25f), tex);
-        float alpha = d.has("roughness") || d.has("uroughness") || d.has("vroughness")
-                          ? alphaOf(d, tex, "", loc)
-                          : std::sqrt(0.1f);
-        glossyOrMirror(colour(d, "Ks", RGB(substrate ? 0.5f : 0.25f), tex), alpha, true);
         if (type == "uber") {
             m.specular += colour(d, "Kr", RGB(0), tex);
             m.transmission = colour(d, "Kt", RGB(0), tex);
@@ -150,6 +180,16 @@ bool v3Material(const std::string& type, Material& m, const ParameterDictionary&
 }
 
 }  // namespace
+
+RGBParam colourParam(const ParameterDictionary& d, const std::string& name, RGB def,
+                     const Textures& tex) {
+    return RGBParam{colour(d, name, def, tex)};
+}
+
+FloatParam floatParam(const ParameterDictionary& d, const std::string& name, float def,
+                      const Textures& tex) {
+    return FloatParam{number(d, name, def, tex)};
+}
 
 float phongExponentFromAlpha(float alpha) { return std::max(1.0f, 2.0f / (alpha * alpha) - 2.0f); }
 
@@ -221,69 +261,73 @@ std::optional<Material> convertMaterial(const std::string& type, const Parameter
     Material m;
     const Diagnostics& diag = d.diagnostics();
     if (type == "diffuse") {
-        m.diffuse = colour(d, "reflectance", RGB(0.5f), tex);
+        JensenModel j;
+        j.diffuse = colour(d, "reflectance", RGB(0.5f), tex);
+        m.model = j;
     } else if (type == "conductor") {
-        setConductor(m, conductorF0(d, tex, "", loc), alphaOf(d, tex, "", loc), d, loc);
+        m.model = conductorOf(d, tex, "", loc);
     } else if (type == "dielectric") {
-        m.transmission = RGB(1);
-        m.ior = eta(d, "eta", 1.5f);
-        if (alphaOf(d, tex, "", loc) > 0)
-            diag.approximated(loc, "rough dielectric rendered as a smooth one");
+        DielectricModel g;
+        g.eta = eta(d, "eta", 1.5f);
+        g.roughness = roughnessOf(d, tex, "");
+        m.model = g;
     } else if (type == "thindielectric") {
-        // A thin sheet: light passes straight through; the interreflections between its two
-        // faces raise the reflectance to R + T²R/(1 − R²) = 2R / (1 + R) (normal incidence).
-        float r = dielectricF0(eta(d, "eta", 1.5f));
-        m.specular = RGB(2 * r / (1 + r));
-        m.transmission = RGB(1) - m.specular;
-        m.ior = 1;
-        diag.approximated(loc,
-                          "thin dielectric: its reflectance at normal incidence is used at "
-                          "every angle");
+        m.model = ThinDielectricModel{eta(d, "eta", 1.5f)};
+    } else if (type == "diffusetransmission") {
+        DiffuseTransmissionModel t;
+        t.reflectance = colourParam(d, "reflectance", RGB(0.25f), tex);
+        t.transmittance = colourParam(d, "transmittance", RGB(0.25f), tex);
+        t.scale = d.getFloat("scale", 1);
+        if (!(t.scale >= 0)) throw Error(d.find("scale")->loc, "'scale' must be >= 0");
+        m.model = t;
     } else if (type == "coateddiffuse") {
-        float f0 = dielectricF0(eta(d, "eta", 1.5f));
-        float alpha = alphaOf(d, tex, "", loc);
-        m.diffuse = colour(d, "reflectance", RGB(0.5f), tex) * (1 - f0);
+        JensenModel j;
+        const float f0 = dielectricF0(eta(d, "eta", 1.5f));
+        const Roughness r = roughnessOf(d, tex, "");
+        const float rough = 0.5f * (r.u.value + r.v.value);
+        const float alpha = r.remap ? TrowbridgeReitz::roughnessToAlpha(rough) : rough;
+        j.diffuse = colour(d, "reflectance", RGB(0.5f), tex) * (1 - f0);
         if (alpha == 0) {
-            m.specular = RGB(f0);
+            j.specular = RGB(f0);
         } else {
-            m.glossy = RGB(f0);
-            m.exponent = phongExponentFromAlpha(alpha);
+            j.glossy = RGB(f0);
+            j.exponent = phongExponentFromAlpha(alpha);
         }
         for (const char* p : {"thickness", "albedo", "g", "maxdepth", "nsamples"}) d.markUsed(p);
         diag.approximated(loc, "coateddiffuse approximated by diffuse × (1 − F0) plus a " +
                                    std::string(alpha == 0 ? "mirror" : "glossy") +
                                    " coat of F0 = " + std::to_string(f0));
+        m.model = j;
     } else if (type == "coatedconductor") {
-        setConductor(m, conductorF0(d, tex, "conductor.", loc), alphaOf(d, tex, "conductor.", loc),
-                     d, loc);
+        m.model = conductorOf(d, tex, "conductor.", loc);
         for (const char* p :
              {"interface.eta", "interface.roughness", "interface.uroughness",
               "interface.vroughness", "thickness", "albedo", "g", "maxdepth", "nsamples"})
             d.markUsed(p);
         diag.approximated(loc, "coatedconductor rendered as its conductor without the coat");
-    } else if (type == "diffusetransmission") {
-        m.diffuse = colour(d, "reflectance", RGB(0.25f), tex);
-        d.markUsed("transmittance");
-        diag.approximated(loc, "diffusetransmission: its diffuse transmission is not rendered");
-    } else if (v3Material(type, m, d, tex, loc)) {
+    } else if (std::optional<MaterialModel> exact = v3Exact(type, d, tex, loc)) {
+        m.model = *exact;
+    } else if (JensenModel j; v3Approximate(type, j, d, tex)) {
         diag.approximated(loc, "pbrt-v3 material \"" + type + "\" mapped onto the nearest v4 one");
+        // The coefficients must not reflect more than arrives (plastic's Kd + Ks may).
+        float most = 0;
+        for (int c = 0; c < 3; ++c)
+            most = std::max(most, j.diffuse[c] + j.specular[c] + j.transmission[c] + j.glossy[c]);
+        if (most > 1) {
+            j.diffuse *= 1 / most;
+            j.specular *= 1 / most;
+            j.transmission *= 1 / most;
+            j.glossy *= 1 / most;
+            diag.approximated(loc, "material reflects " + std::to_string(most) +
+                                       " of the light: scaled down to 1");
+        }
+        m.model = j;
     } else {
         diag.ignored(loc, "material \"" + type + "\" is not supported: grey diffuse 0.5 instead");
         d.markAllUsed();  // one message for the material, not one per parameter
-        m.diffuse = RGB(0.5f);
-        return m;
-    }
-    // The coefficients must not reflect more than arrives (plastic's Kd + Ks may).
-    float most = 0;
-    for (int c = 0; c < 3; ++c)
-        most = std::max(most, m.diffuse[c] + m.specular[c] + m.transmission[c] + m.glossy[c]);
-    if (most > 1) {
-        m.diffuse *= 1 / most;
-        m.specular *= 1 / most;
-        m.transmission *= 1 / most;
-        m.glossy *= 1 / most;
-        diag.approximated(
-            loc, "material reflects " + std::to_string(most) + " of the light: scaled down to 1");
+        JensenModel grey;
+        grey.diffuse = RGB(0.5f);
+        m.model = grey;
     }
     return m;
 }

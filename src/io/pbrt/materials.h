@@ -1,5 +1,7 @@
-// pbrt-v4 materials and textures -> Jensen's coefficients (scene/material.h). What has no
-// counterpart is approximated with a warning (docs/pbrt-support.md lists each case).
+// pbrt-v4 materials and textures -> our material models (src/material/material.h): pbrt-v4's
+// conductor, dielectric, thindielectric, diffusetransmission as themselves, pbrt-v3's where
+// they map exactly; what has no counterpart is approximated with a warning
+// (docs/pbrt-support.md lists each case).
 #pragma once
 
 #include <filesystem>
@@ -26,8 +28,17 @@ void addTexture(Textures& textures, const std::string& name, const std::string& 
                 const std::string& cls, const ParameterDictionary& d, const FileLoc& loc,
                 const PathResolver& resolve);
 
+/// A colour parameter of a material: its value, or today a texture's constant or average
+/// (addTexture); `def` if absent.
+RGBParam colourParam(const ParameterDictionary& d, const std::string& name, RGB def,
+                     const Textures& tex);
+/// A float parameter of a material, likewise.
+FloatParam floatParam(const ParameterDictionary& d, const std::string& name, float def,
+                      const Textures& tex);
+
 /// The material of pbrt type `type`, or nullopt for "interface" (no surface: a medium
-/// boundary). Unknown types become a grey diffuse with an "ignored" diagnostic.
+/// boundary). Unknown types become a grey diffuse with an "ignored" diagnostic; "mix" is the
+/// caller's (its components are named materials).
 std::optional<Material> convertMaterial(const std::string& type, const ParameterDictionary& d,
                                         const Textures& tex, const FileLoc& loc);
 

@@ -256,6 +256,9 @@ std::optional<RGB> ParameterDictionary::getSpectrum(const std::string& name,
         c = blackbodyRgb(kelvin);
         if (use == SpectrumUse::Reflectance) c = c / c.maxComponent();
         if (p->numbers.size() == 2) c = c * float(p->numbers[1]);  // pbrt-v3's scale
+    } else if (std::optional<RGB> metal =
+                   p->strings.empty() ? std::nullopt : namedSpectrumRgb(p->strings[0])) {
+        c = *metal;  // a metal's η or k: its RGB mapping (io/pbrt/spectrum.h)
     } else if (!p->strings.empty()) {
         diag_.approximated(p->loc, "named or file spectrum \"" + p->strings[0] + "\" for '" + name +
                                        "' is not known: approximated by a grey of 0.5");

@@ -61,8 +61,9 @@ class ParameterDictionary {
     std::vector<Vec3> getPoint3s(const std::string& name) const;
     std::vector<Vec3> getNormals(const std::string& name) const;
     std::vector<std::array<float, 2>> getPoint2s(const std::string& name) const;
-    /// rgb, blackbody or spectrum (a constant, (λ, value) pairs, or a name: both
-    /// approximated by a grey with a warning). nullopt if absent or given as a texture.
+    /// rgb, blackbody or spectrum (a constant, (λ, value) pairs, or a name: pbrt-v4's metals'
+    /// η and k by their RGB mapping (spectrum.h), other names and varying pairs approximated
+    /// by a grey with a warning). nullopt if absent or given as a texture.
     std::optional<RGB> getSpectrum(const std::string& name, SpectrumUse use) const;
     /// The texture's name when the parameter is a "texture".
     std::optional<std::string> getTexture(const std::string& name) const;

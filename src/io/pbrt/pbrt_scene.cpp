@@ -542,18 +542,25 @@ void PbrtParser::material(const Token& d, const std::string& type, const Paramet
                           const std::string& name) {
     int index;
     if (type == "mix") {
-        // Our materials are uniform: the component with the larger weight stands for the mix.
+        // pbrt-v4's MixMaterial: one of two named materials per hit, by its amount.
         const Parameter* list = p.find("materials");
         if (!list || list->type != "string" || list->strings.size() != 2)
             throw Error(d.loc, "mix needs \"string materials\" [ \"a\" \"b\" ]");
         list->used = true;
-        float amount = p.getFloat("amount", 0.5f);
-        const std::string& pick = list->strings[amount > 0.5f ? 1 : 0];
-        auto it = namedMaterials_.find(pick);
-        if (it == namedMaterials_.end())
-            throw Error(list->loc, "undefined named material \"" + pick + "\"");
-        diag_.approximated(d.loc, "mix approximated by its larger component \"" + pick + "\"");
-        index = it->second;
+        MixModel mix;
+        for (size_t i = 0; i < 2; ++i) {
+            auto it = namedMaterials_.find(list->strings[i]);
+            if (it == namedMaterials_.end())
+                throw Error(list->loc,
+                            "mix: undefined named material \"" + list->strings[i] + "\"");
+            if (it->second == kInterface)
+                throw Error(list->loc,
+                            "mix: \"" + list->strings[i] + "\" is an interface, not a surface");
+            mix.materials[i] = it->second;
+        }
+        mix.amount = floatParam(p, "amount", 0.5f, textures_);
+        index = int(desc_.materials.size());
+        desc_.materials.push_back(Material{name.empty() ? "pbrt:" + d.loc.str() : name, mix});
     } else if (std::optional<Material> m = convertMaterial(type, p, textures_, d.loc)) {
         m->name = name.empty() ? "pbrt:" + d.loc.str() : name;
         index = int(desc_.materials.size());
@@ -573,11 +580,10 @@ void PbrtParser::material(const Token& d, const std::string& type, const Paramet
 int PbrtParser::materialIndex() {
     if (state_.material != kDefaultMaterial) return state_.material;
     if (defaultMaterial_ < 0) {
-        Material m;
-        m.name = "pbrt:default";
-        m.diffuse = RGB(0.5f);  // pbrt's default material: diffuse 0.5
+        JensenModel diffuse;
+        diffuse.diffuse = RGB(0.5f);  // pbrt's default material: diffuse 0.5
         defaultMaterial_ = int(desc_.materials.size());
-        desc_.materials.push_back(m);
+        desc_.materials.push_back(Material{"pbrt:default", diffuse});
     }
     return defaultMaterial_;
 }

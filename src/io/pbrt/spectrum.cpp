@@ -37,34 +37,66 @@ RGB blackbodyRgb(double kelvin) {
             float(0.0556434 * X - 0.2040259 * Y + 1.0572252 * Z)};
 }
 
-std::optional<RGB> namedMetalReflectance(const std::string& spectrumName) {
-    // Linear sRGB reflectance at normal incidence (Hoffman, "Physics and Math of Shading",
-    // SIGGRAPH 2015 course: the measured n, k integrated against the sRGB primaries).
-    static const std::pair<std::string_view, RGB> kMetals[] = {
-        {"Ag", {0.972f, 0.960f, 0.915f}}, {"Al", {0.913f, 0.922f, 0.924f}},
-        {"Au", {1.000f, 0.766f, 0.336f}}, {"Cu", {0.955f, 0.638f, 0.538f}},
-        {"Cr", {0.550f, 0.556f, 0.554f}}, {"Ni", {0.660f, 0.609f, 0.526f}},
-        {"Ti", {0.542f, 0.497f, 0.449f}}, {"Fe", {0.562f, 0.565f, 0.578f}},
-        {"Pt", {0.673f, 0.637f, 0.585f}}, {"Zn", {0.664f, 0.824f, 0.850f}},
-    };
+namespace {
+
+struct NamedMetal {
+    std::string_view name;
+    RGB eta, k;
+};
+// pbrt-v4's named metals in linear sRGB: per channel the (η, k) whose Fresnel reflectance best
+// fits (least squares over the disc's pixels, cos θ from 1 to 0.24) pbrt-v4's own spectral
+// render of a smooth sphere of that metal under a uniform white `infinite` light, seen by an
+// orthographic camera (400², 64 spp): scripts/fit_named_metals.py renders and fits them.
+// The fits are within 0.002 of pbrt's mean at every angle, but for gold's red, which pbrt
+// renders at 1.02 (out of gamut for a reflectance) and this fit at 1 − 10⁻⁵.
+const NamedMetal kMetals[] = {
+    {"Ag", {0.1295f, 0.1263f, 0.1513f}, {4.1142f, 3.3657f, 2.4130f}},
+    {"Al", {1.4471f, 0.9316f, 0.5946f}, {7.7898f, 6.6137f, 5.3801f}},
+    {"Au", {0.0010f, 0.4035f, 1.5802f}, {20.0000f, 2.3370f, 1.7224f}},
+    {"Cu", {0.2008f, 0.9765f, 1.2130f}, {4.0165f, 2.6212f, 2.3680f}},
+    {"CuZn", {0.5312f, 0.5244f, 1.1291f}, {4.5782f, 2.6705f, 1.8137f}},
+    {"MgO", {1.7327f, 1.7399f, 1.7526f}, {0.0326f, 0.0337f, 0.0333f}},
+    {"TiO2", {2.8588f, 2.9554f, 3.1842f}, {0.0623f, 0.0615f, 0.0667f}},
+};
+
+/// pbrt-v4's glass spectra (refractiveindex.info's Sellmeier fits) at 550 nm.
+const std::pair<std::string_view, float> kGlasses[] = {
+    {"glass-BK7", 1.5185f},   {"glass-BAF10", 1.6731f}, {"glass-FK51A", 1.4878f},
+    {"glass-LASF9", 1.8558f}, {"glass-F5", 1.6771f},    {"glass-F10", 1.7336f},
+    {"glass-F11", 1.7911f},
+};
+
+}  // namespace
+
+std::optional<RGB> namedSpectrumRgb(const std::string& spectrumName) {
     std::string_view name = spectrumName;
     if (!name.starts_with("metal-")) return std::nullopt;
     name.remove_prefix(6);
-    size_t dash = name.find('-');
-    if (dash == std::string_view::npos) return std::nullopt;
-    name = name.substr(0, dash);
-    for (const auto& [metal, f0] : kMetals)
-        if (name == metal) return f0;
+    const bool eta = name.ends_with("-eta"), k = name.ends_with("-k");
+    if (!eta && !k) return std::nullopt;
+    name.remove_suffix(eta ? 4 : 2);
+    for (const NamedMetal& m : kMetals)
+        if (name == m.name) return eta ? m.eta : m.k;
     return std::nullopt;
 }
 
-RGB conductorReflectance(RGB eta, RGB k) {
-    RGB r;
-    for (int c = 0; c < 3; ++c) {
-        float n = eta[c], kk = k[c];
-        r[c] = ((n - 1) * (n - 1) + kk * kk) / ((n + 1) * (n + 1) + kk * kk);
-    }
-    return r;
+std::string namedMetalList(const std::string& which) {
+    std::string out;
+    for (const NamedMetal& m : kMetals)
+        out += (out.empty() ? "metal-" : ", metal-") + std::string(m.name) + "-" + which;
+    return out;
+}
+
+std::optional<float> namedGlassIndex(const std::string& name) {
+    for (const auto& [glass, eta] : kGlasses)
+        if (name == glass) return eta;
+    return std::nullopt;
+}
+
+std::string namedGlassList() {
+    std::string out;
+    for (const auto& [glass, eta] : kGlasses) out += (out.empty() ? "" : ", ") + std::string(glass);
+    return out;
 }
 
 }  // namespace pm::pbrt

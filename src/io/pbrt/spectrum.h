@@ -1,5 +1,5 @@
-// Spectra the pbrt reader turns into linear sRGB: blackbody emitters and the few named
-// spectra it knows (metals' reflectance at normal incidence).
+// Spectra the scene readers turn into linear sRGB: blackbody emitters and pbrt-v4's named
+// spectra of metals (complex index per channel) and glasses (one index).
 #pragma once
 
 #include <optional>
@@ -15,13 +15,17 @@ namespace pm::pbrt {
 /// of Wyman, Sloan and Shirley 2013), XYZ to sRGB (D65).
 RGB blackbodyRgb(double kelvin);
 
-/// Reflectance at normal incidence of a conductor whose eta and k pbrt names by
-/// "metal-<X>-eta" / "metal-<X>-k" (Cu, Au, Ag, Al, Cr, Ni, Ti...), from the named spectrum's
-/// metal; nullopt for a name it does not know.
-std::optional<RGB> namedMetalReflectance(const std::string& spectrumName);
+/// The RGB mapping of one of pbrt-v4's named metal spectra, "metal-<X>-eta" or "metal-<X>-k"
+/// (X: Ag, Al, Au, Cu, CuZn, MgO, TiO2): per channel, the η and k whose Fresnel reflectance
+/// best fits pbrt-v4's own spectral rendering of that metal at every angle (spectrum.cpp says
+/// how); nullopt for another name.
+std::optional<RGB> namedSpectrumRgb(const std::string& name);
+/// The names namedSpectrumRgb knows ending in "-eta" or "-k" (`which`), for messages.
+std::string namedMetalList(const std::string& which);
 
-/// Reflectance at normal incidence of a conductor of index eta + i k:
-/// ((η−1)² + k²) / ((η+1)² + k²) per channel.
-RGB conductorReflectance(RGB eta, RGB k);
+/// The index of one of pbrt-v4's named glasses ("glass-BK7", ...) at 550 nm; nullopt for
+/// another name. (pbrt-v4 renders their dispersion; one index per path cannot.)
+std::optional<float> namedGlassIndex(const std::string& name);
+std::string namedGlassList();
 
 }  // namespace pm::pbrt
