@@ -274,5 +274,43 @@ TEST(Material, ShadingNormalNeverLetsLightThroughTheSurface) {
     }
 }
 
+TEST(Material, MixPicksItsSecondComponentWithProbabilityAmount) {
+    // pbrt-v4's mix: per hit, materials[1] with probability `amount` by a hash of the hit, the
+    // same answer for the same hit. Over 20000 distinct hits the fraction is binomial: 5σ.
+    std::vector<Material> all(4);
+    all[0].model = JensenModel{};
+    all[1].model = ConductorModel{};
+    MixModel inner;
+    inner.materials = {0, 1};
+    inner.amount.value = 0.3f;
+    all[2].model = inner;
+    MixModel outer;  // a mix of a mix and a material: followed until it is not a mix
+    outer.materials = {2, 0};
+    outer.amount.value = 0.5f;
+    all[3].model = outer;
+    Rng rng(17, 3);
+    const int n = 20000;
+    int second = 0, nested = 0;
+    for (int i = 0; i < n; ++i) {
+        TextureContext ctx;
+        ctx.p = Vec3(rng.uniform(), rng.uniform(), rng.uniform());
+        ctx.wo = sampleCosineHemisphere(rng.uniform(), rng.uniform());
+        const Material& m = resolveMaterial(all, 2, ctx, TextureSet{});
+        second += &m == &all[1];
+        EXPECT_EQ(&m, &resolveMaterial(all, 2, ctx, TextureSet{}));  // deterministic
+        nested += &resolveMaterial(all, 3, ctx, TextureSet{}) == &all[1];
+    }
+    const double sigma = std::sqrt(0.3 * 0.7 / n), sigmaNested = std::sqrt(0.15 * 0.85 / n);
+    EXPECT_NEAR(double(second) / n, 0.3, 5 * sigma);
+    EXPECT_NEAR(double(nested) / n, 0.5 * 0.3, 5 * sigmaNested);
+    // amount 0 and 1 pick one side at every hit.
+    inner.amount.value = 0;
+    all[2].model = inner;
+    EXPECT_EQ(&resolveMaterial(all, 2, TextureContext{}, TextureSet{}), &all[0]);
+    inner.amount.value = 1;
+    all[2].model = inner;
+    EXPECT_EQ(&resolveMaterial(all, 2, TextureContext{}, TextureSet{}), &all[1]);
+}
+
 }  // namespace
 }  // namespace pm

@@ -8,6 +8,7 @@
 #include "core/sampling.h"
 #include "default_scene.h"
 #include "io/json_locations.h"
+#include "io/pbrt/spectrum.h"
 #include "test_scenes.h"
 
 namespace pm {
@@ -181,6 +182,51 @@ TEST(SceneJson, DefaultsApplyWhenOptionalKeysAreAbsent) {
     EXPECT_EQ(d.camera.up, Vec3(0, 1, 0));
     EXPECT_FLOAT_EQ(d.camera.fovDeg, CameraDesc{}.fovDeg);
     EXPECT_EQ(d.camera.width, CameraDesc{}.width);
+}
+
+TEST(SceneJson, PbrtMaterialTypesTakePbrtsParameterNames) {
+    Parts p;
+    p.materials = R"({"white": {"diffuse": [0.5, 0.5, 0.5]},
+        "matte": {"type": "diffuse", "reflectance": 0.3},
+        "gold": {"type": "conductor", "eta": "metal-Au-eta", "k": "metal-Au-k", "uroughness": 0.1, "vroughness": 0.3},
+        "tinted": {"type": "conductor", "reflectance": [0.9, 0.6, 0.3], "roughness": 0.2, "remaproughness": false},
+        "copper": {"type": "conductor"},
+        "frosted": {"type": "dielectric", "eta": "glass-BK7", "roughness": 0.05},
+        "sheet": {"type": "thindielectric", "eta": 1.33},
+        "leaf": {"type": "diffusetransmission", "transmittance": [0.5, 0.4, 0.3], "scale": 2},
+        "blend": {"type": "mix", "materials": ["matte", "gold"], "amount": 0.25}})";
+    std::vector<std::string> warnings;
+    SceneDescription d = parse(p.text(), &warnings);
+    EXPECT_TRUE(warnings.empty()) << warnings.front();
+    ASSERT_EQ(d.materials.size(), 9u);
+    EXPECT_EQ(test::jensen(d.materials[1]).diffuse, RGB(0.3f));
+    const auto& gold = std::get<ConductorModel>(d.materials[2].model);
+    EXPECT_EQ(gold.eta.value, *pbrt::namedSpectrumRgb("metal-Au-eta"));
+    EXPECT_EQ(gold.k.value, *pbrt::namedSpectrumRgb("metal-Au-k"));
+    EXPECT_EQ(gold.roughness.u.value, 0.1f);
+    EXPECT_EQ(gold.roughness.v.value, 0.3f);
+    EXPECT_TRUE(gold.roughness.remap);
+    EXPECT_TRUE(d.materials[2].anisotropic());
+    const auto& tinted = std::get<ConductorModel>(d.materials[3].model);
+    ASSERT_TRUE(tinted.reflectance);
+    EXPECT_EQ(tinted.reflectance->value, RGB(0.9f, 0.6f, 0.3f));
+    EXPECT_FALSE(tinted.roughness.remap);
+    EXPECT_FALSE(d.materials[3].anisotropic());
+    // pbrt-v4's default conductor is copper, smooth.
+    const auto& copper = std::get<ConductorModel>(d.materials[4].model);
+    EXPECT_EQ(copper.eta.value, *pbrt::namedSpectrumRgb("metal-Cu-eta"));
+    EXPECT_EQ(copper.roughness.u.value, 0.0f);
+    EXPECT_TRUE(d.materials[4].mayBeSpecular(d.materials));
+    EXPECT_NEAR(std::get<DielectricModel>(d.materials[5].model).eta, 1.5185f, 1e-4f);
+    EXPECT_EQ(std::get<ThinDielectricModel>(d.materials[6].model).eta, 1.33f);
+    const auto& leaf = std::get<DiffuseTransmissionModel>(d.materials[7].model);
+    EXPECT_EQ(leaf.reflectance.value, RGB(0.25f));  // pbrt's default
+    EXPECT_EQ(leaf.transmittance.value, RGB(0.5f, 0.4f, 0.3f));
+    EXPECT_EQ(leaf.scale, 2.0f);
+    const auto& blend = std::get<MixModel>(d.materials[8].model);
+    EXPECT_EQ(blend.materials[0], 1);
+    EXPECT_EQ(blend.materials[1], 2);
+    EXPECT_EQ(blend.amount.value, 0.25f);
 }
 
 TEST(SceneJson, AreaLightPowerFromRadianceIsPiAL) {
@@ -505,6 +551,42 @@ std::vector<BadCase> badCases() {
          with(&P::materials, R"({"white": {"transmission": [1, 1, 1], "ior": 0}})").text(),
          "0}",
          {"materials.white.ior: must be > 0, got 0"}},
+        {"UnknownMaterialType",
+         with(&P::materials, R"({"white": {"type": "plastic"}})").text(),
+         "\"plastic\"",
+         {"materials.white.type: unknown material type 'plastic' (known: jensen, diffuse, "
+          "conductor, dielectric, thindielectric, diffusetransmission, mix)"}},
+        {"UnknownMetalSpectrum",
+         with(&P::materials, R"({"white": {"type": "conductor", "eta": "metal-Xx-eta"}})").text(),
+         "\"metal-Xx",
+         {"materials.white.eta: unknown eta spectrum 'metal-Xx-eta' (known: metal-Ag-eta"}},
+        {"ConductorReflectanceAndEta",
+         with(&P::materials, R"({"white": {"type": "conductor", "reflectance": 0.5, "eta": 1}})")
+             .text(),
+         "1}",
+         {"materials.white.eta: a conductor takes 'reflectance' or 'eta' and 'k', not both"}},
+        {"NegativeRoughness",
+         with(&P::materials, R"({"white": {"type": "dielectric", "roughness": -0.1}})").text(),
+         "-0.1",
+         {"materials.white.roughness: must be >= 0, got -0.1"}},
+        {"MixOfAnUndefinedMaterial",
+         with(&P::materials, R"({"white": {"type": "mix", "materials": ["white", "nope"]}})")
+             .text(),
+         "\"nope\"",
+         {"undefined material 'nope' in 'materials'"}},
+        {"MixContainsItself",
+         with(
+             &P::materials,
+             R"({"white": {"type": "mix", "materials": ["white", "grey"]}, "grey": {"diffuse": [0.5, 0.5, 0.5]}})")
+             .text(),
+         "\"white\", \"grey\"]",
+         {"the mix contains itself"}},
+        {"MixAmountAboveOne",
+         with(&P::materials,
+              R"({"white": {"type": "mix", "materials": ["a", "a"], "amount": 2}, "a": {}})")
+             .text(),
+         "2}",
+         {"materials.white.amount: must be in [0, 1], got 2"}},
         {"MaterialsNotObject",
          with(&P::materials, "[]").text(),
          "[]",
