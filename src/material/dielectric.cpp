@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstddef>
 
 #include "material/fresnel.h"
 
@@ -67,8 +68,9 @@ class DielectricAlbedoTable {
     }
 
   private:
-    static size_t index(int side, int k, int j, int i) {
-        return static_cast<size_t>(((side * kEta + k) * kSide + j) * kSide + i);
+    static std::size_t index(int side, int k, int j, int i) {
+        auto z = [](int n) { return static_cast<std::size_t>(n); };
+        return ((z(side) * kEta + z(k)) * kSide + z(j)) * kSide + z(i);
     }
     static Entry integrate(float mu, float alpha, float eta) {
         const Vec3 wo{std::sqrt(1 - mu * mu), 0.0f, mu};
@@ -97,7 +99,7 @@ class DielectricAlbedoTable {
         return {static_cast<float>(er / (kU * kV)), static_cast<float>(et / (kU * kV))};
     }
 
-    std::array<Entry, 2 * kEta * kSide * kSide> e_{};
+    std::array<Entry, std::size_t{2} * kEta * kSide * kSide> e_{};
 };
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "material/microfacet.h"
 
 #include <array>
+#include <cstddef>
 
 namespace pm {
 namespace {
@@ -24,7 +25,7 @@ class AlbedoTable {
             for (int i = 0; i < kSide; ++i) {
                 // μ = 0 exactly has no visible normals: its limit, taken at a grazing 0.1°.
                 const float mu = std::max(static_cast<float>(i) / (kSide - 1), 1.75e-3f);
-                const size_t k = static_cast<size_t>(j * kSide + i);
+                const std::size_t k = index(i, j);
                 if (j == 0) {
                     e_[k] = {1.0f, mu};  // a mirror: every facet is the macro-surface
                     continue;
@@ -40,7 +41,7 @@ class AlbedoTable {
         const int i = std::min(static_cast<int>(x), kSide - 2);
         const int j = std::min(static_cast<int>(y), kSide - 2);
         const float fx = x - static_cast<float>(i), fy = y - static_cast<float>(j);
-        auto at = [&](int a, int b) { return e_[static_cast<size_t>(b * kSide + a)]; };
+        auto at = [&](int a, int b) { return e_[index(a, b)]; };
         auto mix = [&](float MirrorAlbedo::*field) {
             return (1 - fy) * ((1 - fx) * at(i, j).*field + fx * at(i + 1, j).*field) +
                    fy * ((1 - fx) * at(i, j + 1).*field + fx * at(i + 1, j + 1).*field);
@@ -49,6 +50,10 @@ class AlbedoTable {
     }
 
   private:
+    /// The node of μ_i, α_j.
+    static std::size_t index(int i, int j) {
+        return static_cast<std::size_t>(j) * kSide + static_cast<std::size_t>(i);
+    }
     static MirrorAlbedo integrate(float mu, float alpha) {
         const TrowbridgeReitz d(alpha, alpha);
         const Vec3 wo{std::sqrt(1 - mu * mu), 0.0f, mu};
@@ -71,7 +76,7 @@ class AlbedoTable {
         return {static_cast<float>(e / (kU * kV)), static_cast<float>(e > 0 ? cosine / e : mu)};
     }
 
-    std::array<MirrorAlbedo, kSide * kSide> e_{};
+    std::array<MirrorAlbedo, std::size_t{kSide} * kSide> e_{};
 };
 
 }  // namespace
