@@ -50,17 +50,16 @@ const std::string kScene =
 const std::string kTiny = "--spp 1 --photons 500 --caustic-photons 100 --gather-rays 2 --quiet";
 
 TEST_F(PbrtCli, RendersWithWarningsAndStopsUnderStrict) {
-    write("s.pbrt", kScene + "MakeNamedMedium \"fog\" \"string type\" \"homogeneous\"\n");
+    write("s.pbrt", kScene + "Shape \"cylinder\"\n");
     CliResult ok = run("render s.pbrt -o out.pfm " + kTiny);
     EXPECT_EQ(ok.exitCode, 0) << ok.err;
     EXPECT_TRUE(exists("out.pfm"));
-    EXPECT_NE(ok.err.find("warning: s.pbrt:7:1: MakeNamedMedium \"fog\""), std::string::npos)
-        << ok.err;
+    EXPECT_NE(ok.err.find("warning: s.pbrt:7:1: shape \"cylinder\""), std::string::npos) << ok.err;
 
     CliResult strict = run("render s.pbrt -o strict.pfm --strict " + kTiny);
     EXPECT_EQ(strict.exitCode, 1);
     EXPECT_FALSE(exists("strict.pfm"));
-    EXPECT_NE(strict.err.find("error: s.pbrt:7:1: MakeNamedMedium"), std::string::npos)
+    EXPECT_NE(strict.err.find("error: s.pbrt:7:1: shape \"cylinder\""), std::string::npos)
         << strict.err;
     EXPECT_NE(strict.err.find("under --strict"), std::string::npos) << strict.err;
 }

@@ -508,16 +508,14 @@ TEST(PbrtScene, AreaLightFacingPbrtsPlusXFacesOurMinusX) {
 
 TEST(PbrtScene, UnsupportedStatementsWarnWithTheirPlace) {
     std::vector<std::string> w;
-    parse(world("MakeNamedMedium \"fog\" \"string type\" \"homogeneous\"\n"
-                "Shape \"cylinder\"\n"
+    parse(world("Shape \"cylinder\"\n"
                 "Shape \"sphere\" \"float zmax\" 0.5\n"
                 "Shape \"sphere\" \"float alpha\" 0.5\n"),
           &w);
-    ASSERT_EQ(w.size(), 4u);
-    EXPECT_EQ(w[0].rfind("t.pbrt:4:1: MakeNamedMedium", 0), 0u) << w[0];
-    EXPECT_EQ(w[1].rfind("t.pbrt:5:1: shape \"cylinder\" is not supported", 0), 0u) << w[1];
-    EXPECT_EQ(w[2].rfind("t.pbrt:6:1: partial sphere", 0), 0u) << w[2];
-    EXPECT_EQ(w[3], "t.pbrt:7:16: Shape \"sphere\": parameter \"float alpha\" is ignored");
+    ASSERT_EQ(w.size(), 3u);
+    EXPECT_EQ(w[0].rfind("t.pbrt:4:1: shape \"cylinder\" is not supported", 0), 0u) << w[0];
+    EXPECT_EQ(w[1].rfind("t.pbrt:5:1: partial sphere", 0), 0u) << w[1];
+    EXPECT_EQ(w[2], "t.pbrt:6:16: Shape \"sphere\": parameter \"float alpha\" is ignored");
     EXPECT_EQ(errorOf(world("Shape \"cylinder\""), true),
               "t.pbrt:4:1: shape \"cylinder\" is not supported: shape ignored (an error under "
               "--strict)");

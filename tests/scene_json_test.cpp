@@ -114,9 +114,11 @@ struct Parts {
     std::string shapes =
         R"([{"type": "sphere", "center": [0, 1, 0], "radius": 0.5, "material": "white"}])";
     std::string lights = R"([{"type": "point", "position": [0, 2, 0], "power": [10, 10, 10]}])";
+    std::string media;  ///< the top-level "media" when not empty
 
     std::string text() const {
-        return "{\n\"camera\": " + camera + ",\n\"render\": " + render +
+        return "{\n" + (media.empty() ? "" : "\"media\": " + media + ",\n") +
+               "\"camera\": " + camera + ",\n\"render\": " + render +
                ",\n\"materials\": " + materials + ",\n\"shapes\": " + shapes +
                ",\n\"lights\": " + lights + "\n}\n";
     }
@@ -339,6 +341,43 @@ TEST(SceneJson, ShippedPlySceneHoldsTheBunny) {
     EXPECT_EQ(bunny.triangles.size(), 320u);
     EXPECT_EQ(bunny.normals.size(), 162u);
     EXPECT_EQ(d.materials[bunny.material].name, "glass");
+}
+
+TEST(SceneJson, MediaBoundariesAndTheCameraMedium) {
+    Parts p;
+    p.media =
+        R"({"fog": {"sigma_a": [0.01, 0.02, 0.03], "sigma_s": [0.5, 0.5, 0.5], "g": 0.3, "scale": 2},
+                 "ink": {"sigma_a": [1, 2, 3]}})";
+    p.camera = R"({"position": [0, 1, 3], "look_at": [0, 1, 0], "medium": "fog"})";
+    p.shapes = R"([
+        {"type": "sphere", "center": [0, 1, 0], "radius": 0.5, "material": "white", "interior": "ink"},
+        {"type": "sphere", "center": [2, 1, 0], "radius": 0.5, "material": "none", "interior": "ink", "exterior": "ink"},
+        {"type": "quad", "corner": [0, 0, 0], "edge1": [1, 0, 0], "edge2": [0, 0, 1], "material": "none", "interior": "ink"}])";
+    p.lights = R"([{"type": "point", "position": [0, 2, 0], "power": [10, 10, 10]},
+                   {"type": "point", "position": [0, 2, 0], "power": [10, 10, 10], "medium": "ink"}])";
+    std::vector<std::string> warnings;
+    SceneDescription d = parse(p.text(), &warnings);
+    ASSERT_EQ(d.media.size(), 2u);
+    EXPECT_EQ(d.media[0].name, "fog");
+    EXPECT_FLOAT_EQ(d.media[0].phase().g(), 0.3f);
+    EXPECT_FLOAT_EQ(d.media[0].at({0, 0, 0}).sigmaS.g, 1.0f);  // σs · scale
+    EXPECT_FLOAT_EQ(d.media[0].at({0, 0, 0}).sigmaA.b, 0.06f);
+    EXPECT_EQ(d.cameraMedium, 0);
+    // "exterior" defaults to the camera's medium.
+    EXPECT_EQ(d.spheres[0].media.inside, 1);
+    EXPECT_EQ(d.spheres[0].media.outside, 0);
+    EXPECT_EQ(d.spheres[1].material, -1);  // "none": a boundary only
+    EXPECT_FALSE(d.spheres[1].media.isTransition());
+    EXPECT_EQ(d.meshes[0].material, -1);
+    ASSERT_EQ(d.lightMedia.size(), 2u);
+    EXPECT_EQ(d.lightMedia[0], 0);
+    EXPECT_EQ(d.lightMedia[1], 1);
+    // The quad has ink inside but encloses nothing.
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("shapes[2] (quad): the shape has a medium inside but is not "
+                               "closed"),
+              std::string::npos)
+        << warnings[0];
 }
 
 TEST(SceneJson, MissingSceneFileIsAnError) {
@@ -709,6 +748,35 @@ std::vector<BadCase> badCases() {
              .text(),
          "[0, 0, 0]",
          {"lights[0].direction: direction must not be zero"}},
+        {"NegativeSigma",
+         with(&P::media, R"({"fog": {"sigma_s": [1, -1, 1]}})").text(),
+         "-1",
+         {"media.fog.sigma_s[1]: must be >= 0, got -1"}},
+        {"AsymmetryOutOfRange",
+         with(&P::media, R"({"fog": {"sigma_s": [1, 1, 1], "g": 1.5}})").text(),
+         "1.5",
+         {"media.fog.g: must be in (-1, 1)"}},
+        {"UnknownMedium",
+         with(
+             &P::shapes,
+             R"([{"type": "sphere", "center": [0, 1, 0], "radius": 0.5, "material": "white", "interior": "smoke"}])")
+             .text(),
+         "\"smoke\"",
+         {"undefined medium 'smoke' (no media are defined)"}},
+        {"GridOfTheWrongSize",
+         with(
+             &P::media,
+             R"({"fog": {"type": "grid", "resolution": [2, 2, 2], "density": [1, 1, 1], "p0": [0, 0, 0], "p1": [1, 1, 1]}})")
+             .text(),
+         "[1, 1, 1]",
+         {"media.fog.density: expected 8 values (resolution 2 × 2 × 2), got 3"}},
+        {"BoundaryCannotEmit",
+         with(
+             &P::shapes,
+             R"([{"type": "sphere", "center": [0, 1, 0], "radius": 0.5, "material": "none", "emission": [1, 1, 1]}])")
+             .text(),
+         "[1, 1, 1]}",
+         {"material 'none' is no surface and cannot emit"}},
         {"MissingIrradiance",
          with(&P::lights, R"([{"type": "directional", "direction": [0, -1, 0]}])").text(),
          "{\"type\": \"directional\"",

@@ -212,6 +212,13 @@ class SceneParser {
   private:
     void camera(const JsonObject& o);
     void render(const JsonObject& o);
+    /// The top-level "media": each name's medium.
+    void media(const JsonObject& o);
+    /// Index of the medium a string names; throws if it is not defined.
+    int mediumOf(const JsonValue& v) const;
+    /// A shape's "interior" and "exterior" (default: the camera's medium) on the shapes its
+    /// reader just added; warns if a mesh with a medium inside is not closed.
+    void shapeMedia(const JsonObject& o, size_t firstMesh, size_t firstSphere);
     void material(const JsonObject& o, const std::string& name);
     void quad(const JsonObject& o);
     void sphere(const JsonObject& o);
@@ -250,6 +257,7 @@ class SceneParser {
     std::vector<std::string>* warnings_;
     SceneDescription desc_;
     std::map<std::string, int> materialIndex_;
+    std::map<std::string, int> mediumIndex_;
     struct ObjectDefinition {
         Prototype prototype;
         FileLoc loc;
@@ -273,6 +281,7 @@ const std::pair<std::string_view, SceneParser::Reader> SceneParser::kLights[5] =
 
 SceneDescription SceneParser::parse(const JsonValue& rootValue) {
     JsonObject root(rootValue, "the scene");
+    if (root.has("media")) media(JsonObject(root["media"]));
     camera(JsonObject(root["camera"]));
     if (root.has("render")) render(JsonObject(root["render"]));
     if (root.has("materials")) {
@@ -314,7 +323,12 @@ void SceneParser::dispatch(const JsonValue& list, const char* family, const Tabl
             if (auto why = coordinateLimitProblem(std::span(desc_.meshes).subspan(meshes),
                                                   std::span(desc_.spheres).subspan(spheres)))
                 failBeyondLimit(o, *why);
+            shapeMedia(o, meshes, spheres);
             shapeEmission(o, meshes, spheres);
+        } else {
+            // A light is in the camera's medium unless it says otherwise.
+            desc_.lightMedia.resize(desc_.lights.size(),
+                                    o.has("medium") ? mediumOf(o["medium"]) : desc_.cameraMedium);
         }
         o.warnUnknownKeys();
     }
@@ -343,7 +357,90 @@ void SceneParser::camera(const JsonObject& o) {
         if (!(c.lensRadius >= 0)) v.fail("must be >= 0, got " + v.node.dump());
     }
     if (o.has("focal_distance")) c.focalDistance = sceneLength(o["focal_distance"]);
+    if (o.has("medium")) desc_.cameraMedium = mediumOf(o["medium"]);
     o.warnUnknownKeys();
+}
+
+void SceneParser::media(const JsonObject& o) {
+    for (const std::string& name : o.keys()) {
+        JsonObject m(o[name], "medium '" + name + "'");
+        if (name.empty()) m.fail("a medium name must not be empty");
+        const std::string type = m.has("type") ? m["type"].string() : "homogeneous";
+        if (type != "homogeneous" && type != "grid")
+            m["type"].fail("unknown medium type '" + type + "' (known: homogeneous, grid)");
+        const float scale = m.has("scale") ? m["scale"].number() : 1.0f;
+        if (!(scale >= 0)) m["scale"].fail("must be >= 0, got " + m["scale"].node.dump());
+        const RGB sigmaA = (m.has("sigma_a") ? m["sigma_a"].nonNegativeRgb() : RGB(0.0f)) * scale;
+        const RGB sigmaS = (m.has("sigma_s") ? m["sigma_s"].nonNegativeRgb() : RGB(0.0f)) * scale;
+        const float g = m.has("g") ? m["g"].number() : 0.0f;
+        if (!(g > -1 && g < 1))
+            m["g"].fail("must be in (-1, 1) (the Henyey-Greenstein asymmetry), got " +
+                        m["g"].node.dump());
+        Medium medium = [&] {
+            if (type == "homogeneous")
+                return Medium::homogeneous(
+                    sigmaA, sigmaS, g, m.has("emission") ? m["emission"].nonNegativeRgb() : RGB());
+            // A density grid over the box [p0, p1] of the world: σ = density · (σa, σs).
+            JsonValue res = m["resolution"];
+            res.arraySize(3);
+            int n[3];
+            for (int a = 0; a < 3; ++a) n[a] = static_cast<int>(res[a].integer(1, 4096));
+            const size_t count = size_t(n[0]) * size_t(n[1]) * size_t(n[2]);
+            JsonValue density = m["density"];
+            if (density.arraySize(-1) != count)
+                density.fail("expected " + std::to_string(count) + " values (resolution " +
+                             std::to_string(n[0]) + " × " + std::to_string(n[1]) + " × " +
+                             std::to_string(n[2]) + "), got " +
+                             std::to_string(density.node.size()));
+            std::vector<float> values(count);
+            for (size_t i = 0; i < count; ++i) {
+                values[i] = density[i].number();
+                if (!(values[i] >= 0)) density[i].fail("must be >= 0");
+            }
+            Bounds3 box;
+            box.lo = m["p0"].vec3();
+            box.hi = m["p1"].vec3();
+            for (int a = 0; a < 3; ++a)
+                if (!(box.lo[a] < box.hi[a])) m["p1"].fail("must exceed p0 on every axis");
+            return Medium::densityGrid(VoxelGrid<float>(n[0], n[1], n[2], std::move(values)),
+                                       sigmaA, sigmaS, g, box, Affine3());
+        }();
+        medium.name = name;
+        mediumIndex_[name] = static_cast<int>(desc_.media.size());
+        desc_.media.push_back(std::move(medium));
+        m.warnUnknownKeys();
+    }
+}
+
+int SceneParser::mediumOf(const JsonValue& v) const {
+    const std::string name = v.string();
+    auto it = mediumIndex_.find(name);
+    if (it == mediumIndex_.end()) {
+        std::string defined;
+        for (const auto& [n, i] : mediumIndex_) defined += (defined.empty() ? "" : ", ") + n;
+        v.fail("undefined medium '" + name + "'" +
+               (defined.empty() ? " (no media are defined)" : " (defined: " + defined + ")"));
+    }
+    return it->second;
+}
+
+void SceneParser::shapeMedia(const JsonObject& o, size_t firstMesh, size_t firstSphere) {
+    if (!o.has("interior") && !o.has("exterior")) return;
+    if (inObject_)
+        (o.has("interior") ? o["interior"] : o["exterior"])
+            .fail("shapes inside object '" + *inObject_ +
+                  "' cannot bound media (instances are no medium boundaries)");
+    MediumInterface mi{o.has("interior") ? mediumOf(o["interior"]) : desc_.cameraMedium,
+                       o.has("exterior") ? mediumOf(o["exterior"]) : desc_.cameraMedium};
+    for (size_t i = firstMesh; i < desc_.meshes.size(); ++i) {
+        desc_.meshes[i].media = mi;
+        if (mi.isTransition() && mi.inside >= 0 && !isClosed(desc_.meshes[i]) && warnings_)
+            o.self().ctx.warn(o.loc(), o.title() +
+                                           ": the shape has a medium inside but is not closed: "
+                                           "rays through its open edges enter or leave the "
+                                           "medium unseen");
+    }
+    for (size_t i = firstSphere; i < desc_.spheres.size(); ++i) desc_.spheres[i].media = mi;
 }
 
 void SceneParser::render(const JsonObject& o) {
@@ -428,6 +525,7 @@ int SceneParser::addMaterial(Material m, const FileLoc& loc, const std::string& 
 int SceneParser::materialOf(const JsonObject& shape) const {
     JsonValue v = shape["material"];
     std::string name = v.string();
+    if (name == "none") return -1;  // only a medium boundary (TriangleMesh::material)
     auto it = materialIndex_.find(name);
     if (it == materialIndex_.end()) {
         std::string defined;
@@ -507,7 +605,8 @@ auto SceneParser::loadFile(const JsonValue& fileValue, Load load) {
 void SceneParser::obj(const JsonObject& o) {
     JsonValue fileValue = o["file"];
     const std::string file = fileValue.string();
-    const int chosen = o.has("material") ? materialOf(o) : -1;
+    const bool choose = o.has("material");
+    const int chosen = choose ? materialOf(o) : -1;  // -1 when chosen: "none"
     const std::optional<pbrt::Transform> transform = transformOf(o);
     ObjModel model = loadFile(
         fileValue, [this](const std::filesystem::path& p) { return loadObj(p, warnings_); });
@@ -517,7 +616,7 @@ void SceneParser::obj(const JsonObject& o) {
         place(mesh, transform);
         // Ke makes the MTL material's faces an area light (unless the shape sets "emission").
         const RGB ke = mesh.material >= 0 ? model.emission[mesh.material] : RGB(0.0f);
-        if (chosen >= 0) {
+        if (choose) {
             mesh.material = chosen;
         } else if (mesh.material < 0) {
             // No (known) MTL material: the mesh still loads, grey, with a warning.
@@ -551,7 +650,7 @@ void SceneParser::obj(const JsonObject& o) {
                 o.self().ctx.warn(fileValue.ctx.loc(fileValue.pointer),
                                   o.title() + ": the Ke of '" + file + "' inside object '" +
                                       *inObject_ + "' is ignored (instances are no lights)");
-        } else if (!ke.isBlack() && !o.has("emission")) {
+        } else if (!ke.isBlack() && !o.has("emission") && mesh.material >= 0) {
             try {
                 desc_.lights.push_back(Light::meshArea(mesh, ke, false));
             } catch (const Error& e) {
@@ -675,6 +774,8 @@ void SceneParser::shapeEmission(const JsonObject& o, size_t firstMesh, size_t fi
                            "of the scene");
     RGB radiance = o["emission"].nonNegativeRgb();
     warnIfDark(o, radiance, "emission");
+    if (o.has("material") && o["material"].string() == "none")
+        o["emission"].fail("a shape of material 'none' is no surface and cannot emit");
     const bool twoSided = o.has("two_sided") && o["two_sided"].boolean();
     for (size_t i = firstMesh; i < desc_.meshes.size(); ++i) {
         TriangleMesh& m = desc_.meshes[i];
@@ -684,11 +785,17 @@ void SceneParser::shapeEmission(const JsonObject& o, size_t firstMesh, size_t fi
             o.fail(e.message());
         }
         m.emitter = static_cast<int>(desc_.lights.size() - 1);
+        // An emitter lights its outside (both sides if two-sided: the exterior stands for both).
+        desc_.lightMedia.resize(desc_.lights.size(),
+                                m.media.isTransition() ? m.media.outside : desc_.cameraMedium);
     }
     for (size_t i = firstSphere; i < desc_.spheres.size(); ++i) {
         if (twoSided) o["two_sided"].fail("a sphere emits outward only");
         desc_.lights.push_back(Light::sphereArea(desc_.spheres[i], radiance));
         desc_.spheres[i].emitter = static_cast<int>(desc_.lights.size() - 1);
+        const MediumInterface& mi = desc_.spheres[i].media;
+        desc_.lightMedia.resize(desc_.lights.size(),
+                                mi.isTransition() ? mi.outside : desc_.cameraMedium);
     }
 }
 

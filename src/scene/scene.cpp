@@ -13,6 +13,14 @@
 namespace pm {
 namespace {
 
+/// Embree geometry masks: shapes with a material, and medium boundaries (material "none").
+constexpr unsigned kSurfaceMask = static_cast<unsigned>(Hits::Surfaces);
+constexpr unsigned kBoundaryMask = static_cast<unsigned>(Hits::SurfacesAndBoundaries) & ~1u;
+
+/// Boundary crossings after which a ray query gives up (a ray caught between coincident
+/// boundaries by rounding would loop forever).
+constexpr int kMaxCrossings = 256;
+
 // ---- Exact spheres as Embree user geometry ------------------------------------------------
 
 /// Nearest root of |o + t d - c|² = r² in (tnear, tfar), or -1. Uses the numerically stable
@@ -63,6 +71,7 @@ void sphereIntersect(const RTCIntersectFunctionNArguments* args) {
     RTCHitN* hit = RTCRayHitN_HitN(rh, args->N);
     for (unsigned i = 0; i < args->N; ++i) {
         if (args->valid[i] != -1) continue;
+        if (s.material < 0 && !(RTCRayN_mask(ray, args->N, i) & kBoundaryMask)) continue;
         Vec3 o, d;
         rayOf(ray, args->N, i, o, d);
         float& tfar = RTCRayN_tfar(ray, args->N, i);
@@ -87,6 +96,7 @@ void sphereOccluded(const RTCOccludedFunctionNArguments* args) {
     RTCRayN* ray = args->ray;
     for (unsigned i = 0; i < args->N; ++i) {
         if (args->valid[i] != -1) continue;
+        if (s.material < 0 && !(RTCRayN_mask(ray, args->N, i) & kBoundaryMask)) continue;
         Vec3 o, d;
         rayOf(ray, args->N, i, o, d);
         float& tfar = RTCRayN_tfar(ray, args->N, i);
@@ -102,7 +112,7 @@ void embreeError(void*, RTCError code, const char* message) {
     (void)message;
 }
 
-RTCRay toEmbree(const Ray& r) {
+RTCRay toEmbree(const Ray& r, unsigned mask = kSurfaceMask) {
     RTCRay ray;
     ray.org_x = r.o.x;
     ray.org_y = r.o.y;
@@ -113,7 +123,7 @@ RTCRay toEmbree(const Ray& r) {
     ray.tnear = r.tnear;
     ray.tfar = r.tfar;
     ray.time = 0;
-    ray.mask = 0xFFFFFFFFu;
+    ray.mask = mask;
     ray.id = 0;
     ray.flags = 0;
     return ray;
@@ -163,6 +173,24 @@ Scene::Scene(SceneDescription desc) : desc_(std::move(desc)), camera_(desc_.came
         if (environment_ >= 0) throw Error("a scene can have only one environment light");
         environment_ = static_cast<int>(i);
     }
+
+    // Media named by index must exist (the parsers resolve names; this guards the rest).
+    const int nMedia = static_cast<int>(desc_.media.size());
+    auto checkMedium = [&](int m, const char* what) {
+        if (m < -1 || m >= nMedia)
+            throw Error(std::string(what) + " names medium " + std::to_string(m) + " of " +
+                        std::to_string(nMedia));
+    };
+    for (const TriangleMesh& m : desc_.meshes) {
+        checkMedium(m.media.inside, "a mesh");
+        checkMedium(m.media.outside, "a mesh");
+    }
+    for (const Sphere& s : desc_.spheres) {
+        checkMedium(s.media.inside, "a sphere");
+        checkMedium(s.media.outside, "a sphere");
+    }
+    checkMedium(desc_.cameraMedium, "the camera");
+    for (int m : desc_.lightMedia) checkMedium(m, "a light");
 
     for (const TriangleMesh& m : desc_.meshes) bounds_.extend(boundsOf(m));
     for (const Sphere& s : desc_.spheres) bounds_.extend(boundsOf(s));
@@ -329,6 +357,7 @@ Scene::Group Scene::buildGroup(const std::vector<TriangleMesh>& meshes,
                                     3 * sizeof(uint32_t), m.triangles.size()));
         for (size_t i = 0; i < m.triangles.size(); ++i)
             for (int k = 0; k < 3; ++k) ib[3 * i + k] = m.triangles[i][k];
+        rtcSetGeometryMask(g, m.material < 0 ? kBoundaryMask : kSurfaceMask);
         rtcCommitGeometry(g);
         unsigned id = rtcAttachGeometry(group.scene, g);
         rtcReleaseGeometry(g);
@@ -343,6 +372,10 @@ Scene::Group Scene::buildGroup(const std::vector<TriangleMesh>& meshes,
         rtcSetGeometryBoundsFunction(g, sphereBounds, nullptr);
         rtcSetGeometryIntersectFunction(g, sphereIntersect);
         rtcSetGeometryOccludedFunction(g, sphereOccluded);
+        // Boundary spheres share the user geometry: its callbacks test the ray's mask.
+        const bool boundaries = std::any_of(spheres.begin(), spheres.end(),
+                                            [](const Sphere& s) { return s.material < 0; });
+        rtcSetGeometryMask(g, kSurfaceMask | (boundaries ? kBoundaryMask : 0u));
         rtcCommitGeometry(g);
         unsigned id = rtcAttachGeometry(group.scene, g);
         rtcReleaseGeometry(g);
@@ -364,12 +397,12 @@ void Scene::release() {
 
 Scene::~Scene() { release(); }
 
-bool Scene::intersect(const Ray& r, SurfaceHit& hit) const {
+bool Scene::intersect(const Ray& r, SurfaceHit& hit, Hits hits) const {
     if (!traceable(r)) return false;  // Embree would abort on it; the path ends here
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     RTCRayHit rh;
-    rh.ray = toEmbree(r);
+    rh.ray = toEmbree(r, static_cast<unsigned>(hits));
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(world_.scene, &ctx, &rh);
@@ -410,6 +443,7 @@ bool Scene::intersect(const Ray& r, SurfaceHit& hit) const {
         hit.ns = hit.ng;
         hit.material = s.material;
         hit.emitter = s.emitter;
+        hit.media = s.media;
         return true;
     }
     const TriangleMesh& m = (*meshes)[static_cast<size_t>(info.mesh)];
@@ -429,6 +463,7 @@ bool Scene::intersect(const Ray& r, SurfaceHit& hit) const {
     }
     hit.material = info.material;
     hit.emitter = info.emitter;
+    hit.media = m.media;
     return true;
 }
 
@@ -439,6 +474,43 @@ bool Scene::occluded(const Ray& r) const {
     RTCRay ray = toEmbree(r);
     rtcOccluded1(world_.scene, &ctx, &ray);
     return ray.tfar < 0;
+}
+
+bool Scene::intersect(const Ray& ray, int& medium, Rng& rng, SurfaceHit& hit, RGB& T) const {
+    T = RGB(1.0f);
+    if (!hasMedia()) return intersect(ray, hit);
+    // Stretch by stretch between boundaries, in units of distance for the media.
+    const float len = length(ray.d);
+    Ray r = ray;
+    float offset = 0;  // the ray parameter of r's origin along `ray`
+    for (int crossing = 0; crossing < kMaxCrossings; ++crossing) {
+        const bool found = intersect(r, hit, Hits::SurfacesAndBoundaries);
+        if (medium >= 0) {
+            const float end = found ? hit.t : r.tfar;
+            T *= desc_.media[static_cast<size_t>(medium)].transmittance(Ray{r.o, r.d / len, 0.0f},
+                                                                        end * len, rng);
+        }
+        if (!found) return false;
+        if (hit.material >= 0) {
+            hit.t += offset;
+            return true;
+        }
+        if (T.isBlack()) return false;
+        // A boundary: into the medium on its far side, and on from just past it.
+        medium = hit.media.toward(r.d, hit.ng, medium);
+        offset += hit.t;
+        const float tfar = r.tfar - hit.t;
+        r = spawnRay(hit.p, hit.ng, r.d, epsilon_);
+        r.tfar = tfar;
+    }
+    return false;
+}
+
+RGB Scene::transmittance(const Ray& ray, int medium, Rng& rng) const {
+    if (!hasMedia()) return occluded(ray) ? RGB(0.0f) : RGB(1.0f);
+    SurfaceHit hit;
+    RGB T;
+    return intersect(ray, medium, rng, hit, T) ? RGB(0.0f) : T;
 }
 
 }  // namespace pm

@@ -9,6 +9,7 @@
 
 #include "core/bounds.h"
 #include "core/ray.h"
+#include "core/rng.h"
 #include "core/vec2.h"
 #include "material/material.h"
 #include "scene/camera.h"
@@ -28,7 +29,20 @@ struct SurfaceHit {
     int material = -1;
     int emitter = -1;  ///< area light index when the surface is a light, else -1
     Vec2 uv;           ///< texture coordinates of the surface at p
+    MediumInterface media;
 };
+
+/// Which shapes a ray query sees.
+enum class Hits : unsigned {
+    Surfaces = 1,               ///< shapes with a material
+    SurfacesAndBoundaries = 3,  ///< also the medium boundaries of material "none"
+};
+
+/// A ray leaving a surface point p (geometric normal ng) along dir, its origin moved by eps to
+/// the side dir points to, against self-intersection.
+inline Ray spawnRay(Vec3 p, Vec3 ng, Vec3 dir, float eps) {
+    return Ray{p + ng * (dot(dir, ng) > 0 ? eps : -eps), dir, 0.0f};
+}
 
 /// Where a shape of the scene came from, per Embree geometry id of the world or of a
 /// prototype.
@@ -47,12 +61,32 @@ class Scene {
     Scene(const Scene&) = delete;
     Scene& operator=(const Scene&) = delete;
 
-    /// Closest hit along the ray within [tnear, tfar]. A ray Embree cannot trace (NaN,
-    /// infinite or beyond ±kMaxRayComponent: core/ray.h traceable()) is a miss.
-    bool intersect(const Ray& ray, SurfaceHit& hit) const;
-    /// True if anything blocks the ray within [tnear, tfar], and for a ray Embree cannot
-    /// trace: no light is let through along it.
+    /// Closest hit along the ray within [tnear, tfar]: a surface, or with
+    /// Hits::SurfacesAndBoundaries also a medium boundary (hit.material -1). A ray Embree
+    /// cannot trace (NaN, infinite or beyond ±kMaxRayComponent: core/ray.h traceable()) is a
+    /// miss.
+    bool intersect(const Ray& ray, SurfaceHit& hit, Hits hits = Hits::Surfaces) const;
+    /// True if a surface blocks the ray within [tnear, tfar] (boundaries do not), and for a
+    /// ray Embree cannot trace: no light is let through along it.
     bool occluded(const Ray& ray) const;
+
+    /// The first surface along the ray, crossing the medium boundaries on the way. `medium`
+    /// is the ray's medium at its origin, and on return the one at the hit (or where the ray
+    /// ends); T the transmittance of the media crossed up to there (exact in homogeneous media,
+    /// an unbiased estimate in grids). hit.t is along the ray as given. Without media: T = 1.
+    bool intersect(const Ray& ray, int& medium, Rng& rng, SurfaceHit& hit, RGB& T) const;
+    /// The transmittance along a shadow ray that starts in `medium`: 0 if a surface blocks
+    /// it, else the media's transmittance over the stretches between the boundaries it
+    /// crosses. Without media: 1 or 0, by occluded().
+    RGB transmittance(const Ray& ray, int medium, Rng& rng) const;
+
+    /// Participating media (SceneDescription::media), and where the camera and the lights are.
+    const std::vector<Medium>& media() const { return desc_.media; }
+    bool hasMedia() const { return !desc_.media.empty(); }
+    int cameraMedium() const { return desc_.cameraMedium; }
+    int lightMedium(size_t light) const {
+        return light < desc_.lightMedia.size() ? desc_.lightMedia[light] : -1;
+    }
 
     const Bounds3& bounds() const { return bounds_; }
     const Camera& camera() const { return camera_; }

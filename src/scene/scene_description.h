@@ -8,6 +8,7 @@
 #include "core/affine.h"
 #include "core/error.h"
 #include "material/material.h"
+#include "medium/medium.h"
 #include "scene/camera.h"
 #include "scene/light.h"
 #include "scene/render_settings.h"
@@ -53,6 +54,11 @@ struct SceneDescription {
     std::vector<Prototype> prototypes;
     std::vector<Instance> instances;
     std::vector<Light> lights;
+    /// Participating media, named by the shapes' MediumInterface, the camera and the lights.
+    std::vector<Medium> media;
+    int cameraMedium = -1;  ///< the medium the camera is in, -1 for none
+    /// Per light: the medium its photons start in (-1: none); empty: none for every light.
+    std::vector<int> lightMedia;
 };
 
 }  // namespace pm

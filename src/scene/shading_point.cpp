@@ -14,7 +14,8 @@ float powerHeuristic(float pa, float pb) {
     return 1.0f / (1.0f + r * r);
 }
 
-ShadingPoint::ShadingPoint(const Scene& scene, const SurfaceHit& hit, Vec3 wo_, TransportMode mode)
+ShadingPoint::ShadingPoint(const Scene& scene, const SurfaceHit& hit, Vec3 wo_, TransportMode mode,
+                           int rayMedium)
     : p(hit.p),
       wo(wo_),
       ng(dot(wo_, hit.ng) > 0 ? hit.ng : -hit.ng),
@@ -22,7 +23,9 @@ ShadingPoint::ShadingPoint(const Scene& scene, const SurfaceHit& hit, Vec3 wo_, 
       front(dot(wo_, hit.ng) > 0),
       scene_(&scene),
       material_(&scene.materials()[static_cast<size_t>(hit.material)]),
-      bsdf_(Frame(ns), ng, wo, mode) {
+      bsdf_(Frame(ns), ng, wo, mode),
+      media_(hit.media),
+      rayMedium_(rayMedium) {
     TextureContext ctx;
     ctx.p = p;
     ctx.n = ns;
@@ -31,10 +34,7 @@ ShadingPoint::ShadingPoint(const Scene& scene, const SurfaceHit& hit, Vec3 wo_, 
     material_->addLobes(bsdf_, front, ctx, scene.textures());
 }
 
-Ray ShadingPoint::spawn(Vec3 dir) const {
-    float eps = scene_->epsilon();
-    return Ray{p + ng * (dot(dir, ng) > 0 ? eps : -eps), dir, 0.0f};
-}
+Ray ShadingPoint::spawn(Vec3 dir) const { return spawnRay(p, ng, dir, scene_->epsilon()); }
 
 Ray ShadingPoint::shadowRay(const LightSample& ls) const {
     float eps = scene_->epsilon();
@@ -53,7 +53,11 @@ float ShadingPoint::sampleVisibleLight(const Light& light, Rng& rng, LightSample
     if (behind && !any(bsdf_.flags(), LobeFlags::Transmission)) return 0.0f;
     float cosTheta = std::abs(dot(ls.wi, ns));
     if (!(cosTheta > 0)) return 0.0f;
-    return scene_->occluded(shadowRay(ls)) ? 0.0f : cosTheta;
+    if (!scene_->hasMedia()) return scene_->occluded(shadowRay(ls)) ? 0.0f : cosTheta;
+    const RGB T = scene_->transmittance(shadowRay(ls), mediumToward(ls.wi), rng);
+    if (T.isBlack()) return 0.0f;
+    ls.radiance *= T;
+    return cosTheta;
 }
 
 RGB ShadingPoint::directLight(Rng& rng) const {
@@ -77,11 +81,14 @@ RGB ShadingPoint::directLight(Rng& rng) const {
     if (!s || s->weight.isBlack() || !(s->pdf > 0)) return L;
     const LightSampler& sampler = scene_->lightSampler();
     SurfaceHit hit;
-    if (!scene_->intersect(spawn(s->wi), hit)) {
+    int medium = mediumToward(s->wi);
+    RGB T;  // the media's transmittance along the way (1 without media)
+    if (!scene_->intersect(spawn(s->wi), medium, rng, hit, T)) {
         if (const Light* env = scene_->environment()) {
             const float lightPdf =
                 sampler.pmf(scene_->environmentIndex()) * env->pdfLi(p, s->wi, s->wi);
-            L += s->weight * env->emittedRadiance(s->wi, s->wi) * powerHeuristic(s->pdf, lightPdf);
+            L += s->weight * T * env->emittedRadiance(s->wi, s->wi) *
+                 powerHeuristic(s->pdf, lightPdf);
         }
         return L;
     }
@@ -90,7 +97,7 @@ RGB ShadingPoint::directLight(Rng& rng) const {
     const RGB Le = light.emittedRadiance(-s->wi, hit.ng);
     if (!Le.isBlack()) {
         const float lightPdf = sampler.pmf(hit.emitter) * light.pdfLi(p, hit.p, hit.ng);
-        L += s->weight * Le * powerHeuristic(s->pdf, lightPdf);
+        L += s->weight * T * Le * powerHeuristic(s->pdf, lightPdf);
     }
     return L;
 }

@@ -17,8 +17,10 @@ namespace pm {
 class ShadingPoint {
   public:
     /// wo: unit direction from the surface toward the viewer (the camera side for Radiance,
-    /// the light's side for Importance).
-    ShadingPoint(const Scene& scene, const SurfaceHit& hit, Vec3 wo, TransportMode mode);
+    /// the light's side for Importance); rayMedium: the medium the arriving ray was in.
+    /// hit must be a surface (hit.material >= 0), not a medium boundary.
+    ShadingPoint(const Scene& scene, const SurfaceHit& hit, Vec3 wo, TransportMode mode,
+                 int rayMedium = -1);
 
     const Material& material() const { return *material_; }
     const Bsdf& bsdf() const { return bsdf_; }
@@ -34,6 +36,9 @@ class ShadingPoint {
 
     /// A ray leaving the surface in direction dir, offset to the side it points to.
     Ray spawn(Vec3 dir) const;
+    /// The medium a ray leaving along dir is in: the shape's medium on that side if it is a
+    /// boundary between media, else the arriving ray's.
+    int mediumToward(Vec3 dir) const { return media_.toward(dir, front ? ng : -ng, rayMedium_); }
     /// The shadow ray toward a light sample: from the offset origin to the light point, ending
     /// just short of it. (Aimed from the offset origin, not along the sampled direction: at a
     /// grazing angle that ray would cross an area light's plane before its end, and the
@@ -41,7 +46,8 @@ class ShadingPoint {
     Ray shadowRay(const LightSample& ls) const;
     /// Samples direct light from `light` (two uniform numbers from rng) into ls. Returns
     /// |cos θ| at the shading normal, or 0 when the BSDF cannot scatter it toward wo (behind
-    /// a reflecting surface, say) or it is occluded.
+    /// a reflecting surface, say) or it is occluded. In media, ls.radiance is scaled by the
+    /// shadow ray's transmittance.
     float sampleVisibleLight(const Light& light, Rng& rng, LightSample& ls) const;
     /// Reflected direct light through the non-delta BSDF by one shadow-ray sample of one light
     /// chosen by the scene's light sampler (probability pmf ∝ power), L f |cos θ| / (p pmf),
@@ -60,6 +66,8 @@ class ShadingPoint {
     const Scene* scene_;
     const Material* material_;
     Bsdf bsdf_;
+    MediumInterface media_;
+    int rayMedium_;
 };
 
 /// Veach's power heuristic (β = 2) for strategy a against strategy b, one sample each.

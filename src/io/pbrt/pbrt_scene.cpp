@@ -14,6 +14,7 @@
 #include "io/pbrt/diagnostics.h"
 #include "io/pbrt/image_texture.h"
 #include "io/pbrt/materials.h"
+#include "io/pbrt/media.h"
 #include "io/pbrt/parameters.h"
 #include "io/pbrt/shapes.h"
 #include "io/pbrt/tokenizer.h"
@@ -116,6 +117,18 @@ struct GraphicsState {
     bool reverseOrientation = false;
     int material = kDefaultMaterial;
     std::optional<AreaEmission> emission;
+    /// MediumInterface "inside" "outside": medium names, "" for none.
+    std::string insideMedium, outsideMedium;
+    FileLoc mediumLoc;
+};
+
+/// Medium names used by a shape, the camera or a light, resolved once the file is read
+/// (pbrt-v4 resolves them after parsing too, so a medium may be defined after its use).
+struct MediumUse {
+    enum Kind { Mesh, Sphere, Camera, Light } kind;
+    size_t index;
+    std::string inside, outside;
+    FileLoc loc;
 };
 
 /// Shapes between ObjectBegin and ObjectEnd, in pbrt's world space before the instance
@@ -159,6 +172,12 @@ class PbrtParser {
     /// pbrt's world into ours: the handedness mirror (see camera()).
     void emitMesh(TriangleMesh mesh);
     void emitSphere(Sphere s);
+    /// Records the MediumInterface in force for what was just added (MediumUse).
+    void useMedia(MediumUse::Kind kind, size_t index, const FileLoc& loc);
+    void makeNamedMedium(const Token& d);
+    /// Names into indices (desc_.media) at the end of the file; warns about open shapes
+    /// with a medium inside.
+    void resolveMedia();
     Vec3 ours(Vec3 p) const { return mirror_.point(p); }
     Vec3 oursDir(Vec3 v) const { return mirror_.vector(v); }
 
@@ -174,6 +193,9 @@ class PbrtParser {
     std::vector<Pushed> stack_;
     std::map<std::string, Transform> namedCoordinateSystems_;
     std::map<std::string, int> namedMaterials_;
+    std::map<std::string, int> namedMedia_;
+    std::vector<Transform> mediumCtm_;  ///< per medium: the CTM at its MakeNamedMedium
+    std::vector<MediumUse> mediumUses_;
     std::map<std::string, ObjectDefinition> objects_;
     std::optional<std::string> currentObject_;
     Textures textures_;
@@ -235,6 +257,7 @@ SceneDescription PbrtParser::parse(TokenStream& tokens) {
     if (desc_.meshes.empty() && desc_.spheres.empty() && desc_.instances.empty())
         throw Error("no shapes: there is nothing for the light to fall on");
     if (desc_.lights.empty()) throw Error("no lights: there is nothing to render");
+    resolveMedia();
     desc_.camera.width = filmWidth_;
     desc_.camera.height = filmHeight_;
     return std::move(desc_);
@@ -332,16 +355,14 @@ void PbrtParser::directive(const Token& d) {
         diag_.ignored(
             d.loc, "Attribute \"" + target + "\" is ignored (give parameters on each directive)");
     } else if (n == "MakeNamedMedium") {
-        std::string name = stringArg(d);
-        params().markAllUsed();
-        diag_.ignored(d.loc,
-                      "MakeNamedMedium \"" + name + "\": participating media are not rendered");
+        makeNamedMedium(d);
     } else if (n == "MediumInterface") {
-        stringArg(d);
+        // One name: the same medium on both sides; two: inside, then outside.
+        state_.insideMedium = state_.outsideMedium = stringArg(d);
         if (const Token* t = tokens_->peek();
             t && t->kind == TokenKind::String && t->text.find(' ') == std::string::npos)
-            tokens_->next();
-        diag_.ignored(d.loc, "MediumInterface is ignored: participating media are not rendered");
+            state_.outsideMedium = tokens_->next()->text;
+        state_.mediumLoc = d.loc;
     } else if (n == "TransformTimes") {
         numberArg(d);
         numberArg(d);
@@ -382,7 +403,9 @@ void PbrtParser::directive(const Token& d) {
         state_.material = it->second;
     } else if (n == "LightSource") {
         requireWorld(d, true);
+        const size_t before = desc_.lights.size();
         lightSource(d);
+        if (desc_.lights.size() > before) useMedia(MediumUse::Light, before, d.loc);
     } else if (n == "AreaLightSource") {
         requireWorld(d, true);
         areaLightSource(d);
@@ -447,6 +470,8 @@ void PbrtParser::camera(const Token& d) {
         throw Error(d.loc, "Camera: " + e.message());
     }
     namedCoordinateSystems_["camera"] = worldFromCamera;
+    // pbrt-v4: the camera is in the outside medium of the MediumInterface in force.
+    useMedia(MediumUse::Camera, 0, d.loc);
     mirror_ = worldFromCamera.det3() > 0 ? Transform::scale({-1, 1, 1}) : Transform();
     CameraDesc& c = desc_.camera;
     c.position = ours(worldFromCamera.point({0, 0, 0}));
@@ -744,10 +769,12 @@ void PbrtParser::shape(const Token& d) {
 
 void PbrtParser::addGeometry(ShapeGeometry g, const FileLoc& loc) {
     int material = materialIndex();
+    const bool boundary = state_.insideMedium != state_.outsideMedium;
     if (material == kInterface) {
         if (state_.emission)
             diag_.ignored(loc, "an area light on an \"interface\" shape is ignored");
-        return;  // a medium boundary: nothing to render without media
+        if (!boundary) return;  // neither a surface nor a boundary between media
+        material = -1;          // only a boundary (TriangleMesh::material)
     }
     for (TriangleMesh& m : g.meshes) m.material = material;
     for (Sphere& s : g.spheres) s.material = material;
@@ -755,12 +782,18 @@ void PbrtParser::addGeometry(ShapeGeometry g, const FileLoc& loc) {
         if (state_.emission)
             diag_.ignored(
                 loc, "area lights inside ObjectBegin are ignored (pbrt does not instance them)");
+        if (boundary)
+            diag_.ignored(loc,
+                          "MediumInterface inside ObjectBegin is ignored (instances are no "
+                          "medium boundaries)");
         ObjectDefinition& o = objects_[*currentObject_];
-        for (TriangleMesh& m : g.meshes) o.meshes.push_back(std::move(m));
-        for (Sphere& s : g.spheres) o.spheres.push_back(s);
+        for (TriangleMesh& m : g.meshes)
+            if (m.material >= 0) o.meshes.push_back(std::move(m));
+        for (Sphere& s : g.spheres)
+            if (s.material >= 0) o.spheres.push_back(s);
         return;
     }
-    if (state_.emission) {
+    if (state_.emission && material >= 0) {
         const AreaEmission& e = *state_.emission;
         RGB L = e.radiance;
         if (e.power > 0)
@@ -773,7 +806,10 @@ void PbrtParser::addGeometry(ShapeGeometry g, const FileLoc& loc) {
             } catch (const Error& err) {
                 throw Error(loc, err.message());
             }
+            // A one-sided emitter lights its outside: its photons start in that medium.
+            useMedia(MediumUse::Light, desc_.lights.size() - 1, loc);
             m.emitter = int(desc_.lights.size() - 1);
+            useMedia(MediumUse::Mesh, desc_.meshes.size(), loc);
             desc_.meshes.push_back(std::move(m));
         }
         for (Sphere sphere : g.spheres) {
@@ -781,13 +817,21 @@ void PbrtParser::addGeometry(ShapeGeometry g, const FileLoc& loc) {
                 diag_.approximated(loc, "an emissive sphere emits outward only");
             sphere.center = ours(sphere.center);
             desc_.lights.push_back(Light::sphereArea(sphere, L));
+            useMedia(MediumUse::Light, desc_.lights.size() - 1, loc);
             sphere.emitter = int(desc_.lights.size() - 1);
+            useMedia(MediumUse::Sphere, desc_.spheres.size(), loc);
             desc_.spheres.push_back(sphere);
         }
         return;
     }
-    for (TriangleMesh& m : g.meshes) emitMesh(std::move(m));
-    for (const Sphere& s : g.spheres) emitSphere(s);
+    for (TriangleMesh& m : g.meshes) {
+        useMedia(MediumUse::Mesh, desc_.meshes.size(), loc);
+        emitMesh(std::move(m));
+    }
+    for (const Sphere& s : g.spheres) {
+        useMedia(MediumUse::Sphere, desc_.spheres.size(), loc);
+        emitSphere(s);
+    }
 }
 
 void PbrtParser::emitMesh(TriangleMesh mesh) {
@@ -798,6 +842,80 @@ void PbrtParser::emitMesh(TriangleMesh mesh) {
 void PbrtParser::emitSphere(Sphere s) {
     s.center = ours(s.center);
     desc_.spheres.push_back(s);
+}
+
+void PbrtParser::useMedia(MediumUse::Kind kind, size_t index, const FileLoc& loc) {
+    if (state_.insideMedium.empty() && state_.outsideMedium.empty()) return;
+    std::string inside = state_.insideMedium, outside = state_.outsideMedium;
+    // A sphere's outside is where its normal points: ReverseOrientation turns it inward.
+    if (kind == MediumUse::Sphere && state_.reverseOrientation) std::swap(inside, outside);
+    mediumUses_.push_back(
+        {kind, index, inside, outside,
+         kind == MediumUse::Camera || kind == MediumUse::Light ? state_.mediumLoc : loc});
+}
+
+void PbrtParser::makeNamedMedium(const Token& d) {
+    std::string name = stringArg(d);
+    ParameterDictionary p = params();
+    // Placed in our world at the end of the file, once the camera has fixed the mirror.
+    Medium m = convertMedium(name, p, Affine3(), d.loc);
+    p.reportUnused("MakeNamedMedium \"" + name + "\"");
+    if (auto it = namedMedia_.find(name); it != namedMedia_.end()) {
+        diag_.approximated(d.loc, "medium \"" + name + "\" redefined");
+        desc_.media[size_t(it->second)] = std::move(m);
+        mediumCtm_[size_t(it->second)] = state_.ctm;
+        return;
+    }
+    namedMedia_[name] = int(desc_.media.size());
+    desc_.media.push_back(std::move(m));
+    mediumCtm_.push_back(state_.ctm);
+}
+
+void PbrtParser::resolveMedia() {
+    for (size_t i = 0; i < desc_.media.size(); ++i) {
+        try {
+            desc_.media[i].setToMedium((mirror_ * mediumCtm_[i]).inverse().affine());
+        } catch (const Error& e) {
+            throw Error("medium \"" + desc_.media[i].name + "\": its transform is singular");
+        }
+    }
+    auto index = [&](const std::string& name, const FileLoc& loc) {
+        if (name.empty()) return -1;
+        auto it = namedMedia_.find(name);
+        if (it == namedMedia_.end()) {
+            std::string known;
+            for (const auto& [n, i] : namedMedia_) known += (known.empty() ? "" : ", ") + n;
+            throw Error(
+                loc, "undefined medium \"" + name + "\"" +
+                         (known.empty() ? " (no MakeNamedMedium)" : " (defined: " + known + ")"));
+        }
+        return it->second;
+    };
+    desc_.lightMedia.assign(desc_.lights.size(), -1);
+    for (const MediumUse& u : mediumUses_) {
+        MediumInterface mi{index(u.inside, u.loc), index(u.outside, u.loc)};
+        switch (u.kind) {
+            case MediumUse::Mesh: {
+                TriangleMesh& m = desc_.meshes[u.index];
+                m.media = mi;
+                if (mi.isTransition() && mi.inside >= 0 && !isClosed(m))
+                    diag_.approximated(u.loc,
+                                       "a shape with medium \"" + u.inside +
+                                           "\" inside is not closed: rays that pass "
+                                           "its open edges enter or leave the medium unseen");
+                break;
+            }
+            case MediumUse::Sphere:
+                desc_.spheres[u.index].media = mi;
+                break;
+            case MediumUse::Camera:
+                desc_.cameraMedium = mi.outside;
+                break;
+            case MediumUse::Light:
+                desc_.lightMedia[u.index] = mi.outside;
+                break;
+        }
+    }
 }
 
 void PbrtParser::objectInstance(const Token& d) {
