@@ -137,5 +137,49 @@ TEST(Medium, DeltaTrackingFreePathsAreExponential) {
     EXPECT_NEAR(sum / n, 0.5, 0.5 * 0.015);
 }
 
+TEST(Medium, ChromaticDeltaTrackingWithSpectralMisGivesEachChannelsTransmittance) {
+    // A chromatic medium with σt = (0.5, 2, 4) across d = 0.6: a ray passes with the estimate
+    // ratio_c / avg(ratio) (beta / avg(r) with beta = r = the tracking's ratios), the hero
+    // drawn uniformly, whose mean is e^{−σt_c d} per channel. Each estimate lies in [0, 3]:
+    // σ ≤ 1.5, so 2·10⁵ samples give σ ≤ 0.0034; 0.014 is 4σ.
+    Medium m = Medium::homogeneous({0.5f, 0, 1}, {0, 2, 3}, 0.3f);
+    const float d = 0.6f;
+    Rng rng(5, 6);
+    RGB sum;
+    const int n = 200000;
+    for (int i = 0; i < n; ++i) {
+        SpectralMis mis;
+        mis.hero = i % 3;
+        RGB ratio(1.0f);
+        if (m.sampleCollision(Ray{{0, 0, 0}, {1, 0, 0}}, d, rng, mis.hero, ratio)) continue;
+        mis.r = ratio;
+        sum += ratio * mis.weight();
+    }
+    const RGB sigmaT(0.5f, 2, 4);
+    for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(sum[c] / n, std::exp(-sigmaT[c] * d), 0.014) << "channel " << c;
+}
+
+TEST(Medium, RussianRouletteKeepsTheAlbedosShareOfThePower) {
+    // Issue 15, test 4: the mean surviving power is σs/σt times the incident power per channel.
+    // Survivors carry power · a / P with P = max a = 0.8 here: each channel's estimate is
+    // a/P or 0, σ = a √((1 − P)/P) ≤ 0.4; 10⁵ photons give σ ≤ 0.0013, and 0.006 is over 4σ.
+    const MediumPoint mp{{0.5f, 0.1f, 2.0f}, {0.5f, 0.4f, 0.5f}, RGB(0.0f)};
+    const RGB albedo = mp.albedo();
+    EXPECT_FLOAT_EQ(albedo.g, 0.8f);
+    Rng rng(9, 1);
+    RGB sum;
+    const int n = 100000;
+    for (int i = 0; i < n; ++i) {
+        RGB power(1.0f, 2.0f, 3.0f);
+        if (mediumRoulette(mp, rng.uniform(), power)) sum += power;
+    }
+    for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(sum[c] / n / (c + 1), albedo[c], 0.006) << "channel " << c;
+    // A medium that only absorbs ends every photon.
+    RGB power(1.0f);
+    EXPECT_FALSE(mediumRoulette({RGB(1.0f), RGB(0.0f), RGB(0.0f)}, 0.0f, power));
+}
+
 }  // namespace
 }  // namespace pm

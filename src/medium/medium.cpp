@@ -85,6 +85,31 @@ MediumPoint Medium::at(Vec3 p) const {
     return {g.sigmaA.lookup(u), g.sigmaS.lookup(u), RGB(0.0f)};
 }
 
+bool Medium::scatters() const {
+    if (const auto* u = std::get_if<Uniform>(&data_)) return !u->sigmaS.isBlack();
+    if (const auto* d = std::get_if<DensityGrid>(&data_)) return !d->sigmaS.isBlack();
+    return true;  // an RGB grid: assume some voxel scatters
+}
+
+std::optional<MediumEvent> Medium::sampleCollision(const Ray& ray, float tmax, Rng& rng, int hero,
+                                                   RGB& ratio) const {
+    std::optional<MediumEvent> event;
+    sampleCollisions(ray, tmax, rng, [&](const MediumCollision& c) {
+        // The null-collision integral of channel c weighs a tentative collision by P_c = σt_c/σ̄
+        // if real and 1 − P_c if null; the hero's are the probabilities used.
+        const RGB p = (c.at.sigmaA + c.at.sigmaS) / c.sigmaMaj;
+        const float ph = p[hero];
+        if (rng.uniform() < ph) {
+            ratio *= p / ph;
+            event = MediumEvent{c.p, c.t, c.at};
+            return false;
+        }
+        ratio *= (RGB(1.0f) - p) / (1 - ph);
+        return true;
+    });
+    return event;
+}
+
 RGB Medium::transmittance(const Ray& ray, float tmax, Rng& rng) const {
     if (const auto* u = std::get_if<Uniform>(&data_)) {
         // Beer–Lambert: T = exp(−σt d) per channel.

@@ -5,7 +5,9 @@
 // (homogeneous) or estimated by residual ratio tracking (grids; Novák et al. 2014).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <variant>
 
@@ -23,7 +25,45 @@ namespace pm {
 /// The coefficients at one point of a medium (per unit length; Le in radiance).
 struct MediumPoint {
     RGB sigmaA, sigmaS, Le;
+    /// The single-scattering albedo σs/σt per channel (0 where σt is 0).
+    RGB albedo() const {
+        const RGB sigmaT = sigmaA + sigmaS;
+        RGB a;
+        for (int c = 0; c < 3; ++c) a[c] = sigmaT[c] > 0 ? sigmaS[c] / sigmaT[c] : 0.0f;
+        return a;
+    }
 };
+
+/// A real collision (scattering or absorption) sampled along a ray.
+struct MediumEvent {
+    Vec3 p;
+    float t;
+    MediumPoint at;
+};
+
+/// One-sample spectral MIS for a path through chromatic media (the balance heuristic over which
+/// RGB channel decided delta tracking; pbrt-v4's r_u, Miller et al. 2019): a path's collisions
+/// are decided by the hero channel's probabilities p_h, its throughput carries f / p_h and r the
+/// ratios p_c / p_h, and each contribution f / avg_c(p_c) is the throughput times weight(). The
+/// weight keeps every channel's estimate below 3 times its own analog one however many
+/// collisions a path has (per-collision mixture weights would multiply up without bound).
+/// Without media, hero 0 and r = 1: weight() is exactly 1.
+struct SpectralMis {
+    int hero = 0;
+    RGB r = RGB(1.0f);
+    float weight() const { return 1.0f / r.average(); }
+};
+
+/// The photon's Russian roulette at a real collision, the seed's rule with the albedo a = σs/σt
+/// for the lobes' albedos: it scatters with probability P = min(1, max_c a_c) and then carries
+/// power · a / P. Returns false if it is absorbed (ξ ≥ P).
+inline bool mediumRoulette(const MediumPoint& mp, float xi, RGB& power) {
+    const RGB a = mp.albedo();
+    const float p = std::min(1.0f, a.maxComponent());
+    if (!(xi < p)) return false;
+    power *= a / p;
+    return true;
+}
 
 /// A tentative collision of delta tracking at distance t along the ray.
 struct MediumCollision {
@@ -52,6 +92,8 @@ class Medium {
     const HenyeyGreenstein& phase() const { return phase_; }
     bool isHomogeneous() const { return std::holds_alternative<Uniform>(data_); }
     bool emits() const { return !Le_.isBlack(); }
+    /// False if σs is 0 everywhere: rays through it are only attenuated.
+    bool scatters() const;
     /// The coefficients at world point p.
     MediumPoint at(Vec3 p) const;
 
@@ -77,6 +119,14 @@ class Medium {
             }
         });
     }
+
+    /// The first real collision along ray.o + t ray.d (ray.d unit), t in [0, tmax), by delta
+    /// tracking against the scalar majorant σ̄ ≥ σt: each tentative collision is real with the
+    /// hero channel's probability P_h = σt_h / σ̄, null otherwise, and `ratio` is multiplied by
+    /// P_c / P_h or (1 − P_c) / (1 − P_h) per channel c (SpectralMis). Nothing if the ray
+    /// passes tmax.
+    std::optional<MediumEvent> sampleCollision(const Ray& ray, float tmax, Rng& rng, int hero,
+                                               RGB& ratio) const;
 
   private:
     struct Uniform {

@@ -22,13 +22,31 @@ constexpr int64_t kPilotFraction = 8;
 struct PassOutput {
     std::vector<Photon> photons;
     std::vector<SurfacePoint> sites;
-    int64_t invalid = 0;  ///< hits whose power was NaN or infinite, not stored
+    std::vector<Photon> volume;  ///< scattering events in media
+    int64_t invalid = 0;         ///< hits whose power was NaN or infinite, not stored
 };
 
 /// Follows one photon through the scene. Stores into `out` (and every `stride`-th stored photon
 /// of the global pass into out.sites); returns true if the depth guard ended the path.
+/// `causticVolume`: the caustic pass runs, and keeps the volume photons of L S+ V paths.
 bool tracePhoton(const Scene& scene, const PhotonEmitter& em, PhotonPass pass, int maxDepth,
-                 int stride, Rng& rng, PassOutput& out) {
+                 int stride, bool causticVolume, Rng& rng, PassOutput& out) {
+    // Volume photons: every scattering event but those straight from the light (single
+    // scattering is the camera pass's, by next-event estimation), L S+ V from the caustic pass
+    // when it runs, else from the global one. The direction is not a surface's: the normal
+    // slot holds +z and no estimate reads it.
+    auto onScatter = [&](const MediumEvent& e, Vec3 wo, const RGB& power, bool specularPath,
+                         int depth) {
+        const bool keep = pass == PhotonPass::Caustic
+                              ? specularPath
+                              : depth > 0 && !(specularPath && causticVolume);
+        if (!keep) return;
+        if (!power.isFinite()) {
+            ++out.invalid;
+            return;
+        }
+        out.volume.emplace_back(e.p, wo, power, Vec3(0, 0, 1));
+    };
     return walkPhoton(
         scene, em, pass, maxDepth, rng,
         [&](const SurfaceHit& hit, const ShadingPoint& sp, const RGB& power, bool specularPath,
@@ -44,22 +62,26 @@ bool tracePhoton(const Scene& scene, const PhotonEmitter& em, PhotonPass pass, i
             if (pass == PhotonPass::Global && stride > 0 && out.photons.size() % stride == 0)
                 out.sites.push_back({hit.p, sp.ns});
             out.photons.emplace_back(hit.p, sp.wo, power, sp.ns);
-        });
+        },
+        onScatter);
 }
 
 /// Joins the blocks' outputs in block order, freeing each as it goes.
 PassOutput concatenate(std::vector<PassOutput>& blocks) {
-    size_t photons = 0, sites = 0;
+    size_t photons = 0, sites = 0, volume = 0;
     for (const PassOutput& b : blocks) {
         photons += b.photons.size();
         sites += b.sites.size();
+        volume += b.volume.size();
     }
     PassOutput all;
     all.photons.reserve(photons);
     all.sites.reserve(sites);
+    all.volume.reserve(volume);
     for (PassOutput& b : blocks) {
         all.photons.insert(all.photons.end(), b.photons.begin(), b.photons.end());
         all.sites.insert(all.sites.end(), b.sites.begin(), b.sites.end());
+        all.volume.insert(all.volume.end(), b.volume.begin(), b.volume.end());
         all.invalid += b.invalid;
         b = PassOutput();
     }
@@ -86,7 +108,8 @@ PassOutput tracePass(const Scene& scene, const std::vector<PhotonEmitter>& light
         int64_t limited = 0;
         for (int64_t i = b.begin; i < b.end; ++i) {
             Rng rng(opt.seed, streamId(lp.stream, static_cast<uint64_t>(i)));
-            limited += tracePhoton(scene, lp, pass, opt.maxDepth, opt.irradianceStride, rng, out);
+            limited += tracePhoton(scene, lp, pass, opt.maxDepth, opt.irradianceStride,
+                                   opt.causticPhotons > 0, rng, out);
         }
         depthLimited += limited;
     });
@@ -143,7 +166,9 @@ std::vector<PhotonEmitter> planPhotonPass(const Scene& scene, const PhotonTracin
         // Jensen eq. 1, with the projection map's factor of eq. 2.
         es.photonPower = lights[l].power() * (maps[l].powerScale() / static_cast<float>(counts[l]));
         uint64_t stream = streamId(pass == PhotonPass::Global ? 1 : 2, l);
-        plan.push_back({&lights[l], &maps[l], counts[l], es.photonPower, stream});
+        PhotonEmitter em{&lights[l], &maps[l], counts[l], es.photonPower, stream};
+        em.medium = scene.lightMedium(l);
+        plan.push_back(em);
     }
     return plan;
 }
@@ -171,7 +196,9 @@ PhotonTracingResult tracePhotons(const Scene& scene, const PhotonTracingOptions&
             // Every rank builds the same maps from all ranks' photons (32 B each).
             out.photons = allgather(cluster, out.photons);
             out.sites = allgather(cluster, out.sites);
+            out.volume = allgather(cluster, out.volume);
         }
+        result.volume.insert(result.volume.end(), out.volume.begin(), out.volume.end());
         if (pass == PhotonPass::Global) {
             if (opt.importance) result.globalNearCamera = countNear(out.photons, *opt.importance);
             result.global = std::move(out.photons);

@@ -38,6 +38,9 @@ struct PhotonTracingResult {
     std::vector<Photon> global;   ///< every diffuse hit of the global pass
     std::vector<Photon> caustic;  ///< diffuse hits after one or more specular bounces only
     std::vector<SurfacePoint> irradianceSites;  ///< every irradianceStride-th global photon
+    /// Scattering events in media after at least one bounce or scattering (both passes: L S+ V
+    /// from the caustic pass when it runs), for the volume photon map.
+    std::vector<Photon> volume;
     std::vector<LightStats> lights;
     int64_t depthLimited = 0;      ///< paths the depth guard ended
     int64_t invalidPhotons = 0;    ///< hits whose power came out NaN or infinite: not stored

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "core/frame.h"
@@ -14,6 +15,7 @@
 #include "photon/emission_guide.h"
 #include "photon/projection_map.h"
 #include "scene/light.h"
+#include "scene/medium_walk.h"
 #include "scene/scene.h"
 #include "scene/shading_point.h"
 
@@ -34,6 +36,7 @@ struct PhotonEmitter {
     /// Importance-driven emission (photon/emission_pilot.h): the cells' probabilities, each
     /// photon's power times its weight; nullptr: uniform over the map's cells.
     const EmissionGuide* guide = nullptr;
+    int medium = -1;  ///< the medium its photons start in (Scene::lightMedium)
 };
 
 /// A run of photons [begin, end) of one emitter: the unit of parallel work. Blocks are joined
@@ -59,6 +62,7 @@ struct PhotonStart {
     Ray ray;
     RGB power;
     size_t cell = 0;
+    int medium = -1;  ///< the medium the ray starts in
 };
 
 /// Emits one photon of `em`, drawing from rng: a cell of the emitter's guide, or of its
@@ -81,6 +85,7 @@ inline PhotonStart emitPhoton(const Scene& scene, const PhotonEmitter& em, Rng& 
     EmittedPhoton e = em.light->emit(s1, s2, v1, v2);
     // tnear: an area light's photons start on its own (absorbing) quad.
     start.ray = Ray{e.origin, e.direction, scene.epsilon()};
+    start.medium = em.medium;
     return start;
 }
 
@@ -88,20 +93,42 @@ inline PhotonStart emitPhoton(const Scene& scene, const PhotonEmitter& em, Rng& 
 /// or glossy surface it calls onHit(const SurfaceHit&, const ShadingPoint&, const RGB& power,
 /// bool specularPath, int depth) with the power arriving there, whether the path so far is L S+
 /// (light, then specular bounces only) and the bounces before this hit (0: straight from the
-/// light, which SPPM leaves to light sampling). Returns true if the depth guard ended the path.
-template <typename OnHit>
+/// light, which SPPM leaves to light sampling). At every real collision in a medium it calls
+/// onScatter(const MediumEvent&, Vec3 wo, const RGB& power, bool specularPath, int depth), wo
+/// pointing back where the photon came from; there the seed's roulette runs on the albedo
+/// σs/σt (mediumRoulette) and the phase function turns it. Returns true if the depth guard
+/// ended the path.
+template <typename OnHit, typename OnScatter>
 bool walkPhotonFrom(const Scene& scene, const PhotonStart& start, PhotonPass pass, int maxDepth,
-                    Rng& rng, OnHit&& onHit) {
+                    Rng& rng, OnHit&& onHit, OnScatter&& onScatter) {
     Ray ray = start.ray;
     RGB power = start.power;
     bool specularPath = false;  // light followed by specular bounces only (L S+)
+    int medium = start.medium;
+    SpectralMis mis = startPath(scene, rng);
     for (int depth = 0;; ++depth) {
         if (depth >= maxDepth) return true;
-        SurfaceHit hit;
-        if (!scene.intersect(ray, hit)) return false;
+        // Delta tracking's weights go into the power, and its spectral MIS weight into what is
+        // stored (both 1 in grey media).
+        MediumStep step = nextEvent(scene, ray, medium, rng, mis, power);
+        if (step.kind == MediumStep::Kind::Escaped || step.kind == MediumStep::Kind::Absorbed)
+            return false;
+        if (step.kind == MediumStep::Kind::Medium) {
+            onScatter(step.event, -ray.d, power * mis.weight(), specularPath, depth);
+            // A caustic path ends at its first scattering, as at a diffuse bounce (L S+ V).
+            if (pass == PhotonPass::Caustic) return false;
+            if (!mediumRoulette(step.event.at, rng.uniform(), power)) return false;
+            const float p1 = rng.uniform(), p2 = rng.uniform();
+            const PhaseSample s =
+                scene.media()[static_cast<size_t>(medium)].phase().sample(-ray.d, p1, p2);
+            specularPath = false;
+            ray = Ray{step.event.p, s.wi, 0.0f};
+            continue;
+        }
+        const SurfaceHit& hit = step.hit;
         // Two-sided surfaces: the shading point turns its normals toward the arriving photon.
-        ShadingPoint sp(scene, hit, -ray.d, TransportMode::Importance);
-        if (sp.scattersDiffusely()) onHit(hit, sp, power, specularPath, depth);
+        ShadingPoint sp(scene, hit, -ray.d, TransportMode::Importance, medium);
+        if (sp.scattersDiffusely()) onHit(hit, sp, power * mis.weight(), specularPath, depth);
         // The seed's Russian roulette over the BSDF's lobes (Bsdf::scatter).
         float xi = rng.uniform(), d1 = rng.uniform(), d2 = rng.uniform();
         std::optional<LobeSample> s = sp.bsdf().scatter(xi, Vec2(d1, d2), power);
@@ -114,15 +141,33 @@ bool walkPhotonFrom(const Scene& scene, const PhotonStart& start, PhotonPass pas
             specularPath = false;
         }
         ray = sp.spawn(s->wi);
+        medium = sp.mediumToward(s->wi);
     }
 }
 
+/// walkPhotonFrom for callers that keep nothing in media.
+template <typename OnHit>
+bool walkPhotonFrom(const Scene& scene, const PhotonStart& start, PhotonPass pass, int maxDepth,
+                    Rng& rng, OnHit&& onHit) {
+    return walkPhotonFrom(scene, start, pass, maxDepth, rng, std::forward<OnHit>(onHit),
+                          [](const MediumEvent&, Vec3, const RGB&, bool, int) {});
+}
+
 /// Emits one photon of `em` and follows it (emitPhoton, then walkPhotonFrom).
+template <typename OnHit, typename OnScatter>
+bool walkPhoton(const Scene& scene, const PhotonEmitter& em, PhotonPass pass, int maxDepth,
+                Rng& rng, OnHit&& onHit, OnScatter&& onScatter) {
+    const PhotonStart start = emitPhoton(scene, em, rng);
+    return walkPhotonFrom(scene, start, pass, maxDepth, rng, std::forward<OnHit>(onHit),
+                          std::forward<OnScatter>(onScatter));
+}
+
+/// walkPhoton for callers that keep nothing in media.
 template <typename OnHit>
 bool walkPhoton(const Scene& scene, const PhotonEmitter& em, PhotonPass pass, int maxDepth,
                 Rng& rng, OnHit&& onHit) {
     const PhotonStart start = emitPhoton(scene, em, rng);
-    return walkPhotonFrom(scene, start, pass, maxDepth, rng, onHit);
+    return walkPhotonFrom(scene, start, pass, maxDepth, rng, std::forward<OnHit>(onHit));
 }
 
 }  // namespace pm

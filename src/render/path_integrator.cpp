@@ -5,6 +5,8 @@
 
 #include "core/frame.h"
 #include "core/sampling.h"
+#include "render/medium_direct.h"
+#include "scene/medium_walk.h"
 #include "scene/scene.h"
 #include "scene/shading_point.h"
 
@@ -32,6 +34,8 @@ RGB PathIntegrator::Li(const Ray& cameraRay, Rng& rng) const {
     float prevPdf = 0;
     // Emitted light: in full on camera rays and after mirrors and glass (no light sample
     // can find those paths); after a diffuse bounce as the BSDF strategy's share.
+    // Chromatic media: the channel that decides delta tracking, and the weight (SpectralMis).
+    SpectralMis mis = startPath(scene_, rng);
     const LightSampler& sampler = scene_.lightSampler();
     auto emitted = [&](int index, Vec3 lightPoint, Vec3 lightNormal, RGB Le) {
         const Light& light = scene_.lights()[static_cast<size_t>(index)];
@@ -41,17 +45,40 @@ RGB PathIntegrator::Li(const Ray& cameraRay, Rng& rng) const {
                                sampler.pmf(index) * light.pdfLi(prevP, lightPoint, lightNormal));
         else if (afterDiffuse && direct_ == DirectLighting::LightSampling)
             w = 0.0f;
-        if (w > 0) L += beta * Le * w;
+        if (w > 0) L += beta * Le * (w * mis.weight());
     };
+    // Russian roulette on the throughput: survivors carry 1/q more.
+    auto survives = [&](int depth) {
+        if (depth < kRouletteDepth) return true;
+        float q = std::min(1.0f, beta.maxComponent() * mis.weight());
+        if (!(rng.uniform() < q)) return false;
+        beta = beta / q;
+        return true;
+    };
+    int medium = scene_.cameraMedium();  // the medium the ray travels in
     for (int depth = 0; depth < maxDepth_; ++depth) {
-        SurfaceHit hit;
-        if (!scene_.intersect(ray, hit)) {
+        // The next surface, or a collision in a medium by delta tracking.
+        MediumStep step = nextEvent(scene_, ray, medium, rng, mis, beta);
+        if (step.kind == MediumStep::Kind::Absorbed) break;
+        if (step.kind == MediumStep::Kind::Escaped) {
             if (const Light* env = scene_.environment())
                 emitted(scene_.environmentIndex(), ray.d, ray.d,
                         env->emittedRadiance(ray.d, ray.d));
             break;
         }
-        ShadingPoint sp(scene_, hit, -ray.d, TransportMode::Radiance);
+        if (step.kind == MediumStep::Kind::Medium) {
+            std::optional<PhaseSample> s =
+                scatterInMedium(step.event, -ray.d, medium, mis, rng, beta, L);
+            if (!s) break;
+            afterDiffuse = true;  // the phase function is the "BSDF" of MIS
+            prevP = step.event.p;
+            prevPdf = s->pdf;
+            ray = Ray{step.event.p, s->wi, 0.0f};
+            if (!survives(depth)) break;
+            continue;
+        }
+        const SurfaceHit& hit = step.hit;
+        ShadingPoint sp(scene_, hit, -ray.d, TransportMode::Radiance, medium);
         if (hit.emitter >= 0) {
             const Light& light = scene_.lights()[static_cast<size_t>(hit.emitter)];
             emitted(hit.emitter, sp.p, hit.ng, light.emittedRadiance(sp.wo, hit.ng));
@@ -69,7 +96,7 @@ RGB PathIntegrator::Li(const Ray& cameraRay, Rng& rng) const {
         std::optional<LobeSample> s;
         if (u < wd) {
             beta *= total / wd;
-            L += beta * directLight(sp, rng);
+            L += beta * directLight(sp, rng) * mis.weight();
             // The non-delta mixture (u / wd is again uniform): the MIS weight of an emitter
             // hit needs the mixture's pdf.
             s = bsdf.sample(LobeFlags::NonDelta, u / wd, uc, Vec2(u1, u2));
@@ -86,15 +113,29 @@ RGB PathIntegrator::Li(const Ray& cameraRay, Rng& rng) const {
         }
         const Vec3 dir = s->wi;
         ray = sp.spawn(dir);
-
-        // Russian roulette on the throughput: survivors carry 1/q more.
-        if (depth >= kRouletteDepth) {
-            float q = std::min(1.0f, beta.maxComponent());
-            if (!(rng.uniform() < q)) break;
-            beta = beta / q;
-        }
+        medium = sp.mediumToward(dir);
+        if (!survives(depth)) break;
     }
     return L;
+}
+
+std::optional<PhaseSample> PathIntegrator::scatterInMedium(const MediumEvent& e, Vec3 wo,
+                                                           int medium, const SpectralMis& mis,
+                                                           Rng& rng, RGB& beta, RGB& L) const {
+    const Medium& m = scene_.media()[static_cast<size_t>(medium)];
+    // The collision estimator of ∫ T (σa Le + σs L_s) dt: delta tracking made beta T σt / pdf,
+    // so emission adds beta σa Le / σt and scattering goes on with beta σs / σt.
+    const RGB sigmaT = e.at.sigmaA + e.at.sigmaS;
+    const float w = mis.weight();
+    if (!e.at.Le.isBlack())
+        for (int c = 0; c < 3; ++c)
+            if (sigmaT[c] > 0) L[c] += beta[c] * w * e.at.sigmaA[c] * e.at.Le[c] / sigmaT[c];
+    beta *= e.at.albedo();
+    if (beta.isBlack()) return std::nullopt;
+    L += beta * mediumDirectLight(scene_, e.p, wo, medium, m.phase(), rng, direct_) * w;
+    // Phase sampling: p / pdf = 1, so beta is unchanged.
+    const float u1 = rng.uniform(), u2 = rng.uniform();
+    return m.phase().sample(wo, u1, u2);
 }
 
 RGB PathIntegrator::directLight(const ShadingPoint& sp, Rng& rng) const {

@@ -3,9 +3,12 @@
 // roulette. It needs no photon maps; it is the oracle the photon mapper is measured against.
 #pragma once
 
+#include <optional>
+
 #include "core/ray.h"
 #include "core/rgb.h"
 #include "core/rng.h"
+#include "medium/medium.h"
 #include "scene/render_settings.h"
 
 namespace pm {
@@ -35,6 +38,12 @@ class PathIntegrator {
     /// f_r cos θ L / p (f_r = d/π + glossy),
     /// area lights weighted by the power heuristic under DirectLighting::Mis.
     RGB directLight(const ShadingPoint& sp, Rng& rng) const;
+    /// At a real collision e in medium `medium`, seen from wo: adds the medium's emission and
+    /// its direct light to L, turns beta into the scattered throughput, and samples the phase
+    /// function; nothing if the collision absorbs everything.
+    std::optional<PhaseSample> scatterInMedium(const MediumEvent& e, Vec3 wo, int medium,
+                                               const SpectralMis& mis, Rng& rng, RGB& beta,
+                                               RGB& L) const;
 
     const Scene& scene_;
     int maxDepth_;

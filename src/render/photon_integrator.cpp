@@ -5,7 +5,10 @@
 #include <optional>
 
 #include "core/sampling.h"
+#include "photon/volume_estimate.h"
 #include "render/final_gather.h"
+#include "render/medium_direct.h"
+#include "scene/medium_walk.h"
 #include "scene/scene.h"
 #include "scene/shading_point.h"
 
@@ -46,50 +49,79 @@ EstimateOptions causticEstimateOptions(const RenderSettings& s) {
 
 PhotonIntegrator::PhotonIntegrator(const Scene& scene, const PhotonMap& global,
                                    const PhotonMap& caustic, const IrradianceMap& irradiance,
-                                   const RenderSettings& settings)
+                                   const RenderSettings& settings, const PhotonMap* volume)
     : scene_(scene),
       global_(global),
       caustic_(caustic),
+      volume_(volume && !volume->empty() ? volume : nullptr),
       settings_(settings),
       globalOptions_(globalEstimateOptions(settings)),
       causticOptions_(causticEstimateOptions(settings)),
+      volumeOptions_(globalEstimateOptions(settings)),
       gather_(scene, global, irradiance, globalOptions_, settings.maxDepth,
               settings.gatherImportance) {}
 
 RGB PhotonIntegrator::Li(const Ray& ray, Rng& rng, EstimateScratch& scratch) const {
-    return trace(ray, 0, true, rng, scratch);
+    return trace(ray, scene_.cameraMedium(), 0, true, rng, scratch);
 }
 
-RGB PhotonIntegrator::trace(const Ray& ray, int depth, bool emission, Rng& rng,
+RGB PhotonIntegrator::trace(const Ray& ray, int medium, int depth, bool emission, Rng& rng,
                             EstimateScratch& scratch) const {
     if (depth >= settings_.maxDepth) return RGB(0.0f);
+    // The next surface, or a collision in a medium (delta tracking; beta its weight).
+    RGB beta(1.0f);
+    SpectralMis mis = startPath(scene_, rng);
+    MediumStep step = nextEvent(scene_, ray, medium, rng, mis, beta);
+    if (step.kind == MediumStep::Kind::Absorbed) return RGB(0.0f);
+    beta *= mis.weight();
+    if (step.kind == MediumStep::Kind::Medium)
+        return beta * inScattered(step.event, -ray.d, medium, rng, scratch);
     // Light sources seen directly or through mirrors and glass (never after a diffuse bounce:
     // that light is in the direct, caustic and gathered terms).
-    SurfaceHit hit;
-    if (!scene_.intersect(ray, hit)) {
+    if (step.kind == MediumStep::Kind::Escaped) {
         const Light* env = scene_.environment();
-        return emission && env ? env->emittedRadiance(ray.d, ray.d) : RGB(0.0f);
+        return emission && env ? beta * env->emittedRadiance(ray.d, ray.d) : RGB(0.0f);
     }
-    ShadingPoint sp(scene_, hit, -ray.d, TransportMode::Radiance);
+    const SurfaceHit& hit = step.hit;
+    ShadingPoint sp(scene_, hit, -ray.d, TransportMode::Radiance, medium);
     RGB L;
     if (emission && hit.emitter >= 0)
         L += scene_.lights()[static_cast<size_t>(hit.emitter)].emittedRadiance(sp.wo, hit.ng);
     if (sp.scattersDiffusely()) L += reflected(sp, depth, rng, scratch);
 
     // Specular reflection and refraction by recursion.
-    if (!sp.scattersSpecularly()) return L;
+    if (!sp.scattersSpecularly()) return beta * L;
     if (depth < kSplitDepth) {
         Bsdf::BranchList branches;
         const int n = sp.bsdf().specularBranches(branches);
         for (int i = 0; i < n; ++i)
-            L += branches[i].weight *
-                 trace(sp.spawn(branches[i].wi), depth + 1, emission, rng, scratch);
+            L += branches[i].weight * trace(sp.spawn(branches[i].wi),
+                                            sp.mediumToward(branches[i].wi), depth + 1, emission,
+                                            rng, scratch);
     } else {
         const float ul = rng.uniform(), uc = rng.uniform();
         std::optional<LobeSample> s = sp.bsdf().sample(LobeFlags::Specular, ul, uc, Vec2());
         if (s && !s->weight.isBlack())
-            L += s->weight * trace(sp.spawn(s->wi), depth + 1, emission, rng, scratch);
+            L += s->weight *
+                 trace(sp.spawn(s->wi), sp.mediumToward(s->wi), depth + 1, emission, rng, scratch);
     }
+    return beta * L;
+}
+
+RGB PhotonIntegrator::inScattered(const MediumEvent& e, Vec3 wo, int medium, Rng& rng,
+                                  EstimateScratch& scratch) const {
+    // The collision estimator of ∫ T (σa Le + σs L_s) dt: the caller's beta is T σt / pdf, so
+    // this returns (σa Le + σs L_s) / σt, with σs L_s the single scattering of direct light by
+    // next-event estimation plus the volume photon map's estimate of the rest.
+    const Medium& m = scene_.media()[static_cast<size_t>(medium)];
+    const RGB sigmaT = e.at.sigmaA + e.at.sigmaS;
+    RGB L = e.at.albedo() * mediumDirectLight(scene_, e.p, wo, medium, m.phase(), rng,
+                                              DirectLighting::LightSampling);
+    RGB rest = e.at.sigmaA * e.at.Le;
+    if (volume_)
+        rest += estimateVolumeRadiance(*volume_, e.p, wo, m.phase(), volumeOptions_, scratch);
+    for (int c = 0; c < 3; ++c)
+        if (sigmaT[c] > 0) L[c] += rest[c] / sigmaT[c];
     return L;
 }
 
@@ -118,8 +150,9 @@ RGB PhotonIntegrator::glossyIndirect(const ShadingPoint& sp, int depth, Rng& rng
     std::optional<LobeSample> s = sp.bsdf().sample(LobeFlags::Glossy, ul, uc, Vec2(u1, u2));
     if (!s || s->weight.isBlack()) return RGB(0.0f);
     Ray ray = sp.spawn(s->wi);
-    RGB Li = depth + 1 < kGlossyTraceDepth ? trace(ray, depth + 1, false, rng, scratch)
-                                           : gather_.radiance(ray, rng, scratch);
+    RGB Li = depth + 1 < kGlossyTraceDepth
+                 ? trace(ray, sp.mediumToward(s->wi), depth + 1, false, rng, scratch)
+                 : gather_.radiance(ray, rng, scratch);
     return s->weight * Li;
 }
 

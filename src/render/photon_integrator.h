@@ -4,6 +4,7 @@
 #include "core/ray.h"
 #include "core/rgb.h"
 #include "core/rng.h"
+#include "medium/medium.h"
 #include "photon/photon_map.h"
 #include "photon/radiance_estimate.h"
 #include "render/final_gather.h"
@@ -21,9 +22,11 @@ EstimateOptions causticEstimateOptions(const RenderSettings& settings);
 
 class PhotonIntegrator {
   public:
-    /// The maps must be built and outlive the integrator.
+    /// The maps must be built and outlive the integrator. `volume`: the volume photon map
+    /// (scattering events in media), or null.
     PhotonIntegrator(const Scene& scene, const PhotonMap& global, const PhotonMap& caustic,
-                     const IrradianceMap& irradiance, const RenderSettings& settings);
+                     const IrradianceMap& irradiance, const RenderSettings& settings,
+                     const PhotonMap* volume = nullptr);
 
     /// Radiance arriving along a camera ray. `scratch` is the calling thread's own.
     RGB Li(const Ray& ray, Rng& rng, EstimateScratch& scratch) const;
@@ -31,7 +34,13 @@ class PhotonIntegrator {
   private:
     /// `emission`: count light sources hit (false after a glossy bounce: the direct term has
     /// them).
-    RGB trace(const Ray& ray, int depth, bool emission, Rng& rng, EstimateScratch& scratch) const;
+    /// `medium`: the one the ray starts in.
+    RGB trace(const Ray& ray, int medium, int depth, bool emission, Rng& rng,
+              EstimateScratch& scratch) const;
+    /// At a real collision e in `medium`, toward wo: the emitted and in-scattered radiance
+    /// over σt, (σa Le + σs L_s) / σt, for the collision estimator.
+    RGB inScattered(const MediumEvent& e, Vec3 wo, int medium, Rng& rng,
+                    EstimateScratch& scratch) const;
     /// Diffuse and glossy reflection at a surface: the global map alone (mode photons), or direct
     /// light + caustic map + final gathering (diffuse) + traced glossy rays (mode full).
     RGB reflected(const ShadingPoint& sp, int depth, Rng& rng, EstimateScratch& scratch) const;
@@ -41,9 +50,11 @@ class PhotonIntegrator {
     const Scene& scene_;
     const PhotonMap& global_;
     const PhotonMap& caustic_;
+    const PhotonMap* volume_;
     RenderSettings settings_;
     EstimateOptions globalOptions_;
     EstimateOptions causticOptions_;
+    EstimateOptions volumeOptions_;  ///< k and max_radius of the global map
     FinalGather gather_;
 };
 

@@ -70,8 +70,10 @@ PhotonMaps buildPhotonMaps(const Scene& scene, const RenderSettings& s, Stats& s
     PhotonMaps maps;
     maps.global.append(std::move(traced.global));
     maps.caustic.append(std::move(traced.caustic));
+    maps.volume.append(std::move(traced.volume));
     maps.global.build();
     maps.caustic.build();
+    maps.volume.build();
     stats.mapBuildSeconds = secondsSince(t1);
     if (!traced.irradianceSites.empty()) {
         auto t2 = std::chrono::steady_clock::now();
@@ -194,7 +196,7 @@ Image renderImage(const Scene& scene, const RenderSettings& s, const PhotonMaps&
             [&path] { return [&path](const Ray& ray, Rng& rng) { return path.Li(ray, rng); }; },
             stats, cancel, cluster);
     }
-    PhotonIntegrator photon(scene, maps.global, maps.caustic, maps.irradiance, s);
+    PhotonIntegrator photon(scene, maps.global, maps.caustic, maps.irradiance, s, &maps.volume);
     return cameraPass(
         scene, s, progress,
         [&photon] {

@@ -19,6 +19,7 @@ class Scene;
 struct PhotonMaps {
     PhotonMap global;
     PhotonMap caustic;
+    PhotonMap volume;          ///< scattering events in media (Jensen and Christensen 1998)
     IrradianceMap irradiance;  ///< empty unless final gathering uses precomputed irradiance
 };
 

@@ -1,0 +1,34 @@
+#include "render/medium_direct.h"
+
+#include <cmath>
+
+#include "scene/scene.h"
+#include "scene/shading_point.h"
+
+namespace pm {
+
+RGB mediumDirectLight(const Scene& scene, Vec3 p, Vec3 wo, int medium,
+                      const HenyeyGreenstein& phase, Rng& rng, DirectLighting direct) {
+    RGB L;
+    scene.lightSampler().forEachSample(rng.uniform(), [&](int index, float pmf) {
+        const Light& light = scene.lights()[static_cast<size_t>(index)];
+        const bool findable = !light.isDelta();
+        if (findable && direct == DirectLighting::BsdfSampling) return;
+        const float u1 = rng.uniform(), u2 = rng.uniform();
+        LightSample ls;
+        if (!light.sampleLi(p, u1, u2, ls)) return;
+        // No surface here to offset from: the shadow ray starts at p and stops short of the
+        // light point by the scene's epsilon.
+        Ray shadow{p, ls.wi, 0.0f};
+        if (std::isfinite(ls.dist)) shadow.tfar = ls.dist - scene.epsilon();
+        const RGB T = scene.transmittance(shadow, medium, rng);
+        if (T.isBlack()) return;
+        const float f = phase.p(wo, ls.wi);
+        float w = 1.0f;
+        if (findable && direct == DirectLighting::Mis) w = powerHeuristic(pmf * ls.pdf, f);
+        L += ls.radiance * T * (f * w / pmf);
+    });
+    return L;
+}
+
+}  // namespace pm

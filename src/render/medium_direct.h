@@ -1,0 +1,24 @@
+// Direct light scattered at a point inside a medium (next-event estimation through media), for
+// the path tracer and the photon mapper's camera pass.
+#pragma once
+
+#include "core/rgb.h"
+#include "core/rng.h"
+#include "core/vec3.h"
+#include "medium/phase_function.h"
+#include "render/path_integrator.h"
+
+namespace pm {
+
+class Scene;
+
+/// Light arriving at medium point p (in medium `medium`) and scattered toward wo (unit, toward
+/// the viewer) by the phase function: per light the scene's light sampler picks, one shadow
+/// ray, L T p(wo, wi) / (pdf pmf), T the transmittance of the media on the way. Under
+/// DirectLighting::Mis area lights are weighted by the power heuristic against phase sampling,
+/// which finds them with pdf p(wo, wi); under BsdfSampling they are left to phase sampling.
+/// The caller multiplies by the albedo σs/σt of its collision estimator.
+RGB mediumDirectLight(const Scene& scene, Vec3 p, Vec3 wo, int medium,
+                      const HenyeyGreenstein& phase, Rng& rng, DirectLighting direct);
+
+}  // namespace pm

@@ -1,0 +1,190 @@
+// Rays through media (src/scene/medium_walk.h) and the volumetric path tracer built on them
+// (src/render/path_integrator.cpp, src/render/medium_direct.cpp), against closed forms: Beer's
+// law through a slab, the emissive furnace filled with a scattering medium, single scattering.
+#include "scene/medium_walk.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/sampling.h"
+#include "io/scene_json.h"
+#include "render/path_integrator.h"
+#include "scene/scene.h"
+
+namespace pm {
+namespace {
+
+/// The six faces of the box [lo, hi] as quads, each with `extra` JSON members.
+std::string boxQuads(Vec3 lo, Vec3 hi, const std::string& extra) {
+    auto v = [](Vec3 p) {
+        return "[" + std::to_string(p.x) + ", " + std::to_string(p.y) + ", " + std::to_string(p.z) +
+               "]";
+    };
+    const Vec3 d = hi - lo;
+    const Vec3 ex(d.x, 0, 0), ey(0, d.y, 0), ez(0, 0, d.z);
+    // Outward normals (edge1 × edge2): −z, +z, −y, +y, −x, +x.
+    const struct {
+        Vec3 corner, e1, e2;
+    } faces[6] = {{lo, ey, ex},      {lo + ez, ex, ey}, {lo, ex, ez},
+                  {lo + ey, ez, ex}, {lo, ez, ey},      {lo + ex, ey, ez}};
+    std::string out;
+    for (const auto& f : faces)
+        out += std::string(out.empty() ? "" : ",\n") + R"({"type": "quad", "corner": )" +
+               v(f.corner) + R"(, "edge1": )" + v(f.e1) + R"(, "edge2": )" + v(f.e2) + ", " +
+               extra + "}";
+    return out;
+}
+
+SceneDescription parse(const std::string& text) {
+    std::vector<std::string> warnings;
+    return parseScene(text, "t.json", ".", &warnings);
+}
+
+/// A camera at the origin looking along +z at an emitter (radiance Le, facing it) at z = 3,
+/// through a slab z ∈ [1, 2] of `medium` bounded by a box of material "none".
+std::string slabScene(const std::string& medium, RGB Le) {
+    return R"({"media": {"ink": )" + medium + R"(},
+      "camera": {"position": [0, 0, 0], "look_at": [0, 0, 1], "width": 8, "height": 8},
+      "materials": {"black": {"diffuse": [0, 0, 0]}},
+      "shapes": [)" +
+           boxQuads({-5, -5, 1}, {5, 5, 2}, R"("material": "none", "interior": "ink")") +
+           R"(,
+        {"type": "quad", "corner": [-5, -5, 3], "edge1": [0, 10, 0], "edge2": [10, 0, 0],
+         "material": "black", "emission": [)" +
+           std::to_string(Le.r) + ", " + std::to_string(Le.g) + ", " + std::to_string(Le.b) +
+           R"(]}],
+      "lights": []})";
+}
+
+TEST(MediumWalk, CameraSeesAnEmitterThroughAnAbsorbingSlabByBeersLaw) {
+    const RGB Le(2, 3, 4), sigmaA(0.3f, 1.0f, 2.5f);
+    const std::string homogeneous = R"({"sigma_a": [0.3, 1.0, 2.5]})";
+    // The grid is wider than the slab, so its density is 1 all through it (the grid blends
+    // toward 0 only in its outer half voxel, z < 0.75 and z > 2.25).
+    std::string grid = R"({"type": "grid", "sigma_a": [0.3, 1.0, 2.5], "resolution": [2, 2, 4],
+        "p0": [-10, -10, 0.5], "p1": [10, 10, 2.5], "density": [)";
+    for (int i = 0; i < 16; ++i) grid += i ? ", 1" : "1";
+    grid += "]}";
+    for (const std::string& medium : {homogeneous, grid}) {
+        Scene scene(parse(slabScene(medium, Le)));
+        PathIntegrator path(scene, scene.settings());
+        Rng rng(1, 2);
+        RGB sum;
+        const int n = 1000;
+        for (int i = 0; i < n; ++i) {
+            // Across the slab at up to 45°: the path length is 1 / cos θ.
+            const Vec3 d = normalize(Vec3(rng.uniform() - 0.5f, rng.uniform() - 0.5f, 1));
+            const RGB L = path.Li(Ray{{0, 0, 0}, d, 0.0f}, rng);
+            for (int c = 0; c < 3; ++c) {
+                // Both media give T without noise here (the homogeneous medium in closed
+                // form; the grid's majorant cells are tight, so residual ratio tracking draws
+                // nothing). The boundaries' offsets of ε = 1e-4 shorten the path inside by up
+                // to 2ε / cos θ: a relative error up to σa · 2.8e-4 = 7e-4 (blue), within the
+                // 1e-3 here and far inside the issue's 0.5%.
+                const float expected = Le[c] * std::exp(-sigmaA[c] / d.z);
+                ASSERT_NEAR(L[c], expected, 1e-3f * expected) << medium << " " << c;
+            }
+            sum += L;
+        }
+        (void)sum;
+    }
+}
+
+/// The emissive furnace with a medium: the box [−1, 1]³ with walls of albedo ρ that emit Le on
+/// both sides, filled with `fog` (the camera's medium, so the whole scene).
+std::string furnaceScene(const std::string& fog, float rho, float Le) {
+    const std::string r = std::to_string(rho), e = std::to_string(Le);
+    return R"({"media": {"fog": )" + fog + R"(},
+      "camera": {"position": [0, 0, 0], "look_at": [0, 0, 1], "width": 8, "height": 8,
+                 "medium": "fog"},
+      "render": {"max_depth": 10000},
+      "materials": {"wall": {"diffuse": [)" +
+           r + ", " + r + ", " + r + R"(]}},
+      "shapes": [)" +
+           boxQuads({-1, -1, -1}, {1, 1, 1},
+                    R"("material": "wall", "two_sided": true, "emission": [)" + e + ", " + e +
+                        ", " + e + "]") +
+           R"(],
+      "lights": []})";
+}
+
+/// Mean and standard error of the path tracer's estimates from random points and directions
+/// inside the furnace box.
+struct Estimate {
+    RGB mean;
+    double sigma;  ///< the standard error of the channel average's mean
+};
+
+Estimate furnaceEstimate(const Scene& scene, int n, uint64_t seed) {
+    PathIntegrator path(scene, scene.settings());
+    Rng rng(seed, 0);
+    RGB sum;
+    double sum2 = 0;
+    for (int i = 0; i < n; ++i) {
+        const Vec3 o(1.8f * rng.uniform() - 0.9f, 1.8f * rng.uniform() - 0.9f,
+                     1.8f * rng.uniform() - 0.9f);
+        const Vec3 d = sampleUniformSphere(rng.uniform(), rng.uniform());
+        const RGB L = path.Li(Ray{o, d, 0.0f}, rng);
+        sum += L;
+        sum2 += double(L.average()) * L.average();
+    }
+    const double mean = sum.average() / n;
+    return {sum / float(n), std::sqrt((sum2 / n - mean * mean) / n)};
+}
+
+TEST(MediumWalk, EmissiveFurnaceWithAScatteringMediumIsLeOverOneMinusRho) {
+    // L = Le / (1 − ρ) = 4/3 everywhere, whatever σs and g: the medium only redirects light
+    // that is the same in every direction.
+    for (const char* fog : {R"({"sigma_s": [1.5, 1.5, 1.5], "g": 0.6})",
+                            R"({"sigma_s": [0.5, 2.0, 4.0], "g": -0.3})"}) {
+        Scene scene(parse(furnaceScene(fog, 0.25f, 1.0f)));
+        const Estimate e = furnaceEstimate(scene, 30000, 7);
+        // The issue's 1%, 0.0133; the standard error is measured (printed): about 0.0039 with
+        // 3·10⁴ paths (per path σ ≈ 0.68, Russian roulette's tail), and the test means
+        // something only while 3σ stays below the tolerance, which the last line checks.
+        for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(e.mean[c], 4.0 / 3.0, 0.0133) << fog << " σ " << e.sigma;
+        EXPECT_LT(3 * e.sigma, 0.0133) << fog;
+    }
+}
+
+TEST(MediumWalk, AbsorptionMakesTheFurnaceDarker) {
+    Scene scene(
+        parse(furnaceScene(R"({"sigma_s": [1, 1, 1], "sigma_a": [0.2, 0.2, 0.2]})", 0.5f, 1.0f)));
+    const Estimate e = furnaceEstimate(scene, 2000, 9);
+    EXPECT_LT(e.mean.average() + 4 * e.sigma, 2.0);
+}
+
+/// Issue 15, test 3: the box [0, 4] × [0, 1] × [−2, 2] of a thin medium under a directional
+/// light of irradiance E shining down (−y), seen from the side along +x at height y = 0.5.
+/// Single scattering: L = σs p(90°) E e^{−σt (1 − y)} (1 − e^{−σt ℓ}) / σt, ℓ = 4 the length
+/// of the ray inside. max_depth 1 keeps the single scattering alone.
+TEST(MediumWalk, SingleScatteringOfADirectionalLightSeenFromTheSide) {
+    const float sigmaS = 0.25f, sigmaA = 0.05f, sigmaT = sigmaS + sigmaA, g = 0.5f, E = 3;
+    const std::string text = R"({"media": {"haze": {"sigma_s": [0.25, 0.25, 0.25],
+        "sigma_a": [0.05, 0.05, 0.05], "g": 0.5}},
+      "camera": {"position": [-1, 0.5, 0], "look_at": [0, 0.5, 0], "width": 8, "height": 8},
+      "render": {"max_depth": 1},
+      "shapes": [)" + boxQuads({0, 0, -2}, {4, 1, 2}, R"("material": "none", "interior": "haze")") +
+                             R"(],
+      "lights": [{"type": "directional", "direction": [0, -1, 0], "irradiance": [3, 3, 3]}]})";
+    Scene scene(parse(text));
+    const double p = (1 - g * g) / (4 * kPi * std::pow(1 + g * g, 1.5));
+    const double expected =
+        sigmaS * p * E * std::exp(-sigmaT * 0.5) * (1 - std::exp(-sigmaT * 4.0)) / sigmaT;
+    // The collision estimator: with probability 1 − e^{−σt ℓ} = 0.70 a collision, whose next-
+    // event estimate is the same everywhere along the ray (its depth below the top is), else 0:
+    // a relative σ of √(0.30 / 0.70) = 0.66 per ray; 4·10⁴ rays give 0.33%, and the issue's 2%
+    // is 6σ.
+    PathIntegrator path(scene, scene.settings());
+    Rng rng(3, 3);
+    double sum = 0;
+    const int n = 40000;
+    const Ray ray{{-1, 0.5f, 0}, {1, 0, 0}, 0.0f};
+    for (int i = 0; i < n; ++i) sum += path.Li(ray, rng).average();
+    EXPECT_NEAR(sum / n / expected, 1.0, 0.02) << "expected " << expected;
+}
+
+}  // namespace
+}  // namespace pm
