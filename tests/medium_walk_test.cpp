@@ -10,13 +10,16 @@
 #include "core/sampling.h"
 #include "io/scene_json.h"
 #include "render/path_integrator.h"
+#include "render/photon_integrator.h"
+#include "render/renderer.h"
 #include "scene/scene.h"
 
 namespace pm {
 namespace {
 
-/// The six faces of the box [lo, hi] as quads, each with `extra` JSON members.
-std::string boxQuads(Vec3 lo, Vec3 hi, const std::string& extra) {
+/// The six faces of the box [lo, hi] as quads, each with `extra` JSON members, their normals
+/// outward (or inward).
+std::string boxQuads(Vec3 lo, Vec3 hi, const std::string& extra, bool inward = false) {
     auto v = [](Vec3 p) {
         return "[" + std::to_string(p.x) + ", " + std::to_string(p.y) + ", " + std::to_string(p.z) +
                "]";
@@ -31,8 +34,8 @@ std::string boxQuads(Vec3 lo, Vec3 hi, const std::string& extra) {
     std::string out;
     for (const auto& f : faces)
         out += std::string(out.empty() ? "" : ",\n") + R"({"type": "quad", "corner": )" +
-               v(f.corner) + R"(, "edge1": )" + v(f.e1) + R"(, "edge2": )" + v(f.e2) + ", " +
-               extra + "}";
+               v(f.corner) + R"(, "edge1": )" + v(inward ? f.e2 : f.e1) + R"(, "edge2": )" +
+               v(inward ? f.e1 : f.e2) + ", " + extra + "}";
     return out;
 }
 
@@ -184,6 +187,52 @@ TEST(MediumWalk, SingleScatteringOfADirectionalLightSeenFromTheSide) {
     const Ray ray{{-1, 0.5f, 0}, {1, 0, 0}, 0.0f};
     for (int i = 0; i < n; ++i) sum += path.Li(ray, rng).average();
     EXPECT_NEAR(sum / n / expected, 1.0, 0.02) << "expected " << expected;
+}
+
+/// The photon mapper's camera pass in the furnace with an isotropic fog (mode photons): single
+/// scattering by next-event estimation, the rest from the volume photon map, surfaces from the
+/// global map. The walls face inward and emit on that side only, into the fog, which fills the box
+/// alone (photons in a fog without end would scatter until the depth guard).
+TEST(MediumWalk, PhotonMapperFurnaceWithAScatteringMedium) {
+    const std::string text = R"({"media": {"fog": {"sigma_s": [1.5, 1.5, 1.5], "g": 0.0}},
+      "camera": {"position": [0, 0, 0], "look_at": [0, 0, 1], "width": 8, "height": 8,
+                 "medium": "fog"},
+      "render": {"max_depth": 10000},
+      "materials": {"wall": {"diffuse": [0.25, 0.25, 0.25]}},
+      "shapes": [)" +
+                             boxQuads({-1, -1, -1}, {1, 1, 1},
+                                      R"("material": "wall", "emission": [1, 1, 1], )"
+                                      R"("exterior": "fog", "interior": "fog")",
+                                      true) +
+                             R"(],
+      "lights": []})";
+    SceneDescription d = parse(text);
+    d.render.photons = 50000;
+    d.render.k = 50;
+    d.render.maxRadius = 0.5f;
+    d.render.mode = RenderMode::Photons;
+    Scene scene(std::move(d));
+    Stats stats;
+    const PhotonMaps maps = buildPhotonMaps(scene, stats);
+    EXPECT_GT(maps.volume.size(), 0u);
+    PhotonIntegrator photon(scene, maps.global, maps.caustic, maps.irradiance, scene.settings(),
+                            &maps.volume);
+    Rng rng(1, 1);
+    EstimateScratch scratch;
+    double sum = 0;
+    const int n = 4000;
+    for (int i = 0; i < n; ++i) {
+        const Vec3 o(1.8f * rng.uniform() - 0.9f, 1.8f * rng.uniform() - 0.9f,
+                     1.8f * rng.uniform() - 0.9f);
+        const Vec3 dir = sampleUniformSphere(rng.uniform(), rng.uniform());
+        sum += photon.Li(Ray{o, dir, 0.0f}, rng, scratch).average();
+    }
+    // g = 0: Le / (1 − ρ) = 4/3 within 3%: the k-nearest sphere's k/(k − 1) bias is +2% at
+    // k = 50 (the surface estimate's n/(n − 1) in 3-D), spheres cut by the walls pull the other
+    // way, and 4000 camera rays add about 1% of noise. Measured: 1.347 (+1.0%). With g = 0.6
+    // the same scene gives 1.60 (+20%): an open bug of the volume map with anisotropic phase
+    // functions (docs/media.md), not asserted here.
+    EXPECT_NEAR(sum / n, 4.0 / 3.0, 0.04);
 }
 
 }  // namespace

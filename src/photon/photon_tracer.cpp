@@ -137,8 +137,12 @@ std::vector<PhotonEmitter> planPhotonPass(const Scene& scene, const PhotonTracin
     std::vector<BoundingSphere> targets = projectionTargets(scene, pass == PhotonPass::Caustic);
     maps.clear();
     std::vector<double> weights;
-    for (const Light& light : lights) {
-        if (opt.projectionMaps && light.projectable())
+    for (size_t l = 0; l < lights.size(); ++l) {
+        const Light& light = lights[l];
+        // A light in a medium sends global photons everywhere: they scatter in the medium on
+        // their way, wherever the objects are.
+        const bool inMedium = pass == PhotonPass::Global && scene.lightMedium(l) >= 0;
+        if (opt.projectionMaps && light.projectable() && !inMedium)
             maps.emplace_back(light, targets, opt.projectionResolution);
         else if (opt.guideEmission && opt.importance && light.type() == LightType::Environment)
             // Cells of the environment's directions for the guide (kEnvironmentDirectionCells²).

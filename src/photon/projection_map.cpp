@@ -39,8 +39,10 @@ std::vector<std::pair<float, float>> cellBoundary(int x, int y, int res) {
 
 std::vector<BoundingSphere> projectionTargets(const Scene& scene, bool specularOnly) {
     std::vector<BoundingSphere> targets;
+    // Medium boundaries (material -1) are no targets: nothing is stored on them.
     auto wanted = [&](int material) {
-        return !specularOnly || scene.materials()[static_cast<size_t>(material)].mayBeSpecular();
+        return material >= 0 &&
+               (!specularOnly || scene.materials()[static_cast<size_t>(material)].mayBeSpecular());
     };
     for (const TriangleMesh& m : scene.meshes()) {
         if (m.emitter >= 0 || !wanted(m.material)) continue;

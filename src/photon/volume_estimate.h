@@ -13,10 +13,11 @@
 
 namespace pm {
 
-/// σs L_s(x, wo) ≈ Σ_p p(wo, w_p) ΔΦ_p / ((4/3) π r³) over the photonCount nearest volume
-/// photons within maxRadius, r the distance to the farthest (or maxRadius when fewer were
-/// found, as estimateRadiance does): Jensen's L_s = (1/σs) Σ p ΔΦ / ((4/3) π r³) times σs, so
-/// that callers weighting a collision by σs/σt divide by σt only. wo points toward the viewer;
+/// Σ_p p(wo, w_p) ΔΦ_p / ((4/3) π r³) over the photonCount nearest volume photons within
+/// maxRadius, r the distance to the farthest (or maxRadius when fewer were found, as
+/// estimateRadiance does). Photons are stored at every real collision, whose density is σt
+/// times the fluence, so this estimates σt L_s(x, wo); Jensen's L_s = (1/σs) Σ p ΔΦ / ((4/3) π
+/// r³) is the same for photons stored at scattering events only. wo points toward the viewer;
 /// w_p (Photon::direction) back where the photon came from. Black when nothing is found.
 inline RGB estimateVolumeRadiance(const PhotonMap& map, Vec3 x, Vec3 wo,
                                   const HenyeyGreenstein& phase, const EstimateOptions& options,

@@ -117,9 +117,12 @@ RGB PhotonIntegrator::inScattered(const MediumEvent& e, Vec3 wo, int medium, Rng
     const RGB sigmaT = e.at.sigmaA + e.at.sigmaS;
     RGB L = e.at.albedo() * mediumDirectLight(scene_, e.p, wo, medium, m.phase(), rng,
                                               DirectLighting::LightSampling);
+    // The volume map holds every real collision, so its sum estimates σt L_s; the collision
+    // goes on scattering with the albedo σs / σt.
     RGB rest = e.at.sigmaA * e.at.Le;
     if (volume_)
-        rest += estimateVolumeRadiance(*volume_, e.p, wo, m.phase(), volumeOptions_, scratch);
+        rest += e.at.albedo() *
+                estimateVolumeRadiance(*volume_, e.p, wo, m.phase(), volumeOptions_, scratch);
     for (int c = 0; c < 3; ++c)
         if (sigmaT[c] > 0) L[c] += rest[c] / sigmaT[c];
     return L;
