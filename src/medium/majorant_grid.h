@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <vector>
 
@@ -28,8 +29,8 @@ class MajorantGrid {
     MajorantGrid() = default;
     /// Fills every cell by cellRange(lo, hi, min, max) over its box in [0, 1]³.
     template <typename CellRange>
-    explicit MajorantGrid(CellRange&& cellRange) {
-        cells_.resize(kResolution * kResolution * kResolution);
+    explicit MajorantGrid(const CellRange& cellRange) {
+        cells_.resize(std::size_t(kResolution) * kResolution * kResolution);
         for (int z = 0; z < kResolution; ++z)
             for (int y = 0; y < kResolution; ++y)
                 for (int x = 0; x < kResolution; ++x) {
