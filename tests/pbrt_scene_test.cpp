@@ -141,7 +141,7 @@ TEST(PbrtScene, EveryDirective) {
     ASSERT_EQ(d.instances.size(), 2u);  // of the one prototype "tri"
     ASSERT_EQ(d.prototypes.size(), 1u);
     ASSERT_EQ(d.spheres.size(), 2u);  // gold, glass (the interface sphere is no surface)
-    auto mat = [&](int i) { return d.materials.at(i); };
+    auto mat = [&](int i) -> const Material& { return d.materials.at(i); };
     EXPECT_EQ(d.meshes[0].triangles.size(), 2u);
     EXPECT_EQ(test::jensen(mat(d.meshes[0].material)).diffuse,
               RGB(0.25f, 0.125f, 0.0625f));  // scale texture
