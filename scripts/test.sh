@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # What CI runs (.ci/run): installs what the build needs, then
 #   1. the whole test suite in Release (build/),
-#   2. the whole test suite in Debug under AddressSanitizer, LeakSanitizer and
+#   2. the test suite in Debug under AddressSanitizer, LeakSanitizer and
 #      UndefinedBehaviorSanitizer (CMakePresets.json "asan", build-asan/),
-#   3. the suite under ThreadSanitizer but for its seven heaviest accuracy tests
-#      (CMakePresets.json "tsan", build-tsan/),
+#   3. the test suite under ThreadSanitizer (CMakePresets.json "tsan", build-tsan/),
+#   the sanitizer stages without the heavy statistical tests (Release only: CMakePresets.json),
 # each building only the test binary and the CLI it runs, then the MPI build's tests, then
 # clang-tidy on src/ (scripts/tidy.sh, any finding fails). Prints each stage's time.
 # docs/reliability.md ("Sanitizers and CI") says what each stage checks and how long it takes.
