@@ -194,45 +194,55 @@ TEST(MediumWalk, SingleScatteringOfADirectionalLightSeenFromTheSide) {
 /// global map. The walls face inward and emit on that side only, into the fog, which fills the box
 /// alone (photons in a fog without end would scatter until the depth guard).
 TEST(MediumWalk, PhotonMapperFurnaceWithAScatteringMedium) {
-    const std::string text = R"({"media": {"fog": {"sigma_s": [1.5, 1.5, 1.5], "g": 0.0}},
+    // Isotropic and forward-scattering fog: the field is isotropic whatever g, but next-event
+    // estimation and the volume map split it by the phase function, so a direction convention
+    // that differed between the two would show here (the camera rays' collisions lie ahead of
+    // their origins, so wo and position correlate near the walls).
+    for (const float g : {0.0f, 0.6f}) {
+        SCOPED_TRACE("g = " + std::to_string(g));
+        const std::string text = R"({"media": {"fog": {"sigma_s": [1.5, 1.5, 1.5], "g": )" +
+                                 std::to_string(g) +
+                                 R"(}},
       "camera": {"position": [0, 0, 0], "look_at": [0, 0, 1], "width": 8, "height": 8,
                  "medium": "fog"},
       "render": {"max_depth": 10000},
       "materials": {"wall": {"diffuse": [0.25, 0.25, 0.25]}},
       "shapes": [)" +
-                             boxQuads({-1, -1, -1}, {1, 1, 1},
-                                      R"("material": "wall", "emission": [1, 1, 1], )"
-                                      R"("exterior": "fog", "interior": "fog")",
-                                      true) +
-                             R"(],
+                                 boxQuads({-1, -1, -1}, {1, 1, 1},
+                                          R"("material": "wall", "emission": [1, 1, 1], )"
+                                          R"("exterior": "fog", "interior": "fog")",
+                                          true) +
+                                 R"(],
       "lights": []})";
-    SceneDescription d = parse(text);
-    d.render.photons = 50000;
-    d.render.k = 50;
-    d.render.maxRadius = 0.5f;
-    d.render.mode = RenderMode::Photons;
-    Scene scene(std::move(d));
-    Stats stats;
-    const PhotonMaps maps = buildPhotonMaps(scene, stats);
-    EXPECT_GT(maps.volume.size(), 0u);
-    PhotonIntegrator photon(scene, maps.global, maps.caustic, maps.irradiance, scene.settings(),
-                            &maps.volume);
-    Rng rng(1, 1);
-    EstimateScratch scratch;
-    double sum = 0;
-    const int n = 4000;
-    for (int i = 0; i < n; ++i) {
-        const Vec3 o(1.8f * rng.uniform() - 0.9f, 1.8f * rng.uniform() - 0.9f,
-                     1.8f * rng.uniform() - 0.9f);
-        const Vec3 dir = sampleUniformSphere(rng.uniform(), rng.uniform());
-        sum += photon.Li(Ray{o, dir, 0.0f}, rng, scratch).average();
+        SceneDescription d = parse(text);
+        d.render.photons = 50000;
+        d.render.k = 50;
+        d.render.maxRadius = 0.5f;
+        d.render.mode = RenderMode::Photons;
+        Scene scene(std::move(d));
+        Stats stats;
+        const PhotonMaps maps = buildPhotonMaps(scene, stats);
+        EXPECT_GT(maps.volume.size(), 0u);
+        PhotonIntegrator photon(scene, maps.global, maps.caustic, maps.irradiance, scene.settings(),
+                                &maps.volume);
+        Rng rng(1, 1);
+        EstimateScratch scratch;
+        double sum = 0;
+        const int n = 4000;
+        for (int i = 0; i < n; ++i) {
+            const Vec3 o(1.8f * rng.uniform() - 0.9f, 1.8f * rng.uniform() - 0.9f,
+                         1.8f * rng.uniform() - 0.9f);
+            const Vec3 dir = sampleUniformSphere(rng.uniform(), rng.uniform());
+            sum += photon.Li(Ray{o, dir, 0.0f}, rng, scratch).average();
+        }
+        // Le / (1 − ρ) = 4/3 within 3%: the k-nearest sphere's k/(k − 1) bias is +2% at k = 50
+        // (the surface estimate's n/(n − 1) in 3-D), spheres cut by the walls pull the other
+        // way, and 4000 camera rays add about 1% of noise. Measured over three seeds: 1.330 to
+        // 1.338 (g = 0), 1.332 to 1.344 (g = 0.6). With light sampling alone for single
+        // scattering the camera rays' means were 1.34 to 1.60 by seed: one collision next to
+        // a wall weighs 1/d² (infinite variance), which MIS with phase sampling takes away.
+        EXPECT_NEAR(sum / n, 4.0 / 3.0, 0.04);
     }
-    // g = 0: Le / (1 − ρ) = 4/3 within 3%: the k-nearest sphere's k/(k − 1) bias is +2% at
-    // k = 50 (the surface estimate's n/(n − 1) in 3-D), spheres cut by the walls pull the other
-    // way, and 4000 camera rays add about 1% of noise. Measured: 1.347 (+1.0%). With g = 0.6
-    // the same scene gives 1.60 (+20%): an open bug of the volume map with anisotropic phase
-    // functions (docs/media.md), not asserted here.
-    EXPECT_NEAR(sum / n, 4.0 / 3.0, 0.04);
 }
 
 }  // namespace

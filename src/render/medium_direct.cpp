@@ -31,4 +31,26 @@ RGB mediumDirectLight(const Scene& scene, Vec3 p, Vec3 wo, int medium,
     return L;
 }
 
+RGB mediumDirectLightByPhase(const Scene& scene, Vec3 p, Vec3 wo, int medium,
+                             const HenyeyGreenstein& phase, Rng& rng) {
+    if (!scene.hasFindableLights()) return RGB(0.0f);
+    const float u1 = rng.uniform(), u2 = rng.uniform();
+    const PhaseSample s = phase.sample(wo, u1, u2);
+    const LightSampler& sampler = scene.lightSampler();
+    SurfaceHit hit;
+    RGB T;
+    if (!scene.intersect(Ray{p, s.wi, 0.0f}, medium, rng, hit, T)) {
+        const Light* env = scene.environment();
+        if (!env) return RGB(0.0f);
+        const float lightPdf = sampler.pmf(scene.environmentIndex()) * env->pdfLi(p, s.wi, s.wi);
+        return T * env->emittedRadiance(s.wi, s.wi) * powerHeuristic(s.pdf, lightPdf);
+    }
+    if (hit.emitter < 0) return RGB(0.0f);
+    const Light& light = scene.lights()[static_cast<size_t>(hit.emitter)];
+    const RGB Le = light.emittedRadiance(-s.wi, hit.ng, hit.uv);
+    if (Le.isBlack()) return RGB(0.0f);
+    const float lightPdf = sampler.pmf(hit.emitter) * light.pdfLi(p, hit.p, hit.ng);
+    return T * Le * powerHeuristic(s.pdf, lightPdf);
+}
+
 }  // namespace pm

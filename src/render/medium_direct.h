@@ -21,4 +21,13 @@ class Scene;
 RGB mediumDirectLight(const Scene& scene, Vec3 p, Vec3 wo, int medium,
                       const HenyeyGreenstein& phase, Rng& rng, DirectLighting direct);
 
+/// The phase-function half of mediumDirectLight under DirectLighting::Mis, for a caller that
+/// does not follow the scattered ray itself (the photon mapper's camera pass): one direction
+/// drawn from the phase function; the area or environment light it finds through the media,
+/// L T weighted by the power heuristic against that light's own sampling (p / pdf = 1). Light
+/// sampling alone has infinite variance next to an area light (its solid-angle pdf goes as
+/// d², a 1/d² weight at distance d from the emitter), which this half takes away.
+RGB mediumDirectLightByPhase(const Scene& scene, Vec3 p, Vec3 wo, int medium,
+                             const HenyeyGreenstein& phase, Rng& rng);
+
 }  // namespace pm

@@ -113,11 +113,13 @@ RGB PhotonIntegrator::inScattered(const MediumEvent& e, Vec3 wo, int medium, Rng
                                   EstimateScratch& scratch) const {
     // The collision estimator of ∫ T (σa Le + σs L_s) dt: the caller's beta is T σt / pdf, so
     // this returns (σa Le + σs L_s) / σt, with σs L_s the single scattering of direct light by
-    // next-event estimation plus the volume photon map's estimate of the rest.
+    // next-event estimation (light and phase sampling by MIS) plus the volume photon map's
+    // estimate of the rest.
     const Medium& m = scene_.media()[static_cast<size_t>(medium)];
     const RGB sigmaT = e.at.sigmaA + e.at.sigmaS;
-    RGB L = e.at.albedo() * mediumDirectLight(scene_, e.p, wo, medium, m.phase(), rng,
-                                              DirectLighting::LightSampling);
+    RGB L = e.at.albedo() *
+            (mediumDirectLight(scene_, e.p, wo, medium, m.phase(), rng, DirectLighting::Mis) +
+             mediumDirectLightByPhase(scene_, e.p, wo, medium, m.phase(), rng));
     // The volume map holds every real collision, so its sum estimates σt L_s; the collision
     // goes on scattering with the albedo σs / σt.
     RGB rest = e.at.sigmaA * e.at.Le;
