@@ -245,5 +245,50 @@ TEST(MediumWalk, PhotonMapperFurnaceWithAScatteringMedium) {
     }
 }
 
+TEST(MediumWalk, FinalGatherRaysScatterInTheMedium) {
+    // Full mode in the same furnace: walls seen by camera rays take direct light and final
+    // gathering, whose rays collide in the fog and take its in-scattered light (single
+    // scattering and the volume map). Gather rays that ignored the fog would see the walls'
+    // estimate unattenuated and miss the fog's own light.
+    const std::string text = R"({"media": {"fog": {"sigma_s": [1.5, 1.5, 1.5], "g": 0.3}},
+      "camera": {"position": [0, 0, 0], "look_at": [0, 0, 1], "width": 8, "height": 8,
+                 "medium": "fog"},
+      "render": {"max_depth": 10000},
+      "materials": {"wall": {"diffuse": [0.25, 0.25, 0.25]}},
+      "shapes": [)" +
+                             boxQuads({-1, -1, -1}, {1, 1, 1},
+                                      R"("material": "wall", "emission": [1, 1, 1], )"
+                                      R"("exterior": "fog", "interior": "fog")",
+                                      true) +
+                             R"(],
+      "lights": []})";
+    SceneDescription d = parse(text);
+    d.render.photons = 50000;
+    d.render.k = 50;
+    d.render.maxRadius = 0.5f;
+    d.render.mode = RenderMode::Full;
+    d.render.gatherRays = 4;
+    d.render.precomputeIrradiance = false;
+    Scene scene(std::move(d));
+    Stats stats;
+    const PhotonMaps maps = buildPhotonMaps(scene, stats);
+    PhotonIntegrator photon(scene, maps.global, maps.caustic, maps.irradiance, scene.settings(),
+                            &maps.volume);
+    Rng rng(1, 1);
+    EstimateScratch scratch;
+    double sum = 0;
+    const int n = 4000;
+    for (int i = 0; i < n; ++i) {
+        const Vec3 o(1.8f * rng.uniform() - 0.9f, 1.8f * rng.uniform() - 0.9f,
+                     1.8f * rng.uniform() - 0.9f);
+        const Vec3 dir = sampleUniformSphere(rng.uniform(), rng.uniform());
+        sum += photon.Li(Ray{o, dir, 0.0f}, rng, scratch).average();
+    }
+    // 4/3 within 3%, as PhotonMapperFurnaceWithAScatteringMedium (the same estimates, one
+    // bounce later for the walls' share). Measured 1.329; gather rays that ignore the fog give
+    // 1.276.
+    EXPECT_NEAR(sum / n, 4.0 / 3.0, 0.04);
+}
+
 }  // namespace
 }  // namespace pm

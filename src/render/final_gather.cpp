@@ -6,6 +6,8 @@
 #include "core/frame.h"
 #include "core/sampling.h"
 #include "render/gather_guide.h"
+#include "render/medium_direct.h"
+#include "scene/medium_walk.h"
 #include "scene/scene.h"
 #include "scene/shading_point.h"
 
@@ -13,20 +15,33 @@ namespace pm {
 
 FinalGather::FinalGather(const Scene& scene, const PhotonMap& global,
                          const IrradianceMap& irradiance, const EstimateOptions& options,
-                         int maxDepth, bool importance)
+                         int maxDepth, bool importance, const PhotonMap* volume)
     : scene_(scene),
       global_(global),
       irradiance_(irradiance),
+      volume_(volume),
       options_(options),
       maxDepth_(maxDepth),
       importance_(importance) {}
 
-RGB FinalGather::radiance(Ray ray, Rng& rng, EstimateScratch& scratch) const {
+RGB FinalGather::radiance(Ray ray, int medium, Rng& rng, EstimateScratch& scratch) const {
     RGB throughput(1.0f);
+    SpectralMis mis = startPath(scene_, rng);
     for (int depth = 0; depth < maxDepth_; ++depth) {
-        SurfaceHit hit;
-        if (!scene_.intersect(ray, hit)) return RGB(0.0f);
-        ShadingPoint sp(scene_, hit, -ray.d, TransportMode::Radiance);
+        // Delta tracking through media, as the camera rays (photon_integrator.cpp): the
+        // collision estimator's weight goes into throughput, its spectral MIS weight applies
+        // to what is returned.
+        const MediumStep step = nextEvent(scene_, ray, medium, rng, mis, throughput);
+        if (step.kind == MediumStep::Kind::Escaped || step.kind == MediumStep::Kind::Absorbed)
+            return RGB(0.0f);
+        if (step.kind == MediumStep::Kind::Medium)
+            return throughput * mis.weight() *
+                   mediumInScattered(scene_, step.event, -ray.d, medium, volume_, options_, rng,
+                                     scratch);
+        throughput *= mis.weight();
+        mis = startPath(scene_, rng);
+        const SurfaceHit& hit = step.hit;
+        ShadingPoint sp(scene_, hit, -ray.d, TransportMode::Radiance, medium);
         if (sp.scattersDiffusely()) {
             // Precomputed irradiance serves a Lambertian surface only; any other takes the
             // estimate with its BSDF toward the ray's origin (eq. 6).
@@ -45,6 +60,7 @@ RGB FinalGather::radiance(Ray ray, Rng& rng, EstimateScratch& scratch) const {
         if (!s || s->weight.isBlack()) return RGB(0.0f);
         throughput *= s->weight;
         ray = sp.spawn(s->wi);
+        medium = sp.mediumToward(s->wi);
     }
     return RGB(0.0f);
 }
@@ -69,7 +85,8 @@ RGB FinalGather::gather(const ShadingPoint& sp, int rays, Rng& rng,
             u2 = (static_cast<float>(row) + u2) / static_cast<float>(side);
         }
         std::optional<LobeSample> s = bsdf.sample(LobeFlags::Diffuse, ul, uc, Vec2(u1, u2));
-        if (s && !s->weight.isBlack()) sum += s->weight * radiance(sp.spawn(s->wi), rng, scratch);
+        if (s && !s->weight.isBlack())
+            sum += s->weight * radiance(sp.spawn(s->wi), sp.mediumToward(s->wi), rng, scratch);
     }
     return sum / static_cast<float>(rays);
 }
@@ -93,7 +110,8 @@ RGB FinalGather::gatherGuided(const ShadingPoint& sp, int rays, Rng& rng,
         float weight = guide.sample(u0, u1, u2, s1, s2);
         const Vec3 dir = frame.toWorld(sampleCosineHemispherePolar(s1, s2));
         // Below the true surface (the shading normal differs): nothing.
-        if (dot(dir, sp.ng) > 0) sum += radiance(sp.spawn(dir), rng, scratch) * weight;
+        if (dot(dir, sp.ng) > 0)
+            sum += radiance(sp.spawn(dir), sp.mediumToward(dir), rng, scratch) * weight;
     }
     return sum / static_cast<float>(rays);
 }

@@ -18,8 +18,10 @@ class FinalGather {
   public:
     /// `irradiance` may be empty: gather rays then estimate from the global map itself.
     /// `importance`: rays follow the directions the nearby photons came from (GatherGuide).
+    /// `volume`: the volume photon map for rays that collide in a medium (may be null).
     FinalGather(const Scene& scene, const PhotonMap& global, const IrradianceMap& irradiance,
-                const EstimateOptions& options, int maxDepth, bool importance);
+                const EstimateOptions& options, int maxDepth, bool importance,
+                const PhotonMap* volume = nullptr);
 
     /// Indirect light reflected toward sp.wo by the diffuse lobes of sp's BSDF, from `rays`
     /// stratified rays sampled from those lobes, each weighted f |cos θ| / pdf. A lone
@@ -29,9 +31,11 @@ class FinalGather {
     RGB gather(const ShadingPoint& sp, int rays, Rng& rng, EstimateScratch& scratch) const;
 
     /// Radiance leaving the first diffuse or glossy surface along `ray` toward its origin,
-    /// following mirrors and glass (one branch chosen by Russian roulette). Light sources seen
-    /// directly count nothing: direct light and caustics are computed apart.
-    RGB radiance(Ray ray, Rng& rng, EstimateScratch& scratch) const;
+    /// following mirrors and glass (one branch chosen by Russian roulette), or scattered toward
+    /// it at a collision in a medium (`medium`: the ray's at its origin), attenuated by the
+    /// media on the way. Light sources seen directly count nothing: direct light and caustics
+    /// are computed apart.
+    RGB radiance(Ray ray, int medium, Rng& rng, EstimateScratch& scratch) const;
 
   private:
     /// The mean incident radiance over the hemisphere weighted by cos θ / π, by rays
@@ -41,6 +45,7 @@ class FinalGather {
     const Scene& scene_;
     const PhotonMap& global_;
     const IrradianceMap& irradiance_;
+    const PhotonMap* volume_;
     EstimateOptions options_;
     int maxDepth_;
     bool importance_;

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "photon/volume_estimate.h"
+#include "scene/medium_walk.h"
 #include "scene/scene.h"
 #include "scene/shading_point.h"
 
@@ -51,6 +53,25 @@ RGB mediumDirectLightByPhase(const Scene& scene, Vec3 p, Vec3 wo, int medium,
     if (Le.isBlack()) return RGB(0.0f);
     const float lightPdf = sampler.pmf(hit.emitter) * light.pdfLi(p, hit.p, hit.ng);
     return T * Le * powerHeuristic(s.pdf, lightPdf);
+}
+
+RGB mediumInScattered(const Scene& scene, const MediumEvent& e, Vec3 wo, int medium,
+                      const PhotonMap* volume, const EstimateOptions& volumeOptions, Rng& rng,
+                      EstimateScratch& scratch) {
+    const Medium& m = scene.media()[static_cast<size_t>(medium)];
+    const RGB sigmaT = e.at.sigmaA + e.at.sigmaS;
+    RGB L = e.at.albedo() *
+            (mediumDirectLight(scene, e.p, wo, medium, m.phase(), rng, DirectLighting::Mis) +
+             mediumDirectLightByPhase(scene, e.p, wo, medium, m.phase(), rng));
+    // The volume map holds every real collision, so its sum estimates σt L_s; the collision
+    // goes on scattering with the albedo σs / σt.
+    RGB rest = e.at.sigmaA * e.at.Le;
+    if (volume)
+        rest += e.at.albedo() *
+                estimateVolumeRadiance(*volume, e.p, wo, m.phase(), volumeOptions, scratch);
+    for (int c = 0; c < 3; ++c)
+        if (sigmaT[c] > 0) L[c] += rest[c] / sigmaT[c];
+    return L;
 }
 
 }  // namespace pm

@@ -6,11 +6,14 @@
 #include "core/rng.h"
 #include "core/vec3.h"
 #include "medium/phase_function.h"
+#include "photon/photon_map.h"
+#include "photon/radiance_estimate.h"
 #include "render/path_integrator.h"
 
 namespace pm {
 
 class Scene;
+struct MediumEvent;
 
 /// Light arriving at medium point p (in medium `medium`) and scattered toward wo (unit, toward
 /// the viewer) by the phase function: per light the scene's light sampler picks, one shadow
@@ -29,5 +32,14 @@ RGB mediumDirectLight(const Scene& scene, Vec3 p, Vec3 wo, int medium,
 /// d², a 1/d² weight at distance d from the emitter), which this half takes away.
 RGB mediumDirectLightByPhase(const Scene& scene, Vec3 p, Vec3 wo, int medium,
                              const HenyeyGreenstein& phase, Rng& rng);
+
+/// At a real collision e in `medium`, toward wo (unit, toward the viewer): the emitted and
+/// in-scattered radiance over σt, (σa Le + σs L_s) / σt, for a collision estimator whose weight
+/// is T σt / pdf. L_s is single scattering of direct light (light and phase sampling, MIS) plus
+/// the volume photon map's estimate of the rest (`volume` may be null: single scattering only).
+/// The photon mapper's camera rays and final-gather rays take this.
+RGB mediumInScattered(const Scene& scene, const MediumEvent& e, Vec3 wo, int medium,
+                      const PhotonMap* volume, const EstimateOptions& volumeOptions, Rng& rng,
+                      EstimateScratch& scratch);
 
 }  // namespace pm

@@ -5,7 +5,6 @@
 #include <optional>
 
 #include "core/sampling.h"
-#include "photon/volume_estimate.h"
 #include "render/final_gather.h"
 #include "render/medium_direct.h"
 #include "scene/medium_walk.h"
@@ -59,7 +58,7 @@ PhotonIntegrator::PhotonIntegrator(const Scene& scene, const PhotonMap& global,
       causticOptions_(causticEstimateOptions(settings)),
       volumeOptions_(globalEstimateOptions(settings)),
       gather_(scene, global, irradiance, globalOptions_, settings.maxDepth,
-              settings.gatherImportance) {}
+              settings.gatherImportance, volume_) {}
 
 RGB PhotonIntegrator::Li(const Ray& ray, Rng& rng, EstimateScratch& scratch) const {
     return trace(ray, scene_.cameraMedium(), 0, true, rng, scratch);
@@ -75,7 +74,8 @@ RGB PhotonIntegrator::trace(const Ray& ray, int medium, int depth, bool emission
     if (step.kind == MediumStep::Kind::Absorbed) return RGB(0.0f);
     beta *= mis.weight();
     if (step.kind == MediumStep::Kind::Medium)
-        return beta * inScattered(step.event, -ray.d, medium, rng, scratch);
+        return beta * mediumInScattered(scene_, step.event, -ray.d, medium, volume_, volumeOptions_,
+                                        rng, scratch);
     // Light sources seen directly or through mirrors and glass (never after a diffuse bounce:
     // that light is in the direct, caustic and gathered terms).
     if (step.kind == MediumStep::Kind::Escaped) {
@@ -109,28 +109,6 @@ RGB PhotonIntegrator::trace(const Ray& ray, int medium, int depth, bool emission
     return beta * L;
 }
 
-RGB PhotonIntegrator::inScattered(const MediumEvent& e, Vec3 wo, int medium, Rng& rng,
-                                  EstimateScratch& scratch) const {
-    // The collision estimator of ∫ T (σa Le + σs L_s) dt: the caller's beta is T σt / pdf, so
-    // this returns (σa Le + σs L_s) / σt, with σs L_s the single scattering of direct light by
-    // next-event estimation (light and phase sampling by MIS) plus the volume photon map's
-    // estimate of the rest.
-    const Medium& m = scene_.media()[static_cast<size_t>(medium)];
-    const RGB sigmaT = e.at.sigmaA + e.at.sigmaS;
-    RGB L = e.at.albedo() *
-            (mediumDirectLight(scene_, e.p, wo, medium, m.phase(), rng, DirectLighting::Mis) +
-             mediumDirectLightByPhase(scene_, e.p, wo, medium, m.phase(), rng));
-    // The volume map holds every real collision, so its sum estimates σt L_s; the collision
-    // goes on scattering with the albedo σs / σt.
-    RGB rest = e.at.sigmaA * e.at.Le;
-    if (volume_)
-        rest += e.at.albedo() *
-                estimateVolumeRadiance(*volume_, e.p, wo, m.phase(), volumeOptions_, scratch);
-    for (int c = 0; c < 3; ++c)
-        if (sigmaT[c] > 0) L[c] += rest[c] / sigmaT[c];
-    return L;
-}
-
 RGB PhotonIntegrator::reflected(const ShadingPoint& sp, int depth, Rng& rng,
                                 EstimateScratch& scratch) const {
     // The estimates evaluate f_r(x, w_p, w) per photon (Jensen eq. 6): the non-delta lobes.
@@ -160,7 +138,7 @@ RGB PhotonIntegrator::glossyIndirect(const ShadingPoint& sp, int depth, Rng& rng
     Ray ray = sp.spawn(s->wi);
     RGB Li = depth + 1 < kGlossyTraceDepth
                  ? trace(ray, sp.mediumToward(s->wi), depth + 1, false, rng, scratch)
-                 : gather_.radiance(ray, rng, scratch);
+                 : gather_.radiance(ray, sp.mediumToward(s->wi), rng, scratch);
     return s->weight * Li;
 }
 

@@ -37,10 +37,6 @@ class PhotonIntegrator {
     /// `medium`: the one the ray starts in.
     RGB trace(const Ray& ray, int medium, int depth, bool emission, Rng& rng,
               EstimateScratch& scratch) const;
-    /// At a real collision e in `medium`, toward wo: the emitted and in-scattered radiance
-    /// over σt, (σa Le + σs L_s) / σt, for the collision estimator.
-    RGB inScattered(const MediumEvent& e, Vec3 wo, int medium, Rng& rng,
-                    EstimateScratch& scratch) const;
     /// Diffuse and glossy reflection at a surface: the global map alone (mode photons), or direct
     /// light + caustic map + final gathering (diffuse) + traced glossy rays (mode full).
     RGB reflected(const ShadingPoint& sp, int depth, Rng& rng, EstimateScratch& scratch) const;
