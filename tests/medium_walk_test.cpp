@@ -9,6 +9,7 @@
 
 #include "core/sampling.h"
 #include "io/scene_json.h"
+#include "render/light_tracer.h"
 #include "render/path_integrator.h"
 #include "render/photon_integrator.h"
 #include "render/renderer.h"
@@ -187,6 +188,63 @@ TEST(MediumWalk, SingleScatteringOfADirectionalLightSeenFromTheSide) {
     const Ray ray{{-1, 0.5f, 0}, {1, 0, 0}, 0.0f};
     for (int i = 0; i < n; ++i) sum += path.Li(ray, rng).average();
     EXPECT_NEAR(sum / n / expected, 1.0, 0.02) << "expected " << expected;
+}
+
+TEST(MediumWalk, LightTracerSeesSingleScatteringOfADirectionalLight) {
+    // The same slab, rendered by the light tracer: photons from the directional light collide
+    // once (max_depth 1) and each collision splats Φ (σs/σt) p T / (d² A_pix cos³θ_cam). Each
+    // pixel against L = ∫ σs p E e^{−σt (1 − y)} e^{−σt (t − t0)} dt along its ray through the
+    // box (midpoint rule, 2000 steps), p at cos θ = d.y (light going −y, seen along −d).
+    const float sigmaS = 0.25f, sigmaA = 0.05f, sigmaT = sigmaS + sigmaA, g = 0.5f, E = 3;
+    const std::string text = R"({"media": {"haze": {"sigma_s": [0.25, 0.25, 0.25],
+        "sigma_a": [0.05, 0.05, 0.05], "g": 0.5}},
+      "camera": {"position": [-1, 0.5, 0], "look_at": [0, 0.5, 0], "width": 16, "height": 16,
+                 "fov": 40},
+      "render": {"max_depth": 1, "photons": 2000000, "filter": "box"},
+      "shapes": [)" + boxQuads({0, 0, -2}, {4, 1, 2}, R"("material": "none", "interior": "haze")") +
+                             R"(],
+      "lights": [{"type": "directional", "direction": [0, -1, 0], "irradiance": [3, 3, 3]}]})";
+    Scene scene(parse(text));
+    Stats stats;
+    const Image image = traceLightImage(scene, Progress::Style::Quiet, stats);
+    const HenyeyGreenstein hg(g);
+    const Camera& camera = scene.camera();
+    const float photonPower = stats.lights.at(0).global.photonPower.average();
+    double sumImage = 0, sumL = 0, sumVar = 0;
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < image.width; ++x) {
+            const Ray r =
+                camera.generateRay(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
+            // The ray enters the box through x = 0 and leaves where it first meets a face.
+            const float t0 = -r.o.x / r.d.x;
+            float t1 = (4 - r.o.x) / r.d.x;
+            if (r.d.y > 0) t1 = std::min(t1, (1 - r.o.y) / r.d.y);
+            if (r.d.y < 0) t1 = std::min(t1, -r.o.y / r.d.y);
+            if (r.d.z > 0) t1 = std::min(t1, (2 - r.o.z) / r.d.z);
+            if (r.d.z < 0) t1 = std::min(t1, (-2 - r.o.z) / r.d.z);
+            const double p = hg.p(-r.d, Vec3(0, 1, 0));
+            double L = 0;
+            const int steps = 2000;
+            const double dt = (t1 - t0) / steps;
+            for (int i = 0; i < steps; ++i) {
+                const double t = t0 + (i + 0.5) * dt;
+                const double py = r.o.y + t * r.d.y;
+                L += sigmaS * p * E * std::exp(-sigmaT * (1 - py)) * std::exp(-sigmaT * (t - t0)) *
+                     dt;
+            }
+            // A pixel's value is a sum of splats v over its collisions: variance ≈ v L with
+            // v the splat of a collision at the ray's midpoint (v varies along the ray with
+            // d² and T; the midpoint's is a fair mean for the 4σ bound on the whole image).
+            const double tm = 0.5 * (t0 + t1), c = camera.project(r.o + r.d * tm)->cosTheta;
+            const double v = photonPower * (sigmaS / sigmaT) * p * std::exp(-sigmaT * (tm - t0)) /
+                             (tm * tm * camera.pixelArea() * c * c * c);
+            sumImage += image.at(x, y).average();
+            sumL += L;
+            sumVar += v * L;
+        }
+    // Measured: 0.998 with σ = 0.37%.
+    EXPECT_NEAR(sumImage / sumL, 1.0, 4 * std::sqrt(sumVar) / sumL);
+    EXPECT_NEAR(sumImage / sumL, 1.0, 0.02);
 }
 
 /// The photon mapper's camera pass in the furnace with an isotropic fog (mode photons): single

@@ -35,7 +35,7 @@ bool tracePhoton(const Scene& scene, const PhotonEmitter& em, PhotonPass pass, i
     // scattering is the camera pass's, by next-event estimation), L S+ V from the caustic pass
     // when it runs, else from the global one. The direction is not a surface's: the normal
     // slot holds +z and no estimate reads it.
-    auto onScatter = [&](const MediumEvent& e, Vec3 wo, const RGB& power, bool specularPath,
+    auto onScatter = [&](const MediumEvent& e, Vec3 wo, int, const RGB& power, bool specularPath,
                          int depth) {
         const bool keep = pass == PhotonPass::Caustic
                               ? specularPath

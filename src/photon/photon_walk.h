@@ -95,10 +95,10 @@ inline PhotonStart emitPhoton(const Scene& scene, const PhotonEmitter& em, Rng& 
 /// bool specularPath, int depth) with the power arriving there, whether the path so far is L S+
 /// (light, then specular bounces only) and the bounces before this hit (0: straight from the
 /// light, which SPPM leaves to light sampling). At every real collision in a medium it calls
-/// onScatter(const MediumEvent&, Vec3 wo, const RGB& power, bool specularPath, int depth), wo
-/// pointing back where the photon came from; there the seed's roulette runs on the albedo
-/// σs/σt (mediumRoulette) and the phase function turns it. Returns true if the depth guard
-/// ended the path.
+/// onScatter(const MediumEvent&, Vec3 wo, int medium, const RGB& power, bool specularPath,
+/// int depth), wo pointing back where the photon came from, `medium` the one it is in; there the
+/// seed's roulette runs on the albedo σs/σt (mediumRoulette) and the phase function turns it.
+/// Returns true if the depth guard ended the path.
 template <typename OnHit, typename OnScatter>
 bool walkPhotonFrom(const Scene& scene, const PhotonStart& start, PhotonPass pass, int maxDepth,
                     Rng& rng, OnHit&& onHit, OnScatter&& onScatter) {
@@ -115,7 +115,7 @@ bool walkPhotonFrom(const Scene& scene, const PhotonStart& start, PhotonPass pas
         if (step.kind == MediumStep::Kind::Escaped || step.kind == MediumStep::Kind::Absorbed)
             return false;
         if (step.kind == MediumStep::Kind::Medium) {
-            onScatter(step.event, -ray.d, power * mis.weight(), specularPath, depth);
+            onScatter(step.event, -ray.d, medium, power * mis.weight(), specularPath, depth);
             // A caustic path ends at its first scattering, as at a diffuse bounce (L S+ V).
             if (pass == PhotonPass::Caustic) return false;
             if (!mediumRoulette(step.event.at, rng.uniform(), power)) return false;
@@ -151,7 +151,7 @@ template <typename OnHit>
 bool walkPhotonFrom(const Scene& scene, const PhotonStart& start, PhotonPass pass, int maxDepth,
                     Rng& rng, OnHit&& onHit) {
     return walkPhotonFrom(scene, start, pass, maxDepth, rng, std::forward<OnHit>(onHit),
-                          [](const MediumEvent&, Vec3, const RGB&, bool, int) {});
+                          [](const MediumEvent&, Vec3, int, const RGB&, bool, int) {});
 }
 
 /// Emits one photon of `em` and follows it (emitPhoton, then walkPhotonFrom).

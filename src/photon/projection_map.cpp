@@ -39,11 +39,13 @@ std::vector<std::pair<float, float>> cellBoundary(int x, int y, int res) {
 
 std::vector<BoundingSphere> projectionTargets(const Scene& scene, bool specularOnly) {
     std::vector<BoundingSphere> targets;
-    // Medium boundaries (material -1) are no targets: nothing is stored on them.
+    // Medium boundaries (material -1) are global targets, since photons scatter in the media
+    // they bound (a fog box lit from outside has no other geometry); the caustic pass wants
+    // specular surfaces only.
     auto wanted = [&](int material) {
-        return material >= 0 &&
-               (!specularOnly ||
-                scene.materials()[static_cast<size_t>(material)].mayBeSpecular(scene.materials()));
+        if (material < 0) return !specularOnly;
+        return !specularOnly ||
+               scene.materials()[static_cast<size_t>(material)].mayBeSpecular(scene.materials());
     };
     for (const TriangleMesh& m : scene.meshes()) {
         if (m.emitter >= 0 || !wanted(m.material)) continue;

@@ -22,48 +22,90 @@ struct Splat {
     RGB value;
 };
 
+/// Adds to `out` a connection of radiance weight `value` made at film point fp: that times
+/// f(film point − pixel centre) / ∫f on every pixel the filter reaches from the film point
+/// (pbrt-v4's RGBFilm::AddSplat), the camera pass's filtered pixel in expectation. Returns
+/// false for a NaN or infinite value, which it drops.
+bool splat(const Scene& scene, const FilmPoint& fp, const RGB& value, std::vector<Splat>& out) {
+    if (!value.isFinite()) return false;
+    const Camera& camera = scene.camera();
+    const PixelFilter& filter = scene.filter();
+    const Vec2 r = filter.radius();
+    const float norm = 1.0f / filter.integral();
+    // Pixels whose centre (x + 0.5) lies within the radius of the film point.
+    const int x0 = std::max(0, static_cast<int>(std::ceil(fp.x - 0.5f - r.x)));
+    const int x1 = std::min(camera.width() - 1, static_cast<int>(std::floor(fp.x - 0.5f + r.x)));
+    const int y0 = std::max(0, static_cast<int>(std::ceil(fp.y - 0.5f - r.y)));
+    const int y1 = std::min(camera.height() - 1, static_cast<int>(std::floor(fp.y - 0.5f + r.y)));
+    for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) {
+            const float wt = filter.evaluate(
+                {fp.x - (static_cast<float>(x) + 0.5f), fp.y - (static_cast<float>(y) + 0.5f)});
+            if (wt != 0) out.push_back({y * camera.width() + x, value * (wt * norm)});
+        }
+    return true;
+}
+
+/// The camera seen from p: its film point, the unit direction toward it and the distance.
+struct CameraView {
+    FilmPoint film;
+    Vec3 w;
+    float d;
+};
+
+std::optional<CameraView> viewFrom(const Scene& scene, Vec3 p) {
+    const Camera& camera = scene.camera();
+    std::optional<FilmPoint> fp = camera.project(p, scene.filter().radius());
+    if (!fp) return std::nullopt;
+    const Vec3 toCamera = camera.desc().position - p;
+    const float d = length(toCamera);
+    return CameraView{*fp, toCamera / d, d};
+}
+
+/// The transmittance from the shadow ray's origin to the camera, the ray starting in `medium`
+/// (0 if a surface blocks it; without media 1 or 0).
+RGB towardCamera(const Scene& scene, Ray shadow, float d, int medium, Rng& rng) {
+    shadow.tfar = d * (1.0f - 1e-4f);
+    return scene.transmittance(shadow, medium, rng);
+}
+
 /// The connection of a photon hit to the camera. The pixel's radiance is its mean over the
 /// pixel's solid angle Ω_pix = A_pix cos³θ_cam; a photon of power Φ arriving at x adds
 /// f_r(x, ω_p, ω_cam) Φ cos θ_x / d² to ∫ L dω (the radiance f Φ / dA it reflects, over the
 /// solid angle dA cos θ_x / d² its area subtends), so it adds
-/// Φ f_r cos θ_x / (d² A_pix cos³θ_cam) to the pixel. With a pixel filter it adds that times
-/// f(film point − pixel centre) / ∫f to every pixel the filter reaches from the film point
-/// (pbrt-v4's RGBFilm::AddSplat): the camera pass's filtered pixel in expectation. Returns
-/// false for a NaN or infinite splat, which it drops.
-bool connect(const Scene& scene, const ShadingPoint& sp, const RGB& power,
+/// Φ f_r cos θ_x T / (d² A_pix cos³θ_cam) to the pixel, T the media's transmittance on the way.
+bool connect(const Scene& scene, const ShadingPoint& sp, const RGB& power, Rng& rng,
              std::vector<Splat>& out) {
-    const Camera& camera = scene.camera();
-    const PixelFilter& filter = scene.filter();
-    std::optional<FilmPoint> fp = camera.project(sp.p, filter.radius());
-    if (!fp) return true;
-    Vec3 toCamera = camera.desc().position - sp.p;
-    float d = length(toCamera);
-    Vec3 w = toCamera / d;
+    const std::optional<CameraView> v = viewFrom(scene, sp.p);
+    if (!v) return true;
     // The BSDF answers 0 for a camera on a side it does not scatter to (behind a reflecting
     // surface, say).
-    float cosX = std::abs(dot(sp.ng, w));
-    RGB f = sp.f(w);
+    const RGB f = sp.f(v->w);
     if (f.isBlack()) return true;
-    Ray shadow = sp.spawn(w);
-    shadow.tfar = d * (1.0f - 1e-4f);
-    if (scene.occluded(shadow)) return true;
-    float c = fp->cosTheta;
-    RGB value = power * f * (cosX / (d * d * camera.pixelArea() * c * c * c));
-    if (!value.isFinite()) return false;
-    const Vec2 r = filter.radius();
-    const float norm = 1.0f / filter.integral();
-    // Pixels whose centre (x + 0.5) lies within the radius of the film point.
-    const int x0 = std::max(0, static_cast<int>(std::ceil(fp->x - 0.5f - r.x)));
-    const int x1 = std::min(camera.width() - 1, static_cast<int>(std::floor(fp->x - 0.5f + r.x)));
-    const int y0 = std::max(0, static_cast<int>(std::ceil(fp->y - 0.5f - r.y)));
-    const int y1 = std::min(camera.height() - 1, static_cast<int>(std::floor(fp->y - 0.5f + r.y)));
-    for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x) {
-            const float wt = filter.evaluate(
-                {fp->x - (static_cast<float>(x) + 0.5f), fp->y - (static_cast<float>(y) + 0.5f)});
-            if (wt != 0) out.push_back({y * camera.width() + x, value * (wt * norm)});
-        }
-    return true;
+    const RGB T = towardCamera(scene, sp.spawn(v->w), v->d, sp.mediumToward(v->w), rng);
+    if (T.isBlack()) return true;
+    const float cosX = std::abs(dot(sp.ng, v->w));
+    const float c = v->film.cosTheta;
+    const float pixel = scene.camera().pixelArea();
+    return splat(scene, v->film, power * f * T * (cosX / (v->d * v->d * pixel * c * c * c)), out);
+}
+
+/// The connection of a photon's real collision in a medium to the camera: the collision
+/// scatters the albedo σs/σt of the power Φ arriving there, with radiant intensity
+/// Φ (σs/σt) p(ω_cam, ω_p) toward the camera (collisions come at density σt along the photon's
+/// way, the collision estimator of the in-scattering integral), so it adds
+/// Φ (σs/σt) p T / (d² A_pix cos³θ_cam) to the pixel.
+bool connectInMedium(const Scene& scene, const MediumEvent& e, Vec3 wp, int medium,
+                     const RGB& power, Rng& rng, std::vector<Splat>& out) {
+    const std::optional<CameraView> v = viewFrom(scene, e.p);
+    if (!v) return true;
+    const float phase = scene.media()[static_cast<size_t>(medium)].phase().p(v->w, wp);
+    const RGB T = towardCamera(scene, Ray{e.p, v->w, 0.0f}, v->d, medium, rng);
+    if (T.isBlack()) return true;
+    const float c = v->film.cosTheta;
+    const float pixel = scene.camera().pixelArea();
+    return splat(scene, v->film,
+                 power * e.at.albedo() * T * (phase / (v->d * v->d * pixel * c * c * c)), out);
 }
 
 }  // namespace
@@ -112,7 +154,10 @@ Image traceLightImage(const Scene& scene, const RenderSettings& s, Progress::Sty
                 limited[i] += walkPhoton(
                     scene, em, PhotonPass::Global, opt.maxDepth, rng,
                     [&](const SurfaceHit&, const ShadingPoint& sp, const RGB& power, bool, int) {
-                        invalid[i] += !connect(scene, sp, power, splats[i]);
+                        invalid[i] += !connect(scene, sp, power, rng, splats[i]);
+                    },
+                    [&](const MediumEvent& e, Vec3 wp, int medium, const RGB& power, bool, int) {
+                        invalid[i] += !connectInMedium(scene, e, wp, medium, power, rng, splats[i]);
                     });
             }
             progress.advance(b.end - b.begin);
