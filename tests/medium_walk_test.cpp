@@ -13,6 +13,7 @@
 #include "render/path_integrator.h"
 #include "render/photon_integrator.h"
 #include "render/renderer.h"
+#include "render/sppm.h"
 #include "scene/scene.h"
 
 namespace pm {
@@ -346,6 +347,72 @@ TEST(MediumWalk, FinalGatherRaysScatterInTheMedium) {
     // bounce later for the walls' share). Measured 1.329; gather rays that ignore the fog give
     // 1.276.
     EXPECT_NEAR(sum / n, 4.0 / 3.0, 0.04);
+}
+
+TEST(MediumWalk, SppmSeesAnEmitterThroughAnAbsorbingSlab) {
+    const RGB Le(2, 3, 4), sigmaA(0.3f, 1.0f, 2.5f);
+    SceneDescription d = parse(slabScene(R"({"sigma_a": [0.3, 1.0, 2.5]})", Le));
+    d.render.photonsPerPass = 100;
+    Scene scene(std::move(d));
+    SppmRenderer sppm(scene);
+    SppmState st = sppm.initialState();
+    SppmControl control;
+    control.passes = 64;
+    Stats stats;
+    sppm.run(st, control, Progress::Style::Quiet, stats);
+    const Image image = sppm.image(st);
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < image.width; ++x) {
+            const Ray r = scene.camera().generateRay(static_cast<float>(x) + 0.5f,
+                                                     static_cast<float>(y) + 0.5f);
+            const float cosTheta = normalize(r.d).z;
+            for (int c = 0; c < 3; ++c) {
+                // Le e^{−σa / cos θ} at the pixel's centre. A pass's camera ray lands anywhere
+                // in the pixel, where σa sin θ / cos² θ, up to 1.3 per radian (blue, 25° off
+                // axis), makes the value vary by σ ≈ 3.2% over the pixel's ~5°: 0.4% for the
+                // mean of 64 passes, and 2% is 5σ (the mean's offset by the curvature is
+                // smaller).
+                const float expected = Le[c] * std::exp(-sigmaA[c] / cosTheta);
+                EXPECT_NEAR(image.at(x, y)[c], expected, 0.02f * expected)
+                    << "pixel " << x << ", " << y << " channel " << c;
+            }
+        }
+}
+
+TEST(MediumWalk, SppmFurnaceWithAScatteringMedium) {
+    // SPPM in the fog furnace (g = 0.3): camera paths that collide in the fog leave volumetric
+    // visible points that take the photons' collisions within their sphere; those that reach
+    // a wall leave surface points.
+    const std::string text = R"({"media": {"fog": {"sigma_s": [1.5, 1.5, 1.5], "g": 0.3}},
+      "camera": {"position": [0, 0, 0], "look_at": [0, 0, 1], "width": 8, "height": 8,
+                 "fov": 90, "medium": "fog"},
+      "render": {"max_depth": 10000},
+      "materials": {"wall": {"diffuse": [0.25, 0.25, 0.25]}},
+      "shapes": [)" +
+                             boxQuads({-1, -1, -1}, {1, 1, 1},
+                                      R"("material": "wall", "emission": [1, 1, 1], )"
+                                      R"("exterior": "fog", "interior": "fog")",
+                                      true) +
+                             R"(],
+      "lights": []})";
+    SceneDescription d = parse(text);
+    d.render.photonsPerPass = 20000;
+    d.render.initialRadius = 0.2f;
+    Scene scene(std::move(d));
+    SppmRenderer sppm(scene);
+    SppmState st = sppm.initialState();
+    SppmControl control;
+    control.passes = 16;
+    Stats stats;
+    sppm.run(st, control, Progress::Style::Quiet, stats);
+    const Image image = sppm.image(st);
+    double sum = 0;
+    for (const RGB& p : image.pixels) sum += p.average();
+    // 4/3 within 3σ: over seeds 0..9 the image mean is 1.3328 ± 0.0134 (σ; the photons of a
+    // pass are shared by all pixels, so their noise does not average over the image), 1.3446
+    // for seed 0. The walls alone would give 4/3 too in this isotropic field:
+    // SppmSeesAnEmitterThroughAnAbsorbingSlab checks the camera paths' attenuation.
+    EXPECT_NEAR(sum / static_cast<double>(image.pixels.size()), 4.0 / 3.0, 0.04);
 }
 
 }  // namespace

@@ -15,7 +15,9 @@
 #include "core/rng.h"
 #include "core/sampling.h"
 #include "photon/photon_tracer.h"
+#include "render/medium_direct.h"
 #include "render/visible_point_grid.h"
+#include "scene/medium_walk.h"
 #include "scene/scene.h"
 #include "scene/shading_point.h"
 
@@ -26,10 +28,17 @@ constexpr uint64_t kCameraStream = 4;  ///< after the photon tracer's 1, 2 and t
 constexpr int kRadiusRays = 8;         ///< per side of the grid sppmDefaultRadius probes
 constexpr float kRadiusFootprints = 2;
 
-/// Where a pass's camera path ended on a diffuse or glossy surface.
+/// Where a pass's camera path ended: on a diffuse or glossy surface (sp), or at a real
+/// collision in a medium (a volumetric visible point: p, wo and the medium's phase function).
 struct VisiblePoint {
-    ShadingPoint sp;
-    RGB beta;  ///< path throughput from the camera to sp
+    std::optional<ShadingPoint> sp;  ///< empty for a volumetric point
+    Vec3 p;
+    Vec3 wo;                                  ///< toward the camera (volumetric points)
+    int medium = -1;                          ///< the medium of a volumetric point
+    const HenyeyGreenstein* phase = nullptr;  ///< its phase function
+    /// Path throughput from the camera; for a volumetric point also the albedo over σt, as the
+    /// collision estimator weighs the volume photons' σt L_s (render/medium_direct.h).
+    RGB beta;
     uint32_t pixel;
 };
 
@@ -39,10 +48,12 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 
 /// One camera path of pixel (x, y): emitted light seen directly or through mirrors and glass,
 /// and direct light at the visible point (light and BSDF sampling, MIS), into L; the visible
-/// point, if the path reaches a diffuse or glossy surface. Lobes are chosen by their mean
-/// albedo as the path tracer does (render/path_integrator.cpp), so a surface both diffuse and
-/// specular is handled without branching. The path starts at an offset from the pixel's centre
-/// drawn from the pixel filter, with the filter's sign (and its normalisation, for filters with
+/// point, if the path reaches a diffuse or glossy surface or collides in a medium (delta
+/// tracking, as the photon mapper's camera rays: there L takes the medium's emission and
+/// single scattering, and the point is volumetric). Lobes are chosen by their mean albedo as
+/// the path tracer does (render/path_integrator.cpp), so a surface both diffuse and specular
+/// is handled without branching. The path starts at an offset from the pixel's centre drawn
+/// from the pixel filter, with the filter's sign (and its normalisation, for filters with
 /// negative lobes) in the throughput: a pass's pixel is one sample of ∫ f L / ∫ f.
 std::optional<VisiblePoint> cameraPath(const Scene& scene, int x, int y, Rng& rng, RGB& L) {
     float jx = rng.uniform(), jy = rng.uniform();
@@ -54,14 +65,35 @@ std::optional<VisiblePoint> cameraPath(const Scene& scene, int x, int y, Rng& rn
                                          static_cast<float>(y) + (0.5f + fs.offset.y), lu, lv);
     RGB beta(fs.weight * filter.signedNormalization());
     const uint32_t pixel = static_cast<uint32_t>(y) * scene.camera().width() + x;
+    int medium = scene.cameraMedium();
     for (int depth = 0; depth < scene.settings().maxDepth; ++depth) {
-        SurfaceHit hit;
-        if (!scene.intersect(ray, hit)) {
+        SpectralMis mis = startPath(scene, rng);
+        const MediumStep step = nextEvent(scene, ray, medium, rng, mis, beta);
+        if (step.kind == MediumStep::Kind::Absorbed) break;
+        beta *= mis.weight();
+        if (step.kind == MediumStep::Kind::Escaped) {
             if (const Light* env = scene.environment())
                 L += beta * env->emittedRadiance(ray.d, ray.d);
             break;
         }
-        ShadingPoint sp(scene, hit, -ray.d, TransportMode::Radiance);
+        if (step.kind == MediumStep::Kind::Medium) {
+            const MediumEvent& e = step.event;
+            EstimateScratch none;  // no volume map: the photons come to the point instead
+            L += beta *
+                 mediumInScattered(scene, e, -ray.d, medium, nullptr, EstimateOptions{}, rng, none);
+            const RGB sigmaT = e.at.sigmaA + e.at.sigmaS;
+            RGB w = beta * e.at.albedo();
+            for (int c = 0; c < 3; ++c) w[c] = sigmaT[c] > 0 ? w[c] / sigmaT[c] : 0.0f;
+            return VisiblePoint{std::nullopt,
+                                e.p,
+                                -ray.d,
+                                medium,
+                                &scene.media()[static_cast<size_t>(medium)].phase(),
+                                w,
+                                pixel};
+        }
+        const SurfaceHit& hit = step.hit;
+        ShadingPoint sp(scene, hit, -ray.d, TransportMode::Radiance, medium);
         if (hit.emitter >= 0)
             L += beta * scene.lights()[static_cast<size_t>(hit.emitter)].emittedRadiance(
                             sp.wo, hit.ng, hit.uv);
@@ -74,13 +106,14 @@ std::optional<VisiblePoint> cameraPath(const Scene& scene, int x, int y, Rng& rn
         if (u < wd) {
             beta *= total / wd;
             L += beta * sp.directLight(rng);
-            return VisiblePoint{sp, beta, pixel};
+            return VisiblePoint{sp, sp.p, sp.wo, -1, nullptr, beta, pixel};
         }
         const float uc = rng.uniform();
         std::optional<LobeSample> s = bsdf.sample(LobeFlags::Specular, (u - wd) / ws, uc, Vec2());
         if (!s || s->weight.isBlack()) break;
         beta *= s->weight * (total / ws);
         ray = sp.spawn(s->wi);
+        medium = sp.mediumToward(s->wi);
     }
     return std::nullopt;
 }
@@ -209,7 +242,7 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
     for (std::optional<VisiblePoint>& v : found)
         if (v && !v->beta.isBlack() && v->beta.isFinite()) {
             maxRadius = std::max(maxRadius, st.radius[v->pixel]);
-            positions.push_back(v->sp.p);
+            positions.push_back(v->p);
             vps.push_back(&*v);
         }
     st.pass += 1;
@@ -236,6 +269,14 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
     auto fixed = [scale](float v) {
         return static_cast<int64_t>(std::llround(std::min(static_cast<double>(v) * scale, 0x1p62)));
     };
+    auto deposit = [&](uint32_t j, const RGB& v) {
+        if (v.isBlack() || !v.isFinite()) return;
+        std::atomic<int64_t>* pj = phi + 3 * size_t{j};
+        pj[0].fetch_add(fixed(v.r), std::memory_order_relaxed);
+        pj[1].fetch_add(fixed(v.g), std::memory_order_relaxed);
+        pj[2].fetch_add(fixed(v.b), std::memory_order_relaxed);
+        hits[j].fetch_add(1, std::memory_order_relaxed);
+    };
     // This rank's share of the photons: whole blocks, as the photon tracer shares them.
     const std::vector<PhotonBlock> all = photonBlocks(emitters_);
     const Share share = shareOf(all.size(), cluster_.rank(), cluster_.size());
@@ -247,25 +288,36 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
         const PhotonEmitter& em = emitters_[b.emitter];
         for (int64_t p = b.begin; p < b.end; ++p) {
             Rng rng(passSeed, streamId(em.stream, static_cast<uint64_t>(p)));
-            walkPhoton(scene_, em, PhotonPass::Global, s.maxDepth, rng,
-                       [&](const SurfaceHit& hit, const ShadingPoint& psp, const RGB& power, bool,
-                           int depth) {
-                           // Direct light is the camera pass's light sample.
-                           if (depth == 0) return;
-                           grid.forEachNear(hit.p, [&](uint32_t j) {
-                               const VisiblePoint& vp = *vps[j];
-                               const float r = st.radius[vp.pixel];
-                               const Vec3 d = vp.sp.p - hit.p;
-                               if (dot(d, d) > r * r) return;
-                               RGB v = power * vp.sp.f(psp.wo);
-                               if (v.isBlack() || !v.isFinite()) return;
-                               std::atomic<int64_t>* pj = phi + 3 * size_t{j};
-                               pj[0].fetch_add(fixed(v.r), std::memory_order_relaxed);
-                               pj[1].fetch_add(fixed(v.g), std::memory_order_relaxed);
-                               pj[2].fetch_add(fixed(v.b), std::memory_order_relaxed);
-                               hits[j].fetch_add(1, std::memory_order_relaxed);
-                           });
-                       });
+            walkPhoton(
+                scene_, em, PhotonPass::Global, s.maxDepth, rng,
+                [&](const SurfaceHit& hit, const ShadingPoint& psp, const RGB& power, bool,
+                    int depth) {
+                    // Direct light is the camera pass's light sample.
+                    if (depth == 0) return;
+                    grid.forEachNear(hit.p, [&](uint32_t j) {
+                        const VisiblePoint& vp = *vps[j];
+                        if (!vp.sp) return;
+                        const float r = st.radius[vp.pixel];
+                        const Vec3 d = vp.p - hit.p;
+                        if (dot(d, d) > r * r) return;
+                        deposit(j, power * vp.sp->f(psp.wo));
+                    });
+                },
+                [&](const MediumEvent& e, Vec3 wp, int medium, const RGB& power, bool, int depth) {
+                    // Single scattering is the camera pass's too.
+                    if (depth == 0) return;
+                    grid.forEachNear(e.p, [&](uint32_t j) {
+                        const VisiblePoint& vp = *vps[j];
+                        if (vp.sp || vp.medium != medium) return;
+                        const float r = st.radius[vp.pixel];
+                        const Vec3 d = vp.p - e.p;
+                        if (dot(d, d) > r * r) return;
+                        // The sphere's volume (4/3) π r³ is the disc's π r² times 4r/3: the
+                        // 3/(4r) here lets the pixel's π r² normalise both (the update keeps
+                        // τ/r², so each pass's deposits keep that pass's r).
+                        deposit(j, power * (vp.phase->p(vp.wo, wp) * 0.75f / r));
+                    });
+                });
         }
     });
 
