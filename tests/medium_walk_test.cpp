@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "core/sampling.h"
 #include "io/scene_json.h"
@@ -257,8 +258,11 @@ TEST(MediumWalk, PhotonMapperFurnaceWithAScatteringMedium) {
     // estimation and the volume map split it by the phase function, so a direction convention
     // that differed between the two would show here (the camera rays' collisions lie ahead of
     // their origins, so wo and position correlate near the walls).
-    for (const float g : {0.0f, 0.6f}) {
-        SCOPED_TRACE("g = " + std::to_string(g));
+    for (const auto& [g, estimate] :
+         {std::pair{0.0f, VolumeEstimate::Beam}, std::pair{0.6f, VolumeEstimate::Beam},
+          std::pair{0.6f, VolumeEstimate::Collision}}) {
+        SCOPED_TRACE("g = " + std::to_string(g) +
+                     (estimate == VolumeEstimate::Beam ? ", beam" : ", collision"));
         const std::string text = R"({"media": {"fog": {"sigma_s": [1.5, 1.5, 1.5], "g": )" +
                                  std::to_string(g) +
                                  R"(}},
@@ -278,6 +282,7 @@ TEST(MediumWalk, PhotonMapperFurnaceWithAScatteringMedium) {
         d.render.k = 50;
         d.render.maxRadius = 0.5f;
         d.render.mode = RenderMode::Photons;
+        d.render.volumeEstimate = estimate;
         Scene scene(std::move(d));
         Stats stats;
         const PhotonMaps maps = buildPhotonMaps(scene, stats);
@@ -296,10 +301,13 @@ TEST(MediumWalk, PhotonMapperFurnaceWithAScatteringMedium) {
         }
         // Le / (1 − ρ) = 4/3 within 3%: the k-nearest sphere's k/(k − 1) bias is +2% at k = 50
         // (the surface estimate's n/(n − 1) in 3-D), spheres cut by the walls pull the other
-        // way, and 4000 camera rays add about 1% of noise. Measured over three seeds: 1.330 to
-        // 1.338 (g = 0), 1.332 to 1.344 (g = 0.6). With light sampling alone for single
-        // scattering the camera rays' means were 1.34 to 1.60 by seed: one collision next to
-        // a wall weighs 1/d² (infinite variance), which MIS with phase sampling takes away.
+        // way, and 4000 camera rays add about 1% of noise (per-ray σ 0.30 for the collision
+        // estimate, 0.42 to 0.45 for the beam, whose rays that collide take single scattering
+        // only). Measured: collision 1.330 to 1.338 (g = 0) and 1.332 to 1.344 (g = 0.6) over
+        // three seeds; beam 1.313 (g = 0), 1.318 (g = 0.6). With light sampling alone for
+        // single scattering the collision estimate's means were 1.34 to 1.60 by seed: one
+        // collision next to a wall weighs 1/d² (infinite variance), which MIS with phase
+        // sampling takes away.
         EXPECT_NEAR(sum / n, 4.0 / 3.0, 0.04);
     }
 }

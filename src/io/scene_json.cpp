@@ -596,6 +596,10 @@ void SceneParser::render(const JsonObject& o) {
     r.precomputeIrradiance = o.boolean("precompute_irradiance", r.precomputeIrradiance);
     r.gatherImportance = o.boolean("gather_importance", r.gatherImportance);
     r.guideEmission = o.boolean("guide_emission", r.guideEmission);
+    if (o.has("volume_estimate"))
+        r.volumeEstimate = oneOf<VolumeEstimate>(
+            o["volume_estimate"], "volume estimate",
+            {{"beam", VolumeEstimate::Beam}, {"collision", VolumeEstimate::Collision}});
     if (o.has("passes")) r.passes = static_cast<int>(o.integer("passes", 1, 1, 1 << 30));
     r.photonsPerPass = o.integer("photons_per_pass", r.photonsPerPass, 1, kMaxPhotons);
     if (o.has("initial_radius")) r.initialRadius = positive(o["initial_radius"]);

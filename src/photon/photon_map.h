@@ -20,6 +20,13 @@ struct PhotonNeighbor {
     uint32_t index;
 };
 
+/// A volume photon whose sphere a ray segment passes through (photon/volume_beam.h).
+struct BeamPhoton {
+    uint32_t index;  ///< into the volume map
+    float t;         ///< where the photon projects onto the ray
+    float radius;    ///< its sphere's radius
+};
+
 /// What kNearest() found: the neighbours in max-heap order (not sorted; the farthest first) and
 /// the squared distance of the farthest one (0 when none was found).
 struct KNearestResult {

@@ -44,6 +44,7 @@ inline const float kGaussianAlpha = [] {
 /// calls do not allocate. One per thread; never shared between concurrent calls.
 struct EstimateScratch {
     std::vector<PhotonNeighbor> neighbors;
+    std::vector<BeamPhoton> beam;  ///< the beam radiance estimate's photons
 };
 
 /// L_r(x, w) ~ (1 / (pi r^2)) sum_p f_r(x, w_p, w) Delta Phi_p   (Jensen eqs. 6 and 7)

@@ -74,4 +74,29 @@ RGB mediumInScattered(const Scene& scene, const MediumEvent& e, Vec3 wo, int med
     return L;
 }
 
+RGB beamRadiance(const Scene& scene, const Ray& ray, int medium, const PhotonMap& volume,
+                 const VolumeBeamMap& beams, Rng& rng, std::vector<BeamPhoton>& scratch) {
+    RGB L;
+    RGB T(1.0f);  // from the ray's origin to the current stretch's start
+    SurfaceHit hit;
+    walkMedia(scene, ray, medium, hit, [&](const Ray& unit, float end, int inside) {
+        const Medium& m = scene.media()[static_cast<size_t>(inside)];
+        beams.along(unit, end, scratch);
+        float t = 0;
+        for (const BeamPhoton& b : scratch) {
+            T *= m.transmittance(Ray{unit.o + unit.d * t, unit.d, 0.0f}, b.t - t, rng);
+            t = b.t;
+            if (T.isBlack()) return false;
+            const Photon& photon = volume[b.index];
+            const float kernel = 1.0f / (kPi * b.radius * b.radius);
+            L += T * m.at(photon.position).albedo() * photon.power *
+                 (m.phase().p(-unit.d, photon.direction()) * kernel);
+        }
+        if (!std::isfinite(end)) return false;  // nothing lies beyond an endless stretch
+        T *= m.transmittance(Ray{unit.o + unit.d * t, unit.d, 0.0f}, end - t, rng);
+        return !T.isBlack();
+    });
+    return L;
+}
+
 }  // namespace pm

@@ -8,6 +8,7 @@
 #include "medium/phase_function.h"
 #include "photon/photon_map.h"
 #include "photon/radiance_estimate.h"
+#include "photon/volume_beam.h"
 #include "render/path_integrator.h"
 
 namespace pm {
@@ -41,5 +42,16 @@ RGB mediumDirectLightByPhase(const Scene& scene, Vec3 p, Vec3 wo, int medium,
 RGB mediumInScattered(const Scene& scene, const MediumEvent& e, Vec3 wo, int medium,
                       const PhotonMap* volume, const EstimateOptions& volumeOptions, Rng& rng,
                       EstimateScratch& scratch);
+
+/// The beam radiance estimate (Jarosz, Zwicker and Jensen 2008): the light the media along
+/// `ray` (d unit, starting in `medium`) scatter toward its origin, up to its first surface,
+/// from the volume photons whose spheres it passes:
+///     Σ_i T(t_i) (σs/σt)(x_i) p(−d, ω_i) ΔΦ_i / (π r_i²),
+/// T the media's transmittance from the origin to the photon's projection t_i. The volume map
+/// holds every real collision but single scattering (density σt times the fluence), so this
+/// estimates ∫ T σs L_s dt for the light scattered more than once; single scattering is the
+/// caller's (next-event estimation at a collision).
+RGB beamRadiance(const Scene& scene, const Ray& ray, int medium, const PhotonMap& volume,
+                 const VolumeBeamMap& beams, Rng& rng, std::vector<BeamPhoton>& scratch);
 
 }  // namespace pm

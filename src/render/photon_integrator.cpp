@@ -58,7 +58,11 @@ PhotonIntegrator::PhotonIntegrator(const Scene& scene, const PhotonMap& global,
       causticOptions_(causticEstimateOptions(settings)),
       volumeOptions_(globalEstimateOptions(settings)),
       gather_(scene, global, irradiance, globalOptions_, settings.maxDepth,
-              settings.gatherImportance, volume_) {}
+              settings.gatherImportance, volume_) {
+    if (volume_ && settings.volumeEstimate == VolumeEstimate::Beam)
+        beams_ = VolumeBeamMap(scene.device(), *volume_, volumeOptions_.photonCount,
+                               volumeOptions_.maxRadius);
+}
 
 RGB PhotonIntegrator::Li(const Ray& ray, Rng& rng, EstimateScratch& scratch) const {
     return trace(ray, scene_.cameraMedium(), 0, true, rng, scratch);
@@ -67,6 +71,16 @@ RGB PhotonIntegrator::Li(const Ray& ray, Rng& rng, EstimateScratch& scratch) con
 RGB PhotonIntegrator::trace(const Ray& ray, int medium, int depth, bool emission, Rng& rng,
                             EstimateScratch& scratch) const {
     if (depth >= settings_.maxDepth) return RGB(0.0f);
+    // The beam estimate takes the volume map's light along the whole ray, whichever event the
+    // ray meets (so the collision below takes single scattering only).
+    RGB L = traceEvent(ray, medium, depth, emission, rng, scratch);
+    if (!beams_.empty())
+        L += beamRadiance(scene_, ray, medium, *volume_, beams_, rng, scratch.beam);
+    return L;
+}
+
+RGB PhotonIntegrator::traceEvent(const Ray& ray, int medium, int depth, bool emission, Rng& rng,
+                                 EstimateScratch& scratch) const {
     // The next surface, or a collision in a medium (delta tracking; beta its weight).
     RGB beta(1.0f);
     SpectralMis mis = startPath(scene_, rng);
@@ -74,8 +88,9 @@ RGB PhotonIntegrator::trace(const Ray& ray, int medium, int depth, bool emission
     if (step.kind == MediumStep::Kind::Absorbed) return RGB(0.0f);
     beta *= mis.weight();
     if (step.kind == MediumStep::Kind::Medium)
-        return beta * mediumInScattered(scene_, step.event, -ray.d, medium, volume_, volumeOptions_,
-                                        rng, scratch);
+        return beta * mediumInScattered(scene_, step.event, -ray.d, medium,
+                                        beams_.empty() ? volume_ : nullptr, volumeOptions_, rng,
+                                        scratch);
     // Light sources seen directly or through mirrors and glass (never after a diffuse bounce:
     // that light is in the direct, caustic and gathered terms).
     if (step.kind == MediumStep::Kind::Escaped) {

@@ -7,6 +7,7 @@
 #include "medium/medium.h"
 #include "photon/photon_map.h"
 #include "photon/radiance_estimate.h"
+#include "photon/volume_beam.h"
 #include "render/final_gather.h"
 #include "scene/render_settings.h"
 
@@ -23,7 +24,8 @@ EstimateOptions causticEstimateOptions(const RenderSettings& settings);
 class PhotonIntegrator {
   public:
     /// The maps must be built and outlive the integrator. `volume`: the volume photon map
-    /// (scattering events in media), or null.
+    /// (scattering events in media), or null; under VolumeEstimate::Beam the integrator
+    /// indexes its photons as spheres for the beam radiance estimate.
     PhotonIntegrator(const Scene& scene, const PhotonMap& global, const PhotonMap& caustic,
                      const IrradianceMap& irradiance, const RenderSettings& settings,
                      const PhotonMap* volume = nullptr);
@@ -37,6 +39,10 @@ class PhotonIntegrator {
     /// `medium`: the one the ray starts in.
     RGB trace(const Ray& ray, int medium, int depth, bool emission, Rng& rng,
               EstimateScratch& scratch) const;
+    /// trace() but for the beam radiance estimate along the ray: the next surface's light or
+    /// a collision's.
+    RGB traceEvent(const Ray& ray, int medium, int depth, bool emission, Rng& rng,
+                   EstimateScratch& scratch) const;
     /// Diffuse and glossy reflection at a surface: the global map alone (mode photons), or direct
     /// light + caustic map + final gathering (diffuse) + traced glossy rays (mode full).
     RGB reflected(const ShadingPoint& sp, int depth, Rng& rng, EstimateScratch& scratch) const;
@@ -51,6 +57,7 @@ class PhotonIntegrator {
     EstimateOptions globalOptions_;
     EstimateOptions causticOptions_;
     EstimateOptions volumeOptions_;  ///< k and max_radius of the global map
+    VolumeBeamMap beams_;            ///< empty unless the beam estimate is on
     FinalGather gather_;
 };
 

@@ -32,6 +32,40 @@ struct MediumStep {
 MediumStep nextEvent(const Scene& scene, const Ray& ray, int& medium, Rng& rng, SpectralMis& mis,
                      RGB& beta);
 
+/// How walkMedia ended.
+enum class WalkEnd {
+    Escaped,  ///< nothing more along the ray
+    Surface,  ///< `hit` is a surface (material >= 0)
+    Stopped,  ///< the callback stopped the walk
+    Lost,     ///< too many boundary crossings (degenerate geometry)
+};
+
+/// Boundary crossings after which a walk gives up (as Scene::intersect with media).
+constexpr int kMaxMediumCrossings = 256;
+
+/// Follows `ray` (d unit) from `medium` across medium boundaries (material "none") to the first
+/// surface: f(const Ray& unit, float end, int medium) for each stretch inside a medium, the
+/// stretch being unit.o + t unit.d for t in [0, end) (end infinite past the last surface);
+/// f returns false to stop the walk there. `medium` ends as the medium of the stretch last
+/// entered and `hit` as the last intersection found.
+template <typename F>
+WalkEnd walkMedia(const Scene& scene, const Ray& ray, int& medium, SurfaceHit& hit, F&& f) {
+    Ray r = ray;
+    for (int crossing = 0; crossing < kMaxMediumCrossings; ++crossing) {
+        const bool found = scene.intersect(r, hit, Hits::SurfacesAndBoundaries);
+        const float end = found ? hit.t : r.tfar;
+        if (medium >= 0 && !f(Ray{r.o, r.d, 0.0f}, end, medium)) return WalkEnd::Stopped;
+        if (!found) return WalkEnd::Escaped;
+        if (hit.material >= 0) return WalkEnd::Surface;
+        // A boundary: into the medium on its far side, on from just past it.
+        medium = hit.media.toward(r.d, hit.ng, medium);
+        const float tfar = r.tfar - hit.t;
+        r = spawnRay(hit.p, hit.ng, r.d, scene.epsilon());
+        r.tfar = tfar;
+    }
+    return WalkEnd::Lost;
+}
+
 /// A fresh SpectralMis with a hero drawn from rng in a scene with media (none drawn without:
 /// scenes without media keep their random sequences).
 SpectralMis startPath(const Scene& scene, Rng& rng);

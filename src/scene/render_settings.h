@@ -21,6 +21,13 @@ enum class RenderMode {
     Full,     ///< Jensen's two passes: direct + specular + caustic map + final gathering
 };
 
+/// How the photon mapper's camera rays take in-scattered light from the volume photon map
+/// (docs/media.md).
+enum class VolumeEstimate {
+    Beam,       ///< the beam radiance estimate along the whole ray (Jarosz et al. 2008)
+    Collision,  ///< the 3-D density estimate at one real collision per ray
+};
+
 /// The camera pass's estimator of radiance (render/renderer.h).
 enum class Integrator {
     PhotonMap,  ///< Jensen's photon mapper (the maps, then `mode`)
@@ -60,6 +67,7 @@ struct RenderSettings {
     bool precomputeIrradiance = true;
     /// Final-gather rays importance-sampled from the nearby photons' directions (Jensen 1995).
     bool gatherImportance = false;
+    VolumeEstimate volumeEstimate = VolumeEstimate::Beam;
     /// Importance-driven emission (photon/emission_pilot.h): a pilot of photons finds which
     /// cells of each light's emission reach what the camera sees; the pass emits through them.
     bool guideEmission = false;

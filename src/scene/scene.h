@@ -87,6 +87,8 @@ class Scene {
     const std::vector<Medium>& media() const { return desc_.media; }
     bool hasMedia() const { return !desc_.media.empty(); }
     int cameraMedium() const { return desc_.cameraMedium; }
+    /// The Embree device the scene is built on, for other Embree scenes beside it.
+    RTCDevice device() const { return device_; }
     int lightMedium(size_t light) const {
         return light < desc_.lightMedia.size() ? desc_.lightMedia[light] : -1;
     }
