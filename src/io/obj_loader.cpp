@@ -55,12 +55,25 @@ void addWarnings(const std::string& text, const std::string& file,
         if (!line.empty()) warnings->push_back(file + ": " + line);
 }
 
-/// Builds one mesh from the faces of one material group, sharing a vertex only where both the
-/// position and the normal index agree.
+/// A vertex of the file: its position, normal and texture coordinate indices.
+struct VertexKey {
+    int position, normal, texcoord;
+    bool operator==(const VertexKey&) const = default;
+};
+struct VertexKeyHash {
+    size_t operator()(const VertexKey& k) const {
+        uint64_t h = (uint64_t(uint32_t(k.position)) << 32) | uint32_t(k.normal);
+        return std::hash<uint64_t>()(h ^ (uint64_t(uint32_t(k.texcoord)) * 0x9E3779B97F4A7C15ull));
+    }
+};
+
+/// Builds one mesh from the faces of one material group, sharing a vertex only where the
+/// position, normal and texture coordinate indices all agree.
 struct MeshBuilder {
     TriangleMesh mesh;
-    std::unordered_map<uint64_t, uint32_t> vertexOf;
+    std::unordered_map<VertexKey, uint32_t, VertexKeyHash> vertexOf;
     bool allNormals = true;
+    bool allTexcoords = true;
     std::vector<std::array<tinyobj::index_t, 3>> faces;
 };
 
@@ -129,6 +142,7 @@ ObjModel loadObj(const std::filesystem::path& file, std::vector<std::string>* wa
     const tinyobj::attrib_t& attrib = reader.GetAttrib();
     const auto numPositions = static_cast<int>(attrib.vertices.size() / 3);
     const auto numNormals = static_cast<int>(attrib.normals.size() / 3);
+    const auto numTexcoords = static_cast<int>(attrib.texcoords.size() / 2);
 
     // Group the fan-triangulated faces by material.
     const auto& mtls = reader.GetMaterials();
@@ -155,6 +169,11 @@ ObjModel loadObj(const std::filesystem::path& file, std::vector<std::string>* wa
                                                    std::to_string(idx[i].normal_index + 1) +
                                                    ", but the file has " +
                                                    std::to_string(numNormals) + " normals");
+                if (idx[i].texcoord_index >= numTexcoords)
+                    throw Error(FileLoc{name}, face + " refers to texture coordinate " +
+                                                   std::to_string(idx[i].texcoord_index + 1) +
+                                                   ", but the file has " +
+                                                   std::to_string(numTexcoords) + " of them");
             }
             if (n < 3) {
                 ++skipped;
@@ -174,17 +193,24 @@ ObjModel loadObj(const std::filesystem::path& file, std::vector<std::string>* wa
     model.materialLibraries = std::move(libraries);
     for (auto& [mat, g] : groups) {
         for (const auto& tri : g.faces)
-            for (const auto& v : tri) g.allNormals = g.allNormals && v.normal_index >= 0;
+            for (const auto& v : tri) {
+                g.allNormals = g.allNormals && v.normal_index >= 0;
+                g.allTexcoords = g.allTexcoords && v.texcoord_index >= 0;
+            }
         for (const auto& tri : g.faces) {
             std::array<uint32_t, 3> out;
             for (int k = 0; k < 3; ++k) {
-                const int vi = tri[k].vertex_index, ni = g.allNormals ? tri[k].normal_index : 0;
-                const uint64_t key = (uint64_t(uint32_t(vi)) << 32) | uint32_t(ni);
-                auto [it, added] =
-                    g.vertexOf.try_emplace(key, static_cast<uint32_t>(g.mesh.positions.size()));
+                const int vi = tri[k].vertex_index, ni = g.allNormals ? tri[k].normal_index : 0,
+                          ti = g.allTexcoords ? tri[k].texcoord_index : 0;
+                auto [it, added] = g.vertexOf.try_emplace(
+                    VertexKey{vi, ni, ti}, static_cast<uint32_t>(g.mesh.positions.size()));
                 if (added) {
                     const tinyobj::real_t* p = &attrib.vertices[3 * static_cast<size_t>(vi)];
                     g.mesh.positions.push_back({p[0], p[1], p[2]});
+                    if (g.allTexcoords) {
+                        const tinyobj::real_t* t = &attrib.texcoords[2 * static_cast<size_t>(ti)];
+                        g.mesh.uvs.push_back({t[0], t[1]});
+                    }
                     if (g.allNormals) {
                         const tinyobj::real_t* nn = &attrib.normals[3 * static_cast<size_t>(ni)];
                         Vec3 normal{nn[0], nn[1], nn[2]};
@@ -202,6 +228,10 @@ ObjModel loadObj(const std::filesystem::path& file, std::vector<std::string>* wa
         }
         if (!g.allNormals && warnings && !attrib.normals.empty())
             warnings->push_back(name + ": some faces have no normals: their group is flat-shaded");
+        if (!g.allTexcoords && warnings && !attrib.texcoords.empty())
+            warnings->push_back(name +
+                                ": some faces have no texture coordinates: their group gets the "
+                                "default ones");
         if (mat >= 0) {
             const tinyobj::material_t& src = mtls[mat];
             if (!src.diffuse_texname.empty() && warnings)

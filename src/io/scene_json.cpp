@@ -487,6 +487,17 @@ void SceneParser::mesh(const JsonObject& o) {
                          std::to_string(normals.node.size()));
         for (size_t i = 0; i < nv; ++i) m.normals.push_back(unitDirection(normals[i]));
     }
+    if (o.has("uvs")) {
+        JsonValue uvs = o["uvs"];
+        if (uvs.arraySize(-1) != nv)
+            uvs.fail("expected one (u, v) per vertex (" + std::to_string(nv) + "), got " +
+                     std::to_string(uvs.node.size()));
+        for (size_t i = 0; i < nv; ++i) {
+            JsonValue uv = uvs[i];
+            uv.arraySize(2);
+            m.uvs.push_back({uv[0].number(), uv[1].number()});
+        }
+    }
     m.material = materialOf(o);
     place(m, transformOf(o));
     desc_.meshes.push_back(std::move(m));

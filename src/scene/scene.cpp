@@ -1,6 +1,7 @@
 #include "scene/scene.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -8,6 +9,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/frame.h"
 #include "scene/coordinate_limit.h"
 
 namespace pm {
@@ -154,6 +156,8 @@ Scene::Scene(SceneDescription desc) : desc_(std::move(desc)), camera_(desc_.came
             mesh.positions.insert(mesh.positions.end(), {t.p0, t.p0 + t.e1, t.p0 + t.e2});
             mesh.triangles.push_back({base, base + 1, base + 2});
         }
+        // Light::area's two triangles are makeQuad()'s: its texture coordinates.
+        mesh.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 0}, {1, 1}, {0, 1}};
         mesh.material = black;
         mesh.emitter = static_cast<int>(i);
         desc_.meshes.push_back(std::move(mesh));
@@ -408,6 +412,15 @@ bool Scene::intersect(const Ray& r, SurfaceHit& hit) const {
         hit.p = toWorld ? toWorld->point(p) : p;
         hit.ng = normalToWorld(n);
         hit.ns = hit.ng;
+        const Vec3 local(dot(n, s.axes[0]), dot(n, s.axes[1]), dot(n, s.axes[2]));
+        const SphereUv suv = sphereUv(local, s.radius);
+        hit.uv = suv.uv;
+        auto axesToWorld = [&](Vec3 v) {
+            Vec3 w = s.axes[0] * v.x + s.axes[1] * v.y + s.axes[2] * v.z;
+            return toWorld ? toWorld->vector(w) : w;
+        };
+        hit.dpdu = hit.shadingDpdu = axesToWorld(suv.dpdu);
+        hit.dpdv = hit.shadingDpdv = axesToWorld(suv.dpdv);
         hit.material = s.material;
         hit.emitter = s.emitter;
         return true;
@@ -415,16 +428,48 @@ bool Scene::intersect(const Ray& r, SurfaceHit& hit) const {
     const TriangleMesh& m = (*meshes)[static_cast<size_t>(info.mesh)];
     const auto& tri = m.triangles[rh.hit.primID];
     Vec3 p0 = m.positions[tri[0]], p1 = m.positions[tri[1]], p2 = m.positions[tri[2]];
-    hit.ng = normalToWorld(normalize(cross(p1 - p0, p2 - p0)));
+    const Vec3 nObject = normalize(cross(p1 - p0, p2 - p0));
+    hit.ng = normalToWorld(nObject);
     hit.ns = hit.ng;
+    const float b1 = rh.hit.u, b2 = rh.hit.v, b0 = 1 - b1 - b2;  // Embree's barycentrics
+    const std::array<Vec2, 3> uv = m.triangleUvs(rh.hit.primID);
+    hit.uv = uv[0] * b0 + uv[1] * b1 + uv[2] * b2;
+    {
+        // ∂p/∂u, ∂p/∂v of the plane through the three vertices and their uvs (pbrt-v4
+        // Triangle), or any tangents when the uvs do not span it.
+        const Vec2 duv02 = uv[0] - uv[2], duv12 = uv[1] - uv[2];
+        const Vec3 dp02 = p0 - p2, dp12 = p1 - p2;
+        const float det = duv02.x * duv12.y - duv02.y * duv12.x;
+        Vec3 dpdu, dpdv;
+        if (std::abs(det) >= 1e-9f) {
+            dpdu = (dp02 * duv12.y - dp12 * duv02.y) / det;
+            dpdv = (dp12 * duv02.x - dp02 * duv12.x) / det;
+        }
+        if (!(std::abs(det) >= 1e-9f) || !(lengthSquared(cross(dpdu, dpdv)) > 0)) {
+            const Frame f(nObject);
+            dpdu = f.s;
+            dpdv = f.t;
+        }
+        hit.dpdu = hit.shadingDpdu = toWorld ? toWorld->vector(dpdu) : dpdu;
+        hit.dpdv = hit.shadingDpdv = toWorld ? toWorld->vector(dpdv) : dpdv;
+    }
     if (!m.normals.empty()) {
-        float u = rh.hit.u, v = rh.hit.v;
-        Vec3 n = m.normals[tri[0]] * (1 - u - v) + m.normals[tri[1]] * u + m.normals[tri[2]] * v;
+        Vec3 n = m.normals[tri[0]] * b0 + m.normals[tri[1]] * b1 + m.normals[tri[2]] * b2;
         if (toObject) n = toObject->transposedVector(n);
         float len = length(n);
         if (len > 0) {
             n = n / len;
             hit.ns = dot(n, hit.ng) < 0 ? -n : n;
+            // pbrt-v4's shading tangents: dpdu made perpendicular to ns, and ns × it.
+            Vec3 ts = cross(hit.ns, hit.dpdu);
+            if (lengthSquared(ts) > 0) {
+                hit.shadingDpdu = cross(ts, hit.ns);
+                hit.shadingDpdv = ts;
+            } else {
+                const Frame f(hit.ns);
+                hit.shadingDpdu = f.s;
+                hit.shadingDpdv = f.t;
+            }
         }
     }
     hit.material = info.material;

@@ -28,6 +28,11 @@ struct SurfaceHit {
     int material = -1;
     int emitter = -1;  ///< area light index when the surface is a light, else -1
     Vec2 uv;           ///< texture coordinates of the surface at p
+    /// ∂p/∂u and ∂p/∂v of the surface (world space): the texture's axes on it.
+    Vec3 dpdu, dpdv;
+    /// The shading tangents (pbrt-v4's shading.dpdu, dpdv): dpdu made perpendicular to ns and
+    /// ns × that where the mesh has vertex normals, else dpdu and dpdv.
+    Vec3 shadingDpdu, shadingDpdv;
 };
 
 /// Where a shape of the scene came from, per Embree geometry id of the world or of a

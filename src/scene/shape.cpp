@@ -1,12 +1,55 @@
 #include "scene/shape.h"
 
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <utility>
+
 namespace pm {
+
+void TriangleMesh::swapWinding(size_t i) {
+    std::swap(triangles[i][1], triangles[i][2]);
+    if (!uvs.empty()) return;
+    if (swappedFromFile.empty()) swappedFromFile.resize(triangles.size(), false);
+    swappedFromFile[i] = !swappedFromFile[i];
+}
+
+std::array<Vec2, 3> TriangleMesh::triangleUvs(size_t i) const {
+    if (!uvs.empty()) {
+        const auto& t = triangles[i];
+        return {Vec2(uvs[t[0]][0], uvs[t[0]][1]), Vec2(uvs[t[1]][0], uvs[t[1]][1]),
+                Vec2(uvs[t[2]][0], uvs[t[2]][1])};
+    }
+    // pbrt-v4's Triangle without uv: (0, 0), (1, 0), (1, 1) in the file's vertex order.
+    if (!swappedFromFile.empty() && swappedFromFile[i]) return {Vec2(0, 0), Vec2(1, 1), Vec2(1, 0)};
+    return {Vec2(0, 0), Vec2(1, 0), Vec2(1, 1)};
+}
+
+SphereUv sphereUv(Vec3 local, float radius) {
+    constexpr float kPi = std::numbers::pi_v<float>;
+    float phi = std::atan2(local.y, local.x);
+    if (phi < 0) phi += 2 * kPi;
+    const float cosTheta = std::clamp(local.z, -1.0f, 1.0f);
+    const float theta = std::acos(cosTheta);
+    const float sinTheta = std::sqrt(std::max(0.0f, 1 - cosTheta * cosTheta));
+    const float rxy = std::sqrt(local.x * local.x + local.y * local.y);
+    const float cosPhi = rxy > 0 ? local.x / rxy : 1, sinPhi = rxy > 0 ? local.y / rxy : 0;
+    SphereUv s;
+    s.uv = Vec2(phi / (2 * kPi), (kPi - theta) / kPi);
+    // pbrt-v4 Sphere: ∂p/∂u = φmax (−y, x, 0), ∂p/∂v = (θmax − θmin)(z cos φ, z sin φ, −r sin θ)
+    // with φmax = 2π, θmin = π, θmax = 0.
+    const Vec3 p = local * radius;
+    s.dpdu = Vec3(-p.y, p.x, 0) * (2 * kPi);
+    s.dpdv = Vec3(p.z * cosPhi, p.z * sinPhi, -radius * sinTheta) * -kPi;
+    return s;
+}
 
 TriangleMesh makeQuad(Vec3 corner, Vec3 edge1, Vec3 edge2, int material) {
     TriangleMesh mesh;
     mesh.positions = {corner, corner + edge1, corner + edge1 + edge2, corner + edge2};
     // Counter-clockwise seen from edge1 x edge2, so Embree's normal points that way.
     mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
+    mesh.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
     mesh.material = material;
     return mesh;
 }

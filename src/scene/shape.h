@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/bounds.h"
+#include "core/vec2.h"
 #include "core/vec3.h"
 
 namespace pm {
@@ -18,9 +19,19 @@ struct TriangleMesh {
     std::vector<Vec3> normals;  ///< per-vertex shading normals, or empty for flat shading
     int material = -1;          ///< index into SceneDescription::materials
     int emitter = -1;           ///< index of the area light this mesh is, or -1
-    /// Per-vertex texture coordinates (u, v) where the file has them (PLY), or empty. Read
-    /// for completeness: no material uses textures yet.
+    /// Per-vertex texture coordinates (u, v), or empty: then each triangle has pbrt-v4's
+    /// default (0, 0), (1, 0), (1, 1) at its vertices in the order the file gave them.
     std::vector<std::array<float, 2>> uvs;
+    /// Per triangle of a mesh without uvs: its vertices 1 and 2 were swapped from the file's
+    /// order (to wind it as its normal faces), so the default uvs keep following the file.
+    /// Empty while no triangle is swapped.
+    std::vector<bool> swappedFromFile;
+
+    /// Swaps vertices 1 and 2 of triangle i (reverses its winding), keeping track for the
+    /// default texture coordinates.
+    void swapWinding(size_t i);
+    /// The texture coordinates of the three vertices of triangle i.
+    std::array<Vec2, 3> triangleUvs(size_t i) const;
 };
 
 /// An exact sphere (Embree user geometry).
@@ -29,10 +40,22 @@ struct Sphere {
     float radius = 1.0f;
     int material = -1;
     int emitter = -1;  ///< index of the area light this sphere is, or -1
+    /// The sphere's own axes in world space (unit, orthogonal; a left-handed set when its
+    /// transform mirrors): z through its poles, x at φ = 0, for its texture coordinates.
+    std::array<Vec3, 3> axes{Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
 };
 
+/// The texture coordinates of the point at unit offset `local` (sphere axes, |local| = 1)
+/// and ∂p/∂u, ∂p/∂v there in those axes, as pbrt-v4's full sphere: u = φ / 2π,
+/// v = (π − θ) / π (v = 0 at the pole −z).
+struct SphereUv {
+    Vec2 uv;
+    Vec3 dpdu, dpdv;
+};
+SphereUv sphereUv(Vec3 local, float radius);
+
 /// Appends the two triangles of the parallelogram corner + [0,1]·edge1 + [0,1]·edge2,
-/// wound so that their normal is edge1 × edge2.
+/// wound so that their normal is edge1 × edge2; u runs along edge1, v along edge2.
 TriangleMesh makeQuad(Vec3 corner, Vec3 edge1, Vec3 edge2, int material);
 
 /// The box around the mesh's vertices.

@@ -780,6 +780,7 @@ void PbrtParser::addGeometry(ShapeGeometry g, const FileLoc& loc) {
             if (e.twoSided || state_.reverseOrientation)
                 diag_.approximated(loc, "an emissive sphere emits outward only");
             sphere.center = ours(sphere.center);
+            for (Vec3& a : sphere.axes) a = oursDir(a);
             desc_.lights.push_back(Light::sphereArea(sphere, L));
             sphere.emitter = int(desc_.lights.size() - 1);
             desc_.spheres.push_back(sphere);
@@ -797,6 +798,7 @@ void PbrtParser::emitMesh(TriangleMesh mesh) {
 
 void PbrtParser::emitSphere(Sphere s) {
     s.center = ours(s.center);
+    for (Vec3& a : s.axes) a = oursDir(a);
     desc_.spheres.push_back(s);
 }
 

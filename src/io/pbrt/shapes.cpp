@@ -38,9 +38,35 @@ TriangleMesh toWorld(TriangleMesh mesh, const Transform& t, bool reverse) {
             // pbrt flips it back, and flips it for ReverseOrientation.
             flip = reverse != swaps;
         }
-        if (flip) std::swap(tri[1], tri[2]);
+        if (flip) mesh.swapWinding(size_t(&tri - mesh.triangles.data()));
     }
     return mesh;
+}
+
+/// Per-vertex texture coordinates: pbrt-v4's "point2 uv", or pbrt-v3's "float uv" / "st" as
+/// pairs; empty if the shape has none. Throws unless there is one per vertex.
+std::vector<std::array<float, 2>> texCoords(const ParameterDictionary& d, size_t nv) {
+    const char* name = d.has("uv") ? "uv" : "st";
+    const Parameter* p = d.find(name);
+    if (!p) return {};
+    std::vector<std::array<float, 2>> uvs;
+    if (p->type == "float") {
+        p->used = true;
+        if (p->numbers.size() % 2 != 0)
+            throw Error(p->loc, "\"" + std::string(name) + "\" must hold (u, v) pairs, got " +
+                                    std::to_string(p->numbers.size()) + " values");
+        for (size_t i = 0; i < p->numbers.size(); i += 2)
+            uvs.push_back({float(p->numbers[i]), float(p->numbers[i + 1])});
+    } else {
+        uvs = d.getPoint2s(name);
+    }
+    if (uvs.size() != nv)
+        throw Error(p->loc, "expected one \"" + std::string(name) + "\" per vertex (" +
+                                std::to_string(nv) + "), got " + std::to_string(uvs.size()));
+    for (const auto& uv : uvs)
+        if (!std::isfinite(uv[0]) || !std::isfinite(uv[1]))
+            throw Error(p->loc, "\"" + std::string(name) + "\" holds a non-finite value");
+    return uvs;
 }
 
 std::vector<std::array<uint32_t, 3>> triangleIndices(const ParameterDictionary& d, size_t nv,
@@ -77,6 +103,29 @@ std::vector<std::array<uint32_t, 3>> triangleIndices(const ParameterDictionary& 
     return tris;
 }
 
+/// A bilinear mesh without uvs: each patch gets its own four vertices with pbrt-v4's default
+/// (0, 0), (1, 0), (0, 1), (1, 1) at p00, p10, p01, p11 (triangleIndices' two triangles per
+/// patch, in order).
+TriangleMesh unsharedPatches(TriangleMesh m) {
+    TriangleMesh out;
+    out.material = m.material;
+    const std::array<std::array<float, 2>, 4> corner = {{{0, 0}, {1, 0}, {0, 1}, {1, 1}}};
+    for (size_t f = 0; f + 1 < m.triangles.size(); f += 2) {
+        // (p00, p10, p11) and (p00, p11, p01).
+        const std::array<uint32_t, 4> v = {m.triangles[f][0], m.triangles[f][1],
+                                           m.triangles[f + 1][2], m.triangles[f][2]};
+        const auto base = uint32_t(out.positions.size());
+        for (int k = 0; k < 4; ++k) {
+            out.positions.push_back(m.positions[v[k]]);
+            if (!m.normals.empty()) out.normals.push_back(m.normals[v[k]]);
+            out.uvs.push_back(corner[k]);
+        }
+        out.triangles.push_back({base, base + 1, base + 3});
+        out.triangles.push_back({base, base + 3, base + 2});
+    }
+    return out;
+}
+
 TriangleMesh meshFromParams(const ParameterDictionary& d, const FileLoc& loc, int perFace) {
     TriangleMesh m;
     m.positions = d.getPoint3s("P");
@@ -93,32 +142,43 @@ TriangleMesh meshFromParams(const ParameterDictionary& d, const FileLoc& loc, in
         throw Error(d.find("N")->loc, "expected one normal per vertex (" +
                                           std::to_string(m.positions.size()) + "), got " +
                                           std::to_string(m.normals.size()));
-    // Texture coordinates and tangents have nothing to drive: materials are uniform.
-    for (const char* p : {"uv", "st", "S", "faceIndices"}) d.markUsed(p);
+    m.uvs = texCoords(d, m.positions.size());
+    if (perFace == 4 && m.uvs.empty()) m = unsharedPatches(std::move(m));
+    // Tangents and face indices (Ptex) have nothing to drive.
+    for (const char* p : {"S", "faceIndices"}) d.markUsed(p);
     return m;
 }
 
 TriangleMesh disk(float height, float radius, float inner) {
+    // pbrt-v4 Disk: u = φ / 2π, v = (radius − r) / (radius − inner). The seam at φ = 2π has
+    // its own vertices (u = 1), and a fan's centre one per triangle, at the u of its middle.
     TriangleMesh m;
     const int n = kDiskSegments;
-    for (int i = 0; i < n; ++i) {
+    for (int i = 0; i <= n; ++i) {
         double phi = 2 * std::numbers::pi * i / n;
-        float c = float(std::cos(phi)), s = float(std::sin(phi));
+        float c = float(std::cos(phi)), s = float(std::sin(phi)), u = float(i) / n;
+        if (i == n) c = 1, s = 0;  // the seam exactly where it began
         m.positions.push_back({radius * c, radius * s, height});
-        if (inner > 0) m.positions.push_back({inner * c, inner * s, height});
+        m.uvs.push_back({u, 0});
+        if (inner > 0) {
+            m.positions.push_back({inner * c, inner * s, height});
+            m.uvs.push_back({u, 1});
+        }
     }
     if (inner > 0) {
         for (int i = 0; i < n; ++i) {
-            uint32_t o0 = 2 * i, i0 = 2 * i + 1, o1 = 2 * ((i + 1) % n), i1 = o1 + 1;
+            uint32_t o0 = 2 * i, i0 = 2 * i + 1, o1 = 2 * (i + 1), i1 = o1 + 1;
             m.triangles.push_back({i0, o0, o1});
             m.triangles.push_back({i0, o1, i1});
         }
     } else {
         // A fan about the centre, wound counter-clockwise about +z: pbrt's disk normal.
-        uint32_t centre = uint32_t(m.positions.size());
-        m.positions.push_back({0, 0, height});
-        for (int i = 0; i < n; ++i)
-            m.triangles.push_back({centre, uint32_t(i), uint32_t((i + 1) % n)});
+        for (int i = 0; i < n; ++i) {
+            uint32_t centre = uint32_t(m.positions.size());
+            m.positions.push_back({0, 0, height});
+            m.uvs.push_back({(i + 0.5f) / n, 1});
+            m.triangles.push_back({centre, uint32_t(i), uint32_t(i + 1)});
+        }
     }
     return m;
 }
@@ -139,7 +199,7 @@ void transformMesh(TriangleMesh& mesh, const Transform& t) {
     for (Vec3& p : mesh.positions) p = t.point(p);
     for (Vec3& n : mesh.normals) n = worldNormal(t, n);
     if (t.det3() < 0)
-        for (auto& tri : mesh.triangles) std::swap(tri[1], tri[2]);
+        for (size_t i = 0; i < mesh.triangles.size(); ++i) mesh.swapWinding(i);
 }
 
 std::optional<ShapeGeometry> convertShape(const std::string& type, const ParameterDictionary& d,
@@ -176,6 +236,12 @@ std::optional<ShapeGeometry> convertShape(const std::string& type, const Paramet
                               "sphere under a non-uniform scale: rendered as a sphere of the "
                               "mean radius " +
                                   std::to_string(s.radius));
+        // Its axes for the texture coordinates, made orthonormal; left-handed if t mirrors.
+        const Vec3 z = normalize(objectToWorld.vector({0, 0, 1}));
+        Vec3 x = objectToWorld.vector({1, 0, 0});
+        x = normalize(x - z * dot(x, z));
+        const Vec3 y = cross(z, x) * (objectToWorld.det3() < 0 ? -1.0f : 1.0f);
+        if (isFinite(x) && isFinite(y) && isFinite(z)) s.axes = {x, y, z};
         g.spheres.push_back(s);
     } else if (type == "disk") {
         float height = d.getFloat("height", 0), radius = d.getFloat("radius", 1),
