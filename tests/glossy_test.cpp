@@ -20,9 +20,9 @@ namespace {
 SceneDescription glossyFurnace(Integrator integrator, RenderMode mode, int spp) {
     SceneDescription desc = test::shippedScene("furnace.json");
     Material& m = desc.materials.at(0);
-    m.diffuse = RGB(0.3f);
-    m.glossy = RGB(0.2f);
-    m.exponent = 20.0f;
+    m.diffuse.value = RGB(0.3f);
+    m.glossy.value = RGB(0.2f);
+    m.exponent.value = 20.0f;
     desc.render.integrator = integrator;
     desc.render.mode = mode;
     desc.render.spp = spp;
@@ -69,9 +69,9 @@ class GlossyFloor : public ::testing::Test {
     static SceneDescription floorScene(Integrator integrator, RenderMode mode) {
         SceneDescription desc = test::shippedScene("point-light-plane.json");
         Material& m = desc.materials.at(0);
-        m.diffuse = RGB(0.3f);
-        m.glossy = RGB(0.5f);
-        m.exponent = 10.0f;
+        m.diffuse.value = RGB(0.3f);
+        m.glossy.value = RGB(0.5f);
+        m.exponent.value = 10.0f;
         desc.render.integrator = integrator;
         desc.render.mode = mode;
         return desc;
@@ -81,8 +81,8 @@ class GlossyFloor : public ::testing::Test {
         Vec3 wi = normalize(light - x), wo = normalize(eye - x);
         double d2 = dot(light - x, light - x);
         // The floor's normal is +z: world directions are the lobe's local ones.
-        double f = m.diffuse.g * kInvPi +
-                   PhongLobe{m.glossy, m.exponent}.f(wo, wi, TransportMode::Radiance).g;
+        double f = m.diffuse.value.g * kInvPi +
+                   PhongLobe{m.glossy.value, m.exponent.value}.f(wo, wi, TransportMode::Radiance).g;
         return 100.0 / (4 * kPi * d2) * wi.z * f;
     }
     const Vec3 eye{0, -2, 1};
@@ -204,8 +204,8 @@ TEST(Glossy, SceneKeysAndEnergyRule) {
     SceneDescription desc = parseScene(
         scene(R"({"diffuse": [0.3, 0.3, 0.3], "glossy": [0.2, 0.5, 0.7], "exponent": 40})"), "ok",
         ".", nullptr);
-    EXPECT_FLOAT_EQ(desc.materials.at(0).glossy.b, 0.7f);
-    EXPECT_FLOAT_EQ(desc.materials.at(0).exponent, 40.0f);
+    EXPECT_FLOAT_EQ(desc.materials.at(0).glossy.value.b, 0.7f);
+    EXPECT_FLOAT_EQ(desc.materials.at(0).exponent.value, 40.0f);
     // d + g = 1.1 in the blue channel; an exponent must be > 0.
     EXPECT_THROW(parseScene(scene(R"({"diffuse": [0.3, 0.3, 0.4], "glossy": [0.2, 0.5, 0.7]})"),
                             "bright", ".", nullptr),

@@ -31,11 +31,11 @@ Material randomMaterial(Rng& rng) {
         float total = rng.uniform();
         float cut[2] = {rng.uniform(), rng.uniform()};
         std::sort(cut, cut + 2);
-        m.diffuse[ch] = total * cut[0];
-        m.specular[ch] = total * (cut[1] - cut[0]);
-        m.glossy[ch] = total * (1 - cut[1]);
+        m.diffuse.value[ch] = total * cut[0];
+        m.specular.value[ch] = total * (cut[1] - cut[0]);
+        m.glossy.value[ch] = total * (1 - cut[1]);
     }
-    m.exponent = 20;
+    m.exponent.value = 20;
     return m;
 }
 
@@ -58,11 +58,11 @@ TEST(Material, RouletteProbabilitiesFollowTheSeed) {
             if (auto s = b.scatter((i + 0.5f) / n, Vec2(0.5f, 0.5f), power))
                 ++events[kindOf(s->flags)];
         }
-        RGB all = m.diffuse + m.specular + m.glossy;
+        RGB all = m.diffuse.value + m.specular.value + m.glossy.value;
         float pr = all.maxComponent(), sum = all.sum();
-        EXPECT_NEAR(events[0] / double(n), m.diffuse.sum() / sum * pr, 2.0 / n);
-        EXPECT_NEAR(events[1] / double(n), m.specular.sum() / sum * pr, 2.0 / n);
-        EXPECT_NEAR(events[2] / double(n), m.glossy.sum() / sum * pr, 2.0 / n);
+        EXPECT_NEAR(events[0] / double(n), m.diffuse.value.sum() / sum * pr, 2.0 / n);
+        EXPECT_NEAR(events[1] / double(n), m.specular.value.sum() / sum * pr, 2.0 / n);
+        EXPECT_NEAR(events[2] / double(n), m.glossy.value.sum() / sum * pr, 2.0 / n);
     }
 }
 
@@ -74,7 +74,7 @@ TEST(Material, MeanSurvivingPowerEqualsCoefficients) {
     const int n = 400000;
     for (int trial = 0; trial < 5; ++trial) {
         Material m = randomMaterial(rng);
-        m.glossy = RGB(0.0f);
+        m.glossy.value = RGB(0.0f);
         Bsdf b = bsdfOf(m, normalize(Vec3{0.3f, 0.2f, 0.9f}));
         RGB sum[2];
         int count[2] = {0, 0};
@@ -86,7 +86,7 @@ TEST(Material, MeanSurvivingPowerEqualsCoefficients) {
                 ++count[kindOf(s->flags)];
             }
         }
-        const RGB coef[2] = {m.diffuse, m.specular};
+        const RGB coef[2] = {m.diffuse.value, m.specular.value};
         for (int k = 0; k < 2; ++k)
             for (int ch = 0; ch < 3; ++ch) {
                 const double p = count[k] / double(n);
@@ -153,14 +153,15 @@ TEST(Material, GlossyRouletteKeepsMeanPowerAtCoefficientTimesAlbedo) {
     // of the lobe is below the surface. X ≤ (g / P_g)(n+2)/(n+1): Var ≤ E[X²] ≤ max X · E[X];
     // 5 σ.
     Material m;
-    m.diffuse = RGB(0.3f, 0.2f, 0.1f);
-    m.glossy = RGB(0.2f, 0.4f, 0.3f);
-    m.exponent = 20;
+    m.diffuse.value = RGB(0.3f, 0.2f, 0.1f);
+    m.glossy.value = RGB(0.2f, 0.4f, 0.3f);
+    m.exponent.value = 20;
     Rng rng(5, 9);
     const int count = 400000;
     for (Vec3 wo : {Vec3{0, 0, 1}, normalize(Vec3{std::sqrt(3.0f), 0, 1})}) {
         Bsdf b = bsdfOf(m, wo);
-        const float pg = m.glossy.sum() / (m.diffuse + m.glossy).sum() * 0.6f;  // P_r = 0.6
+        const float pg =
+            m.glossy.value.sum() / (m.diffuse.value + m.glossy.value).sum() * 0.6f;  // P_r = 0.6
         RGB sum;
         for (int i = 0; i < count; ++i) {
             RGB power(1.0f);
@@ -168,13 +169,13 @@ TEST(Material, GlossyRouletteKeepsMeanPowerAtCoefficientTimesAlbedo) {
             auto s = b.scatter(xi, Vec2(u1, u2), power);
             if (s && any(s->flags, LobeFlags::Glossy)) sum += power;
         }
-        const double albedo = lobeAlbedo(PhongLobe{m.glossy, m.exponent}, wo);
+        const double albedo = lobeAlbedo(PhongLobe{m.glossy.value, m.exponent.value}, wo);
         if (wo.z == 1) {
             EXPECT_NEAR(albedo, 1.0, 1e-3);  // the quadrature itself
         }
         for (int ch = 0; ch < 3; ++ch) {
-            double expected = m.glossy[ch] * albedo;
-            double maxX = m.glossy[ch] / pg * (22.0 / 21.0);
+            double expected = m.glossy.value[ch] * albedo;
+            double maxX = m.glossy.value[ch] / pg * (22.0 / 21.0);
             double sigma = std::sqrt(maxX * expected / count);
             EXPECT_NEAR(sum[ch] / count, expected, 5 * sigma) << "wo.z " << wo.z << " ch " << ch;
         }
@@ -186,7 +187,7 @@ TEST(Material, GlossyRouletteKeepsMeanPowerAtCoefficientTimesAlbedo) {
 
 TEST(Material, FresnelSplitsTheDielectricIntoReflectionAndRefraction) {
     Material glass;
-    glass.transmission = RGB(1.0f);
+    glass.transmission.value = RGB(1.0f);
     glass.ior = 1.5f;
     // Normal incidence: F = ((n - 1) / (n + 1))^2 = 0.04.
     Bsdf::BranchList branches;
@@ -223,16 +224,16 @@ TEST(Material, MixtureSampleWeightIsFCosOverPdfAndPdfIntegratesToOne) {
     // pdf over the sphere integrates to 1 less what the Phong lobe puts below the surface
     // (counted exactly by the lobe's own pdf). 5 σ of the uniform-sphere estimate.
     Material m;
-    m.diffuse = RGB(0.4f, 0.3f, 0.2f);
-    m.glossy = RGB(0.3f, 0.3f, 0.5f);
-    m.exponent = 10;
+    m.diffuse.value = RGB(0.4f, 0.3f, 0.2f);
+    m.glossy.value = RGB(0.3f, 0.3f, 0.5f);
+    m.exponent.value = 10;
     const Vec3 wo = normalize(Vec3{0.5f, -0.2f, 0.8f});
     Bsdf b = bsdfOf(m, wo, TransportMode::Radiance);
     Rng rng(21, 4);
     const int count = 200000;
     double sum = 0, sum2 = 0, below = 0;
-    const float pd = m.diffuse.average() / (m.diffuse + m.glossy).average();
-    const PhongLobe phong{m.glossy, m.exponent};
+    const float pd = m.diffuse.value.average() / (m.diffuse.value + m.glossy.value).average();
+    const PhongLobe phong{m.glossy.value, m.exponent.value};
     for (int i = 0; i < count; ++i) {
         Vec3 w = sampleUniformSphere(rng.uniform(), rng.uniform());
         double x = 4 * kPi * b.pdf(w);
@@ -256,7 +257,7 @@ TEST(Material, ShadingNormalNeverLetsLightThroughTheSurface) {
     // A shading normal tilted 30° from the geometric one: a direction above the shading
     // normal's horizon but below the true surface gets no reflection, and none is sampled.
     Material m;
-    m.diffuse = RGB(0.8f);
+    m.diffuse.value = RGB(0.8f);
     const Vec3 ns = normalize(Vec3{0.5f, 0, 0.866f});
     const Vec3 wo = normalize(Vec3{0.3f, 0.4f, 0.5f});
     Bsdf b(Frame(ns), kUp, wo, TransportMode::Radiance);

@@ -71,15 +71,15 @@ TEST(ObjLoader, MtlMaterialsMapToJensenCoefficients) {
     }
     const Material& red = *byName.at("red").first;
     EXPECT_EQ(byName.at("red").second->triangles.size(), 2u);
-    EXPECT_EQ(red.diffuse, RGB(0.6f, 0.1f, 0.1f));
-    EXPECT_EQ(red.specular, RGB(0.2f, 0.2f, 0.2f));
-    EXPECT_TRUE(red.transmission.isBlack());  // opaque (d = 1) despite no Tf
+    EXPECT_EQ(red.diffuse.value, RGB(0.6f, 0.1f, 0.1f));
+    EXPECT_EQ(red.specular.value, RGB(0.2f, 0.2f, 0.2f));
+    EXPECT_TRUE(red.transmission.value.isBlack());  // opaque (d = 1) despite no Tf
     const Material& glass = *byName.at("glass").first;
     EXPECT_EQ(byName.at("glass").second->triangles.size(), 1u);
     // (1 - d) · Tf with d = 0.1, Tf = (1, 0.5, 1).
-    EXPECT_NEAR(glass.transmission.r, 0.9f, 1e-6f);
-    EXPECT_NEAR(glass.transmission.g, 0.45f, 1e-6f);
-    EXPECT_NEAR(glass.transmission.b, 0.9f, 1e-6f);
+    EXPECT_NEAR(glass.transmission.value.r, 0.9f, 1e-6f);
+    EXPECT_NEAR(glass.transmission.value.g, 0.45f, 1e-6f);
+    EXPECT_NEAR(glass.transmission.value.b, 0.9f, 1e-6f);
     EXPECT_FLOAT_EQ(glass.ior, 1.33f);
 }
 
@@ -139,15 +139,15 @@ TEST(ObjLoader, IlluminationModelsChooseTheLobes) {
     for (size_t i = 0; i < m.materials.size(); ++i) byName[m.materials[i].name] = i;
     ASSERT_EQ(m.emission.size(), m.materials.size());
     const Material& phong = m.materials[byName.at("phong")];  // illum 2: Ks is the highlight
-    EXPECT_EQ(phong.glossy, RGB(0.3f));
-    EXPECT_FLOAT_EQ(phong.exponent, 40.0f);
-    EXPECT_TRUE(phong.specular.isBlack());
+    EXPECT_EQ(phong.glossy.value, RGB(0.3f));
+    EXPECT_FLOAT_EQ(phong.exponent.value, 40.0f);
+    EXPECT_TRUE(phong.specular.value.isBlack());
     const Material& glass = m.materials[byName.at("glass")];  // illum 7: Tf and Ni
-    EXPECT_EQ(glass.transmission, RGB(0.9f, 0.8f, 0.7f));
+    EXPECT_EQ(glass.transmission.value, RGB(0.9f, 0.8f, 0.7f));
     EXPECT_FLOAT_EQ(glass.ior, 1.45f);
     const Material& matte = m.materials[byName.at("matte")];  // illum 1: no Ks at all
-    EXPECT_TRUE(matte.specular.isBlack());
-    EXPECT_TRUE(matte.glossy.isBlack());
+    EXPECT_TRUE(matte.specular.value.isBlack());
+    EXPECT_TRUE(matte.glossy.value.isBlack());
     EXPECT_EQ(m.emission[byName.at("lamp")], RGB(2, 3, 4));
     EXPECT_TRUE(m.emission[byName.at("matte")].isBlack());
 }

@@ -66,7 +66,7 @@ TEST(PbrtScene, CornellBoxMatchesItsJsonTwin) {
     EXPECT_TRUE(warnings.empty()) << warnings[0];
     ASSERT_EQ(p.meshes.size(), 6u);  // the light's quad is a mesh too, black as the JSON's
     EXPECT_EQ(p.meshes[5].emitter, 0);
-    EXPECT_EQ(p.materials[p.meshes[5].material].diffuse, RGB(0));
+    EXPECT_EQ(p.materials[p.meshes[5].material].diffuse.value, RGB(0));
     ASSERT_EQ(p.spheres.size(), 2u);
     ASSERT_EQ(p.lights.size(), 1u);
     EXPECT_EQ(p.camera.width, 512);
@@ -91,13 +91,13 @@ TEST(PbrtScene, CornellBoxMatchesItsJsonTwin) {
         EXPECT_EQ(p.spheres[s].radius, j.spheres[s].radius);
         const Material &mp = p.materials[p.spheres[s].material],
                        &mj = j.materials[j.spheres[s].material];
-        EXPECT_EQ(mp.specular, mj.specular);
-        EXPECT_EQ(mp.transmission, mj.transmission);
-        if (!mj.transmission.isBlack()) {
+        EXPECT_EQ(mp.specular.value, mj.specular.value);
+        EXPECT_EQ(mp.transmission.value, mj.transmission.value);
+        if (!mj.transmission.value.isBlack()) {
             EXPECT_EQ(mp.ior, mj.ior);
         }
     }
-    EXPECT_EQ(p.materials[p.meshes[3].material].diffuse, RGB(0.63f, 0.065f, 0.05f));
+    EXPECT_EQ(p.materials[p.meshes[3].material].diffuse.value, RGB(0.63f, 0.065f, 0.05f));
 }
 
 TEST(PbrtScene, EveryDirective) {
@@ -143,7 +143,8 @@ TEST(PbrtScene, EveryDirective) {
     ASSERT_EQ(d.spheres.size(), 2u);  // gold, glass (the interface sphere is no surface)
     auto mat = [&](int i) { return d.materials.at(i); };
     EXPECT_EQ(d.meshes[0].triangles.size(), 2u);
-    EXPECT_EQ(mat(d.meshes[0].material).diffuse, RGB(0.25f, 0.125f, 0.0625f));  // scale texture
+    // A scale texture of constants: folded into a constant.
+    EXPECT_EQ(mat(d.meshes[0].material).diffuse, RGBParam(RGB(0.25f, 0.125f, 0.0625f)));
     EXPECT_EQ(d.meshes[1].triangles.size(), 64u);
     Vec3 centre = d.meshes[1].positions.back();  // the fan's centre
     EXPECT_TRUE(near(centre, {-2, 1, 0}));
@@ -151,19 +152,20 @@ TEST(PbrtScene, EveryDirective) {
     Vec3 n = cross(d.meshes[1].positions[t0[1]] - d.meshes[1].positions[t0[0]],
                    d.meshes[1].positions[t0[2]] - d.meshes[1].positions[t0[0]]);
     EXPECT_LT(n.y, 0);  // Rotate 90 about x turned the disk's +z to -y
-    EXPECT_NEAR(mat(d.meshes[1].material).diffuse.r, 0.4f * 0.96f, 1e-6);
+    EXPECT_NEAR(mat(d.meshes[1].material).diffuse.value.r, 0.4f * 0.96f, 1e-6);
     const TriangleMesh& tri = d.prototypes[0].meshes.at(0);
     EXPECT_TRUE(near(d.instances[0].toWorld.point(tri.positions[1]), {-0.5f, 0.1f, 2}));
     EXPECT_TRUE(
         near(d.instances[1].toWorld.point(tri.positions[1]), {-1.5f, 0.1f, 2}));  // ConcatTransform
-    EXPECT_EQ(mat(tri.material).diffuse, RGB(0.25f));                             // mix texture
+    // The mix texture (of constants: the same everywhere).
+    EXPECT_EQ(d.textures.evaluate(mat(tri.material).diffuse, TextureContext{}), RGB(0.25f));
     EXPECT_EQ(d.meshes[2].emitter, 4);
 
     EXPECT_TRUE(near(d.spheres[0].center, {1, 1, 0}));  // TransformBegin/End, Scale 2
     EXPECT_NEAR(d.spheres[0].radius, 0.5f, 1e-6);
-    EXPECT_EQ(mat(d.spheres[0].material).specular, RGB(1.0f, 0.766f, 0.336f));
+    EXPECT_EQ(mat(d.spheres[0].material).specular.value, RGB(1.0f, 0.766f, 0.336f));
     EXPECT_TRUE(near(d.spheres[1].center, {0, 0.5f, -1}));  // Import
-    EXPECT_EQ(mat(d.spheres[1].material).transmission, RGB(1));
+    EXPECT_EQ(mat(d.spheres[1].material).transmission.value, RGB(1));
     EXPECT_EQ(mat(d.spheres[1].material).ior, 1.5f);
     // And it renders (SPPM, two passes).
     d.render.passes = 2;
@@ -355,20 +357,20 @@ TEST(PbrtScene, MaterialsMapToJensensCoefficients) {
     )"));
     ASSERT_EQ(d.spheres.size(), 7u);  // the interface shape is no surface
     auto m = [&](int s) { return d.materials[d.spheres[s].material]; };
-    EXPECT_EQ(m(0).diffuse, RGB(0.2f, 0.3f, 0.4f));
-    EXPECT_EQ(m(1).specular, RGB(1.0f, 0.766f, 0.336f));  // gold at normal incidence
+    EXPECT_EQ(m(0).diffuse.value, RGB(0.2f, 0.3f, 0.4f));
+    EXPECT_EQ(m(1).specular.value, RGB(1.0f, 0.766f, 0.336f));  // gold at normal incidence
     // ((η−1)² + k²) / ((η+1)² + k²) = (0.64 + 9) / (1.44 + 9)
-    EXPECT_NEAR(m(2).specular.g, 9.64f / 10.44f, 1e-6);
-    EXPECT_EQ(m(3).transmission, RGB(1));
+    EXPECT_NEAR(m(2).specular.value.g, 9.64f / 10.44f, 1e-6);
+    EXPECT_EQ(m(3).transmission.value, RGB(1));
     EXPECT_EQ(m(3).ior, 1.33f);
-    EXPECT_NEAR(m(4).specular.r, 0.04f, 1e-6);  // F0 of η = 1.5
-    EXPECT_NEAR(m(4).diffuse.r, 0.5f * 0.96f, 1e-6);
-    EXPECT_NEAR(m(5).specular.r, 2 * 0.04f / 1.04f, 1e-6);
+    EXPECT_NEAR(m(4).specular.value.r, 0.04f, 1e-6);  // F0 of η = 1.5
+    EXPECT_NEAR(m(4).diffuse.value.r, 0.5f * 0.96f, 1e-6);
+    EXPECT_NEAR(m(5).specular.value.r, 2 * 0.04f / 1.04f, 1e-6);
     EXPECT_EQ(m(5).ior, 1.0f);
     // roughness 0.01 -> α = 0.1 -> n = 2/α² − 2 = 198
-    EXPECT_EQ(m(6).glossy, RGB(0.9f));
-    EXPECT_NEAR(m(6).exponent, 198.0f, 1e-2);
-    EXPECT_EQ(d.materials[d.meshes[0].material].diffuse, RGB(0.5f));  // pbrt's default
+    EXPECT_EQ(m(6).glossy.value, RGB(0.9f));
+    EXPECT_NEAR(m(6).exponent.value, 198.0f, 1e-2);
+    EXPECT_EQ(d.materials[d.meshes[0].material].diffuse.value, RGB(0.5f));  // pbrt's default
 }
 
 TEST(PbrtScene, PbrtV3MaterialsAreMappedWithAWarning) {
@@ -383,13 +385,13 @@ TEST(PbrtScene, PbrtV3MaterialsAreMappedWithAWarning) {
     )"),
                                &w);
     auto m = [&](int s) { return d.materials[d.spheres.at(s).material]; };
-    EXPECT_EQ(m(0).diffuse, RGB(0.1f, 0.2f, 0.3f));
-    EXPECT_EQ(m(1).transmission, RGB(1));
+    EXPECT_EQ(m(0).diffuse.value, RGB(0.1f, 0.2f, 0.3f));
+    EXPECT_EQ(m(1).transmission.value, RGB(1));
     EXPECT_EQ(m(1).ior, 1.4f);
     // Kd + Ks = 1.2 would reflect more than arrives: both scaled by 1 / 1.2.
-    EXPECT_NEAR(m(2).diffuse.r, 0.8f / 1.2f, 1e-6);
-    EXPECT_NEAR(m(2).glossy.r, 0.4f / 1.2f, 1e-6);
-    EXPECT_NEAR(m(2).exponent, 198.0f, 1e-2);
+    EXPECT_NEAR(m(2).diffuse.value.r, 0.8f / 1.2f, 1e-6);
+    EXPECT_NEAR(m(2).glossy.value.r, 0.4f / 1.2f, 1e-6);
+    EXPECT_NEAR(m(2).exponent.value, 198.0f, 1e-2);
     ASSERT_EQ(w.size(), 4u);  // one per v3 material, one for the scaling
     EXPECT_NE(w[0].find("t.pbrt:5:9: pbrt-v3 material \"matte\""), std::string::npos) << w[0];
 }
@@ -511,13 +513,13 @@ TEST(PbrtScene, UnsupportedStatementsWarnWithTheirPlace) {
     parse(world("MakeNamedMedium \"fog\" \"string type\" \"homogeneous\"\n"
                 "Shape \"cylinder\"\n"
                 "Shape \"sphere\" \"float zmax\" 0.5\n"
-                "Shape \"sphere\" \"float alpha\" 0.5\n"),
+                "Shape \"sphere\" \"float wobble\" 0.5\n"),
           &w);
     ASSERT_EQ(w.size(), 4u);
     EXPECT_EQ(w[0].rfind("t.pbrt:4:1: MakeNamedMedium", 0), 0u) << w[0];
     EXPECT_EQ(w[1].rfind("t.pbrt:5:1: shape \"cylinder\" is not supported", 0), 0u) << w[1];
     EXPECT_EQ(w[2].rfind("t.pbrt:6:1: partial sphere", 0), 0u) << w[2];
-    EXPECT_EQ(w[3], "t.pbrt:7:16: Shape \"sphere\": parameter \"float alpha\" is ignored");
+    EXPECT_EQ(w[3], "t.pbrt:7:16: Shape \"sphere\": parameter \"float wobble\" is ignored");
     EXPECT_EQ(errorOf(world("Shape \"cylinder\""), true),
               "t.pbrt:4:1: shape \"cylinder\" is not supported: shape ignored (an error under "
               "--strict)");

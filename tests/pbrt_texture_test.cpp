@@ -1,6 +1,7 @@
-// pbrt-v4 image textures read as their average colour: PNG, TGA and HDR files written here
-// with known pixels, decoded by the texture's encoding (sRGB, linear, gamma), scale and
-// invert as pbrt-v4 applies them per texel, and unreadable images as errors at their place.
+// pbrt-v4 image textures: PNG, TGA and HDR files written here with known pixels, each texel
+// decoded by the texture's encoding (sRGB, linear, gamma), scale and invert as pbrt-v4
+// applies them, float textures reading the first channel, and unreadable images as errors at
+// their place.
 #include <gtest/gtest.h>
 #include <stb/stb_image_write.h>
 #include <unistd.h>
@@ -36,6 +37,20 @@ RGB meanOf(F f) {
     return RGB(float(sum[0] / 4), float(sum[1] / 4), float(sum[2] / 4));
 }
 
+/// f(code / 255) of texel i (0 … 3, row by row from the top left) per channel.
+template <typename F>
+RGB texelOf(int i, F f) {
+    return RGB(float(f(kCodes[3 * i] / 255.0)), float(f(kCodes[3 * i + 1] / 255.0)),
+               float(f(kCodes[3 * i + 2] / 255.0)));
+}
+
+/// Where texel i's centre is in (u, v): images start at the top, v at the bottom.
+TextureContext atTexel(int i) {
+    TextureContext c;
+    c.uv = Vec2((i % 2 + 0.5f) / 2, 1 - (i / 2 + 0.5f) / 2);
+    return c;
+}
+
 class PbrtImageTexture : public ::testing::Test {
   protected:
     void SetUp() override {
@@ -54,10 +69,14 @@ class PbrtImageTexture : public ::testing::Test {
             params + "\nMaterial \"conductor\" " + materialParam + "\nShape \"sphere\"\n";
         return parsePbrtScene(text, "t.pbrt", dir_, warnings, false);
     }
-    RGB reflectance(const std::string& params, std::vector<std::string>* warnings = nullptr) {
+    /// The texture's value at the centre of texel i as the conductor's reflectance.
+    RGB reflectance(const std::string& params, int i = 0,
+                    std::vector<std::string>* warnings = nullptr) {
         SceneDescription d =
             parse("\"spectrum\" \"imagemap\" " + params, "\"texture reflectance\" \"t\"", warnings);
-        return d.materials.at(size_t(d.spheres.at(0).material)).specular;
+        const RGBParam& p = d.materials.at(size_t(d.spheres.at(0).material)).specular;
+        EXPECT_FALSE(p.isConstant());
+        return d.textures.evaluate(p, atTexel(i));
     }
     std::string errorOf(const std::string& params) {
         return test::errorMessage([&] { reflectance(params); });
@@ -70,55 +89,67 @@ void expectNear(RGB a, RGB b, float tol) {
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(a[c], b[c], tol) << "channel " << c;
 }
 
-TEST_F(PbrtImageTexture, PngIsTheMeanOfItsPixelsDecodedFromSrgb) {
+TEST_F(PbrtImageTexture, PngTexelsAreDecodedFromSrgb) {
     std::vector<std::string> w;
-    RGB r = reflectance("\"string filename\" \"tex.png\"", &w);
-    // pbrt-v4's default for .png is sRGB, decoded per texel before the mean (the decoded mean
-    // code would be another number: the curve is not linear).
-    expectNear(r, meanOf(srgbToLinear), 1e-6f);
-    ASSERT_EQ(w.size(), 1u);
-    EXPECT_EQ(w[0], "t.pbrt:3:1: image texture \"tex.png\" approximated by its average colour");
+    // pbrt-v4's default for .png is sRGB; every texel where it is, no warning.
+    for (int i = 0; i < 4; ++i)
+        expectNear(reflectance("\"string filename\" \"tex.png\"", i, &w), texelOf(i, srgbToLinear),
+                   1e-6f);
+    EXPECT_TRUE(w.empty()) << w[0];
 }
 
 TEST_F(PbrtImageTexture, LinearAndGammaEncodings) {
-    expectNear(reflectance("\"string filename\" \"tex.png\" \"string encoding\" \"linear\""),
-               meanOf([](double c) { return c; }), 1e-6f);
-    expectNear(reflectance("\"string filename\" \"tex.png\" \"string encoding\" \"gamma 2.2\""),
-               meanOf([](double c) { return std::pow(c, 2.2); }), 1e-6f);
-    // pbrt-v4 decodes sRGB by default for .png files only: a TGA is linear unless told.
-    expectNear(reflectance("\"string filename\" \"tex.tga\""), meanOf([](double c) { return c; }),
-               1e-6f);
-    expectNear(reflectance("\"string filename\" \"tex.tga\" \"string encoding\" \"sRGB\""),
-               meanOf(srgbToLinear), 1e-6f);
+    for (int i = 0; i < 4; ++i) {
+        expectNear(reflectance("\"string filename\" \"tex.png\" \"string encoding\" \"linear\"", i),
+                   texelOf(i, [](double c) { return c; }), 1e-6f);
+        expectNear(
+            reflectance("\"string filename\" \"tex.png\" \"string encoding\" \"gamma 2.2\"", i),
+            texelOf(i, [](double c) { return std::pow(c, 2.2); }), 1e-6f);
+        // pbrt-v4 decodes sRGB by default for .png files only: a TGA is linear unless told.
+        expectNear(reflectance("\"string filename\" \"tex.tga\"", i),
+                   texelOf(i, [](double c) { return c; }), 1e-6f);
+        expectNear(reflectance("\"string filename\" \"tex.tga\" \"string encoding\" \"sRGB\"", i),
+                   texelOf(i, srgbToLinear), 1e-6f);
+    }
 }
 
 TEST_F(PbrtImageTexture, ScaleAndInvertPerTexel) {
-    // pbrt-v4: v = scale · texel, inverted as max(0, 1 − v) per texel; with scale 2 the
-    // saturated texels clamp, so the result is not 1 − 2 · mean.
-    expectNear(reflectance("\"string filename\" \"tex.png\" \"float scale\" 0.5"),
-               meanOf([](double c) { return 0.5 * srgbToLinear(c); }), 1e-6f);
-    expectNear(
-        reflectance("\"string filename\" \"tex.png\" \"float scale\" 2 \"bool invert\" true"),
-        meanOf([](double c) { return std::max(0.0, 1 - 2 * srgbToLinear(c)); }), 1e-6f);
+    // pbrt-v4: v = scale · texel, inverted as max(0, 1 − v).
+    for (int i = 0; i < 4; ++i) {
+        expectNear(reflectance("\"string filename\" \"tex.png\" \"float scale\" 0.5", i),
+                   texelOf(i, [](double c) { return 0.5 * srgbToLinear(c); }), 1e-6f);
+        expectNear(reflectance(
+                       "\"string filename\" \"tex.png\" \"float scale\" 2 \"bool invert\" true", i),
+                   texelOf(i, [](double c) { return std::max(0.0, 1 - 2 * srgbToLinear(c)); }),
+                   1e-6f);
+    }
 }
 
 TEST_F(PbrtImageTexture, FloatTexturesReadTheFirstChannel) {
-    // A float image texture as roughness: pbrt-v4 reads channel 0 (red) of an RGB image.
+    // A float image texture: pbrt-v4 reads channel 0 (red) of an RGB image.
     SceneDescription d = parse(
         "\"float\" \"imagemap\" \"string filename\" \"tex.png\" \"string encoding\" \"linear\"",
         "\"rgb reflectance\" [1 1 1] \"texture roughness\" \"t\" \"bool remaproughness\" false");
-    const Material& m = d.materials.at(size_t(d.spheres.at(0).material));
-    float red = (255 + 0 + 128 + 10) / 255.0f / 4;
-    EXPECT_NEAR(m.exponent, 2 / (red * red) - 2, 1e-3f);  // Phong exponent of α = red
+    ASSERT_EQ(d.textures.floatCount(), 1u);
+    for (int i = 0; i < 4; ++i)
+        EXPECT_NEAR(d.textures.evaluate(FloatParam(0, 0), atTexel(i)), kCodes[3 * i] / 255.0f,
+                    1e-6f);
 }
 
 TEST_F(PbrtImageTexture, HdrIsLinear) {
-    // Powers of two, exact in RGBE; below 1, so that the reflectance is not scaled down. The
-    // encoding applies to 8- and 16-bit codes only, as in pbrt-v4.
+    // Powers of two, exact in RGBE. The encoding applies to 8- and 16-bit codes only, as in
+    // pbrt-v4.
     const float px[6] = {0.25f, 0.5f, 0.125f, 0.5f, 0.25f, 0.0625f};
     ASSERT_TRUE(stbi_write_hdr((dir_ / "sky.hdr").c_str(), 2, 1, 3, px));
-    expectNear(reflectance("\"string filename\" \"sky.hdr\" \"string encoding\" \"sRGB\""),
-               RGB(0.375f, 0.375f, 0.09375f), 1e-6f);
+    SceneDescription d = parse(
+        "\"spectrum\" \"imagemap\" \"string filename\" \"sky.hdr\" "
+        "\"string encoding\" \"sRGB\"",
+        "\"texture reflectance\" \"t\"");
+    TextureContext c;
+    c.uv = Vec2(0.25f, 0.5f);
+    expectNear(d.textures.evaluate(RGBParam(RGB(0), 0), c), RGB(0.25f, 0.5f, 0.125f), 1e-6f);
+    c.uv = Vec2(0.75f, 0.5f);
+    expectNear(d.textures.evaluate(RGBParam(RGB(0), 0), c), RGB(0.5f, 0.25f, 0.0625f), 1e-6f);
 }
 
 TEST_F(PbrtImageTexture, EnvironmentMapPngIsItsAverageRadiance) {
@@ -140,21 +171,22 @@ TEST_F(PbrtImageTexture, UnreadableImagesAreErrorsAtTheTexture) {
     fs::copy_file(dir_ / "tex.png", dir_ / "cut.png");
     fs::resize_file(dir_ / "cut.png", size / 2);
     std::string cut = errorOf("\"string filename\" \"cut.png\"");
-    EXPECT_EQ(cut.rfind("t.pbrt:3:1: image texture \"cut.png\": " + (dir_ / "cut.png").string() +
+    EXPECT_EQ(cut.rfind("t.pbrt:3:35: image texture \"cut.png\": " + (dir_ / "cut.png").string() +
                             ": cannot read the image: ",
                         0),
               0u)
         << cut;
     EXPECT_EQ(errorOf("\"string filename\" \"none.png\""),
-              "t.pbrt:3:1: image texture \"none.png\": " + (dir_ / "none.png").string() +
+              "t.pbrt:3:35: image texture \"none.png\": " + (dir_ / "none.png").string() +
                   ": no such file");
-    // Not an image at all, and a missing .exr: the same place and the image's name.
+    // Not an image at all, and a missing .exr: at the file name, with the image's name.
     std::ofstream(dir_ / "text.jpg") << "not a JPEG";
     EXPECT_NE(errorOf("\"string filename\" \"text.jpg\"").find("cannot read the image"),
               std::string::npos);
     std::string exr = errorOf("\"string filename\" \"none.exr\"");
     EXPECT_EQ(
-        exr.rfind("t.pbrt:3:1: image texture \"none.exr\": " + (dir_ / "none.exr").string(), 0), 0u)
+        exr.rfind("t.pbrt:3:35: image texture \"none.exr\": " + (dir_ / "none.exr").string(), 0),
+        0u)
         << exr;
     EXPECT_EQ(errorOf("\"string filename\" \"tex.png\" \"string encoding\" \"gamma x\""),
               "t.pbrt:3:63: encoding \"gamma x\": the gamma must be a number > 0");
@@ -162,6 +194,12 @@ TEST_F(PbrtImageTexture, UnreadableImagesAreErrorsAtTheTexture) {
               "t.pbrt:3:63: unknown encoding \"bt709\" (expected \"linear\", \"sRGB\" or \"gamma "
               "<value>\")");
     EXPECT_EQ(errorOf(""), "t.pbrt:3:1: imagemap texture \"t\" needs \"string filename\"");
+    EXPECT_EQ(errorOf("\"string filename\" \"tex.png\" \"string wrap\" \"mirror\""),
+              "t.pbrt:3:63: unknown wrap mode \"mirror\" (expected \"repeat\", \"black\", "
+              "\"clamp\" or \"octahedralsphere\")");
+    EXPECT_EQ(errorOf("\"string filename\" \"tex.png\" \"string filter\" \"gauss\""),
+              "t.pbrt:3:63: unknown filter \"gauss\" (expected \"point\", \"bilinear\", "
+              "\"trilinear\" or \"ewa\")");
 }
 
 }  // namespace

@@ -21,9 +21,9 @@ inline void expectSameHit(const Scene& a, const SurfaceHit& ha, const Scene& b,
     EXPECT_LT(length(ha.ns - hb.ns), 1e-3f) << what;
     const Material &ma = a.materials()[size_t(ha.material)],
                    &mb = b.materials()[size_t(hb.material)];
-    EXPECT_EQ(ma.diffuse, mb.diffuse) << what;
-    EXPECT_EQ(ma.specular, mb.specular) << what;
-    EXPECT_EQ(ma.transmission, mb.transmission) << what;
+    EXPECT_EQ(ma.diffuse.value, mb.diffuse.value) << what;
+    EXPECT_EQ(ma.specular.value, mb.specular.value) << what;
+    EXPECT_EQ(ma.transmission.value, mb.transmission.value) << what;
     EXPECT_EQ(ha.emitter, hb.emitter) << what;
 }
 

@@ -65,10 +65,10 @@ TEST(SceneJson, IssueExampleLoadsUnchanged) {
 
     ASSERT_EQ(d.materials.size(), 3u);
     EXPECT_EQ(d.materials[0].name, "white");
-    EXPECT_EQ(d.materials[0].diffuse, RGB(0.75f));
-    EXPECT_TRUE(d.materials[0].specular.isBlack());
-    EXPECT_EQ(d.materials[1].specular, RGB(0.95f));
-    EXPECT_EQ(d.materials[2].transmission, RGB(1.0f));
+    EXPECT_EQ(d.materials[0].diffuse.value, RGB(0.75f));
+    EXPECT_TRUE(d.materials[0].specular.value.isBlack());
+    EXPECT_EQ(d.materials[1].specular.value, RGB(0.95f));
+    EXPECT_EQ(d.materials[2].transmission.value, RGB(1.0f));
     EXPECT_FLOAT_EQ(d.materials[2].ior, 1.5f);
 
     // quad + inline mesh + the bunny; the area light's quad is added by Scene, not here.
@@ -299,7 +299,7 @@ TEST(SceneJson, ObjWithoutMtlLoadsGreyWithAWarning) {
     std::vector<std::string> warnings;
     SceneDescription d = parseScene(text, "s.json", kData, &warnings);
     ASSERT_EQ(d.meshes.size(), 1u);
-    EXPECT_EQ(d.materials.at(d.meshes[0].material).diffuse, RGB(0.5f));
+    EXPECT_EQ(d.materials.at(d.meshes[0].material).diffuse.value, RGB(0.5f));
     bool named = false;
     for (const std::string& w : warnings)
         named = named || w.find("'obj/quad_flat.obj' has faces without an MTL material") !=

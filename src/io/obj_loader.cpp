@@ -42,9 +42,34 @@ Material toMaterial(const tinyobj::material_t& m) {
     if (filter.isBlack()) filter = RGB(1.0f);
     // illum 4/6/7: glass of filter Tf and index Ni; otherwise a dissolve d < 1 lets (1 − d) Tf
     // through.
-    out.transmission = refracts ? filter : filter * (1.0f - m.dissolve);
+    // (With map_d the dissolve is the alpha cut-out instead, ObjMaps::d.)
+    out.transmission = refracts                  ? filter
+                       : m.alpha_texname.empty() ? filter * (1.0f - m.dissolve)
+                                                 : RGB(0.0f);
     out.ior = (m.ior > 0 && m.ior != 1.0f) ? m.ior : 1.5f;
     return out;
+}
+
+ObjMap mapOf(const std::string& texname, const tinyobj::texture_option_t& o,
+             const std::filesystem::path& dir, float factor = 1) {
+    ObjMap m;
+    if (texname.empty()) return m;
+    m.file = dir / texname;
+    m.scale = Vec2(o.scale[0], o.scale[1]);
+    m.offset = Vec2(o.origin_offset[0], o.origin_offset[1]);
+    m.clamp = o.clamp;
+    m.factor = factor;
+    return m;
+}
+
+ObjMaps mapsOf(const tinyobj::material_t& m, const std::filesystem::path& dir) {
+    return {mapOf(m.diffuse_texname, m.diffuse_texopt, dir),
+            mapOf(m.specular_texname, m.specular_texopt, dir),
+            mapOf(m.specular_highlight_texname, m.specular_highlight_texopt, dir,
+                  std::max(1.0f, float(m.shininess))),
+            mapOf(m.alpha_texname, m.alpha_texopt, dir, m.dissolve),
+            mapOf(m.bump_texname, m.bump_texopt, dir, m.bump_texopt.bump_multiplier),
+            mapOf(m.normal_texname, m.normal_texopt, dir)};
 }
 
 void addWarnings(const std::string& text, const std::string& file,
@@ -234,12 +259,20 @@ ObjModel loadObj(const std::filesystem::path& file, std::vector<std::string>* wa
                                 "default ones");
         if (mat >= 0) {
             const tinyobj::material_t& src = mtls[mat];
-            if (!src.diffuse_texname.empty() && warnings)
-                warnings->push_back(name + ": texture maps of material '" + src.name +
-                                    "' are ignored");
+            for (const auto& [map, texname] : {std::pair{"map_Ka", &src.ambient_texname},
+                                               {"disp", &src.displacement_texname},
+                                               {"refl", &src.reflection_texname},
+                                               {"map_Pr", &src.roughness_texname},
+                                               {"map_Pm", &src.metallic_texname},
+                                               {"map_Ps", &src.sheen_texname},
+                                               {"map_Ke", &src.emissive_texname}})
+                if (!texname->empty() && warnings)
+                    warnings->push_back(name + ": " + map + " of material '" + src.name +
+                                        "' is ignored");
             g.mesh.material = static_cast<int>(model.materials.size());
             model.materials.push_back(toMaterial(src));
             model.emission.push_back(toRgb(src.emission));
+            model.maps.push_back(mapsOf(src, file.parent_path()));
         }
         model.meshes.push_back(std::move(g.mesh));
     }

@@ -6,10 +6,27 @@
 #include <string>
 #include <vector>
 
+#include "core/vec2.h"
 #include "material/material.h"
 #include "scene/shape.h"
 
 namespace pm {
+
+/// A texture map an MTL material names, with the options the renderer honours: -s (scale of
+/// u, v), -o (offset), -clamp on.
+struct ObjMap {
+    std::filesystem::path file;  ///< beside the OBJ; empty: no map
+    Vec2 scale{1, 1}, offset{0, 0};
+    bool clamp = false;
+    /// What the map's values are multiplied by: Ns for map_Ns, d for map_d, -bm for a bump
+    /// map (the MTL specification's rule); 1 otherwise.
+    float factor = 1;
+};
+
+/// The maps of one MTL material: map_Kd, map_Ks, map_Ns, map_d, map_bump (or bump), norm.
+struct ObjMaps {
+    ObjMap kd, ks, ns, d, bump, norm;
+};
 
 struct ObjModel {
     /// One mesh per material used by the faces; mesh.material indexes `materials`, or is -1
@@ -22,14 +39,16 @@ struct ObjModel {
     std::vector<Material> materials;
     /// Ke of each material (emitted radiance; black for none), parallel to `materials`.
     std::vector<RGB> emission;
+    /// The texture maps of each material, parallel to `materials` (the caller loads them).
+    std::vector<ObjMaps> maps;
     /// The MTL files read (SceneDescription::inputs).
     std::vector<std::filesystem::path> materialLibraries;
 };
 
 /// Loads `file` (an MTL it names is looked up beside it). Throws pm::Error naming the file for
 /// a missing or unparsable file, an out-of-range index, a coordinate that is no finite number
-/// (with its line), or a file
-/// without triangles. Warnings (missing MTL, ignored texture maps, ...) go to `warnings`.
+/// (with its line), or a file without triangles. Warnings (missing MTL, texture maps the
+/// renderer does not read, ...) go to `warnings`.
 ObjModel loadObj(const std::filesystem::path& file, std::vector<std::string>* warnings);
 
 }  // namespace pm

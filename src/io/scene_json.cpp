@@ -18,8 +18,10 @@
 
 #include "core/error.h"
 #include "core/sampling.h"
+#include "io/image_cache.h"
 #include "io/json_locations.h"
 #include "io/json_reader.h"
+#include "io/json_textures.h"
 #include "io/json_transform.h"
 #include "io/obj_loader.h"
 #include "io/pbrt/shapes.h"
@@ -139,13 +141,7 @@ Vec3 unitDirection(const JsonValue& v) {
     return d;
 }
 
-/// A reflectance coefficient: three numbers in [0, 1].
-RGB coefficient(const JsonValue& v) {
-    Vec3 c = v.vec3();
-    for (int i = 0; i < 3; ++i)
-        if (c[i] < 0 || c[i] > 1) v[i].fail("must be in [0, 1], got " + v[i].node.dump());
-    return {c.x, c.y, c.z};
-}
+constexpr float kMaxFloat = std::numeric_limits<float>::max();
 
 float positive(const JsonValue& v) {
     float x = v.number();
@@ -218,6 +214,10 @@ class SceneParser {
     void mesh(const JsonObject& o);
     void obj(const JsonObject& o);
     void ply(const JsonObject& o);
+    /// The textures of an MTL material's maps (the OBJ named by fileValue); errors there.
+    void objMaps(Material& m, const ObjMaps& maps, const JsonValue& fileValue);
+    std::pair<RGBParam, FloatParam> objMap(const JsonValue& fileValue, const std::string& material,
+                                           const char* what, const ObjMap& map, bool colour);
     void instance(const JsonObject& o);
     /// The top-level "objects": each name's shapes, kept until an instance places them.
     void objects(const JsonObject& o);
@@ -243,12 +243,17 @@ class SceneParser {
     /// A shape's optional "emission" (radiance) and "two_sided": the shapes its reader just
     /// added, from meshes[firstMesh] and spheres[firstSphere] on, become area lights.
     void shapeEmission(const JsonObject& o, size_t firstMesh, size_t firstSphere);
+    /// A shape's optional "alpha" (a number in [0, 1] or a float texture): the cut-out of the
+    /// shapes its reader just added.
+    void shapeAlpha(const JsonObject& o, size_t firstMesh, size_t firstSphere);
     template <typename Table>
     void dispatch(const JsonValue& list, const char* family, const Table& table);
 
     std::filesystem::path baseDir_;
     std::vector<std::string>* warnings_;
     SceneDescription desc_;
+    ImageCache images_;
+    std::optional<JsonTextures> textures_;  ///< the top-level "textures", read on demand
     std::map<std::string, int> materialIndex_;
     struct ObjectDefinition {
         Prototype prototype;
@@ -275,6 +280,9 @@ SceneDescription SceneParser::parse(const JsonValue& rootValue) {
     JsonObject root(rootValue, "the scene");
     camera(JsonObject(root["camera"]));
     if (root.has("render")) render(JsonObject(root["render"]));
+    textures_.emplace(root.has("textures") ? std::optional<JsonObject>(JsonObject(root["textures"]))
+                                           : std::nullopt,
+                      baseDir_, desc_.textures, images_, desc_.inputs);
     if (root.has("materials")) {
         JsonObject materials(root["materials"]);
         for (const std::string& name : materials.keys()) {
@@ -291,6 +299,7 @@ SceneDescription SceneParser::parse(const JsonValue& rootValue) {
         root.fail("no shapes: there is nothing for the light to fall on");
     dispatch(root["lights"], "lights", kLights);
     if (desc_.lights.empty()) root.fail("no lights: there is nothing to render");
+    textures_->warnUnused();
     root.warnUnknownKeys();
     return std::move(desc_);
 }
@@ -315,6 +324,7 @@ void SceneParser::dispatch(const JsonValue& list, const char* family, const Tabl
                                                   std::span(desc_.spheres).subspan(spheres)))
                 failBeyondLimit(o, *why);
             shapeEmission(o, meshes, spheres);
+            shapeAlpha(o, meshes, spheres);
         }
         o.warnUnknownKeys();
     }
@@ -396,20 +406,32 @@ void SceneParser::material(const JsonObject& o, const std::string& name) {
     if (name.empty()) o.fail("a material name must not be empty");
     Material m;
     m.name = name;
-    if (o.has("diffuse")) m.diffuse = coefficient(o["diffuse"]);
-    if (o.has("specular")) m.specular = coefficient(o["specular"]);
-    if (o.has("transmission")) m.transmission = coefficient(o["transmission"]);
+    // A coefficient is three numbers in [0, 1] or the name of a colour texture.
+    if (o.has("diffuse")) m.diffuse = textures_->colour(o["diffuse"]);
+    if (o.has("specular")) m.specular = textures_->colour(o["specular"]);
+    if (o.has("transmission")) m.transmission = textures_->colour(o["transmission"]);
     m.ior = o.has("ior") ? positive(o["ior"]) : 1.5f;
-    if (o.has("glossy")) m.glossy = coefficient(o["glossy"]);
-    if (o.has("exponent")) m.exponent = positive(o["exponent"]);
+    if (o.has("glossy")) m.glossy = textures_->colour(o["glossy"]);
+    if (o.has("exponent")) {
+        JsonValue v = o["exponent"];
+        m.exponent =
+            v.node.is_string() ? textures_->number(v, 0, kMaxFloat) : FloatParam(positive(v));
+    }
+    if (o.has("displacement"))
+        m.displacement = textures_->number(o["displacement"], -kMaxFloat, kMaxFloat);
+    if (o.has("normal_map")) m.normalMap = textures_->normalMap(o["normal_map"]);
     o.warnUnknownKeys();
     addMaterial(std::move(m), o.loc(), o.title());
 }
 
 int SceneParser::addMaterial(Material m, const FileLoc& loc, const std::string& title) {
     static const char* kChannels[] = {"red", "green", "blue"};
+    // Textured coefficients are checked at each hit (Material::addLobes scales the four down
+    // where they exceed 1); the constant ones here.
+    auto constant = [](const RGBParam& p, int c) { return p.isConstant() ? p.value[c] : 0.0f; };
     for (int c = 0; c < 3; ++c) {
-        float sum = m.diffuse[c] + m.specular[c] + m.transmission[c] + m.glossy[c];
+        float sum = constant(m.diffuse, c) + constant(m.specular, c) + constant(m.transmission, c) +
+                    constant(m.glossy, c);
         // A little slack so that e.g. 0.7 + 0.3 written in decimal is accepted.
         if (sum > 1.0f + 1e-5f) {
             std::ostringstream msg;
@@ -547,9 +569,13 @@ void SceneParser::obj(const JsonObject& o) {
                     : addMaterial(grey, fileValue.ctx.loc(fileValue.pointer), o.title());
         } else {
             // MTL materials become "<file>:<name>", shared by every shape loading the file.
+            const ObjMaps& maps = model.maps[size_t(mesh.material)];
             Material m = model.materials[mesh.material];
             m.name = file + ":" + m.name;
+            if (!maps.d.file.empty())
+                mesh.alpha = objMap(fileValue, m.name, "map_d", maps.d, false).second;
             auto it = materialIndex_.find(m.name);
+            if (it == materialIndex_.end()) objMaps(m, maps, fileValue);
             mesh.material = it != materialIndex_.end()
                                 ? it->second
                                 : addMaterial(m, fileValue.ctx.loc(fileValue.pointer),
@@ -571,6 +597,48 @@ void SceneParser::obj(const JsonObject& o) {
             mesh.emitter = static_cast<int>(desc_.lights.size() - 1);
         }
         desc_.meshes.push_back(std::move(mesh));
+    }
+}
+
+std::pair<RGBParam, FloatParam> SceneParser::objMap(const JsonValue& fileValue,
+                                                    const std::string& material, const char* what,
+                                                    const ObjMap& map, bool colour) {
+    // Colour maps are sRGB-encoded (8- and 16-bit files), the others linear data.
+    ColorEncoding encoding;
+    encoding.kind = colour ? ColorEncoding::Kind::Srgb : ColorEncoding::Kind::Linear;
+    const WrapMode wrap = map.clamp ? WrapMode::Clamp : WrapMode::Repeat;
+    try {
+        if (colour)
+            return {textures_->imageColour(map.file, encoding, wrap, map.scale, map.offset), {}};
+        return {
+            {},
+            textures_->imageNumber(map.file, encoding, wrap, map.scale, map.offset, map.factor)};
+    } catch (const Error& e) {
+        fileValue.fail("material '" + material + "': " + what + ": " + e.what());
+    }
+}
+
+void SceneParser::objMaps(Material& m, const ObjMaps& maps, const JsonValue& fileValue) {
+    // A map replaces its colour (Kd, Ks: as most OBJ importers read them), scales its number
+    // (Ns, d, the bump multiplier: the MTL specification's rule).
+    if (!maps.kd.file.empty()) m.diffuse = objMap(fileValue, m.name, "map_Kd", maps.kd, true).first;
+    if (!maps.ks.file.empty()) {
+        const RGBParam ks = objMap(fileValue, m.name, "map_Ks", maps.ks, true).first;
+        if (!m.glossy.value.isBlack())
+            m.glossy = ks;
+        else if (!m.specular.value.isBlack())
+            m.specular = ks;
+    }
+    if (!maps.ns.file.empty())
+        m.exponent = objMap(fileValue, m.name, "map_Ns", maps.ns, false).second;
+    if (!maps.bump.file.empty())
+        m.displacement = objMap(fileValue, m.name, "bump", maps.bump, false).second;
+    if (!maps.norm.file.empty()) {
+        try {
+            m.normalMap = textures_->normalMap(maps.norm.file);
+        } catch (const Error& e) {
+            fileValue.fail("material '" + m.name + "': norm: " + e.what());
+        }
     }
 }
 
@@ -701,6 +769,15 @@ void SceneParser::shapeEmission(const JsonObject& o, size_t firstMesh, size_t fi
         desc_.lights.push_back(Light::sphereArea(desc_.spheres[i], radiance));
         desc_.spheres[i].emitter = static_cast<int>(desc_.lights.size() - 1);
     }
+}
+
+void SceneParser::shapeAlpha(const JsonObject& o, size_t firstMesh, size_t firstSphere) {
+    if (!o.has("alpha")) return;
+    if (o["type"].string() == "instance")
+        o["alpha"].fail("give the alpha to the object's shapes (an instance has none of its own)");
+    const FloatParam alpha = textures_->number(o["alpha"], 0, 1);
+    for (size_t i = firstMesh; i < desc_.meshes.size(); ++i) desc_.meshes[i].alpha = alpha;
+    for (size_t i = firstSphere; i < desc_.spheres.size(); ++i) desc_.spheres[i].alpha = alpha;
 }
 
 void SceneParser::environmentLight(const JsonObject& o) {

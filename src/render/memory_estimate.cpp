@@ -37,9 +37,12 @@ MemoryEstimate estimateMemory(const Scene& scene) {
         // Photons are stored at diffuse and glossy hits; a path makes about 1 / (1 − a) of
         // them when every surface it meets reflects a diffusely (mirrors and glass lengthen a
         // path without storing).
+        // A textured coefficient may reach 1 somewhere.
+        auto most = [](const RGBParam& p, int c) { return p.isConstant() ? p.value[c] : 1.0f; };
         float albedo = 0;
         for (const Material& m : scene.materials())
-            for (int c = 0; c < 3; ++c) albedo = std::max(albedo, m.diffuse[c] + m.glossy[c]);
+            for (int c = 0; c < 3; ++c)
+                albedo = std::max(albedo, most(m.diffuse, c) + most(m.glossy, c));
         const double storesPerPath =
             std::min(1.0 / (1.0 - std::min(albedo, 0.95f)), static_cast<double>(s.maxDepth));
         // 32 B per photon and up to one node (8 B) per 8 photons.
@@ -59,6 +62,9 @@ MemoryEstimate estimateMemory(const Scene& scene) {
         // The pass's deposits (flux and count, 4 × int64 per pixel) and their sum over ranks.
         parts.emplace_back("SPPM deposits", pixels * 2 * 4 * sizeof(int64_t));
     }
+    // The textures' images, each shared image once (the MIP pyramid included).
+    if (const size_t bytes = scene.textures().imageBytes(); bytes > 0)
+        parts.emplace_back("texture images", static_cast<double>(bytes));
     MemoryEstimate e;
     std::sort(parts.begin(), parts.end(),
               [](const auto& a, const auto& b) { return a.second > b.second; });

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/sampling.h"
 
@@ -21,6 +22,44 @@ Camera::Camera(const CameraDesc& desc) : desc_(desc) {
     tanHalfY_ = tanHalf * h / shorter;
     focalDistance_ =
         desc.focalDistance > 0 ? desc.focalDistance : dot(desc.lookAt - desc.position, forward_);
+    // The pinhole ray of a film position, unit; a thin lens's rays through neighbouring pixels
+    // diverge alike (they meet the plane of focus one pixel apart).
+    auto ray = [&](float x, float y) {
+        float sx = (2.0f * x / w - 1.0f) * tanHalfX_, sy = (1.0f - 2.0f * y / h) * tanHalfY_;
+        return normalize(forward_ + right_ * sx + up_ * sy);
+    };
+    minAngleX_ = minAngleY_ = std::numeric_limits<float>::infinity();
+    constexpr int kSamples = 512;
+    for (int i = 0; i < kSamples; ++i) {
+        const float x = float(i) / (kSamples - 1) * w, y = float(i) / (kSamples - 1) * h;
+        const Vec3 d = ray(x, y);
+        minAngleX_ = std::min(minAngleX_, length(ray(x + 1, y) - d));
+        minAngleY_ = std::min(minAngleY_, length(ray(x, y + 1) - d));
+    }
+}
+
+void Camera::footprint(Vec3 p, Vec3 n, int spp, Vec3& dpdx, Vec3& dpdy) const {
+    dpdx = dpdy = Vec3(0, 0, 0);
+    const Vec3 toP = p - desc_.position;
+    const float dist = length(toP);
+    if (!(dist > 0)) return;
+    const Vec3 w = toP / dist;
+    // The image's x and y axes turned perpendicular to the ray toward p.
+    Vec3 ax = right_ - w * dot(right_, w);
+    if (!(lengthSquared(ax) > 1e-12f)) ax = up_ - w * dot(up_, w);
+    ax = normalize(ax);
+    const Vec3 ay = cross(ax, w);
+    const float scale = std::max(0.125f, 1.0f / std::sqrt(float(std::max(spp, 1))));
+    // The offset rays from the eye through the plane dot(n, q) = dot(n, p).
+    auto offset = [&](Vec3 d) {
+        const float den = dot(n, d);
+        const float t = dot(n, toP) / den;
+        if (!(std::abs(den) > 0) || !std::isfinite(t) || t < 0) return Vec3(0, 0, 0);
+        const Vec3 q = d * t - toP;
+        return isFinite(q) ? q * scale : Vec3(0, 0, 0);
+    };
+    dpdx = offset(w + ax * minAngleX_);
+    dpdy = offset(w + ay * minAngleY_);
 }
 
 Ray Camera::generateRay(float x, float y, float lensU, float lensV) const {

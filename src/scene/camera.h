@@ -47,12 +47,21 @@ class Camera {
     /// Area of one pixel on the image plane at distance 1 along the forward axis; the pixel's
     /// solid angle is pixelArea() · cos³θ.
     float pixelArea() const;
+    /// The footprint of a pixel on the plane through p of normal n, as pbrt-v4's
+    /// Approximate_dp_dxy: where the camera's narrowest pixel, turned to look at p, meets that
+    /// plane, as the offsets ∂p/∂x, ∂p/∂y from p, scaled by max(1/8, 1/√spp) (the samples of a
+    /// pixel cover it between them). A function of p and n alone, so every ray that reaches a
+    /// point (camera, gather, photon) filters its textures alike.
+    void footprint(Vec3 p, Vec3 n, int spp, Vec3& dpdx, Vec3& dpdy) const;
 
   private:
     CameraDesc desc_;
     Vec3 forward_, right_, up_;
     float tanHalfX_, tanHalfY_;
     float focalDistance_ = 1;
+    /// The smallest angle between the rays through neighbouring pixels along x and along y,
+    /// over the image's diagonal (pbrt-v4's FindMinimumDifferentials).
+    float minAngleX_ = 0, minAngleY_ = 0;
 };
 
 }  // namespace pm

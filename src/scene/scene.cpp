@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/frame.h"
+#include "scene/alpha_mask.h"
 #include "scene/coordinate_limit.h"
 
 namespace pm {
@@ -44,9 +45,27 @@ float intersectSphere(const Sphere& s, Vec3 o, Vec3 d, float tnear, float tfar) 
     return -1.0f;
 }
 
+/// The nearest hit in (tnear, tfar) that the sphere's alpha lets through (alpha_mask.h), or
+/// -1: the nearer root, else the farther one.
+float intersectSphere(const SphereGeometry& g, const Sphere& s, Vec3 o, Vec3 d, float tnear,
+                      float tfar, unsigned geomID, unsigned primID) {
+    float t = intersectSphere(s, o, d, tnear, tfar);
+    if (s.alpha.isConstant() && s.alpha.value >= 1) return t;
+    for (uint32_t root = 0; root < 2 && t >= 0; ++root) {
+        const Vec3 n = normalize(o + d * t - s.center);
+        const Vec2 uv =
+            sphereUv(Vec3(dot(n, s.axes[0]), dot(n, s.axes[1]), dot(n, s.axes[2])), s.radius).uv;
+        if (alphaPasses(alphaAt(s.alpha, *g.textures, o + d * t, n, uv), o, d, geomID, primID,
+                        root))
+            return t;
+        t = intersectSphere(s, o, d, t, tfar);
+    }
+    return -1.0f;
+}
+
 void sphereBounds(const RTCBoundsFunctionArguments* args) {
-    const auto* spheres = static_cast<const std::vector<Sphere>*>(args->geometryUserPtr);
-    const Sphere& s = (*spheres)[args->primID];
+    const auto* g = static_cast<const SphereGeometry*>(args->geometryUserPtr);
+    const Sphere& s = (*g->spheres)[args->primID];
     *args->bounds_o = {s.center.x - s.radius, s.center.y - s.radius, s.center.z - s.radius, 0,
                        s.center.x + s.radius, s.center.y + s.radius, s.center.z + s.radius, 0};
 }
@@ -58,8 +77,8 @@ void rayOf(RTCRayN* ray, unsigned n, unsigned i, Vec3& o, Vec3& d) {
 }
 
 void sphereIntersect(const RTCIntersectFunctionNArguments* args) {
-    const auto* spheres = static_cast<const std::vector<Sphere>*>(args->geometryUserPtr);
-    const Sphere& s = (*spheres)[args->primID];
+    const auto* g = static_cast<const SphereGeometry*>(args->geometryUserPtr);
+    const Sphere& s = (*g->spheres)[args->primID];
     RTCRayHitN* rh = args->rayhit;
     RTCRayN* ray = RTCRayHitN_RayN(rh, args->N);
     RTCHitN* hit = RTCRayHitN_HitN(rh, args->N);
@@ -68,7 +87,8 @@ void sphereIntersect(const RTCIntersectFunctionNArguments* args) {
         Vec3 o, d;
         rayOf(ray, args->N, i, o, d);
         float& tfar = RTCRayN_tfar(ray, args->N, i);
-        float t = intersectSphere(s, o, d, RTCRayN_tnear(ray, args->N, i), tfar);
+        float t = intersectSphere(*g, s, o, d, RTCRayN_tnear(ray, args->N, i), tfar, args->geomID,
+                                  args->primID);
         if (t < 0) continue;
         tfar = t;
         Vec3 n = o + d * t - s.center;
@@ -84,15 +104,16 @@ void sphereIntersect(const RTCIntersectFunctionNArguments* args) {
 }
 
 void sphereOccluded(const RTCOccludedFunctionNArguments* args) {
-    const auto* spheres = static_cast<const std::vector<Sphere>*>(args->geometryUserPtr);
-    const Sphere& s = (*spheres)[args->primID];
+    const auto* g = static_cast<const SphereGeometry*>(args->geometryUserPtr);
+    const Sphere& s = (*g->spheres)[args->primID];
     RTCRayN* ray = args->ray;
     for (unsigned i = 0; i < args->N; ++i) {
         if (args->valid[i] != -1) continue;
         Vec3 o, d;
         rayOf(ray, args->N, i, o, d);
         float& tfar = RTCRayN_tfar(ray, args->N, i);
-        if (intersectSphere(s, o, d, RTCRayN_tnear(ray, args->N, i), tfar) >= 0)
+        if (intersectSphere(*g, s, o, d, RTCRayN_tnear(ray, args->N, i), tfar, args->geomID,
+                            args->primID) >= 0)
             tfar = -std::numeric_limits<float>::infinity();
     }
 }
@@ -333,6 +354,14 @@ Scene::Group Scene::buildGroup(const std::vector<TriangleMesh>& meshes,
                                     3 * sizeof(uint32_t), m.triangles.size()));
         for (size_t i = 0; i < m.triangles.size(); ++i)
             for (int k = 0; k < 3; ++k) ib[3 * i + k] = m.triangles[i][k];
+        if (!m.alpha.isConstant() || m.alpha.value < 1) {
+            // Alpha cut-outs through the filter functions (alpha_mask.h).
+            group.alphaMeshes.push_back(
+                std::make_unique<AlphaMesh>(AlphaMesh{&m, &desc_.textures}));
+            rtcSetGeometryUserData(g, group.alphaMeshes.back().get());
+            rtcSetGeometryIntersectFilterFunction(g, alphaFilter);
+            rtcSetGeometryOccludedFilterFunction(g, alphaFilter);
+        }
         rtcCommitGeometry(g);
         unsigned id = rtcAttachGeometry(group.scene, g);
         rtcReleaseGeometry(g);
@@ -342,8 +371,10 @@ Scene::Group Scene::buildGroup(const std::vector<TriangleMesh>& meshes,
     if (!spheres.empty()) {
         RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_USER);
         rtcSetGeometryUserPrimitiveCount(g, static_cast<unsigned>(spheres.size()));
-        // The callbacks read the spheres through this pointer: desc_ outlives the scene.
-        rtcSetGeometryUserData(g, const_cast<std::vector<Sphere>*>(&spheres));
+        // The callbacks read the spheres (and their alpha's textures) through this pointer:
+        // desc_ outlives the scene.
+        group.spheres = std::make_unique<SphereGeometry>(SphereGeometry{&spheres, &desc_.textures});
+        rtcSetGeometryUserData(g, group.spheres.get());
         rtcSetGeometryBoundsFunction(g, sphereBounds, nullptr);
         rtcSetGeometryIntersectFunction(g, sphereIntersect);
         rtcSetGeometryOccludedFunction(g, sphereOccluded);

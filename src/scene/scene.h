@@ -11,6 +11,7 @@
 #include "core/ray.h"
 #include "core/vec2.h"
 #include "material/material.h"
+#include "scene/alpha_mask.h"
 #include "scene/camera.h"
 #include "scene/light.h"
 #include "scene/light_sampler.h"
@@ -33,6 +34,12 @@ struct SurfaceHit {
     /// The shading tangents (pbrt-v4's shading.dpdu, dpdv): dpdu made perpendicular to ns and
     /// ns × that where the mesh has vertex normals, else dpdu and dpdv.
     Vec3 shadingDpdu, shadingDpdv;
+};
+
+/// What the spheres' Embree callbacks read: the spheres and the textures of their alpha.
+struct SphereGeometry {
+    const std::vector<Sphere>* spheres;
+    const TextureSet* textures;
 };
 
 /// Where a shape of the scene came from, per Embree geometry id of the world or of a
@@ -98,6 +105,9 @@ class Scene {
     struct Group {
         RTCScene scene = nullptr;
         std::vector<GeometryInfo> geometry;
+        /// What the alpha filters and the sphere callbacks read (Embree keeps the pointers).
+        std::vector<std::unique_ptr<AlphaMesh>> alphaMeshes;
+        std::unique_ptr<SphereGeometry> spheres;
     };
     /// The geometry attached, not yet committed.
     Group buildGroup(const std::vector<TriangleMesh>& meshes, const std::vector<Sphere>& spheres);

@@ -5,6 +5,7 @@
 
 #include "core/frame.h"
 #include "core/sampling.h"
+#include "material/bump.h"
 
 namespace pm {
 
@@ -23,12 +24,29 @@ ShadingPoint::ShadingPoint(const Scene& scene, const SurfaceHit& hit, Vec3 wo_, 
       scene_(&scene),
       material_(&scene.materials()[static_cast<size_t>(hit.material)]),
       bsdf_(Frame(ns), ng, wo, mode) {
+    const TextureSet& textures = scene.textures();
     TextureContext ctx;
     ctx.p = p;
-    ctx.n = ns;
+    ctx.n = hit.ng;
     ctx.wo = wo;
     ctx.uv = hit.uv;
-    material_->addLobes(bsdf_, front, ctx, scene.textures());
+    // Textures are filtered over the pixel footprint the camera gives this point (the same
+    // for every path that reaches it: Camera::footprint).
+    if (!textures.empty()) {
+        Vec3 dpdx, dpdy;
+        scene.camera().footprint(p, hit.ng, scene.settings().spp, dpdx, dpdy);
+        ctx.setFootprint(dpdx, dpdy, hit.dpdu, hit.dpdv);
+    }
+    // A bump or normal map bends the shading normal: the frame is made again around it.
+    if (material_->bumped()) {
+        const ShadingGeometry s{hit.ns, hit.shadingDpdu, hit.shadingDpdv};
+        const Vec3 n = material_->normalMap >= 0
+                           ? normalMap(textures.image(material_->normalMap), hit.uv, s, hit.ng).n
+                           : bumpMap(textures, material_->displacement, ctx, s, hit.ng).n;
+        ns = front ? n : -n;
+        bsdf_ = Bsdf(Frame(ns), ng, wo, mode);
+    }
+    material_->addLobes(bsdf_, front, ctx, textures);
 }
 
 Ray ShadingPoint::spawn(Vec3 dir) const {

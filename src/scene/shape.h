@@ -9,6 +9,7 @@
 #include "core/bounds.h"
 #include "core/vec2.h"
 #include "core/vec3.h"
+#include "texture/texture_param.h"
 
 namespace pm {
 
@@ -26,6 +27,8 @@ struct TriangleMesh {
     /// order (to wind it as its normal faces), so the default uvs keep following the file.
     /// Empty while no triangle is swapped.
     std::vector<bool> swappedFromFile;
+    /// Alpha cut-out (scene/alpha_mask.h): 1 everywhere unless textured or below 1.
+    FloatParam alpha{1.0f};
 
     /// Swaps vertices 1 and 2 of triangle i (reverses its winding), keeping track for the
     /// default texture coordinates.
@@ -43,6 +46,7 @@ struct Sphere {
     /// The sphere's own axes in world space (unit, orthogonal; a left-handed set when its
     /// transform mirrors): z through its poles, x at φ = 0, for its texture coordinates.
     std::array<Vec3, 3> axes{Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
+    FloatParam alpha{1.0f};  ///< alpha cut-out, as TriangleMesh::alpha
 };
 
 /// The texture coordinates of the point at unit offset `local` (sphere axes, |local| = 1)

@@ -1,43 +1,65 @@
-// Material parameters that vary over a surface: a constant or one of the scene's textures,
-// evaluated at a hit (pbrt-v4's FloatTexture / SpectrumTexture and TextureEvalContext).
+// The scene's textures (pbrt-v4's textures.h): float and RGB textures of each kind, each in
+// its own small file, held in one variant per type and looked up through FloatParam and
+// RGBParam (texture/texture_param.h). Read-only once the scene is built; image data is
+// shared between the textures that read the same file.
 #pragma once
 
+#include <cstddef>
+#include <memory>
+#include <variant>
 #include <vector>
 
-#include "core/rgb.h"
-#include "core/vec2.h"
-#include "core/vec3.h"
+#include "texture/bilerp_texture.h"
+#include "texture/checkerboard_texture.h"
+#include "texture/direction_mix_texture.h"
+#include "texture/dots_texture.h"
+#include "texture/fbm_texture.h"
+#include "texture/image_texture.h"
+#include "texture/mix_texture.h"
+#include "texture/scale_texture.h"
+#include "texture/texture_param.h"
 
 namespace pm {
 
-/// Where a texture is looked up.
-struct TextureContext {
-    Vec3 p;   ///< world-space hit point
-    Vec3 n;   ///< shading normal (on the side of the viewer)
-    Vec3 wo;  ///< unit direction toward the viewer
-    Vec2 uv;  ///< the surface's texture coordinates
-    /// The footprint of a pixel in (u, v): derivatives along the image's x and y, for MIP-map
-    /// filtering; 0 for a point lookup.
-    float dudx = 0, dudy = 0, dvdx = 0, dvdy = 0;
-};
+using FloatTexture =
+    std::variant<ScaleTexture<float>, MixTexture<float>, DirectionMixTexture<float>,
+                 CheckerboardTexture<float>, DotsTexture<float>, BilerpTexture<float>,
+                 ImageTexture<float>, FbmTexture, WrinkledTexture, WindyTexture>;
+using RGBTexture =
+    std::variant<ScaleTexture<RGB>, MixTexture<RGB>, DirectionMixTexture<RGB>,
+                 CheckerboardTexture<RGB>, DotsTexture<RGB>, BilerpTexture<RGB>, ImageTexture<RGB>>;
 
-/// A float parameter: `value`, or texture `texture` of the scene's TextureSet when >= 0.
-struct FloatParam {
-    float value = 0;
-    int texture = -1;
-};
-
-/// An RGB parameter: `value`, or texture `texture` of the scene's TextureSet when >= 0.
-struct RGBParam {
-    RGB value;
-    int texture = -1;
-};
-
-/// The scene's textures, shared by its materials (read-only once the scene is built).
 class TextureSet {
   public:
-    float evaluate(const FloatParam& p, const TextureContext&) const { return p.value; }
-    RGB evaluate(const RGBParam& p, const TextureContext&) const { return p.value; }
+    /// Adds a texture; its parameters may refer only to textures added before it. Returns
+    /// the index a FloatParam or RGBParam names it by.
+    int add(FloatTexture texture);
+    int add(RGBTexture texture);
+    /// Adds an image looked up directly (a normal map); returns its index for image().
+    int addImage(std::shared_ptr<const MipMap> image);
+
+    float evaluate(const FloatParam& p, const TextureContext& ctx) const {
+        return p.texture < 0 ? p.value : evaluateFloat(p.texture, ctx);
+    }
+    RGB evaluate(const RGBParam& p, const TextureContext& ctx) const {
+        return p.texture < 0 ? p.value : evaluateRgb(p.texture, ctx);
+    }
+    const MipMap& image(int i) const { return *images_[static_cast<size_t>(i)]; }
+
+    /// No textures at all: every parameter is a constant, no hit needs a footprint.
+    bool empty() const { return floats_.empty() && rgbs_.empty() && images_.empty(); }
+    size_t floatCount() const { return floats_.size(); }
+    size_t rgbCount() const { return rgbs_.size(); }
+    /// Bytes of the distinct images the textures hold (each shared image once).
+    size_t imageBytes() const;
+
+  private:
+    float evaluateFloat(int i, const TextureContext& ctx) const;
+    RGB evaluateRgb(int i, const TextureContext& ctx) const;
+
+    std::vector<FloatTexture> floats_;
+    std::vector<RGBTexture> rgbs_;
+    std::vector<std::shared_ptr<const MipMap>> images_;
 };
 
 }  // namespace pm

@@ -23,57 +23,48 @@ std::string lowerExtension(const fs::path& file) {
     return ext;
 }
 
-/// Linear RGB of every pixel, read by stb_image; codes decoded by `encoding`.
-std::vector<RGB> readStbPixels(const fs::path& file, const ColorEncoding& encoding) {
+/// The texels of a file stb_image reads: 8- or 16-bit codes, or floats for Radiance HDR.
+TexelImage readStbTexels(const fs::path& file) {
     std::error_code ec;
     if (!fs::is_regular_file(file, ec))
         throw Error(FileLoc{file.string()},
                     fs::exists(file, ec) ? "not a regular file" : "no such file");
     const std::string name = file.string();
-    int w = 0, h = 0, channels = 0;
-    std::vector<RGB> pixels;
-    auto fill = [&](const auto* data, float toUnit, bool decode) {
+    int w = 0, h = 0, inFile = 0;
+    if (!stbi_info(name.c_str(), &w, &h, &inFile))
+        throw Error(FileLoc{name}, std::string("cannot read the image: ") + stbi_failure_reason());
+    TexelImage image;
+    image.channels = inFile <= 2 ? 1 : 3;  // grey (+ alpha) or RGB (+ alpha)
+    // Freed by stbi_image_free whatever happens to the copy.
+    auto release = [](void* p) { stbi_image_free(p); };
+    auto copy = [&](const auto* data, auto& out) {
         if (!data)
             throw Error(FileLoc{name},
                         std::string("cannot read the image: ") + stbi_failure_reason());
-        pixels.resize(size_t(w) * size_t(h));
-        for (size_t i = 0; i < pixels.size(); ++i)
-            for (int c = 0; c < 3; ++c) {
-                float v = float(data[3 * i + size_t(c)]) * toUnit;
-                pixels[i][c] = decode ? encoding.toLinear(v) : v;
-            }
+        image.width = w;
+        image.height = h;
+        out.assign(data, data + size_t(w) * size_t(h) * size_t(image.channels));
     };
-    // Freed by stbi_image_free whatever happens to the decoding loop.
-    auto release = [](void* p) { stbi_image_free(p); };
     if (stbi_is_hdr(name.c_str())) {
+        image.format = TexelImage::Format::F32;
         std::unique_ptr<float, decltype(release)> data(
-            stbi_loadf(name.c_str(), &w, &h, &channels, 3), release);
-        fill(data.get(), 1.0f, false);  // Radiance HDR: linear floats
+            stbi_loadf(name.c_str(), &w, &h, &inFile, image.channels), release);
+        copy(data.get(), image.f32);
     } else if (stbi_is_16_bit(name.c_str())) {
+        image.format = TexelImage::Format::U16;
         std::unique_ptr<stbi_us, decltype(release)> data(
-            stbi_load_16(name.c_str(), &w, &h, &channels, 3), release);
-        fill(data.get(), 1.0f / 65535, true);
+            stbi_load_16(name.c_str(), &w, &h, &inFile, image.channels), release);
+        copy(data.get(), image.u16);
     } else {
+        image.format = TexelImage::Format::U8;
         std::unique_ptr<stbi_uc, decltype(release)> data(
-            stbi_load(name.c_str(), &w, &h, &channels, 3), release);
-        fill(data.get(), 1.0f / 255, true);
+            stbi_load(name.c_str(), &w, &h, &inFile, image.channels), release);
+        copy(data.get(), image.u8);
     }
-    return pixels;
+    return image;
 }
 
 }  // namespace
-
-float ColorEncoding::toLinear(float c) const {
-    switch (kind) {
-        case Kind::Linear:
-            return c;
-        case Kind::Srgb:  // IEC 61966-2-1
-            return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-        case Kind::Gamma:
-            return std::pow(c, gamma);
-    }
-    return c;
-}
 
 ColorEncoding parseEncoding(const std::string& text, const FileLoc& loc) {
     ColorEncoding e;
@@ -102,18 +93,42 @@ ColorEncoding defaultEncoding(const fs::path& file) {
     return e;
 }
 
+TexelImage readTexelImage(const fs::path& file) {
+    const std::string ext = lowerExtension(file);
+    if (ext != ".exr" && ext != ".pfm") return readStbTexels(file);
+    Image decoded = readImage(file);
+    TexelImage image;
+    image.format = TexelImage::Format::F32;
+    image.width = decoded.width;
+    image.height = decoded.height;
+    image.channels = 3;
+    image.f32.reserve(decoded.pixels.size() * 3);
+    for (const RGB& p : decoded.pixels) image.f32.insert(image.f32.end(), {p.r, p.g, p.b});
+    return image;
+}
+
 RGB averageImageTexture(const fs::path& file, const ImageTextureOptions& options) {
-    std::string ext = lowerExtension(file);
-    std::vector<RGB> pixels = ext == ".exr" || ext == ".pfm"
-                                  ? readImage(file).pixels
-                                  : readStbPixels(file, options.encoding);
+    const TexelImage image = readTexelImage(file);
+    const size_t texels = size_t(image.width) * size_t(image.height);
+    auto linear = [&](size_t i) {
+        switch (image.format) {
+            case TexelImage::Format::U8:
+                return options.encoding.toLinear(image.u8[i] / 255.0f);
+            case TexelImage::Format::U16:
+                return options.encoding.toLinear(image.u16[i] / 65535.0f);
+            case TexelImage::Format::F32:
+                break;
+        }
+        return image.f32[i];
+    };
     double sum[3] = {0, 0, 0};
-    for (const RGB& p : pixels)
+    for (size_t t = 0; t < texels; ++t)
         for (int c = 0; c < 3; ++c) {
-            float v = options.scale * p[c];
+            const size_t i = t * size_t(image.channels) + size_t(image.channels == 1 ? 0 : c);
+            float v = options.scale * linear(i);
             sum[c] += std::max(0.0f, options.invert ? 1 - v : v);
         }
-    const double n = double(std::max<size_t>(1, pixels.size()));
+    const double n = double(std::max<size_t>(1, texels));
     return RGB(float(sum[0] / n), float(sum[1] / n), float(sum[2] / n));
 }
 

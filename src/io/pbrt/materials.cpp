@@ -10,24 +10,25 @@
 namespace pm::pbrt {
 namespace {
 
-/// A colour parameter that may be a value or a texture; `def` if absent.
+/// A colour where the approximation needs one value: a texture by its whole-surface value.
 RGB colour(const ParameterDictionary& d, const std::string& name, RGB def, const Textures& tex) {
-    if (std::optional<std::string> t = d.getTexture(name)) {
-        if (auto it = tex.spectrum.find(*t); it != tex.spectrum.end()) return it->second;
-        if (auto it = tex.floats.find(*t); it != tex.floats.end()) return RGB(it->second);
-        throw Error(d.find(name)->loc, "undefined texture \"" + *t + "\"");
-    }
-    return d.getSpectrum(name, SpectrumUse::Reflectance).value_or(def);
+    RGBParam p = colourParam(d, name, def, tex);
+    if (p.isConstant()) return p.value;
+    d.diagnostics().approximated(d.find(name)->loc, "'" + name +
+                                                        "' texture: this material's approximation "
+                                                        "takes its value over the whole surface");
+    return wholeSurfaceValue(p, *tex.set);
 }
 
-/// A float parameter that may be a value or a float texture.
+/// A float where the approximation needs one value (roughness into a Phong exponent).
 float number(const ParameterDictionary& d, const std::string& name, float def,
              const Textures& tex) {
-    if (std::optional<std::string> t = d.getTexture(name)) {
-        if (auto it = tex.floats.find(*t); it != tex.floats.end()) return it->second;
-        throw Error(d.find(name)->loc, "undefined float texture \"" + *t + "\"");
-    }
-    return d.getFloat(name, def);
+    FloatParam p = floatParam(d, name, def, tex);
+    if (p.isConstant()) return p.value;
+    d.diagnostics().approximated(d.find(name)->loc, "'" + name +
+                                                        "' texture: this material's approximation "
+                                                        "takes its value over the whole surface");
+    return wholeSurfaceValue(p, *tex.set);
 }
 
 /// Index of refraction: a float, a constant spectrum, or a named glass (approximated by 1.5).
@@ -59,13 +60,14 @@ float alphaOf(const ParameterDictionary& d, const Textures& tex, const std::stri
 
 float dielectricF0(float eta) { return (eta - 1) * (eta - 1) / ((eta + 1) * (eta + 1)); }
 
-/// Conductor reflectance at normal incidence: `reflectance`, named metal spectra, or eta/k.
-RGB conductorF0(const ParameterDictionary& d, const Textures& tex, const std::string& prefix,
-                const FileLoc& loc) {
+/// Conductor reflectance at normal incidence: `reflectance` (a texture too), named metal
+/// spectra, or eta/k.
+RGBParam conductorF0(const ParameterDictionary& d, const Textures& tex, const std::string& prefix,
+                     const FileLoc& loc) {
     if (d.has(prefix + "reflectance")) {
         d.markUsed(prefix + "eta");
         d.markUsed(prefix + "k");
-        return colour(d, prefix + "reflectance", RGB(1), tex);
+        return colourParam(d, prefix + "reflectance", RGB(1), tex);
     }
     const Parameter* e = d.find(prefix + "eta");
     const Parameter* k = d.find(prefix + "k");
@@ -89,7 +91,7 @@ RGB conductorF0(const ParameterDictionary& d, const Textures& tex, const std::st
 }
 
 /// Mirror if α is 0, else the glossy lobe of matching width (approximated).
-void setConductor(Material& m, RGB f0, float alpha, const ParameterDictionary& d,
+void setConductor(Material& m, const RGBParam& f0, float alpha, const ParameterDictionary& d,
                   const FileLoc& loc) {
     if (alpha == 0) {
         m.specular = f0;
@@ -99,14 +101,14 @@ void setConductor(Material& m, RGB f0, float alpha, const ParameterDictionary& d
     m.exponent = phongExponentFromAlpha(alpha);
     d.diagnostics().approximated(loc, "rough conductor (alpha " + std::to_string(alpha) +
                                           ") approximated by a Phong lobe of exponent " +
-                                          std::to_string(m.exponent));
+                                          std::to_string(m.exponent.value));
 }
 
 /// pbrt-v3's materials (matte, mirror, glass, metal, plastic, uber, substrate), which
 /// pbrt-v3 scenes still use: false for other names.
-bool v3Material(const std::string& type, Material& m, const ParameterDictionary& d,
-                const Textures& tex, const FileLoc& loc) {
-    auto glossyOrMirror = [&](RGB ks, float alpha, bool toGlossy) {
+bool v3Material(const std::string& type, Material& m, const ParameterDictionary& d, Textures& tex,
+                const FileLoc& loc) {
+    auto glossyOrMirror = [&](const RGBParam& ks, float alpha, bool toGlossy) {
         if (alpha == 0 || !toGlossy) {
             m.specular = ks;
         } else {
@@ -115,12 +117,12 @@ bool v3Material(const std::string& type, Material& m, const ParameterDictionary&
         }
     };
     if (type == "matte") {
-        m.diffuse = colour(d, "Kd", RGB(0.5f), tex);
+        m.diffuse = colourParam(d, "Kd", RGB(0.5f), tex);
         d.markUsed("sigma");
     } else if (type == "mirror") {
-        m.specular = colour(d, "Kr", RGB(0.9f), tex);
+        m.specular = colourParam(d, "Kr", RGB(0.9f), tex);
     } else if (type == "glass") {
-        m.transmission = colour(d, "Kt", RGB(1), tex);
+        m.transmission = colourParam(d, "Kt", RGB(1), tex);
         m.ior = d.has("index") ? eta(d, "index", 1.5f) : eta(d, "eta", 1.5f);
         d.markUsed("Kr");  // Fresnel decides the reflection
         if (alphaOf(d, tex, "", loc) > 0)
@@ -132,14 +134,22 @@ bool v3Material(const std::string& type, Material& m, const ParameterDictionary&
         setConductor(m, conductorF0(d, tex, "", loc), alpha, d, loc);
     } else if (type == "plastic" || type == "uber" || type == "substrate") {
         const bool substrate = type == "substrate";
-        m.diffuse = colour(d, "Kd", RGB(substrate ? 0.5f : 0.25f), tex);
+        m.diffuse = colourParam(d, "Kd", RGB(substrate ? 0.5f : 0.25f), tex);
         float alpha = d.has("roughness") || d.has("uroughness") || d.has("vroughness")
                           ? alphaOf(d, tex, "", loc)
                           : std::sqrt(0.1f);
-        glossyOrMirror(colour(d, "Ks", RGB(substrate ? 0.5f : 0.25f), tex), alpha, true);
+        glossyOrMirror(colourParam(d, "Ks", RGB(substrate ? 0.5f : 0.25f), tex), alpha, true);
         if (type == "uber") {
-            m.specular += colour(d, "Kr", RGB(0), tex);
-            m.transmission = colour(d, "Kt", RGB(0), tex);
+            const RGB kr = colour(d, "Kr", RGB(0), tex);
+            if (!kr.isBlack()) {
+                if (m.specular.isConstant())
+                    m.specular.value += kr;
+                else
+                    d.diagnostics().approximated(loc,
+                                                 "uber: 'Kr' beside a textured mirror 'Ks' "
+                                                 "is ignored");
+            }
+            m.transmission = colourParam(d, "Kt", RGB(0), tex);
             m.ior = d.has("index") ? eta(d, "index", 1.5f) : eta(d, "eta", 1.5f);
             d.markUsed("opacity");
         }
@@ -153,75 +163,13 @@ bool v3Material(const std::string& type, Material& m, const ParameterDictionary&
 
 float phongExponentFromAlpha(float alpha) { return std::max(1.0f, 2.0f / (alpha * alpha) - 2.0f); }
 
-void addTexture(Textures& textures, const std::string& name, const std::string& kind,
-                const std::string& cls, const ParameterDictionary& d, const FileLoc& loc,
-                const PathResolver& resolve) {
-    // "color" is pbrt-v3's name for "spectrum".
-    if (kind != "spectrum" && kind != "float" && kind != "color")
-        throw Error(loc, "texture type must be \"spectrum\" or \"float\", got \"" + kind + "\"");
-    const bool isFloat = kind == "float";
-    RGB value(0.5f);
-    auto lookup = [&](const std::string& param, RGB def) {
-        if (isFloat) {
-            if (std::optional<std::string> t = d.getTexture(param)) {
-                auto it = textures.floats.find(*t);
-                if (it == textures.floats.end())
-                    throw Error(d.find(param)->loc, "undefined float texture \"" + *t + "\"");
-                return RGB(it->second);
-            }
-            return RGB(d.getFloat(param, def.r));
-        }
-        return colour(d, param, def, textures);
-    };
-    if (cls == "constant") {
-        value = lookup("value", RGB(1));
-    } else if (cls == "scale") {
-        value = lookup("tex", RGB(1)) * lookup("scale", RGB(1));
-    } else if (cls == "mix") {
-        float amount =
-            isFloat ? lookup("amount", RGB(0.5f)).r : number(d, "amount", 0.5f, textures);
-        value = lookup("tex1", RGB(0)) * (1 - amount) + lookup("tex2", RGB(1)) * amount;
-    } else if (cls == "imagemap") {
-        if (!d.has("filename"))
-            throw Error(loc, "imagemap texture \"" + name + "\" needs \"string filename\"");
-        std::string file = d.getString("filename", "");
-        // Where and how the image is looked up does not change its average.
-        for (const char* p :
-             {"filter", "wrap", "maxanisotropy", "uscale", "vscale", "udelta", "vdelta", "mapping"})
-            d.markUsed(p);
-        ImageTextureOptions opt;
-        opt.encoding = d.has("encoding")
-                           ? parseEncoding(d.getString("encoding", ""), d.find("encoding")->loc)
-                           : defaultEncoding(file);
-        opt.scale = d.getFloat("scale", 1);
-        opt.invert = d.getBool("invert", false);
-        try {
-            value = averageImageTexture(resolve(file), opt);
-        } catch (const Error& e) {
-            throw Error(loc, "image texture \"" + file + "\": " + e.what());
-        }
-        // pbrt-v4 reads a float texture's first channel.
-        if (isFloat) value = RGB(value.r);
-        d.diagnostics().approximated(
-            loc, "image texture \"" + file + "\" approximated by its average colour");
-    } else {
-        d.diagnostics().ignored(
-            loc, "texture class \"" + cls + "\" is not supported: \"" + name + "\" is grey 0.5");
-        d.markAllUsed();
-    }
-    if (isFloat)
-        textures.floats[name] = value.average();
-    else
-        textures.spectrum[name] = value;
-}
-
 std::optional<Material> convertMaterial(const std::string& type, const ParameterDictionary& d,
-                                        const Textures& tex, const FileLoc& loc) {
+                                        Textures& tex, const FileLoc& loc) {
     if (type == "interface" || type.empty() || type == "none") return std::nullopt;
     Material m;
     const Diagnostics& diag = d.diagnostics();
     if (type == "diffuse") {
-        m.diffuse = colour(d, "reflectance", RGB(0.5f), tex);
+        m.diffuse = colourParam(d, "reflectance", RGB(0.5f), tex);
     } else if (type == "conductor") {
         setConductor(m, conductorF0(d, tex, "", loc), alphaOf(d, tex, "", loc), d, loc);
     } else if (type == "dielectric") {
@@ -234,7 +182,7 @@ std::optional<Material> convertMaterial(const std::string& type, const Parameter
         // faces raise the reflectance to R + T²R/(1 − R²) = 2R / (1 + R) (normal incidence).
         float r = dielectricF0(eta(d, "eta", 1.5f));
         m.specular = RGB(2 * r / (1 + r));
-        m.transmission = RGB(1) - m.specular;
+        m.transmission = RGB(1) - m.specular.value;
         m.ior = 1;
         diag.approximated(loc,
                           "thin dielectric: its reflectance at normal incidence is used at "
@@ -242,7 +190,7 @@ std::optional<Material> convertMaterial(const std::string& type, const Parameter
     } else if (type == "coateddiffuse") {
         float f0 = dielectricF0(eta(d, "eta", 1.5f));
         float alpha = alphaOf(d, tex, "", loc);
-        m.diffuse = colour(d, "reflectance", RGB(0.5f), tex) * (1 - f0);
+        m.diffuse = scaled(colourParam(d, "reflectance", RGB(0.5f), tex), 1 - f0, tex);
         if (alpha == 0) {
             m.specular = RGB(f0);
         } else {
@@ -262,7 +210,7 @@ std::optional<Material> convertMaterial(const std::string& type, const Parameter
             d.markUsed(p);
         diag.approximated(loc, "coatedconductor rendered as its conductor without the coat");
     } else if (type == "diffusetransmission") {
-        m.diffuse = colour(d, "reflectance", RGB(0.25f), tex);
+        m.diffuse = colourParam(d, "reflectance", RGB(0.25f), tex);
         d.markUsed("transmittance");
         diag.approximated(loc, "diffusetransmission: its diffuse transmission is not rendered");
     } else if (v3Material(type, m, d, tex, loc)) {
@@ -273,15 +221,19 @@ std::optional<Material> convertMaterial(const std::string& type, const Parameter
         m.diffuse = RGB(0.5f);
         return m;
     }
-    // The coefficients must not reflect more than arrives (plastic's Kd + Ks may).
+    // The coefficients must not reflect more than arrives (plastic's Kd + Ks may); textured
+    // ones are scaled down at each hit where they do (Material::addLobes).
+    const bool constant = m.diffuse.isConstant() && m.specular.isConstant() &&
+                          m.transmission.isConstant() && m.glossy.isConstant();
     float most = 0;
     for (int c = 0; c < 3; ++c)
-        most = std::max(most, m.diffuse[c] + m.specular[c] + m.transmission[c] + m.glossy[c]);
-    if (most > 1) {
-        m.diffuse *= 1 / most;
-        m.specular *= 1 / most;
-        m.transmission *= 1 / most;
-        m.glossy *= 1 / most;
+        most = std::max(most, m.diffuse.value[c] + m.specular.value[c] + m.transmission.value[c] +
+                                  m.glossy.value[c]);
+    if (constant && most > 1) {
+        m.diffuse.value *= 1 / most;
+        m.specular.value *= 1 / most;
+        m.transmission.value *= 1 / most;
+        m.glossy.value *= 1 / most;
         diag.approximated(
             loc, "material reflects " + std::to_string(most) + " of the light: scaled down to 1");
     }

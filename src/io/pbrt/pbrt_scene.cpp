@@ -128,7 +128,10 @@ struct ObjectDefinition {
 
 class PbrtParser {
   public:
-    PbrtParser(std::vector<std::string>* warnings, bool strict) : diag_(warnings, strict) {}
+    PbrtParser(std::vector<std::string>* warnings, bool strict) : diag_(warnings, strict) {
+        textures_.set = &desc_.textures;
+        textures_.images = &images_;
+    }
 
     SceneDescription parse(TokenStream& tokens);
 
@@ -154,6 +157,8 @@ class PbrtParser {
     void objectInstance(const Token& d);
 
     int materialIndex();
+    /// Any material's `displacement` (a float texture) and `normalmap` (an image file).
+    void bumpAndNormalMap(Material& m, const ParameterDictionary& p);
     /// World-space (pbrt) geometry into the scene, or into the object being defined.
     void addGeometry(ShapeGeometry g, const FileLoc& loc);
     /// pbrt's world into ours: the handedness mirror (see camera()).
@@ -176,6 +181,7 @@ class PbrtParser {
     std::map<std::string, int> namedMaterials_;
     std::map<std::string, ObjectDefinition> objects_;
     std::optional<std::string> currentObject_;
+    ImageCache images_;
     Textures textures_;
     int defaultMaterial_ = -1;
     bool inWorld_ = false;
@@ -355,8 +361,10 @@ void PbrtParser::directive(const Token& d) {
         requireWorld(d, true);
         std::string name = stringArg(d), kind = stringArg(d), cls = stringArg(d);
         ParameterDictionary p = params();
-        addTexture(textures_, name, kind, cls, p, d.loc,
-                   [this](const std::string& f) { return tokens_->resolve(f); });
+        addTexture(
+            textures_, name, kind, cls, p, d.loc,
+            [this](const std::string& f) { return tokens_->resolve(f); },
+            (mirror_ * state_.ctm).affine());
         p.reportUnused("Texture \"" + name + "\"");
     } else if (n == "Material") {
         requireWorld(d, true);
@@ -556,6 +564,7 @@ void PbrtParser::material(const Token& d, const std::string& type, const Paramet
         index = it->second;
     } else if (std::optional<Material> m = convertMaterial(type, p, textures_, d.loc)) {
         m->name = name.empty() ? "pbrt:" + d.loc.str() : name;
+        bumpAndNormalMap(*m, p);
         index = int(desc_.materials.size());
         desc_.materials.push_back(std::move(*m));
     } else {
@@ -567,6 +576,23 @@ void PbrtParser::material(const Token& d, const std::string& type, const Paramet
         if (namedMaterials_.count(name))
             diag_.approximated(d.loc, "named material \"" + name + "\" redefined");
         namedMaterials_[name] = index;
+    }
+}
+
+void PbrtParser::bumpAndNormalMap(Material& m, const ParameterDictionary& p) {
+    if (p.has("displacement")) m.displacement = floatParam(p, "displacement", 0, textures_);
+    if (!p.has("normalmap")) return;
+    const std::string file = p.getString("normalmap", "");
+    const FileLoc& at = p.find("normalmap")->loc;
+    // pbrt-v4 reads normal maps with linear encoding, whatever the file type.
+    ColorEncoding linear;
+    linear.kind = ColorEncoding::Kind::Linear;
+    try {
+        std::shared_ptr<const MipMap> image = images_.get(tokens_->resolve(file), linear);
+        if (image->channels() != 3) throw Error("a normal map needs three channels (RGB)");
+        m.normalMap = desc_.textures.addImage(std::move(image));
+    } catch (const Error& e) {
+        throw Error(at, "normal map \"" + file + "\": " + e.what());
     }
 }
 
@@ -734,11 +760,15 @@ void PbrtParser::shape(const Token& d) {
     std::optional<ShapeGeometry> g =
         convertShape(type, p, state_.ctm, state_.reverseOrientation, d.loc,
                      [this](const std::string& f) { return tokens_->resolve(f); });
+    // pbrt-v4's alpha cut-out: a float or a float texture.
+    const FloatParam alpha = floatParam(p, "alpha", 1, textures_);
     p.reportUnused("Shape \"" + type + "\"");
     if (!g) return;
     // The CTM can take small numbers past the limit; the mirror of x changes no magnitude.
     if (auto why = coordinateLimitProblem(g->meshes, g->spheres))
         throw Error(d.loc, "Shape \"" + type + "\": " + *why);
+    for (TriangleMesh& m : g->meshes) m.alpha = alpha;
+    for (Sphere& s : g->spheres) s.alpha = alpha;
     addGeometry(std::move(*g), d.loc);
 }
 
