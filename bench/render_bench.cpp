@@ -1,5 +1,7 @@
 // Photon tracing, the Embree ceiling it runs under, and the camera pass, all on the built-in
-// default scene (scenes/cornell-box.json). Figures and commands: docs/performance.md.
+// default scene (scenes/cornell-box.json); the path tracer's cost per camera sample with and
+// without textures, on that scene and (PHOTONMAP_CLASSROOM=path/to/classroom/scene-v4.pbrt) on
+// Bitterli's classroom. Figures and commands: docs/performance.md.
 // Rates are per wall-clock second; the CPU column is the whole process's CPU time, which shows
 // when other work on the machine took cores away from a run.
 #include <benchmark/benchmark.h>
@@ -7,6 +9,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <vector>
@@ -14,6 +17,8 @@
 #include "core/rng.h"
 #include "core/sampling.h"
 #include "default_scene.h"
+#include "io/pbrt/pbrt_scene.h"
+#include "io/pbrt/textures.h"
 #include "io/scene_json.h"
 #include "photon/photon_tracer.h"
 #include "render/renderer.h"
@@ -152,6 +157,84 @@ void BM_CameraPass(benchmark::State& state) {
     state.SetLabel(photonsMode ? "photons" : "full");
 }
 
+/// Every texture of `desc` replaced by its value over the whole surface (an image's mean), and
+/// bump and normal maps dropped: the same scene with uniform materials.
+void removeTextures(SceneDescription& desc) {
+    const TextureSet& set = desc.textures;
+    for (Material& m : desc.materials) {
+        for (RGBParam* p : {&m.diffuse, &m.specular, &m.transmission, &m.glossy})
+            *p = RGBParam(pbrt::wholeSurfaceValue(*p, set));
+        m.exponent = FloatParam(pbrt::wholeSurfaceValue(m.exponent, set));
+        m.displacement = FloatParam(0);
+        m.normalMap = -1;
+    }
+    for (TriangleMesh& mesh : desc.meshes)
+        mesh.alpha = FloatParam(pbrt::wholeSurfaceValue(mesh.alpha, set));
+    for (Sphere& sphere : desc.spheres)
+        sphere.alpha = FloatParam(pbrt::wholeSurfaceValue(sphere.alpha, set));
+    desc.textures = TextureSet{};
+}
+
+/// The default scene with each diffuse colour an image texture: a 256×256 grey pattern of 8-bit
+/// sRGB texels, trilinear, scaled to the material's mean albedo (as many lookups per hit as an
+/// image-textured interior, at about the same brightness).
+SceneDescription texturedDefaultScene() {
+    SceneDescription desc = defaultDescription();
+    TexelImage image;
+    image.format = TexelImage::Format::U8;
+    image.width = image.height = 256;
+    image.channels = 3;
+    image.u8.resize(std::size_t(256) * 256 * 3);
+    Rng rng(3, 0);
+    for (uint8_t& texel : image.u8) texel = uint8_t(128 + rng.uniform() * 127);
+    ColorEncoding srgb;
+    srgb.kind = ColorEncoding::Kind::Srgb;
+    auto mip = std::make_shared<const MipMap>(std::move(image), srgb);
+    const float mean = mip->texel<float>(mip->levels() - 1, 0, 0, WrapMode::Repeat);
+    for (Material& m : desc.materials) {
+        if (m.diffuse.value.isBlack()) continue;
+        ImageTexture<RGB> t;
+        t.image = mip;
+        t.filter.filter = FilterFunction::Trilinear;
+        t.scale = m.diffuse.value.average() / mean;
+        m.diffuse = RGBParam(m.diffuse.value, desc.textures.add(RGBTexture(t)));
+    }
+    return desc;
+}
+
+/// The path tracer's camera pass at spp 1 (Scene built once, untimed): range(0) 0 for the
+/// default scene, 1 for classroom at 320×180 (PHOTONMAP_CLASSROOM; skipped without it);
+/// range(1) 1 with its textures, 0 with each replaced by its mean. Items are camera samples.
+void BM_PathSamples(benchmark::State& state) {
+    const bool classroom = state.range(0) == 1, textured = state.range(1) == 1;
+    SceneDescription desc;
+    if (classroom) {
+        const char* file = std::getenv("PHOTONMAP_CLASSROOM");
+        if (!file) {
+            state.SkipWithError("set PHOTONMAP_CLASSROOM to classroom's scene-v4.pbrt");
+            return;
+        }
+        std::vector<std::string> warnings;
+        desc = loadPbrtScene(file, &warnings);
+        desc.camera.width = 320;
+        desc.camera.height = 180;
+        if (!textured) removeTextures(desc);
+    } else {
+        desc = textured ? texturedDefaultScene() : defaultDescription();
+        desc.camera.width = desc.camera.height = 128;
+    }
+    desc.render.integrator = Integrator::Path;
+    desc.render.spp = 1;
+    const Scene scene(std::move(desc));
+    for (auto _ : state) {
+        RenderResult r = render(scene, Progress::Style::Quiet);
+        benchmark::DoNotOptimize(r.image.at(0, 0));
+    }
+    state.SetItemsProcessed(state.iterations() * scene.camera().width() * scene.camera().height());
+    state.SetLabel(std::string(classroom ? "classroom" : "default") +
+                   (textured ? ", textured" : ", uniform"));
+}
+
 BENCHMARK(BM_TracePhotons)
     ->ArgNames({"global", "caustic", "1thread"})
     ->Args({200'000, 100'000, 0})
@@ -172,6 +255,15 @@ BENCHMARK(BM_EmbreeRays)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BuildPhotonMaps)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PathSamples)
+    ->ArgNames({"classroom", "textured"})
+    ->Args({0, 0})
+    ->Args({0, 1})
+    ->Args({1, 0})
+    ->Args({1, 1})
     ->MeasureProcessCPUTime()
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
