@@ -143,7 +143,16 @@ INSTANTIATE_TEST_SUITE_P(
                  R"(degenerate_quad\.json:5:5: shapes\[0\] \(quad\): degenerate quad)"},
         BadScene{"zero_area_light.json",
                  R"(zero_area_light\.json:8:14: lights\[0\] \(area\): zero-area light)"},
-        BadScene{"empty.json", R"(empty\.json:1:1: invalid JSON: .*unexpected end of input)"}));
+        BadScene{"empty.json", R"(empty\.json:1:1: invalid JSON: .*unexpected end of input)"},
+        BadScene{"texture_undefined.json",
+                 R"(texture_undefined\.json:4:38: materials\.white\.diffuse: undefined texture )"
+                 R"('oak' \(defined: wood\))"},
+        BadScene{"texture_float_as_colour.json",
+                 R"(texture_float_as_colour\.json:4:38: materials\.white\.diffuse: texture )"
+                 R"('half' is a float texture \(its values are numbers\): a colour is needed)"},
+        BadScene{"texture_missing_image.json",
+                 R"(texture_missing_image\.json:3:50: textures\.wood\.file: )"
+                 R"(.*no_such_wood\.png: no such file)"}));
 
 TEST_F(Cli, MisspelledFieldIsNamedBesideTheMissingOne) {
     // "raduis" for "radius": the error is that the sphere lacks its radius, and the misspelled
