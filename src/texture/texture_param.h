@@ -20,10 +20,10 @@ struct TextureContext {
     Vec3 dpdx, dpdy;
     float dudx = 0, dudy = 0, dvdx = 0, dvdy = 0;
 
-    /// Sets the footprint ∂p/∂x, ∂p/∂y and from it, through the surface's ∂p/∂u, ∂p/∂v, the
-    /// changes of u and v along x and y: the least-squares solution of
+    /// Sets the footprint ∂p/∂x = px, ∂p/∂y = py and from it, through the surface's ∂p/∂u,
+    /// ∂p/∂v, the changes of u and v along x and y: the least-squares solution of
     /// ∂p/∂x = ∂p/∂u ∂u/∂x + ∂p/∂v ∂v/∂x (pbrt-v4's ComputeDifferentials), clamped to ±1e8.
-    void setFootprint(Vec3 dpdx, Vec3 dpdy, Vec3 dpdu, Vec3 dpdv);
+    void setFootprint(Vec3 px, Vec3 py, Vec3 dpdu, Vec3 dpdv);
 };
 
 /// A parameter of type T (float or RGB): `value`, or texture `texture` of the scene's
