@@ -11,6 +11,7 @@
 
 #include "expect_error.h"
 #include "io/scene_json.h"
+#include "render/memory_estimate.h"
 #include "render/renderer.h"
 #include "scene/scene.h"
 #include "scene/shading_point.h"
@@ -188,6 +189,24 @@ TEST_F(TextureScene, ObjMtlMapsBecomeTextures) {
     EXPECT_NE(e.find("t.json:2:"), std::string::npos) << e;
     EXPECT_NE(e.find("quad.obj:painted': map_Kd"), std::string::npos) << e;
     EXPECT_NE(e.find("gone.png"), std::string::npos) << e;
+}
+
+TEST_F(TextureScene, AnImageIsDecodedOncePerEncodingAndCountedOnce) {
+    // Two textures of half.png as sRGB (one filtered, one not) share one MIP map; a third reads
+    // it linear: two images in all (here as a shape's alpha, which leaves the photon part of
+    // the estimate alone), and the memory estimate counts each once.
+    const std::string white = R"({"diffuse": [0.5, 0.5, 0.5]})";
+    const Scene s(scene(R"("a": {"type": "image", "file": "half.png"},
+                           "b": {"type": "image", "file": "half.png", "filter": "point",
+                                 "wrap": "clamp"},
+                           "c": {"type": "image", "file": "half.png", "encoding": "linear"},
+                           "abc": {"type": "mix", "tex1": "a", "tex2": "b", "amount": "c"})",
+                        white, R"(, "alpha": "abc")"));
+    const MipMap one(TexelImage{TexelImage::Format::U8, 2, 1, 3, {255, 0, 0, 0, 255, 0}, {}, {}},
+                     ColorEncoding{});
+    EXPECT_EQ(s.textures().imageBytes(), 2 * one.bytes());
+    const Scene plain(scene("", white));
+    EXPECT_EQ(estimateMemory(s).bytes - estimateMemory(plain).bytes, 2 * one.bytes());
 }
 
 TEST_F(TextureScene, BadTexturesAreErrorsAtTheirPlace) {
