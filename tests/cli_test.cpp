@@ -153,7 +153,16 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{
             "bad_filter.json",
             R"(bad_filter\.json:3:54: render\.filter\.sigma: sigma must be a finite number > 0, )"
-            R"(got -0\.5)"}));
+            R"(got -0\.5)"},
+        BadScene{"texture_undefined.json",
+                 R"(texture_undefined\.json:4:38: materials\.white\.diffuse: undefined texture )"
+                 R"('oak' \(defined: wood\))"},
+        BadScene{"texture_float_as_colour.json",
+                 R"(texture_float_as_colour\.json:4:38: materials\.white\.diffuse: texture )"
+                 R"('half' is a float texture \(its values are numbers\): a colour is needed)"},
+        BadScene{"texture_missing_image.json",
+                 R"(texture_missing_image\.json:3:50: textures\.wood\.file: )"
+                 R"(.*no_such_wood\.png: no such file)"}));
 
 TEST_F(Cli, MisspelledFieldIsNamedBesideTheMissingOne) {
     // "raduis" for "radius": the error is that the sphere lacks its radius, and the misspelled

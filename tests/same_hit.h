@@ -23,9 +23,9 @@ inline void expectSameHit(const Scene& a, const SurfaceHit& ha, const Scene& b,
                    &mb = b.materials()[size_t(hb.material)];
     ASSERT_EQ(ma.model.index(), mb.model.index()) << what;
     if (const JensenModel* ja = ma.jensen(), *jb = mb.jensen(); ja) {
-        EXPECT_EQ(ja->diffuse, jb->diffuse) << what;
-        EXPECT_EQ(ja->specular, jb->specular) << what;
-        EXPECT_EQ(ja->transmission, jb->transmission) << what;
+        EXPECT_EQ(ja->diffuse.value, jb->diffuse.value) << what;
+        EXPECT_EQ(ja->specular.value, jb->specular.value) << what;
+        EXPECT_EQ(ja->transmission.value, jb->transmission.value) << what;
     }
     EXPECT_EQ(ha.emitter, hb.emitter) << what;
 }

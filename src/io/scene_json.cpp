@@ -18,8 +18,10 @@
 
 #include "core/error.h"
 #include "core/sampling.h"
+#include "io/image_cache.h"
 #include "io/json_locations.h"
 #include "io/json_reader.h"
+#include "io/json_textures.h"
 #include "io/json_transform.h"
 #include "io/obj_loader.h"
 #include "io/pbrt/image_texture.h"
@@ -181,13 +183,7 @@ Vec3 unitDirection(const JsonValue& v) {
     return d;
 }
 
-/// A reflectance coefficient: three numbers in [0, 1].
-RGB coefficient(const JsonValue& v) {
-    Vec3 c = v.vec3();
-    for (int i = 0; i < 3; ++i)
-        if (c[i] < 0 || c[i] > 1) v[i].fail("must be in [0, 1], got " + v[i].node.dump());
-    return {c.x, c.y, c.z};
-}
+constexpr float kMaxFloat = std::numeric_limits<float>::max();
 
 float positive(const JsonValue& v) {
     float x = v.number();
@@ -215,14 +211,24 @@ void requireWithinLimit(const JsonObject& o, const TriangleMesh& parallelogram) 
     if (auto why = coordinateLimitProblem(std::span(&parallelogram, 1), {})) o.fail(*why);
 }
 
-/// A colour of a pbrt-style material: three numbers in [0, 1], or one for all three.
-RGB colour(const JsonValue& v) {
+/// A colour of a pbrt-style material: three numbers in [0, 1], one for all three, or the name
+/// of a colour texture.
+RGBParam colour(const JsonValue& v, JsonTextures& textures) {
     if (v.node.is_number()) {
         const float x = v.number();
         if (x < 0 || x > 1) v.fail("must be in [0, 1], got " + v.node.dump());
         return RGB(x);
     }
-    return coefficient(v);
+    return textures.colour(v);
+}
+
+/// A number in [lo, hi] (the range as the message says it), or the name of a float texture.
+FloatParam numberOrTexture(const JsonValue& v, float lo, float hi, const char* range,
+                           JsonTextures& textures) {
+    if (v.node.is_string()) return textures.number(v, lo, hi);
+    const float x = v.number();
+    if (!(x >= lo && x <= hi)) v.fail(std::string("must be ") + range + ", got " + v.node.dump());
+    return x;
 }
 
 /// pbrt-v4's default conductor, copper (its "metal-Cu-eta" and "metal-Cu-k").
@@ -230,11 +236,12 @@ const struct {
     RGB eta, k;
 } kCopper = {*pbrt::namedSpectrumRgb("metal-Cu-eta"), *pbrt::namedSpectrumRgb("metal-Cu-k")};
 
-/// A conductor's "eta" or "k": a number (>= 0; > 0 for eta), three, or the name of one of
-/// pbrt-v4's metal spectra ("metal-Au-eta").
-RGB metalSpectrum(const JsonValue& v, const char* which) {
+/// A conductor's "eta" or "k": a number (>= 0; > 0 for eta), three, the name of one of
+/// pbrt-v4's metal spectra ("metal-Au-eta"), or the name of a colour texture.
+RGBParam metalSpectrum(const JsonValue& v, const char* which, JsonTextures& textures) {
     if (v.node.is_string()) {
         const std::string name = v.string();
+        if (!name.starts_with("metal-")) return textures.colour(v, kMaxFloat);
         if (std::optional<RGB> rgb = pbrt::namedSpectrumRgb(name);
             rgb && name.starts_with("metal-") && name.ends_with(std::string("-") + which))
             return *rgb;
@@ -250,7 +257,7 @@ RGB metalSpectrum(const JsonValue& v, const char* which) {
     if (v.node.is_number()) return RGB(check(v, v.number()));
     const Vec3 c = v.vec3();
     for (int i = 0; i < 3; ++i) check(v[static_cast<size_t>(i)], c[i]);
-    return {c.x, c.y, c.z};
+    return RGB(c.x, c.y, c.z);
 }
 
 /// A dielectric's "eta": a number > 0, or the name of one of pbrt-v4's glass spectra.
@@ -263,19 +270,17 @@ float glassIndex(const JsonValue& v) {
     return positive(v);
 }
 
-/// pbrt's "roughness" (both), "uroughness", "vroughness" (>= 0) and "remaproughness".
-Roughness roughness(const JsonObject& o) {
-    auto read = [&](const char* key, float fallback) {
+/// pbrt's "roughness" (both), "uroughness", "vroughness" (>= 0, or float textures) and
+/// "remaproughness".
+Roughness roughness(const JsonObject& o, JsonTextures& textures) {
+    auto read = [&](const char* key, FloatParam fallback) {
         if (!o.has(key)) return fallback;
-        JsonValue v = o[key];
-        const float r = v.number();
-        if (!(r >= 0)) v.fail("must be >= 0, got " + v.node.dump());
-        return r;
+        return numberOrTexture(o[key], 0, kMaxFloat, ">= 0", textures);
     };
-    const float both = read("roughness", 0);
+    const FloatParam both = read("roughness", FloatParam(0));
     Roughness r;
-    r.u.value = read("uroughness", both);
-    r.v.value = read("vroughness", both);
+    r.u = read("uroughness", both);
+    r.v = read("vroughness", both);
     r.remap = o.boolean("remaproughness", true);
     return r;
 }
@@ -332,6 +337,10 @@ class SceneParser {
     void mesh(const JsonObject& o);
     void obj(const JsonObject& o);
     void ply(const JsonObject& o);
+    /// The textures of an MTL material's maps (the OBJ named by fileValue); errors there.
+    void objMaps(Material& m, const ObjMaps& maps, const JsonValue& fileValue);
+    std::pair<RGBParam, FloatParam> objMap(const JsonValue& fileValue, const std::string& material,
+                                           const char* what, const ObjMap& map, bool colour);
     void instance(const JsonObject& o);
     /// The top-level "objects": each name's shapes, kept until an instance places them.
     void objects(const JsonObject& o);
@@ -360,12 +369,17 @@ class SceneParser {
     /// A shape's optional "emission" (radiance) and "two_sided": the shapes its reader just
     /// added, from meshes[firstMesh] and spheres[firstSphere] on, become area lights.
     void shapeEmission(const JsonObject& o, size_t firstMesh, size_t firstSphere);
+    /// A shape's optional "alpha" (a number in [0, 1] or a float texture): the cut-out of the
+    /// shapes its reader just added.
+    void shapeAlpha(const JsonObject& o, size_t firstMesh, size_t firstSphere);
     template <typename Table>
     void dispatch(const JsonValue& list, const char* family, const Table& table);
 
     std::filesystem::path baseDir_;
     std::vector<std::string>* warnings_;
     SceneDescription desc_;
+    ImageCache images_;
+    std::optional<JsonTextures> textures_;  ///< the top-level "textures", read on demand
     std::map<std::string, int> materialIndex_;
     struct PendingMix {
         int index = -1;  ///< the mix's material
@@ -400,6 +414,9 @@ SceneDescription SceneParser::parse(const JsonValue& rootValue) {
     if (root.has("media")) media(JsonObject(root["media"]));
     camera(JsonObject(root["camera"]));
     if (root.has("render")) render(JsonObject(root["render"]));
+    textures_.emplace(root.has("textures") ? std::optional<JsonObject>(JsonObject(root["textures"]))
+                                           : std::nullopt,
+                      baseDir_, desc_.textures, images_, desc_.inputs);
     if (root.has("materials")) {
         JsonObject materials(root["materials"]);
         for (const std::string& name : materials.keys()) {
@@ -417,6 +434,7 @@ SceneDescription SceneParser::parse(const JsonValue& rootValue) {
         root.fail("no shapes: there is nothing for the light to fall on");
     dispatch(root["lights"], "lights", kLights);
     if (desc_.lights.empty()) root.fail("no lights: there is nothing to render");
+    textures_->warnUnused();
     root.warnUnknownKeys();
     return std::move(desc_);
 }
@@ -442,6 +460,7 @@ void SceneParser::dispatch(const JsonValue& list, const char* family, const Tabl
                 failBeyondLimit(o, *why);
             shapeMedia(o, meshes, spheres);
             shapeEmission(o, meshes, spheres);
+            shapeAlpha(o, meshes, spheres);
         } else {
             // A light is in the camera's medium unless it says otherwise.
             desc_.lightMedia.resize(desc_.lights.size(),
@@ -613,42 +632,47 @@ void SceneParser::material(const JsonObject& o, const std::string& name) {
     Material m;
     m.name = name;
     if (type == "jensen") {
+        // A coefficient is three numbers in [0, 1] or the name of a colour texture.
         JensenModel j;
-        if (o.has("diffuse")) j.diffuse = coefficient(o["diffuse"]);
-        if (o.has("specular")) j.specular = coefficient(o["specular"]);
-        if (o.has("transmission")) j.transmission = coefficient(o["transmission"]);
+        if (o.has("diffuse")) j.diffuse = textures_->colour(o["diffuse"]);
+        if (o.has("specular")) j.specular = textures_->colour(o["specular"]);
+        if (o.has("transmission")) j.transmission = textures_->colour(o["transmission"]);
         j.ior = o.has("ior") ? positive(o["ior"]) : 1.5f;
-        if (o.has("glossy")) j.glossy = coefficient(o["glossy"]);
-        if (o.has("exponent")) j.exponent = positive(o["exponent"]);
+        if (o.has("glossy")) j.glossy = textures_->colour(o["glossy"]);
+        if (o.has("exponent")) {
+            JsonValue v = o["exponent"];
+            j.exponent =
+                v.node.is_string() ? textures_->number(v, 0, kMaxFloat) : FloatParam(positive(v));
+        }
         m.model = j;
     } else if (type == "diffuse") {
         JensenModel j;
-        j.diffuse = o.has("reflectance") ? colour(o["reflectance"]) : RGB(0.5f);
+        j.diffuse = o.has("reflectance") ? colour(o["reflectance"], *textures_) : RGB(0.5f);
         m.model = j;
     } else if (type == "conductor") {
         ConductorModel c;
         if (o.has("reflectance")) {
-            c.reflectance = RGBParam{colour(o["reflectance"])};
+            c.reflectance = colour(o["reflectance"], *textures_);
             for (const char* unused : {"eta", "k"})
                 if (o.has(unused))
                     o[unused].fail("a conductor takes 'reflectance' or 'eta' and 'k', not both");
         } else {
-            c.eta = RGBParam{o.has("eta") ? metalSpectrum(o["eta"], "eta") : kCopper.eta};
-            c.k = RGBParam{o.has("k") ? metalSpectrum(o["k"], "k") : kCopper.k};
+            c.eta = o.has("eta") ? metalSpectrum(o["eta"], "eta", *textures_) : kCopper.eta;
+            c.k = o.has("k") ? metalSpectrum(o["k"], "k", *textures_) : kCopper.k;
         }
-        c.roughness = roughness(o);
+        c.roughness = roughness(o, *textures_);
         m.model = c;
     } else if (type == "dielectric") {
         DielectricModel d;
         d.eta = o.has("eta") ? glassIndex(o["eta"]) : 1.5f;
-        d.roughness = roughness(o);
+        d.roughness = roughness(o, *textures_);
         m.model = d;
     } else if (type == "thindielectric") {
         m.model = ThinDielectricModel{o.has("eta") ? glassIndex(o["eta"]) : 1.5f};
     } else if (type == "diffusetransmission") {
         DiffuseTransmissionModel d;
-        if (o.has("reflectance")) d.reflectance = RGBParam{colour(o["reflectance"])};
-        if (o.has("transmittance")) d.transmittance = RGBParam{colour(o["transmittance"])};
+        if (o.has("reflectance")) d.reflectance = colour(o["reflectance"], *textures_);
+        if (o.has("transmittance")) d.transmittance = colour(o["transmittance"], *textures_);
         if (o.has("scale")) {
             JsonValue v = o["scale"];
             d.scale = v.number();
@@ -662,12 +686,8 @@ void SceneParser::material(const JsonObject& o, const std::string& name) {
         PendingMix pending{static_cast<int>(desc_.materials.size()), {}, o.title()};
         for (size_t i = 0; i < 2; ++i)
             pending.names[i] = {list[i].string(), list[i].ctx.loc(list[i].pointer)};
-        if (o.has("amount")) {
-            JsonValue v = o["amount"];
-            mix.amount.value = v.number();
-            if (!(mix.amount.value >= 0 && mix.amount.value <= 1))
-                v.fail("must be in [0, 1], got " + v.node.dump());
-        }
+        if (o.has("amount"))
+            mix.amount = numberOrTexture(o["amount"], 0, 1, "in [0, 1]", *textures_);
         m.model = mix;
         pendingMixes_.push_back(std::move(pending));
     } else {
@@ -675,6 +695,10 @@ void SceneParser::material(const JsonObject& o, const std::string& name) {
                        "' (known: jensen, diffuse, conductor, dielectric, thindielectric, "
                        "diffusetransmission, mix)");
     }
+    // Any surface may bend its shading normal.
+    if (o.has("displacement"))
+        m.displacement = textures_->number(o["displacement"], -kMaxFloat, kMaxFloat);
+    if (o.has("normal_map")) m.normalMap = textures_->normalMap(o["normal_map"]);
     o.warnUnknownKeys();
     addMaterial(std::move(m), o.loc(), o.title());
 }
@@ -713,9 +737,13 @@ void SceneParser::resolveMixes() {
 
 int SceneParser::addMaterial(Material m, const FileLoc& loc, const std::string& title) {
     static const char* kChannels[] = {"red", "green", "blue"};
+    // Textured coefficients are checked at each hit (Material::addLobes scales the four down
+    // where they exceed 1); the constant ones here.
+    auto constant = [](const RGBParam& p, int c) { return p.isConstant() ? p.value[c] : 0.0f; };
     const JensenModel* j = m.jensen();
     for (int c = 0; j && c < 3; ++c) {
-        float sum = j->diffuse[c] + j->specular[c] + j->transmission[c] + j->glossy[c];
+        float sum = constant(j->diffuse, c) + constant(j->specular, c) +
+                    constant(j->transmission, c) + constant(j->glossy, c);
         // A little slack so that e.g. 0.7 + 0.3 written in decimal is accepted.
         if (sum > 1.0f + 1e-5f) {
             std::ostringstream msg;
@@ -794,6 +822,17 @@ void SceneParser::mesh(const JsonObject& o) {
                          std::to_string(normals.node.size()));
         for (size_t i = 0; i < nv; ++i) m.normals.push_back(unitDirection(normals[i]));
     }
+    if (o.has("uvs")) {
+        JsonValue uvs = o["uvs"];
+        if (uvs.arraySize(-1) != nv)
+            uvs.fail("expected one (u, v) per vertex (" + std::to_string(nv) + "), got " +
+                     std::to_string(uvs.node.size()));
+        for (size_t i = 0; i < nv; ++i) {
+            JsonValue uv = uvs[i];
+            uv.arraySize(2);
+            m.uvs.push_back({uv[0].number(), uv[1].number()});
+        }
+    }
     m.material = materialOf(o);
     place(m, transformOf(o));
     desc_.meshes.push_back(std::move(m));
@@ -844,9 +883,13 @@ void SceneParser::obj(const JsonObject& o) {
                     : addMaterial(grey, fileValue.ctx.loc(fileValue.pointer), o.title());
         } else {
             // MTL materials become "<file>:<name>", shared by every shape loading the file.
+            const ObjMaps& maps = model.maps[size_t(mesh.material)];
             Material m = model.materials[mesh.material];
             m.name = file + ":" + m.name;
+            if (!maps.d.file.empty())
+                mesh.alpha = objMap(fileValue, m.name, "map_d", maps.d, false).second;
             auto it = materialIndex_.find(m.name);
+            if (it == materialIndex_.end()) objMaps(m, maps, fileValue);
             mesh.material = it != materialIndex_.end()
                                 ? it->second
                                 : addMaterial(m, fileValue.ctx.loc(fileValue.pointer),
@@ -868,6 +911,50 @@ void SceneParser::obj(const JsonObject& o) {
             mesh.emitter = static_cast<int>(desc_.lights.size() - 1);
         }
         desc_.meshes.push_back(std::move(mesh));
+    }
+}
+
+std::pair<RGBParam, FloatParam> SceneParser::objMap(const JsonValue& fileValue,
+                                                    const std::string& material, const char* what,
+                                                    const ObjMap& map, bool colour) {
+    // Colour maps are sRGB-encoded (8- and 16-bit files), the others linear data.
+    ColorEncoding encoding;
+    encoding.kind = colour ? ColorEncoding::Kind::Srgb : ColorEncoding::Kind::Linear;
+    const WrapMode wrap = map.clamp ? WrapMode::Clamp : WrapMode::Repeat;
+    try {
+        if (colour)
+            return {textures_->imageColour(map.file, encoding, wrap, map.scale, map.offset), {}};
+        return {
+            {},
+            textures_->imageNumber(map.file, encoding, wrap, map.scale, map.offset, map.factor)};
+    } catch (const Error& e) {
+        fileValue.fail("material '" + material + "': " + what + ": " + e.what());
+    }
+}
+
+void SceneParser::objMaps(Material& m, const ObjMaps& maps, const JsonValue& fileValue) {
+    // A map replaces its colour (Kd, Ks: as most OBJ importers read them), scales its number
+    // (Ns, d, the bump multiplier: the MTL specification's rule).
+    // OBJ materials are Jensen's (obj_loader.cpp): the maps replace its coefficients.
+    JensenModel& j = std::get<JensenModel>(m.model);
+    if (!maps.kd.file.empty()) j.diffuse = objMap(fileValue, m.name, "map_Kd", maps.kd, true).first;
+    if (!maps.ks.file.empty()) {
+        const RGBParam ks = objMap(fileValue, m.name, "map_Ks", maps.ks, true).first;
+        if (!j.glossy.value.isBlack())
+            j.glossy = ks;
+        else if (!j.specular.value.isBlack())
+            j.specular = ks;
+    }
+    if (!maps.ns.file.empty())
+        j.exponent = objMap(fileValue, m.name, "map_Ns", maps.ns, false).second;
+    if (!maps.bump.file.empty())
+        m.displacement = objMap(fileValue, m.name, "bump", maps.bump, false).second;
+    if (!maps.norm.file.empty()) {
+        try {
+            m.normalMap = textures_->normalMap(maps.norm.file);
+        } catch (const Error& e) {
+            fileValue.fail("material '" + m.name + "': norm: " + e.what());
+        }
     }
 }
 
@@ -1013,6 +1100,15 @@ void SceneParser::shapeEmission(const JsonObject& o, size_t firstMesh, size_t fi
         desc_.lightMedia.resize(desc_.lights.size(),
                                 mi.isTransition() ? mi.outside : desc_.cameraMedium);
     }
+}
+
+void SceneParser::shapeAlpha(const JsonObject& o, size_t firstMesh, size_t firstSphere) {
+    if (!o.has("alpha")) return;
+    if (o["type"].string() == "instance")
+        o["alpha"].fail("give the alpha to the object's shapes (an instance has none of its own)");
+    const FloatParam alpha = textures_->number(o["alpha"], 0, 1);
+    for (size_t i = firstMesh; i < desc_.meshes.size(); ++i) desc_.meshes[i].alpha = alpha;
+    for (size_t i = firstSphere; i < desc_.spheres.size(); ++i) desc_.spheres[i].alpha = alpha;
 }
 
 void SceneParser::environmentLight(const JsonObject& o) {

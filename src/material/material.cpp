@@ -47,7 +47,8 @@ bool Material::mayBeSpecular(const std::vector<Material>& all) const {
     struct Visitor {
         const std::vector<Material>& all;
         bool operator()(const JensenModel& m) const {
-            return !m.specular.isBlack() || !m.transmission.isBlack();
+            return !m.specular.isConstant() || !m.specular.value.isBlack() ||
+                   !m.transmission.isConstant() || !m.transmission.value.isBlack();
         }
         bool operator()(const ConductorModel& m) const { return maybeSmooth(m.roughness); }
         bool operator()(const DielectricModel& m) const {
@@ -67,13 +68,15 @@ bool Material::mayBeSpecular(const std::vector<Material>& all) const {
 float Material::storingAlbedoBound(const std::vector<Material>& all) const {
     struct Visitor {
         const std::vector<Material>& all;
-        float operator()(const JensenModel& m) const {
-            float a = 0;
-            for (int c = 0; c < 3; ++c) a = std::max(a, m.diffuse[c] + m.glossy[c]);
-            return a;
-        }
         static float bound(const RGBParam& p, float scale) {
             return p.texture >= 0 ? 1.0f : std::min(1.0f, p.value.maxComponent() * scale);
+        }
+        float operator()(const JensenModel& m) const {
+            // A textured coefficient may reach 1 somewhere.
+            auto most = [](const RGBParam& p, int c) { return p.isConstant() ? p.value[c] : 1.0f; };
+            float a = 0;
+            for (int c = 0; c < 3; ++c) a = std::max(a, most(m.diffuse, c) + most(m.glossy, c));
+            return a;
         }
         float operator()(const ConductorModel& m) const {
             return maybeSmooth(m.roughness) ? 0.0f : 1.0f;
@@ -109,12 +112,32 @@ void Material::addLobes(Bsdf& bsdf, bool front, const TextureContext& ctx,
         const TextureContext& ctx;
         const TextureSet& textures;
         void operator()(const JensenModel& m) const {
+            RGB d = m.diffuse.value, s = m.specular.value, t = m.transmission.value,
+                g = m.glossy.value;
+            float n = m.exponent.value;
+            if (!textures.empty()) {
+                // Textured coefficients are reflectances (clamped to [0, 1], as pbrt-v4's
+                // albedo spectra), and together they must not reflect more than arrives: where
+                // a texel makes d + s + t + g exceed 1 in a channel, all four are scaled down.
+                d = clamp01(textures.evaluate(m.diffuse, ctx));
+                s = clamp01(textures.evaluate(m.specular, ctx));
+                t = clamp01(textures.evaluate(m.transmission, ctx));
+                g = clamp01(textures.evaluate(m.glossy, ctx));
+                n = std::max(textures.evaluate(m.exponent, ctx), 1e-3f);
+                const float most = (d + s + t + g).maxComponent();
+                if (most > 1) {
+                    const float k = 1 / most;
+                    d *= k;
+                    s *= k;
+                    t *= k;
+                    g *= k;
+                }
+            }
             // Only the lobes it has: a black one would cost its albedo for nothing (Fresnel's).
-            if (!m.diffuse.isBlack()) bsdf.add(LambertianLobe{m.diffuse});
-            if (!m.specular.isBlack()) bsdf.add(MirrorLobe{m.specular});
-            if (!m.transmission.isBlack())
-                bsdf.add(SmoothDielectricLobe{m.transmission, front ? m.ior : 1.0f / m.ior});
-            if (!m.glossy.isBlack()) bsdf.add(PhongLobe{m.glossy, m.exponent});
+            if (!d.isBlack()) bsdf.add(LambertianLobe{d});
+            if (!s.isBlack()) bsdf.add(MirrorLobe{s});
+            if (!t.isBlack()) bsdf.add(SmoothDielectricLobe{t, front ? m.ior : 1.0f / m.ior});
+            if (!g.isBlack()) bsdf.add(PhongLobe{g, n});
         }
         void operator()(const ConductorModel& m) const {
             RGB eta(1.0f), k;

@@ -2,9 +2,11 @@
 // One of these models:
 // - Jensen's material, the JSON default: RGB coefficients for diffuse (Lambertian) reflection d,
 //   perfect specular reflection s, smooth dielectric transmission t with index of refraction
-//   `ior`, and glossy reflection g (normalised modified Phong with an exponent);
+//   `ior`, and glossy reflection g (normalised modified Phong with an exponent); each
+//   coefficient and the exponent may be a texture (texture/texture.h);
 // - pbrt-v4's conductor, dielectric, thindielectric, diffusetransmission and mix, with pbrt's
 //   parameters and defaults (its materials.cpp GetBxDF), texturable where pbrt's are.
+// Any of them may bump its shading normal (a displacement texture or a normal map).
 #pragma once
 
 #include <array>
@@ -20,12 +22,12 @@
 namespace pm {
 
 struct JensenModel {
-    RGB diffuse;            ///< d: Lambertian albedo per channel
-    RGB specular;           ///< s: mirror reflectance per channel
-    RGB transmission;       ///< t: transmittance of the smooth dielectric per channel
-    float ior = 1.0f;       ///< index of refraction inside the surface (for t)
-    RGB glossy;             ///< g: glossy reflectance scale per channel
-    float exponent = 1.0f;  ///< n: the Phong exponent of the glossy lobe (> 0)
+    RGBParam diffuse;           ///< d: Lambertian albedo per channel
+    RGBParam specular;          ///< s: mirror reflectance per channel
+    RGBParam transmission;      ///< t: transmittance of the smooth dielectric per channel
+    float ior = 1.0f;           ///< index of refraction inside the surface (for t)
+    RGBParam glossy;            ///< g: glossy reflectance scale per channel
+    FloatParam exponent{1.0f};  ///< n: the Phong exponent of the glossy lobe (> 0)
 };
 
 /// Microfacet roughness along the surface's u and v (pbrt's uroughness, vroughness), mapped to
@@ -85,6 +87,12 @@ struct Material {
     std::string name;
     MaterialModel model;
 
+    /// Bump mapping: a float texture of the displacement along the normal, in scene units
+    /// (pbrt-v4's `displacement`); a constant displaces nothing.
+    FloatParam displacement{0.0f};
+    /// A tangent-space normal map: TextureSet::image index, or -1 (pbrt-v4's `normalmap`).
+    int normalMap = -1;
+
     /// Jensen's coefficients, or nullptr for another model.
     const JensenModel* jensen() const { return std::get_if<JensenModel>(&model); }
     JensenModel* jensen() { return std::get_if<JensenModel>(&model); }
@@ -98,6 +106,8 @@ struct Material {
     /// Its lobes depend on the azimuth about the normal (anisotropic roughness): the shading
     /// frame must follow the surface's ∂p/∂u. (A mix: resolve it first.)
     bool anisotropic() const;
+    /// The shading normal is perturbed at each hit (bump or normal map).
+    bool bumped() const { return !displacement.isConstant() || normalMap >= 0; }
 
     /// Adds the lobes this material has at a hit to `bsdf`, its parameters looked up in
     /// `textures` at `ctx`. `front`: wo is on the side the geometric normal points to, outside

@@ -59,6 +59,9 @@ MemoryEstimate estimateMemory(const Scene& scene) {
         // The pass's deposits (flux and count, 4 × int64 per pixel) and their sum over ranks.
         parts.emplace_back("SPPM deposits", pixels * 2 * 4 * sizeof(int64_t));
     }
+    // The textures' images, each shared image once (the MIP pyramid included).
+    if (const size_t bytes = scene.textures().imageBytes(); bytes > 0)
+        parts.emplace_back("texture images", static_cast<double>(bytes));
     MemoryEstimate e;
     std::sort(parts.begin(), parts.end(),
               [](const auto& a, const auto& b) { return a.second > b.second; });

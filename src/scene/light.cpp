@@ -89,17 +89,15 @@ Light Light::meshArea(const TriangleMesh& mesh, RGB radiance, bool twoSided,
     Light l;
     l.type_ = LightType::Area;
     l.twoSided_ = twoSided;
-    for (const auto& tri : mesh.triangles) {
+    for (size_t i = 0; i < mesh.triangles.size(); ++i) {
+        const auto& tri = mesh.triangles[i];
         Vec3 p0 = mesh.positions[tri[0]];
         Vec3 e1 = mesh.positions[tri[1]] - p0, e2 = mesh.positions[tri[2]] - p0;
         Vec3 c = cross(e1, e2);
         float len = length(c);
         if (!(len > 0 && std::isfinite(len))) continue;
-        EmitterTriangle t{p0, e1, e2, c / len, {Vec2(0, 0), Vec2(1, 0), Vec2(1, 1)}};
-        if (!mesh.uvs.empty())
-            for (int k = 0; k < 3; ++k)
-                t.uv[size_t(k)] = {mesh.uvs[tri[k]][0], mesh.uvs[tri[k]][1]};
-        l.triangles_.push_back(t);
+        // The same texture coordinates as a hit on the triangle (TriangleMesh::triangleUvs).
+        l.triangles_.push_back(EmitterTriangle{p0, e1, e2, c / len, mesh.triangleUvs(i)});
     }
     if (l.triangles_.empty()) throw Error("an emitting mesh has no triangle of non-zero area");
     l.finishArea(radiance, std::move(image));

@@ -12,6 +12,7 @@
 #include "core/rng.h"
 #include "core/vec2.h"
 #include "material/material.h"
+#include "scene/alpha_mask.h"
 #include "scene/camera.h"
 #include "scene/light.h"
 #include "scene/light_sampler.h"
@@ -29,10 +30,20 @@ struct SurfaceHit {
     int material = -1;
     int emitter = -1;  ///< area light index when the surface is a light, else -1
     Vec2 uv;           ///< texture coordinates of the surface at p
-    /// ∂p/∂u (not normalised): the tangent the shading frame's x follows, along which
-    /// anisotropic roughness has α_x; 0 where the surface has none.
-    Vec3 dpdu;
+    /// ∂p/∂u and ∂p/∂v of the surface (world space, not normalised): the texture's axes on
+    /// it; ∂p/∂u is also the tangent the shading frame's x follows, along which anisotropic
+    /// roughness has α_x.
+    Vec3 dpdu, dpdv;
+    /// The shading tangents (pbrt-v4's shading.dpdu, dpdv): dpdu made perpendicular to ns and
+    /// ns × that where the mesh has vertex normals, else dpdu and dpdv.
+    Vec3 shadingDpdu, shadingDpdv;
     MediumInterface media;
+};
+
+/// What the spheres' Embree callbacks read: the spheres and the textures of their alpha.
+struct SphereGeometry {
+    const std::vector<Sphere>* spheres;
+    const TextureSet* textures;
 };
 
 /// Which shapes a ray query sees.
@@ -133,6 +144,9 @@ class Scene {
     struct Group {
         RTCScene scene = nullptr;
         std::vector<GeometryInfo> geometry;
+        /// What the alpha filters and the sphere callbacks read (Embree keeps the pointers).
+        std::vector<std::unique_ptr<AlphaMesh>> alphaMeshes;
+        std::unique_ptr<SphereGeometry> spheres;
     };
     /// The geometry attached, not yet committed.
     Group buildGroup(const std::vector<TriangleMesh>& meshes, const std::vector<Sphere>& spheres);

@@ -5,17 +5,24 @@
 
 #include "core/frame.h"
 #include "core/sampling.h"
+#include "material/bump.h"
 
 namespace pm {
 namespace {
 
-/// Where the hit's textures are looked up.
-TextureContext textureContext(const SurfaceHit& hit, Vec3 wo, Vec3 ns) {
+/// Where the hit's textures are looked up: filtered over the pixel footprint the camera gives
+/// this point (the same for every path that reaches it: Camera::footprint).
+TextureContext textureContext(const Scene& scene, const SurfaceHit& hit, Vec3 wo) {
     TextureContext ctx;
     ctx.p = hit.p;
-    ctx.n = ns;
+    ctx.n = hit.ng;
     ctx.wo = wo;
     ctx.uv = hit.uv;
+    if (!scene.textures().empty()) {
+        Vec3 dpdx, dpdy;
+        scene.camera().footprint(hit.p, hit.ng, scene.settings().spp, dpdx, dpdy);
+        ctx.setFootprint(dpdx, dpdy, hit.dpdu, hit.dpdv);
+    }
     return ctx;
 }
 
@@ -35,14 +42,28 @@ ShadingPoint::ShadingPoint(const Scene& scene, const SurfaceHit& hit, Vec3 wo_, 
       ns(dot(wo_, hit.ng) > 0 ? hit.ns : -hit.ns),
       front(dot(wo_, hit.ng) > 0),
       scene_(&scene),
-      material_(&resolveMaterial(scene.materials(), hit.material, textureContext(hit, wo_, ns),
-                                 scene.textures())),
-      // An isotropic BSDF is the same in every frame about ns: only anisotropic roughness
-      // needs the tangent (pbrt-v4's ∂p/∂u), and the other frames stay as they were.
-      bsdf_(material_->anisotropic() ? Frame(ns, hit.dpdu) : Frame(ns), ng, wo, mode),
+      material_(nullptr),
+      bsdf_(Frame(ns), ng, wo, mode),
       media_(hit.media),
       rayMedium_(rayMedium) {
-    material_->addLobes(bsdf_, front, textureContext(hit, wo, ns), scene.textures());
+    const TextureSet& textures = scene.textures();
+    const TextureContext ctx = textureContext(scene, hit, wo);
+    material_ = &resolveMaterial(scene.materials(), hit.material, ctx, textures);
+    ShadingGeometry shading{hit.ns, hit.shadingDpdu, hit.shadingDpdv};
+    // A bump or normal map bends the shading normal (and its tangents).
+    if (material_->bumped()) {
+        shading = material_->normalMap >= 0
+                      ? normalMap(textures.image(material_->normalMap), hit.uv, shading, hit.ng)
+                      : bumpMap(textures, material_->displacement, ctx, shading, hit.ng);
+        ns = front ? shading.n : -shading.n;
+    }
+    // An isotropic BSDF is the same in every frame about ns: only anisotropic roughness needs
+    // the tangent (pbrt-v4's shading ∂p/∂u), and the other frames stay as they were.
+    if (material_->anisotropic())
+        bsdf_ = Bsdf(Frame(ns, shading.dpdu), ng, wo, mode);
+    else if (material_->bumped())
+        bsdf_ = Bsdf(Frame(ns), ng, wo, mode);
+    material_->addLobes(bsdf_, front, ctx, textures);
 }
 
 Ray ShadingPoint::spawn(Vec3 dir) const { return spawnRay(p, ng, dir, scene_->epsilon()); }

@@ -11,25 +11,25 @@
 namespace pm::pbrt {
 namespace {
 
-/// A colour parameter that may be a value or a texture; `def` if absent. Textures are
-/// constants here (addTexture reduces them), so the parameter is their value.
+/// A colour where the approximation needs one value: a texture by its whole-surface value.
 RGB colour(const ParameterDictionary& d, const std::string& name, RGB def, const Textures& tex) {
-    if (std::optional<std::string> t = d.getTexture(name)) {
-        if (auto it = tex.spectrum.find(*t); it != tex.spectrum.end()) return it->second;
-        if (auto it = tex.floats.find(*t); it != tex.floats.end()) return RGB(it->second);
-        throw Error(d.find(name)->loc, "undefined texture \"" + *t + "\"");
-    }
-    return d.getSpectrum(name, SpectrumUse::Reflectance).value_or(def);
+    RGBParam p = colourParam(d, name, def, tex);
+    if (p.isConstant()) return p.value;
+    d.diagnostics().approximated(d.find(name)->loc, "'" + name +
+                                                        "' texture: this material's approximation "
+                                                        "takes its value over the whole surface");
+    return wholeSurfaceValue(p, *tex.set);
 }
 
-/// A float parameter that may be a value or a float texture.
+/// A float where the approximation needs one value (roughness into a Phong exponent).
 float number(const ParameterDictionary& d, const std::string& name, float def,
              const Textures& tex) {
-    if (std::optional<std::string> t = d.getTexture(name)) {
-        if (auto it = tex.floats.find(*t); it != tex.floats.end()) return it->second;
-        throw Error(d.find(name)->loc, "undefined float texture \"" + *t + "\"");
-    }
-    return d.getFloat(name, def);
+    FloatParam p = floatParam(d, name, def, tex);
+    if (p.isConstant()) return p.value;
+    d.diagnostics().approximated(d.find(name)->loc, "'" + name +
+                                                        "' texture: this material's approximation "
+                                                        "takes its value over the whole surface");
+    return wholeSurfaceValue(p, *tex.set);
 }
 
 /// Index of refraction: a float, a constant spectrum, or a named glass (its index at 550 nm:
@@ -84,11 +84,8 @@ ConductorModel conductorOf(const ParameterDictionary& d, const Textures& tex,
         c.reflectance = colourParam(d, r, RGB(1), tex);
     } else {
         auto spectrum = [&](const std::string& name, const char* copper) {
-            if (std::optional<std::string> t = d.getTexture(name)) {
-                if (auto it = tex.spectrum.find(*t); it != tex.spectrum.end())
-                    return RGBParam{it->second};
-                throw Error(d.find(name)->loc, "undefined texture \"" + *t + "\"");
-            }
+            if (d.getTexture(name))
+                return colourParam(d, name, RGB(1), tex, SpectrumUse::Unbounded);
             const Parameter* p = d.find(name);
             if (p && p->type == "float") return RGBParam{RGB(d.getFloat(name, 1))};
             return RGBParam{
@@ -103,30 +100,48 @@ ConductorModel conductorOf(const ParameterDictionary& d, const Textures& tex,
 
 float dielectricF0(float eta) { return (eta - 1) * (eta - 1) / ((eta + 1) * (eta + 1)); }
 
+/// The mean microfacet α of pbrt's roughness parameters after `prefix` (a texture by its
+/// whole-surface value), the roughness `def` when none is given: for the approximations that
+/// need one lobe width.
+float meanAlpha(const ParameterDictionary& d, const Textures& tex, const std::string& prefix,
+                float def) {
+    const Roughness r = roughnessOf(d, tex, prefix);  // checks the values
+    float rough = def;
+    if (d.has(prefix + "roughness") || d.has(prefix + "uroughness") ||
+        d.has(prefix + "vroughness")) {
+        const float both = number(d, prefix + "roughness", 0, tex);
+        rough = 0.5f * (number(d, prefix + "uroughness", both, tex) +
+                        number(d, prefix + "vroughness", both, tex));
+    }
+    return r.remap ? TrowbridgeReitz::roughnessToAlpha(rough) : rough;
+}
+
 /// pbrt-v3's materials that pbrt-v4 kept under other names or that map exactly: matte,
-/// mirror, glass (Kr = Kt), metal. nullopt for the others.
+/// mirror, glass (constant Kr = Kt), metal. nullopt for the others.
 std::optional<MaterialModel> v3Exact(const std::string& type, const ParameterDictionary& d,
                                      const Textures& tex, const FileLoc& loc) {
     if (type == "matte") {
         // Oren–Nayar's sigma = 0 is Lambertian.
         if (number(d, "sigma", 0, tex) != 0) return std::nullopt;
         JensenModel j;
-        j.diffuse = colour(d, "Kd", RGB(0.5f), tex);
+        j.diffuse = colourParam(d, "Kd", RGB(0.5f), tex);
         return j;
     }
     if (type == "mirror") {
         // v3's mirror: FresnelNoOp, reflectance Kr at every angle.
         JensenModel j;
-        j.specular = colour(d, "Kr", RGB(0.9f), tex);
+        j.specular = colourParam(d, "Kr", RGB(0.9f), tex);
         return j;
     }
     if (type == "glass") {
-        const RGB kr = colour(d, "Kr", RGB(1), tex), kt = colour(d, "Kt", RGB(1), tex);
-        if (!(kr == kt)) return std::nullopt;
+        // The tint of both events is one constant (a textured Kr or Kt is approximated).
+        const RGBParam kr = colourParam(d, "Kr", RGB(1), tex),
+                       kt = colourParam(d, "Kt", RGB(1), tex);
+        if (!kr.isConstant() || !(kr == kt)) return std::nullopt;
         DielectricModel g;
         g.eta = d.has("index") ? eta(d, "index", 1.5f) : eta(d, "eta", 1.5f);
         g.roughness = roughnessOf(d, tex, "");
-        g.tint = kt;
+        g.tint = kt.value;
         return g;
     }
     if (type == "metal") {
@@ -142,25 +157,19 @@ std::optional<MaterialModel> v3Exact(const std::string& type, const ParameterDic
 /// pbrt-v3's materials with no exact counterpart, onto Jensen's coefficients: plastic, uber,
 /// substrate (and matte with sigma, glass with Kr != Kt). false for other names.
 bool v3Approximate(const std::string& type, JensenModel& m, const ParameterDictionary& d,
-                   const Textures& tex) {
-    auto alphaOf = [&]() {
-        const Roughness r = roughnessOf(d, tex, "");
-        const bool given = d.has("roughness") || d.has("uroughness") || d.has("vroughness");
-        const float rough = given ? 0.5f * (r.u.value + r.v.value) : 0.1f;
-        return r.remap ? std::sqrt(rough) : rough;
-    };
+                   const Textures& tex, const FileLoc& loc) {
     if (type == "matte") {
-        m.diffuse = colour(d, "Kd", RGB(0.5f), tex);
+        m.diffuse = colourParam(d, "Kd", RGB(0.5f), tex);
     } else if (type == "glass") {
-        m.transmission = colour(d, "Kt", RGB(1), tex);
+        m.transmission = colourParam(d, "Kt", RGB(1), tex);
         m.ior = d.has("index") ? eta(d, "index", 1.5f) : eta(d, "eta", 1.5f);
-        d.markUsed("Kr");
-        alphaOf();
+        d.markUsed("Kr");  // Fresnel decides the reflection
+        meanAlpha(d, tex, "", 0);
     } else if (type == "plastic" || type == "uber" || type == "substrate") {
         const bool substrate = type == "substrate";
-        m.diffuse = colour(d, "Kd", RGB(substrate ? 0.5f : 0.25f), tex);
-        const float alpha = alphaOf();
-        const RGB ks = colour(d, "Ks", RGB(substrate ? 0.5f : 0.25f), tex);
+        m.diffuse = colourParam(d, "Kd", RGB(substrate ? 0.5f : 0.25f), tex);
+        const float alpha = meanAlpha(d, tex, "", 0.1f);
+        const RGBParam ks = colourParam(d, "Ks", RGB(substrate ? 0.5f : 0.25f), tex);
         if (alpha == 0) {
             m.specular = ks;
         } else {
@@ -168,8 +177,16 @@ bool v3Approximate(const std::string& type, JensenModel& m, const ParameterDicti
             m.exponent = phongExponentFromAlpha(alpha);
         }
         if (type == "uber") {
-            m.specular += colour(d, "Kr", RGB(0), tex);
-            m.transmission = colour(d, "Kt", RGB(0), tex);
+            const RGB kr = colour(d, "Kr", RGB(0), tex);
+            if (!kr.isBlack()) {
+                if (m.specular.isConstant())
+                    m.specular.value += kr;
+                else
+                    d.diagnostics().approximated(loc,
+                                                 "uber: 'Kr' beside a textured mirror 'Ks' "
+                                                 "is ignored");
+            }
+            m.transmission = colourParam(d, "Kt", RGB(0), tex);
             m.ior = d.has("index") ? eta(d, "index", 1.5f) : eta(d, "eta", 1.5f);
             d.markUsed("opacity");
         }
@@ -181,88 +198,16 @@ bool v3Approximate(const std::string& type, JensenModel& m, const ParameterDicti
 
 }  // namespace
 
-RGBParam colourParam(const ParameterDictionary& d, const std::string& name, RGB def,
-                     const Textures& tex) {
-    return RGBParam{colour(d, name, def, tex)};
-}
-
-FloatParam floatParam(const ParameterDictionary& d, const std::string& name, float def,
-                      const Textures& tex) {
-    return FloatParam{number(d, name, def, tex)};
-}
-
 float phongExponentFromAlpha(float alpha) { return std::max(1.0f, 2.0f / (alpha * alpha) - 2.0f); }
 
-void addTexture(Textures& textures, const std::string& name, const std::string& kind,
-                const std::string& cls, const ParameterDictionary& d, const FileLoc& loc,
-                const PathResolver& resolve) {
-    // "color" is pbrt-v3's name for "spectrum".
-    if (kind != "spectrum" && kind != "float" && kind != "color")
-        throw Error(loc, "texture type must be \"spectrum\" or \"float\", got \"" + kind + "\"");
-    const bool isFloat = kind == "float";
-    RGB value(0.5f);
-    auto lookup = [&](const std::string& param, RGB def) {
-        if (isFloat) {
-            if (std::optional<std::string> t = d.getTexture(param)) {
-                auto it = textures.floats.find(*t);
-                if (it == textures.floats.end())
-                    throw Error(d.find(param)->loc, "undefined float texture \"" + *t + "\"");
-                return RGB(it->second);
-            }
-            return RGB(d.getFloat(param, def.r));
-        }
-        return colour(d, param, def, textures);
-    };
-    if (cls == "constant") {
-        value = lookup("value", RGB(1));
-    } else if (cls == "scale") {
-        value = lookup("tex", RGB(1)) * lookup("scale", RGB(1));
-    } else if (cls == "mix") {
-        float amount =
-            isFloat ? lookup("amount", RGB(0.5f)).r : number(d, "amount", 0.5f, textures);
-        value = lookup("tex1", RGB(0)) * (1 - amount) + lookup("tex2", RGB(1)) * amount;
-    } else if (cls == "imagemap") {
-        if (!d.has("filename"))
-            throw Error(loc, "imagemap texture \"" + name + "\" needs \"string filename\"");
-        std::string file = d.getString("filename", "");
-        // Where and how the image is looked up does not change its average.
-        for (const char* p :
-             {"filter", "wrap", "maxanisotropy", "uscale", "vscale", "udelta", "vdelta", "mapping"})
-            d.markUsed(p);
-        ImageTextureOptions opt;
-        opt.encoding = d.has("encoding")
-                           ? parseEncoding(d.getString("encoding", ""), d.find("encoding")->loc)
-                           : defaultEncoding(file);
-        opt.scale = d.getFloat("scale", 1);
-        opt.invert = d.getBool("invert", false);
-        try {
-            value = averageImageTexture(resolve(file), opt);
-        } catch (const Error& e) {
-            throw Error(loc, "image texture \"" + file + "\": " + e.what());
-        }
-        // pbrt-v4 reads a float texture's first channel.
-        if (isFloat) value = RGB(value.r);
-        d.diagnostics().approximated(
-            loc, "image texture \"" + file + "\" approximated by its average colour");
-    } else {
-        d.diagnostics().ignored(
-            loc, "texture class \"" + cls + "\" is not supported: \"" + name + "\" is grey 0.5");
-        d.markAllUsed();
-    }
-    if (isFloat)
-        textures.floats[name] = value.average();
-    else
-        textures.spectrum[name] = value;
-}
-
 std::optional<Material> convertMaterial(const std::string& type, const ParameterDictionary& d,
-                                        const Textures& tex, const FileLoc& loc) {
+                                        Textures& tex, const FileLoc& loc) {
     if (type == "interface" || type.empty() || type == "none") return std::nullopt;
     Material m;
     const Diagnostics& diag = d.diagnostics();
     if (type == "diffuse") {
         JensenModel j;
-        j.diffuse = colour(d, "reflectance", RGB(0.5f), tex);
+        j.diffuse = colourParam(d, "reflectance", RGB(0.5f), tex);
         m.model = j;
     } else if (type == "conductor") {
         m.model = conductorOf(d, tex, "", loc);
@@ -283,10 +228,8 @@ std::optional<Material> convertMaterial(const std::string& type, const Parameter
     } else if (type == "coateddiffuse") {
         JensenModel j;
         const float f0 = dielectricF0(eta(d, "eta", 1.5f));
-        const Roughness r = roughnessOf(d, tex, "");
-        const float rough = 0.5f * (r.u.value + r.v.value);
-        const float alpha = r.remap ? TrowbridgeReitz::roughnessToAlpha(rough) : rough;
-        j.diffuse = colour(d, "reflectance", RGB(0.5f), tex) * (1 - f0);
+        const float alpha = meanAlpha(d, tex, "", 0);
+        j.diffuse = scaled(colourParam(d, "reflectance", RGB(0.5f), tex), 1 - f0, tex);
         if (alpha == 0) {
             j.specular = RGB(f0);
         } else {
@@ -307,17 +250,21 @@ std::optional<Material> convertMaterial(const std::string& type, const Parameter
         diag.approximated(loc, "coatedconductor rendered as its conductor without the coat");
     } else if (std::optional<MaterialModel> exact = v3Exact(type, d, tex, loc)) {
         m.model = *exact;
-    } else if (JensenModel j; v3Approximate(type, j, d, tex)) {
+    } else if (JensenModel j; v3Approximate(type, j, d, tex, loc)) {
         diag.approximated(loc, "pbrt-v3 material \"" + type + "\" mapped onto the nearest v4 one");
-        // The coefficients must not reflect more than arrives (plastic's Kd + Ks may).
+        // The coefficients must not reflect more than arrives (plastic's Kd + Ks may); textured
+        // ones are scaled down at each hit where they do (Material::addLobes).
+        const bool constant = j.diffuse.isConstant() && j.specular.isConstant() &&
+                              j.transmission.isConstant() && j.glossy.isConstant();
         float most = 0;
         for (int c = 0; c < 3; ++c)
-            most = std::max(most, j.diffuse[c] + j.specular[c] + j.transmission[c] + j.glossy[c]);
-        if (most > 1) {
-            j.diffuse *= 1 / most;
-            j.specular *= 1 / most;
-            j.transmission *= 1 / most;
-            j.glossy *= 1 / most;
+            most = std::max(most, j.diffuse.value[c] + j.specular.value[c] +
+                                      j.transmission.value[c] + j.glossy.value[c]);
+        if (constant && most > 1) {
+            j.diffuse.value *= 1 / most;
+            j.specular.value *= 1 / most;
+            j.transmission.value *= 1 / most;
+            j.glossy.value *= 1 / most;
             diag.approximated(loc, "material reflects " + std::to_string(most) +
                                        " of the light: scaled down to 1");
         }
