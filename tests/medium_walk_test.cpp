@@ -9,9 +9,11 @@
 
 #include "core/sampling.h"
 #include "io/scene_json.h"
+#include "render/light_tracer.h"
 #include "render/path_integrator.h"
 #include "render/photon_integrator.h"
 #include "render/renderer.h"
+#include "render/sppm.h"
 #include "scene/scene.h"
 
 namespace pm {
@@ -189,12 +191,125 @@ TEST(MediumWalk, SingleScatteringOfADirectionalLightSeenFromTheSide) {
     EXPECT_NEAR(sum / n / expected, 1.0, 0.02) << "expected " << expected;
 }
 
+TEST(MediumWalk, LightTracerSeesSingleScatteringOfADirectionalLight) {
+    // The same slab, rendered by the light tracer: photons from the directional light collide
+    // once (max_depth 1) and each collision splats Φ (σs/σt) p T / (d² A_pix cos³θ_cam). Each
+    // pixel against L = ∫ σs p E e^{−σt (1 − y)} e^{−σt (t − t0)} dt along its ray through the
+    // box (midpoint rule, 2000 steps), p at cos θ = d.y (light going −y, seen along −d).
+    const float sigmaS = 0.25f, sigmaA = 0.05f, sigmaT = sigmaS + sigmaA, g = 0.5f, E = 3;
+    const std::string text = R"({"media": {"haze": {"sigma_s": [0.25, 0.25, 0.25],
+        "sigma_a": [0.05, 0.05, 0.05], "g": 0.5}},
+      "camera": {"position": [-1, 0.5, 0], "look_at": [0, 0.5, 0], "width": 16, "height": 16,
+                 "fov": 40},
+      "render": {"max_depth": 1, "photons": 2000000, "filter": "box"},
+      "shapes": [)" + boxQuads({0, 0, -2}, {4, 1, 2}, R"("material": "none", "interior": "haze")") +
+                             R"(],
+      "lights": [{"type": "directional", "direction": [0, -1, 0], "irradiance": [3, 3, 3]}]})";
+    Scene scene(parse(text));
+    Stats stats;
+    const Image image = traceLightImage(scene, Progress::Style::Quiet, stats);
+    const HenyeyGreenstein hg(g);
+    const Camera& camera = scene.camera();
+    const float photonPower = stats.lights.at(0).global.photonPower.average();
+    double sumImage = 0, sumL = 0, sumVar = 0;
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < image.width; ++x) {
+            const Ray r =
+                camera.generateRay(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
+            // The ray enters the box through x = 0 and leaves where it first meets a face.
+            const float t0 = -r.o.x / r.d.x;
+            float t1 = (4 - r.o.x) / r.d.x;
+            if (r.d.y > 0) t1 = std::min(t1, (1 - r.o.y) / r.d.y);
+            if (r.d.y < 0) t1 = std::min(t1, -r.o.y / r.d.y);
+            if (r.d.z > 0) t1 = std::min(t1, (2 - r.o.z) / r.d.z);
+            if (r.d.z < 0) t1 = std::min(t1, (-2 - r.o.z) / r.d.z);
+            const double p = hg.p(-r.d, Vec3(0, 1, 0));
+            double L = 0;
+            const int steps = 2000;
+            const double dt = (t1 - t0) / steps;
+            for (int i = 0; i < steps; ++i) {
+                const double t = t0 + (i + 0.5) * dt;
+                const double py = r.o.y + t * r.d.y;
+                L += sigmaS * p * E * std::exp(-sigmaT * (1 - py)) * std::exp(-sigmaT * (t - t0)) *
+                     dt;
+            }
+            // A pixel's value is a sum of splats v over its collisions: variance ≈ v L with
+            // v the splat of a collision at the ray's midpoint (v varies along the ray with
+            // d² and T; the midpoint's is a fair mean for the 4σ bound on the whole image).
+            const double tm = 0.5 * (t0 + t1), c = camera.project(r.o + r.d * tm)->cosTheta;
+            const double v = photonPower * (sigmaS / sigmaT) * p * std::exp(-sigmaT * (tm - t0)) /
+                             (tm * tm * camera.pixelArea() * c * c * c);
+            sumImage += image.at(x, y).average();
+            sumL += L;
+            sumVar += v * L;
+        }
+    // Measured: 0.998 with σ = 0.37%.
+    EXPECT_NEAR(sumImage / sumL, 1.0, 4 * std::sqrt(sumVar) / sumL);
+    EXPECT_NEAR(sumImage / sumL, 1.0, 0.02);
+}
+
 /// The photon mapper's camera pass in the furnace with an isotropic fog (mode photons): single
 /// scattering by next-event estimation, the rest from the volume photon map, surfaces from the
 /// global map. The walls face inward and emit on that side only, into the fog, which fills the box
 /// alone (photons in a fog without end would scatter until the depth guard).
 TEST(MediumWalk, PhotonMapperFurnaceWithAScatteringMedium) {
-    const std::string text = R"({"media": {"fog": {"sigma_s": [1.5, 1.5, 1.5], "g": 0.0}},
+    // Isotropic and forward-scattering fog: the field is isotropic whatever g, but next-event
+    // estimation and the volume map split it by the phase function, so a direction convention
+    // that differed between the two would show here (the camera rays' collisions lie ahead of
+    // their origins, so wo and position correlate near the walls).
+    for (const float g : {0.0f, 0.6f}) {
+        SCOPED_TRACE("g = " + std::to_string(g));
+        const std::string text = R"({"media": {"fog": {"sigma_s": [1.5, 1.5, 1.5], "g": )" +
+                                 std::to_string(g) +
+                                 R"(}},
+      "camera": {"position": [0, 0, 0], "look_at": [0, 0, 1], "width": 8, "height": 8,
+                 "medium": "fog"},
+      "render": {"max_depth": 10000},
+      "materials": {"wall": {"diffuse": [0.25, 0.25, 0.25]}},
+      "shapes": [)" +
+                                 boxQuads({-1, -1, -1}, {1, 1, 1},
+                                          R"("material": "wall", "emission": [1, 1, 1], )"
+                                          R"("exterior": "fog", "interior": "fog")",
+                                          true) +
+                                 R"(],
+      "lights": []})";
+        SceneDescription d = parse(text);
+        d.render.photons = 50000;
+        d.render.k = 50;
+        d.render.maxRadius = 0.5f;
+        d.render.mode = RenderMode::Photons;
+        Scene scene(std::move(d));
+        Stats stats;
+        const PhotonMaps maps = buildPhotonMaps(scene, stats);
+        EXPECT_GT(maps.volume.size(), 0u);
+        PhotonIntegrator photon(scene, maps.global, maps.caustic, maps.irradiance, scene.settings(),
+                                &maps.volume);
+        Rng rng(1, 1);
+        EstimateScratch scratch;
+        double sum = 0;
+        const int n = 4000;
+        for (int i = 0; i < n; ++i) {
+            const Vec3 o(1.8f * rng.uniform() - 0.9f, 1.8f * rng.uniform() - 0.9f,
+                         1.8f * rng.uniform() - 0.9f);
+            const Vec3 dir = sampleUniformSphere(rng.uniform(), rng.uniform());
+            sum += photon.Li(Ray{o, dir, 0.0f}, rng, scratch).average();
+        }
+        // Le / (1 − ρ) = 4/3 within 3%: the k-nearest sphere's k/(k − 1) bias is +2% at k = 50
+        // (the surface estimate's n/(n − 1) in 3-D), spheres cut by the walls pull the other
+        // way, and 4000 camera rays add about 1% of noise. Measured over three seeds: 1.330 to
+        // 1.338 (g = 0), 1.332 to 1.344 (g = 0.6). With light sampling alone for single
+        // scattering the camera rays' means were 1.34 to 1.60 by seed: one collision next to
+        // a wall weighs 1/d² (infinite variance), which MIS with phase sampling takes away.
+        EXPECT_NEAR(sum / n, 4.0 / 3.0, 0.04);
+    }
+}
+
+TEST(MediumWalk, FinalGatherRaysScatterInTheMedium) {
+    // Full mode in the same furnace: walls seen by camera rays take direct light and final
+    // gathering, whose rays collide in the fog and take its in-scattered light (single
+    // scattering and the volume map). Gather rays that ignored the fog would see the walls'
+    // estimate unattenuated and miss the fog's own light.
+    const std::string text = R"({"media": {"fog": {"sigma_s": [1.5, 1.5, 1.5], "g": 0.3}},
       "camera": {"position": [0, 0, 0], "look_at": [0, 0, 1], "width": 8, "height": 8,
                  "medium": "fog"},
       "render": {"max_depth": 10000},
@@ -210,11 +325,12 @@ TEST(MediumWalk, PhotonMapperFurnaceWithAScatteringMedium) {
     d.render.photons = 50000;
     d.render.k = 50;
     d.render.maxRadius = 0.5f;
-    d.render.mode = RenderMode::Photons;
+    d.render.mode = RenderMode::Full;
+    d.render.gatherRays = 4;
+    d.render.precomputeIrradiance = false;
     Scene scene(std::move(d));
     Stats stats;
     const PhotonMaps maps = buildPhotonMaps(scene, stats);
-    EXPECT_GT(maps.volume.size(), 0u);
     PhotonIntegrator photon(scene, maps.global, maps.caustic, maps.irradiance, scene.settings(),
                             &maps.volume);
     Rng rng(1, 1);
@@ -227,12 +343,76 @@ TEST(MediumWalk, PhotonMapperFurnaceWithAScatteringMedium) {
         const Vec3 dir = sampleUniformSphere(rng.uniform(), rng.uniform());
         sum += photon.Li(Ray{o, dir, 0.0f}, rng, scratch).average();
     }
-    // g = 0: Le / (1 − ρ) = 4/3 within 3%: the k-nearest sphere's k/(k − 1) bias is +2% at
-    // k = 50 (the surface estimate's n/(n − 1) in 3-D), spheres cut by the walls pull the other
-    // way, and 4000 camera rays add about 1% of noise. Measured: 1.347 (+1.0%). With g = 0.6
-    // the same scene gives 1.60 (+20%): an open bug of the volume map with anisotropic phase
-    // functions (docs/media.md), not asserted here.
+    // 4/3 within 3%, as PhotonMapperFurnaceWithAScatteringMedium (the same estimates, one
+    // bounce later for the walls' share). Measured 1.329; gather rays that ignore the fog give
+    // 1.276.
     EXPECT_NEAR(sum / n, 4.0 / 3.0, 0.04);
+}
+
+TEST(MediumWalk, SppmSeesAnEmitterThroughAnAbsorbingSlab) {
+    const RGB Le(2, 3, 4), sigmaA(0.3f, 1.0f, 2.5f);
+    SceneDescription d = parse(slabScene(R"({"sigma_a": [0.3, 1.0, 2.5]})", Le));
+    d.render.photonsPerPass = 100;
+    Scene scene(std::move(d));
+    SppmRenderer sppm(scene);
+    SppmState st = sppm.initialState();
+    SppmControl control;
+    control.passes = 64;
+    Stats stats;
+    sppm.run(st, control, Progress::Style::Quiet, stats);
+    const Image image = sppm.image(st);
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < image.width; ++x) {
+            const Ray r = scene.camera().generateRay(static_cast<float>(x) + 0.5f,
+                                                     static_cast<float>(y) + 0.5f);
+            const float cosTheta = normalize(r.d).z;
+            for (int c = 0; c < 3; ++c) {
+                // Le e^{−σa / cos θ} at the pixel's centre. A pass's camera ray lands anywhere
+                // in the pixel, where σa sin θ / cos² θ, up to 1.3 per radian (blue, 25° off
+                // axis), makes the value vary by σ ≈ 3.2% over the pixel's ~5°: 0.4% for the
+                // mean of 64 passes, and 2% is 5σ (the mean's offset by the curvature is
+                // smaller).
+                const float expected = Le[c] * std::exp(-sigmaA[c] / cosTheta);
+                EXPECT_NEAR(image.at(x, y)[c], expected, 0.02f * expected)
+                    << "pixel " << x << ", " << y << " channel " << c;
+            }
+        }
+}
+
+TEST(MediumWalk, SppmFurnaceWithAScatteringMedium) {
+    // SPPM in the fog furnace (g = 0.3): camera paths that collide in the fog leave volumetric
+    // visible points that take the photons' collisions within their sphere; those that reach
+    // a wall leave surface points.
+    const std::string text = R"({"media": {"fog": {"sigma_s": [1.5, 1.5, 1.5], "g": 0.3}},
+      "camera": {"position": [0, 0, 0], "look_at": [0, 0, 1], "width": 8, "height": 8,
+                 "fov": 90, "medium": "fog"},
+      "render": {"max_depth": 10000},
+      "materials": {"wall": {"diffuse": [0.25, 0.25, 0.25]}},
+      "shapes": [)" +
+                             boxQuads({-1, -1, -1}, {1, 1, 1},
+                                      R"("material": "wall", "emission": [1, 1, 1], )"
+                                      R"("exterior": "fog", "interior": "fog")",
+                                      true) +
+                             R"(],
+      "lights": []})";
+    SceneDescription d = parse(text);
+    d.render.photonsPerPass = 20000;
+    d.render.initialRadius = 0.2f;
+    Scene scene(std::move(d));
+    SppmRenderer sppm(scene);
+    SppmState st = sppm.initialState();
+    SppmControl control;
+    control.passes = 16;
+    Stats stats;
+    sppm.run(st, control, Progress::Style::Quiet, stats);
+    const Image image = sppm.image(st);
+    double sum = 0;
+    for (const RGB& p : image.pixels) sum += p.average();
+    // 4/3 within 3σ: over seeds 0..9 the image mean is 1.3328 ± 0.0134 (σ; the photons of a
+    // pass are shared by all pixels, so their noise does not average over the image), 1.3446
+    // for seed 0. The walls alone would give 4/3 too in this isotropic field:
+    // SppmSeesAnEmitterThroughAnAbsorbingSlab checks the camera paths' attenuation.
+    EXPECT_NEAR(sum / static_cast<double>(image.pixels.size()), 4.0 / 3.0, 0.04);
 }
 
 }  // namespace
