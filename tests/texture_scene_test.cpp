@@ -114,6 +114,29 @@ TEST_F(TextureScene, AnImageWhoseLeftHalfIsRedRendersRedOnTheLeft) {
     }
 }
 
+TEST_F(TextureScene, PbrtModelsTakeTexturedParameters) {
+    // A mix whose amount is 0 on the left half and 1 on the right (a checkerboard along u) of
+    // grey and a conductor whose reflectance is the red | green image and whose roughness
+    // ramps along u: the mix picks per hit, the conductor's parameters are the texels there.
+    const Scene s(scene(R"("img": {"type": "image", "file": "half.png", "filter": "point"},
+                           "amount": {"type": "checkerboard", "tex1": 0, "tex2": 1, "uscale": 2},
+                           "ramp": {"type": "bilerp", "v00": 0, "v10": 0.5, "v01": 0, "v11": 0.5})",
+                        R"({"type": "mix", "materials": ["grey", "metal"], "amount": "amount"},
+                           "metal": {"type": "conductor", "reflectance": "img", "roughness": "ramp"})"));
+    std::optional<ShadingPoint> left = shadeAt(s, -0.5f, 0), right = shadeAt(s, 0.5f, 0);
+    ASSERT_TRUE(left && right);
+    EXPECT_EQ(left->material().name, "grey");
+    ASSERT_EQ(right->material().name, "metal");
+    const auto& metal = std::get<ConductorModel>(right->material().model);
+    ASSERT_TRUE(metal.reflectance && !metal.reflectance->isConstant());
+    ASSERT_FALSE(metal.roughness.u.isConstant());
+    TextureContext c;
+    c.uv = Vec2(0.75f, 0.5f);  // the right texel, a quarter of the ramp from its end
+    EXPECT_EQ(s.textures().evaluate(*metal.reflectance, c), RGB(0, 1, 0));
+    EXPECT_NEAR(s.textures().evaluate(metal.roughness.u, c), 0.375f, 1e-6f);
+    EXPECT_NEAR(s.textures().evaluate(metal.roughness.v, c), 0.375f, 1e-6f);
+}
+
 TEST_F(TextureScene, AlphaCutOutsLetCameraAndShadowRaysThrough) {
     // The quad's left half is cut out (a checkerboard of alpha 0 | 1 along u); a grey floor
     // lies behind it at z = -1.
