@@ -67,7 +67,7 @@ TEST(PbrtScene, CornellBoxMatchesItsJsonTwin) {
     EXPECT_TRUE(warnings.empty()) << warnings[0];
     ASSERT_EQ(p.meshes.size(), 6u);  // the light's quad is a mesh too, black as the JSON's
     EXPECT_EQ(p.meshes[5].emitter, 0);
-    EXPECT_EQ(test::jensen(p.materials[p.meshes[5].material]).diffuse, RGB(0));
+    EXPECT_EQ(test::jensen(p.materials[p.meshes[5].material]).diffuse.value, RGB(0));
     ASSERT_EQ(p.spheres.size(), 2u);
     ASSERT_EQ(p.lights.size(), 1u);
     EXPECT_EQ(p.camera.width, 512);
@@ -94,11 +94,13 @@ TEST(PbrtScene, CornellBoxMatchesItsJsonTwin) {
     // pbrt's smooth conductor of reflectance 0.95 for the JSON's mirror of 0.95 (its Fresnel
     // rises to 1 at grazing angles), its dielectric for the glass.
     const auto& mirror = std::get<ConductorModel>(p.materials[p.spheres[0].material].model);
-    EXPECT_EQ(mirror.reflectance->value, test::jensen(j.materials[j.spheres[0].material]).specular);
+    EXPECT_EQ(mirror.reflectance->value,
+              test::jensen(j.materials[j.spheres[0].material]).specular.value);
     EXPECT_EQ(mirror.roughness.u.value, 0.0f);
     const auto& glass = std::get<DielectricModel>(p.materials[p.spheres[1].material].model);
     EXPECT_EQ(glass.eta, test::jensen(j.materials[j.spheres[1].material]).ior);
-    EXPECT_EQ(test::jensen(p.materials[p.meshes[3].material]).diffuse, RGB(0.63f, 0.065f, 0.05f));
+    EXPECT_EQ(test::jensen(p.materials[p.meshes[3].material]).diffuse.value,
+              RGB(0.63f, 0.065f, 0.05f));
 }
 
 TEST(PbrtScene, EveryDirective) {
@@ -143,8 +145,9 @@ TEST(PbrtScene, EveryDirective) {
     ASSERT_EQ(d.spheres.size(), 2u);  // gold, glass (the interface sphere is no surface)
     auto mat = [&](int i) -> const Material& { return d.materials.at(i); };
     EXPECT_EQ(d.meshes[0].triangles.size(), 2u);
+    // A scale texture of constants: folded into a constant.
     EXPECT_EQ(test::jensen(mat(d.meshes[0].material)).diffuse,
-              RGB(0.25f, 0.125f, 0.0625f));  // scale texture
+              RGBParam(RGB(0.25f, 0.125f, 0.0625f)));
     EXPECT_EQ(d.meshes[1].triangles.size(), 64u);
     Vec3 centre = d.meshes[1].positions.back();  // the fan's centre
     EXPECT_TRUE(near(centre, {-2, 1, 0}));
@@ -152,12 +155,14 @@ TEST(PbrtScene, EveryDirective) {
     Vec3 n = cross(d.meshes[1].positions[t0[1]] - d.meshes[1].positions[t0[0]],
                    d.meshes[1].positions[t0[2]] - d.meshes[1].positions[t0[0]]);
     EXPECT_LT(n.y, 0);  // Rotate 90 about x turned the disk's +z to -y
-    EXPECT_NEAR(test::jensen(mat(d.meshes[1].material)).diffuse.r, 0.4f * 0.96f, 1e-6);
+    EXPECT_NEAR(test::jensen(mat(d.meshes[1].material)).diffuse.value.r, 0.4f * 0.96f, 1e-6);
     const TriangleMesh& tri = d.prototypes[0].meshes.at(0);
     EXPECT_TRUE(near(d.instances[0].toWorld.point(tri.positions[1]), {-0.5f, 0.1f, 2}));
     EXPECT_TRUE(
         near(d.instances[1].toWorld.point(tri.positions[1]), {-1.5f, 0.1f, 2}));  // ConcatTransform
-    EXPECT_EQ(test::jensen(mat(tri.material)).diffuse, RGB(0.25f));               // mix texture
+    // The mix texture (of constants: the same everywhere).
+    EXPECT_EQ(d.textures.evaluate(test::jensen(mat(tri.material)).diffuse, TextureContext{}),
+              RGB(0.25f));
     EXPECT_EQ(d.meshes[2].emitter, 4);
 
     EXPECT_TRUE(near(d.spheres[0].center, {1, 1, 0}));  // TransformBegin/End, Scale 2
@@ -362,7 +367,7 @@ TEST(PbrtScene, MaterialsMapToPbrtV4Models) {
                                &w);
     ASSERT_EQ(d.spheres.size(), 9u);  // the interface shape is no surface
     auto m = [&](int s) { return d.materials[d.spheres[s].material].model; };
-    EXPECT_EQ(std::get<JensenModel>(m(0)).diffuse, RGB(0.2f, 0.3f, 0.4f));
+    EXPECT_EQ(std::get<JensenModel>(m(0)).diffuse.value, RGB(0.2f, 0.3f, 0.4f));
     const auto gold = std::get<ConductorModel>(m(1));
     EXPECT_EQ(gold.eta.value, *pbrt::namedSpectrumRgb("metal-Au-eta"));
     EXPECT_EQ(gold.k.value, *pbrt::namedSpectrumRgb("metal-Au-k"));
@@ -378,8 +383,8 @@ TEST(PbrtScene, MaterialsMapToPbrtV4Models) {
     EXPECT_EQ(water.eta, 1.33f);
     EXPECT_EQ(water.roughness.u.value, 0.2f);
     // coateddiffuse is approximated until the layered BSDF: diffuse × (1 − F0) and a coat.
-    EXPECT_NEAR(std::get<JensenModel>(m(4)).specular.r, 0.04f, 1e-6);
-    EXPECT_NEAR(std::get<JensenModel>(m(4)).diffuse.r, 0.5f * 0.96f, 1e-6);
+    EXPECT_NEAR(std::get<JensenModel>(m(4)).specular.value.r, 0.04f, 1e-6);
+    EXPECT_NEAR(std::get<JensenModel>(m(4)).diffuse.value.r, 0.5f * 0.96f, 1e-6);
     EXPECT_EQ(std::get<ThinDielectricModel>(m(5)).eta, 1.5f);
     const auto leaf = std::get<DiffuseTransmissionModel>(m(6));
     EXPECT_EQ(leaf.reflectance.value, RGB(0.25f));  // pbrt's default
@@ -387,7 +392,7 @@ TEST(PbrtScene, MaterialsMapToPbrtV4Models) {
     EXPECT_EQ(leaf.scale, 2.0f);
     EXPECT_EQ(std::get<ConductorModel>(m(7)).eta.value, *pbrt::namedSpectrumRgb("metal-Cu-eta"));
     EXPECT_NEAR(std::get<DielectricModel>(m(8)).eta, 1.5185f, 1e-4f);  // BK7 at 550 nm
-    EXPECT_EQ(std::get<JensenModel>(d.materials[d.meshes[0].material].model).diffuse,
+    EXPECT_EQ(std::get<JensenModel>(d.materials[d.meshes[0].material].model).diffuse.value,
               RGB(0.5f));  // pbrt's default
     // Only the coat and the glass's dispersion are approximations.
     ASSERT_EQ(w.size(), 2u);
@@ -428,15 +433,15 @@ TEST(PbrtScene, PbrtV3MaterialsMapExactlyOrWithAWarning) {
     )"),
                                &w);
     auto m = [&](int s) { return d.materials[d.spheres.at(s).material].model; };
-    EXPECT_EQ(std::get<JensenModel>(m(0)).diffuse, RGB(0.1f, 0.2f, 0.3f));
+    EXPECT_EQ(std::get<JensenModel>(m(0)).diffuse.value, RGB(0.1f, 0.2f, 0.3f));
     EXPECT_EQ(std::get<DielectricModel>(m(1)).eta, 1.4f);
     // Kd + Ks = 1.2 would reflect more than arrives: both scaled by 1 / 1.2.
     const auto plastic = std::get<JensenModel>(m(2));
-    EXPECT_NEAR(plastic.diffuse.r, 0.8f / 1.2f, 1e-6);
-    EXPECT_NEAR(plastic.glossy.r, 0.4f / 1.2f, 1e-6);
-    EXPECT_NEAR(plastic.exponent, 198.0f, 1e-2);
+    EXPECT_NEAR(plastic.diffuse.value.r, 0.8f / 1.2f, 1e-6);
+    EXPECT_NEAR(plastic.glossy.value.r, 0.4f / 1.2f, 1e-6);
+    EXPECT_NEAR(plastic.exponent.value, 198.0f, 1e-2);
     EXPECT_EQ(std::get<ConductorModel>(m(3)).roughness.u.value, 0.01f);  // v3's default
-    EXPECT_EQ(std::get<JensenModel>(m(4)).specular, RGB(0.9f));
+    EXPECT_EQ(std::get<JensenModel>(m(4)).specular.value, RGB(0.9f));
     ASSERT_EQ(w.size(), 2u);  // plastic, and its scaling
     EXPECT_NE(w[0].find("t.pbrt:9:9: pbrt-v3 material \"plastic\""), std::string::npos) << w[0];
 }
@@ -608,12 +613,12 @@ TEST(PbrtScene, UnsupportedStatementsWarnWithTheirPlace) {
     std::vector<std::string> w;
     parse(world("Shape \"cylinder\"\n"
                 "Shape \"sphere\" \"float zmax\" 0.5\n"
-                "Shape \"sphere\" \"float alpha\" 0.5\n"),
+                "Shape \"sphere\" \"float wobble\" 0.5\n"),
           &w);
     ASSERT_EQ(w.size(), 3u);
     EXPECT_EQ(w[0].rfind("t.pbrt:4:1: shape \"cylinder\" is not supported", 0), 0u) << w[0];
     EXPECT_EQ(w[1].rfind("t.pbrt:5:1: partial sphere", 0), 0u) << w[1];
-    EXPECT_EQ(w[2], "t.pbrt:6:16: Shape \"sphere\": parameter \"float alpha\" is ignored");
+    EXPECT_EQ(w[2], "t.pbrt:6:16: Shape \"sphere\": parameter \"float wobble\" is ignored");
     EXPECT_EQ(errorOf(world("Shape \"cylinder\""), true),
               "t.pbrt:4:1: shape \"cylinder\" is not supported: shape ignored (an error under "
               "--strict)");

@@ -1,6 +1,7 @@
 #include "scene/scene.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -8,6 +9,8 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/frame.h"
+#include "scene/alpha_mask.h"
 #include "scene/coordinate_limit.h"
 
 namespace pm {
@@ -50,9 +53,27 @@ float intersectSphere(const Sphere& s, Vec3 o, Vec3 d, float tnear, float tfar) 
     return -1.0f;
 }
 
+/// The nearest hit in (tnear, tfar) that the sphere's alpha lets through (alpha_mask.h), or
+/// -1: the nearer root, else the farther one.
+float intersectSphere(const SphereGeometry& g, const Sphere& s, Vec3 o, Vec3 d, float tnear,
+                      float tfar, unsigned geomID, unsigned primID) {
+    float t = intersectSphere(s, o, d, tnear, tfar);
+    if (s.alpha.isConstant() && s.alpha.value >= 1) return t;
+    for (uint32_t root = 0; root < 2 && t >= 0; ++root) {
+        const Vec3 n = normalize(o + d * t - s.center);
+        const Vec2 uv =
+            sphereUv(Vec3(dot(n, s.axes[0]), dot(n, s.axes[1]), dot(n, s.axes[2])), s.radius).uv;
+        if (alphaPasses(alphaAt(s.alpha, *g.textures, o + d * t, n, uv), o, d, geomID, primID,
+                        root))
+            return t;
+        t = intersectSphere(s, o, d, t, tfar);
+    }
+    return -1.0f;
+}
+
 void sphereBounds(const RTCBoundsFunctionArguments* args) {
-    const auto* spheres = static_cast<const std::vector<Sphere>*>(args->geometryUserPtr);
-    const Sphere& s = (*spheres)[args->primID];
+    const auto* g = static_cast<const SphereGeometry*>(args->geometryUserPtr);
+    const Sphere& s = (*g->spheres)[args->primID];
     *args->bounds_o = {s.center.x - s.radius, s.center.y - s.radius, s.center.z - s.radius, 0,
                        s.center.x + s.radius, s.center.y + s.radius, s.center.z + s.radius, 0};
 }
@@ -64,8 +85,8 @@ void rayOf(RTCRayN* ray, unsigned n, unsigned i, Vec3& o, Vec3& d) {
 }
 
 void sphereIntersect(const RTCIntersectFunctionNArguments* args) {
-    const auto* spheres = static_cast<const std::vector<Sphere>*>(args->geometryUserPtr);
-    const Sphere& s = (*spheres)[args->primID];
+    const auto* g = static_cast<const SphereGeometry*>(args->geometryUserPtr);
+    const Sphere& s = (*g->spheres)[args->primID];
     RTCRayHitN* rh = args->rayhit;
     RTCRayN* ray = RTCRayHitN_RayN(rh, args->N);
     RTCHitN* hit = RTCRayHitN_HitN(rh, args->N);
@@ -75,7 +96,8 @@ void sphereIntersect(const RTCIntersectFunctionNArguments* args) {
         Vec3 o, d;
         rayOf(ray, args->N, i, o, d);
         float& tfar = RTCRayN_tfar(ray, args->N, i);
-        float t = intersectSphere(s, o, d, RTCRayN_tnear(ray, args->N, i), tfar);
+        float t = intersectSphere(*g, s, o, d, RTCRayN_tnear(ray, args->N, i), tfar, args->geomID,
+                                  args->primID);
         if (t < 0) continue;
         tfar = t;
         Vec3 n = o + d * t - s.center;
@@ -91,8 +113,8 @@ void sphereIntersect(const RTCIntersectFunctionNArguments* args) {
 }
 
 void sphereOccluded(const RTCOccludedFunctionNArguments* args) {
-    const auto* spheres = static_cast<const std::vector<Sphere>*>(args->geometryUserPtr);
-    const Sphere& s = (*spheres)[args->primID];
+    const auto* g = static_cast<const SphereGeometry*>(args->geometryUserPtr);
+    const Sphere& s = (*g->spheres)[args->primID];
     RTCRayN* ray = args->ray;
     for (unsigned i = 0; i < args->N; ++i) {
         if (args->valid[i] != -1) continue;
@@ -100,7 +122,8 @@ void sphereOccluded(const RTCOccludedFunctionNArguments* args) {
         Vec3 o, d;
         rayOf(ray, args->N, i, o, d);
         float& tfar = RTCRayN_tfar(ray, args->N, i);
-        if (intersectSphere(s, o, d, RTCRayN_tnear(ray, args->N, i), tfar) >= 0)
+        if (intersectSphere(*g, s, o, d, RTCRayN_tnear(ray, args->N, i), tfar, args->geomID,
+                            args->primID) >= 0)
             tfar = -std::numeric_limits<float>::infinity();
     }
 }
@@ -165,6 +188,8 @@ Scene::Scene(SceneDescription desc)
             mesh.positions.insert(mesh.positions.end(), {t.p0, t.p0 + t.e1, t.p0 + t.e2});
             mesh.triangles.push_back({base, base + 1, base + 2});
         }
+        // Light::area's two triangles are makeQuad()'s: its texture coordinates.
+        mesh.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 0}, {1, 1}, {0, 1}};
         mesh.material = black;
         mesh.emitter = static_cast<int>(i);
         desc_.meshes.push_back(std::move(mesh));
@@ -359,6 +384,14 @@ Scene::Group Scene::buildGroup(const std::vector<TriangleMesh>& meshes,
         for (size_t i = 0; i < m.triangles.size(); ++i)
             for (int k = 0; k < 3; ++k) ib[3 * i + k] = m.triangles[i][k];
         rtcSetGeometryMask(g, m.material < 0 ? kBoundaryMask : kSurfaceMask);
+        if (!m.alpha.isConstant() || m.alpha.value < 1) {
+            // Alpha cut-outs through the filter functions (alpha_mask.h).
+            group.alphaMeshes.push_back(
+                std::make_unique<AlphaMesh>(AlphaMesh{&m, &desc_.textures}));
+            rtcSetGeometryUserData(g, group.alphaMeshes.back().get());
+            rtcSetGeometryIntersectFilterFunction(g, alphaFilter);
+            rtcSetGeometryOccludedFilterFunction(g, alphaFilter);
+        }
         rtcCommitGeometry(g);
         unsigned id = rtcAttachGeometry(group.scene, g);
         rtcReleaseGeometry(g);
@@ -368,8 +401,10 @@ Scene::Group Scene::buildGroup(const std::vector<TriangleMesh>& meshes,
     if (!spheres.empty()) {
         RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_USER);
         rtcSetGeometryUserPrimitiveCount(g, static_cast<unsigned>(spheres.size()));
-        // The callbacks read the spheres through this pointer: desc_ outlives the scene.
-        rtcSetGeometryUserData(g, const_cast<std::vector<Sphere>*>(&spheres));
+        // The callbacks read the spheres (and their alpha's textures) through this pointer:
+        // desc_ outlives the scene.
+        group.spheres = std::make_unique<SphereGeometry>(SphereGeometry{&spheres, &desc_.textures});
+        rtcSetGeometryUserData(g, group.spheres.get());
         rtcSetGeometryBoundsFunction(g, sphereBounds, nullptr);
         rtcSetGeometryIntersectFunction(g, sphereIntersect);
         rtcSetGeometryOccludedFunction(g, sphereOccluded);
@@ -442,9 +477,15 @@ bool Scene::intersect(const Ray& r, SurfaceHit& hit, Hits hits) const {
         hit.p = toWorld ? toWorld->point(p) : p;
         hit.ng = normalToWorld(n);
         hit.ns = hit.ng;
-        // pbrt's sphere: u = φ / 2π about the z axis, so ∂p/∂u ∝ (−y, x, 0).
-        const Vec3 dpdu{-(p.y - s.center.y), p.x - s.center.x, 0.0f};
-        hit.dpdu = toWorld ? toWorld->vector(dpdu) : dpdu;
+        const Vec3 local(dot(n, s.axes[0]), dot(n, s.axes[1]), dot(n, s.axes[2]));
+        const SphereUv suv = sphereUv(local, s.radius);
+        hit.uv = suv.uv;
+        auto axesToWorld = [&](Vec3 v) {
+            Vec3 w = s.axes[0] * v.x + s.axes[1] * v.y + s.axes[2] * v.z;
+            return toWorld ? toWorld->vector(w) : w;
+        };
+        hit.dpdu = hit.shadingDpdu = axesToWorld(suv.dpdu);
+        hit.dpdv = hit.shadingDpdv = axesToWorld(suv.dpdv);
         hit.material = s.material;
         hit.emitter = s.emitter;
         hit.media = s.media;
@@ -453,36 +494,48 @@ bool Scene::intersect(const Ray& r, SurfaceHit& hit, Hits hits) const {
     const TriangleMesh& m = (*meshes)[static_cast<size_t>(info.mesh)];
     const auto& tri = m.triangles[rh.hit.primID];
     Vec3 p0 = m.positions[tri[0]], p1 = m.positions[tri[1]], p2 = m.positions[tri[2]];
-    hit.ng = normalToWorld(normalize(cross(p1 - p0, p2 - p0)));
+    const Vec3 nObject = normalize(cross(p1 - p0, p2 - p0));
+    hit.ng = normalToWorld(nObject);
     hit.ns = hit.ng;
-    // The mesh's texture coordinates, or pbrt-v4's default (0, 0), (1, 0), (1, 1) at the
-    // triangle's vertices (as EmitterTriangle's), from Embree's barycentrics.
-    const float b1 = rh.hit.u, b2 = rh.hit.v;
-    if (m.uvs.empty()) {
-        hit.uv = Vec2(b1 + b2, b2);
-    } else {
-        const auto uv = [&](int k) { return Vec2(m.uvs[tri[k]][0], m.uvs[tri[k]][1]); };
-        hit.uv = uv(0) * (1 - b1 - b2) + uv(1) * b1 + uv(2) * b2;
+    const float b1 = rh.hit.u, b2 = rh.hit.v, b0 = 1 - b1 - b2;  // Embree's barycentrics
+    const std::array<Vec2, 3> uv = m.triangleUvs(rh.hit.primID);
+    hit.uv = uv[0] * b0 + uv[1] * b1 + uv[2] * b2;
+    {
+        // ∂p/∂u, ∂p/∂v of the plane through the three vertices and their uvs (pbrt-v4
+        // Triangle), or any tangents when the uvs do not span it.
+        const Vec2 duv02 = uv[0] - uv[2], duv12 = uv[1] - uv[2];
+        const Vec3 dp02 = p0 - p2, dp12 = p1 - p2;
+        const float det = duv02.x * duv12.y - duv02.y * duv12.x;
+        Vec3 dpdu, dpdv;
+        if (std::abs(det) >= 1e-9f) {
+            dpdu = (dp02 * duv12.y - dp12 * duv02.y) / det;
+            dpdv = (dp12 * duv02.x - dp02 * duv12.x) / det;
+        }
+        if (!(std::abs(det) >= 1e-9f) || !(lengthSquared(cross(dpdu, dpdv)) > 0)) {
+            const Frame f(nObject);
+            dpdu = f.s;
+            dpdv = f.t;
+        }
+        hit.dpdu = hit.shadingDpdu = toWorld ? toWorld->vector(dpdu) : dpdu;
+        hit.dpdv = hit.shadingDpdv = toWorld ? toWorld->vector(dpdv) : dpdv;
     }
-    // ∂p/∂u from the vertices' uv (pbrt's Triangle: solving dp = ∂p/∂u du + ∂p/∂v dv over two
-    // edges); without uv pbrt's default (0, 0), (1, 0), (1, 1), for which it is p1 − p0.
-    Vec3 dpdu = p1 - p0;
-    if (!m.uvs.empty()) {
-        const auto &t0 = m.uvs[tri[0]], &t1 = m.uvs[tri[1]], &t2 = m.uvs[tri[2]];
-        const float du02 = t0[0] - t2[0], dv02 = t0[1] - t2[1];
-        const float du12 = t1[0] - t2[0], dv12 = t1[1] - t2[1];
-        const float det = du02 * dv12 - dv02 * du12;
-        dpdu = std::abs(det) > 1e-9f ? ((p0 - p2) * dv12 - (p1 - p2) * dv02) / det : Vec3();
-    }
-    hit.dpdu = toWorld ? toWorld->vector(dpdu) : dpdu;
     if (!m.normals.empty()) {
-        float u = rh.hit.u, v = rh.hit.v;
-        Vec3 n = m.normals[tri[0]] * (1 - u - v) + m.normals[tri[1]] * u + m.normals[tri[2]] * v;
+        Vec3 n = m.normals[tri[0]] * b0 + m.normals[tri[1]] * b1 + m.normals[tri[2]] * b2;
         if (toObject) n = toObject->transposedVector(n);
         float len = length(n);
         if (len > 0) {
             n = n / len;
             hit.ns = dot(n, hit.ng) < 0 ? -n : n;
+            // pbrt-v4's shading tangents: dpdu made perpendicular to ns, and ns × it.
+            Vec3 ts = cross(hit.ns, hit.dpdu);
+            if (lengthSquared(ts) > 0) {
+                hit.shadingDpdu = cross(ts, hit.ns);
+                hit.shadingDpdv = ts;
+            } else {
+                const Frame f(hit.ns);
+                hit.shadingDpdu = f.s;
+                hit.shadingDpdv = f.t;
+            }
         }
     }
     hit.material = info.material;
