@@ -12,26 +12,26 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <type_traits>
+#include <variant>
+#include <vector>
 
 #include "app/interrupt.h"
 #include "core/error.h"
 #include "core/image_compare.h"
-#include "core/peak_memory.h"
-#include "default_scene.h"
 #include "distributed/agreement.h"
 #include "distributed/cluster.h"
 #include "distributed/fault_injection.h"
 #include "io/atomic_file.h"
-#include "io/checkpoint.h"
 #include "io/comparison_report.h"
 #include "io/image_io.h"
-#include "io/pbrt/pbrt_scene.h"
-#include "io/scene_json.h"
+#include "io/scene_file.h"
 #include "io/stats_json.h"
 #include "render/memory_estimate.h"
 #include "render/progressive.h"
+#include "render/render_options.h"
 #include "render/renderer.h"
-#include "render/sppm.h"
+#include "render/sppm_run.h"
 #include "scene/scene.h"
 
 namespace {
@@ -46,38 +46,18 @@ struct FaultOptions {
     std::string at;
 };
 
-/// Options of `photonmap render`; unset optionals leave the scene file's values.
+/// Options of `photonmap render`: the library's render options (render/render_options.h) and
+/// what only the command line has (files, output, fault injection).
 struct RenderOptions {
     std::string scene;
     std::string output;
-    std::optional<int> width, height, spp, k, gatherRays, threads;
-    std::optional<int64_t> photons, causticPhotons;
-    std::optional<float> maxRadius, exposure;
-    std::optional<uint64_t> seed, maxMemory;
-    std::optional<std::string> integrator, mode;
-    bool noProjectionMaps = false;
-    std::optional<std::string> causticFilter;
-    std::optional<std::string> filter;
-    std::optional<int> causticK;
-    std::optional<float> causticMaxRadius;
-    bool noPrecompute = false;
-    bool gatherImportance = false;
-    bool guideEmission = false;
+    pm::RenderOverrides values;
     std::string stats;
     bool quiet = false;
     bool strict = false;
-    // Progressive rendering (SPPM and the progressive renderer of the other integrators).
-    std::optional<int> passes;
-    std::optional<double> seconds, writeEvery;
-    std::optional<float> alpha;
-    // SPPM (--integrator sppm) only.
-    std::optional<int64_t> photonsPerPass;
-    std::optional<float> initialRadius;
-    std::string checkpoint;
+    std::optional<double> writeEvery;
+    std::string checkpoint;  ///< SPPM only
     FaultOptions fault;
-    bool anySppmOnlyOption() const {
-        return photonsPerPass || initialRadius || !checkpoint.empty();
-    }
 };
 
 /// Command-line misuse found after the scene is loaded (exit 2, like a parse error).
@@ -157,87 +137,63 @@ std::optional<pm::FaultInjectingCluster> faultyCluster(const FaultOptions& f,
     return faulty;
 }
 
+/// A table option as CLI11 takes it: its value into `values`, its bound as a check.
+void addTableOption(CLI::App& cmd, const pm::RenderOption& spec, pm::RenderOverrides& values) {
+    const std::string name = "--" + std::string(spec.name), help(spec.help);
+    std::visit(
+        [&](auto field) {
+            using T = std::remove_reference_t<decltype(values.*field)>;
+            if constexpr (std::is_same_v<T, bool>) {
+                cmd.add_flag(name, values.*field, help);
+            } else {
+                using V = typename T::value_type;
+                CLI::Option* option = cmd.add_option(name, values.*field, help);
+                switch (spec.bound) {
+                    case pm::OptionBound::Range:
+                        if constexpr (std::is_integral_v<V>)
+                            option->check(
+                                CLI::Range(static_cast<V>(spec.min), static_cast<V>(spec.max)));
+                        break;
+                    case pm::OptionBound::Finite:
+                        option->check(kFinite);
+                        break;
+                    case pm::OptionBound::Positive:
+                        option->check(kFinitePositive);
+                        break;
+                    case pm::OptionBound::OpenUnit:
+                        option->check(kOpenUnitInterval);
+                        break;
+                    case pm::OptionBound::NonNegative:
+                        option->check(kNonNegativeInteger);
+                        break;
+                    case pm::OptionBound::Choice:
+                        option->check(CLI::IsMember(
+                            std::vector<std::string>(spec.choices.begin(), spec.choices.end())));
+                        break;
+                    case pm::OptionBound::ByteSize:
+                        option->transform(CLI::AsSizeValue(true))
+                            ->check(CLI::Range(uint64_t{1}, std::numeric_limits<uint64_t>::max()));
+                        break;
+                    case pm::OptionBound::None:
+                        break;
+                }
+            }
+        },
+        spec.field);
+}
+
 void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
     cmd.add_option("scene", o.scene,
                    "Scene file: JSON, or pbrt-v4 (.pbrt); the built-in Cornell box if omitted");
     cmd.add_option("-o,--output", o.output, "Output image: .png, .exr or .pfm")
         ->required()
         ->check(kImageExtension);
-    cmd.add_option("--width", o.width, "Image width in pixels")->check(CLI::Range(1, 16384));
-    cmd.add_option("--height", o.height, "Image height in pixels")->check(CLI::Range(1, 16384));
-    cmd.add_option("--spp", o.spp, "Jittered camera samples per pixel")
-        ->check(CLI::Range(1, 1 << 16));
-    cmd.add_option("--photons", o.photons, "Photons emitted for the global map")
-        ->check(CLI::Range(int64_t{0}, int64_t{1} << 31));
-    cmd.add_option("--caustic-photons", o.causticPhotons,
-                   "Photons emitted toward specular objects for the caustic map")
-        ->check(CLI::Range(int64_t{0}, int64_t{1} << 31));
-    cmd.add_option("--k", o.k, "Photons per radiance estimate")->check(CLI::Range(1, 10000));
-    cmd.add_option("--max-radius", o.maxRadius, "Largest radius of a radiance estimate")
-        ->check(kFinitePositive);
-    cmd.add_option("--gather-rays", o.gatherRays, "Final-gathering rays per diffuse hit")
-        ->check(CLI::Range(0, 1 << 16));
-    cmd.add_option("--integrator", o.integrator,
-                   "photonmap: Jensen's photon mapper (default); path: unbiased reference path "
-                   "tracer (no photons); light: light tracer, photons splatted into the camera "
-                   "(reference for caustics); sppm: stochastic progressive photon mapping")
-        ->check(CLI::IsMember({"photonmap", "path", "light", "sppm"}));
-    cmd.add_option("--mode", o.mode,
-                   "full: direct + caustics + final gathering; photons: global map seen directly")
-        ->check(CLI::IsMember({"full", "photons"}));
-    cmd.add_flag("--no-projection-maps", o.noProjectionMaps,
-                 "Emit photons in every direction instead of only toward geometry");
-    cmd.add_option("--caustic-k", o.causticK, "Photons per caustic estimate (default k / 2)")
-        ->check(CLI::Range(1, 100000));
-    cmd.add_option("--caustic-max-radius", o.causticMaxRadius,
-                   "Largest radius of a caustic estimate (default max-radius / 4)")
-        ->check(CLI::PositiveNumber);
-    cmd.add_option("--caustic-filter", o.causticFilter, "Caustic estimate filter (default cone)")
-        ->check(CLI::IsMember({"box", "cone", "gaussian"}));
-    cmd.add_option("--filter", o.filter,
-                   "Pixel filter, with pbrt-v4's default radius (default: the scene's; box for "
-                   "JSON, gaussian for pbrt)")
-        ->check(CLI::IsMember({"box", "triangle", "gaussian", "mitchell", "sinc", "lanczos"}));
-    cmd.add_flag("--no-precompute", o.noPrecompute,
-                 "Final gathering estimates from the photons at every gather ray instead of "
-                 "looking up irradiance precomputed at every 4th photon (Christensen)");
-    cmd.add_flag("--gather-importance", o.gatherImportance,
-                 "Importance-sample final-gather rays from the photons' directions (Jensen 1995)");
-    cmd.add_flag("--guide-emission", o.guideEmission,
-                 "Emit photons where the camera looks: a pilot of photons finds which parts of "
-                 "each light's emission reach what the camera sees (interiors lit through "
-                 "windows)");
-    cmd.add_option("--threads", o.threads, "Worker threads (default: all cores)")
-        ->check(CLI::Range(1, 4096));
-    cmd.add_option("--seed", o.seed, "Random seed")->check(kNonNegativeInteger);
-    cmd.add_option("--exposure", o.exposure, "Exposure in stops for .png output")->check(kFinite);
-    cmd.add_option("--max-memory", o.maxMemory,
-                   "Refuse renders estimated to need more memory than this (e.g. 8GB, 512MiB; "
-                   "default: what the machine has available)")
-        ->transform(CLI::AsSizeValue(true))
-        ->check(CLI::Range(uint64_t{1}, std::numeric_limits<uint64_t>::max()));
+    for (const pm::RenderOption& spec : pm::renderOptions()) addTableOption(cmd, spec, o.values);
     cmd.add_option("--stats", o.stats, "Write statistics as JSON to this file");
     cmd.add_flag("-q,--quiet", o.quiet, "No progress output");
     cmd.add_flag("--strict", o.strict,
                  "pbrt files: whatever is ignored (unsupported directives, shapes, parameters) is "
                  "an error instead of a warning");
-    cmd.add_option("--passes", o.passes,
-                   "Passes to render and average (default: 64 for sppm, 1 for the others; "
-                   "unbounded with --time)")
-        ->check(CLI::Range(1, 1 << 30));
-    cmd.add_option("--time", o.seconds,
-                   "Wall-clock budget in seconds; no pass starts after it (one always runs)")
-        ->check(kFinitePositive);
-    cmd.add_option("--photons-per-pass", o.photonsPerPass, "SPPM: photons emitted per pass")
-        ->check(CLI::Range(int64_t{1}, int64_t{1} << 31));
-    cmd.add_option("--initial-radius", o.initialRadius,
-                   "SPPM: first search radius (default: 2 pixel footprints at the scene's median "
-                   "camera distance)")
-        ->check(kFinitePositive);
-    cmd.add_option("--alpha", o.alpha,
-                   "Fraction of new photons kept per pass (sppm) or the radii's shrinking from "
-                   "pass to pass (photonmap, Knaus and Zwicker); default 2/3")
-        ->check(kOpenUnitInterval);
     cmd.add_option("--write-every", o.writeEvery,
                    "Rewrite the image (and the sppm checkpoint) every this many seconds")
         ->check(kFinitePositive);
@@ -254,141 +210,33 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
     });
 }
 
-/// Command-line values override the scene's "render" block and camera size.
-void applyOverrides(const RenderOptions& o, pm::SceneDescription& desc) {
-    pm::RenderSettings& r = desc.render;
-    if (o.width) desc.camera.width = *o.width;
-    if (o.height) desc.camera.height = *o.height;
-    if (o.spp) r.spp = *o.spp;
-    if (o.photons) r.photons = *o.photons;
-    if (o.causticPhotons) r.causticPhotons = *o.causticPhotons;
-    if (o.k) r.k = *o.k;
-    if (o.maxRadius) r.maxRadius = *o.maxRadius;
-    if (o.gatherRays) r.gatherRays = *o.gatherRays;
-    if (o.integrator)
-        r.integrator = *o.integrator == "path"    ? pm::Integrator::Path
-                       : *o.integrator == "light" ? pm::Integrator::Light
-                       : *o.integrator == "sppm"  ? pm::Integrator::Sppm
-                                                  : pm::Integrator::PhotonMap;
-    if (o.mode) r.mode = *o.mode == "photons" ? pm::RenderMode::Photons : pm::RenderMode::Full;
-    if (o.noProjectionMaps) r.projectionMaps = false;
-    if (o.causticK) r.causticK = *o.causticK;
-    if (o.causticMaxRadius) r.causticMaxRadius = *o.causticMaxRadius;
-    if (o.causticFilter)
-        r.causticFilter = *o.causticFilter == "box"    ? pm::EstimateFilter::Box
-                          : *o.causticFilter == "cone" ? pm::EstimateFilter::Cone
-                                                       : pm::EstimateFilter::Gaussian;
-    if (o.filter) r.filter = pm::PixelFilterDesc::defaults(*pm::pixelFilterType(*o.filter));
-    if (o.noPrecompute) r.precomputeIrradiance = false;
-    if (o.gatherImportance) r.gatherImportance = true;
-    if (o.guideEmission) r.guideEmission = true;
-    if (o.seed) r.seed = *o.seed;
-    if (o.maxMemory) r.maxMemoryBytes = *o.maxMemory;
-    if (o.exposure) r.exposure = *o.exposure;
-    if (o.passes) r.passes = *o.passes;
-    if (o.photonsPerPass) r.photonsPerPass = *o.photonsPerPass;
-    if (o.initialRadius) r.initialRadius = *o.initialRadius;
-    if (o.alpha) r.alpha = *o.alpha;
-}
-
-// ---- SPPM runs: time budgets, snapshots, checkpoints, SIGINT -------------------------------
-
-bool isPbrt(const std::string& path) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return ext == ".pbrt";
-}
-
-constexpr const char* kBuiltInSceneName = "<built-in cornell-box.json>";
-
-/// What a checkpoint records of the scene: every file it was read from, hashed; the built-in
-/// scene's text when there is no scene file.
-std::vector<pm::SceneInput> sceneInputs(const std::string& scenePath,
-                                        const pm::SceneDescription& desc) {
-    if (scenePath.empty()) return {{kBuiltInSceneName, pm::fnv1a64(pm::kDefaultSceneJson)}};
-    return pm::hashSceneInputs(desc.inputs);
-}
-
-/// One SPPM run, fresh or resumed.
-struct SppmJob {
-    pm::SceneDescription desc;
-    pm::SppmCheckpoint checkpoint;  ///< scene path and hash, output; state if resumed
-    bool resumed = false;
-    int passes = 0;
-    std::optional<double> seconds, writeEvery;
-    std::string checkpointPath, stats;
-    bool quiet = false;
-    FaultOptions fault;
-};
-
-/// Every rank runs the passes; rank 0 alone writes the image, checkpoint and stats and prints.
-int runSppm(SppmJob job, const pm::Cluster& cluster) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const std::optional<pm::FaultInjectingCluster> faulty = faultyCluster(job.fault, cluster);
-    std::optional<pm::Scene> scenePlace;
-    std::optional<pm::SppmRenderer> sppmPlace;
-    pm::SppmCheckpoint& ck = job.checkpoint;
-    pm::agreeOn(cluster, [&] {
-        scenePlace.emplace(std::move(job.desc));
-        pm::checkMemory(*scenePlace, scenePlace->settings().maxMemoryBytes);
-        sppmPlace.emplace(*scenePlace, faulty ? &*faulty : &cluster);
-        if (!job.resumed) return;
-        try {
-            sppmPlace->checkState(ck.state);
-        } catch (const pm::Error& e) {
-            throw pm::Error(pm::FileLoc{job.checkpointPath}, e.message());
-        }
-    });
-    const pm::Scene& scene = *scenePlace;
-    const pm::SppmRenderer& sppm = *sppmPlace;
-    if (!job.resumed) {
-        ck.state = sppm.initialState();
-        ck.settings = pm::SppmCheckpointSettings::of(scene.camera().desc(), scene.settings(),
-                                                     sppm.initialRadius(), job.passes,
-                                                     job.seconds.value_or(0.0));
-    }
-    const float exposure = scene.settings().exposure;
-    auto save = [&](const pm::SppmState& state) {
-        if (!cluster.isRoot()) return;
-        pm::writeImage(ck.output, sppm.image(state), exposure);
-        if (job.checkpointPath.empty()) return;
-        // The checkpoint holds a copy of the state: write the one being run.
-        pm::SppmCheckpoint snapshot{ck.scenePath, ck.inputs, ck.output, ck.settings, {}};
-        snapshot.state = state;
-        pm::writeCheckpoint(job.checkpointPath, snapshot);
-    };
-
-    pm::SppmControl control;
-    control.passes = job.passes;
-    control.seconds = job.seconds;
-    control.cancel = &pm::app::interrupted();
-    if (job.writeEvery) {
-        control.snapshotSeconds = *job.writeEvery;
-        control.onSnapshot = save;
-    }
+/// Runs an SPPM job (fresh or resumed): every rank runs the passes; rank 0 alone writes the
+/// image, checkpoint and stats and prints.
+int runSppm(pm::SppmJob job, const std::string& statsPath, bool quiet, const FaultOptions& fault,
+            const pm::Cluster& cluster) {
+    const std::optional<pm::FaultInjectingCluster> faulty = faultyCluster(fault, cluster);
+    pm::SppmRun run(std::move(job), cluster, faulty ? *faulty : cluster);
     pm::Stats stats;
     {
         // Until the last file is written: a second signal then still ends the process at once.
         // Under mpirun the signals are mpirun's way of ending the job: they keep their default.
         std::optional<pm::app::InterruptScope> interruptible;
         if (cluster.size() == 1) interruptible.emplace();
-        sppm.run(ck.state, control, pm::Progress::defaultStyle(job.quiet), stats);
-        save(ck.state);
+        stats = run.run(&pm::app::interrupted(), pm::Progress::defaultStyle(quiet));
     }
     if (!cluster.isRoot()) return 0;
-    stats.totalSeconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    stats.peakMemoryBytes = pm::peakMemoryBytes();
-    if (!job.stats.empty()) pm::writeStatsJson(job.stats, stats);
-    if (!job.quiet) {
-        std::fprintf(stderr, "wrote %s (%dx%d) after %d passes in %.2f s%s%s\n", ck.output.c_str(),
-                     ck.state.width, ck.state.height, ck.state.pass, stats.totalSeconds,
-                     job.checkpointPath.empty() ? "" : ", checkpoint ", job.checkpointPath.c_str());
+    if (!statsPath.empty()) pm::writeStatsJson(statsPath, stats);
+    if (!quiet) {
+        const pm::SppmState& state = run.state();
+        const std::string& checkpoint = run.job().checkpointPath;
+        std::fprintf(stderr, "wrote %s (%dx%d) after %d passes in %.2f s%s%s\n",
+                     run.job().checkpoint.output.c_str(), state.width, state.height, state.pass,
+                     stats.totalSeconds, checkpoint.empty() ? "" : ", checkpoint ",
+                     checkpoint.c_str());
         if (pm::app::interrupted().load())
-            std::fprintf(stderr, "interrupted after pass %d%s%s\n", ck.state.pass,
-                         job.checkpointPath.empty() ? "" : ": continue with photonmap resume ",
-                         job.checkpointPath.c_str());
+            std::fprintf(stderr, "interrupted after pass %d%s%s\n", state.pass,
+                         checkpoint.empty() ? "" : ": continue with photonmap resume ",
+                         checkpoint.c_str());
     }
     return 0;
 }
@@ -426,48 +274,20 @@ void addResumeOptions(CLI::App& cmd, ResumeOptions& o) {
 }
 
 int runResume(const ResumeOptions& o, const pm::Cluster& cluster) {
-    SppmJob job;
-    job.resumed = true;
-    job.checkpointPath = o.checkpoint;
-    job.fault = o.fault;
-    pm::SppmCheckpoint& ck = job.checkpoint;
+    pm::SppmJob job;
     // Every rank reads the checkpoint and the scene; all stop together if any cannot.
     pm::agreeOn(cluster, [&] {
         failAtStart(o.fault, cluster);
-        job.checkpoint = pm::readCheckpoint(o.checkpoint);
-        if (!o.output.empty()) ck.output = o.output;
+        job = pm::resumedSppmJob(o.checkpoint, {o.output, o.passes, o.seconds, o.writeEvery});
         if (cluster.isRoot()) {
-            pm::checkImageWritable(ck.output);
+            pm::checkImageWritable(job.checkpoint.output);
             pm::checkWritable(o.checkpoint);
             if (!o.stats.empty()) pm::checkWritable(o.stats);
         }
-
-        std::vector<std::string> warnings;  // printed by the first run
-        job.desc = ck.scenePath.empty()   ? pm::parseScene(pm::kDefaultSceneJson, kBuiltInSceneName,
-                                                           std::filesystem::current_path(), &warnings)
-                   : isPbrt(ck.scenePath) ? pm::loadPbrtScene(ck.scenePath, &warnings)
-                                          : pm::loadScene(ck.scenePath, &warnings);
-        pm::checkSceneInputs(o.checkpoint, ck.inputs, sceneInputs(ck.scenePath, job.desc));
     });
-    ck.settings.applyTo(job.desc);
-    // Passes in total; with --time alone, as many as the budget allows.
-    job.passes = o.passes    ? *o.passes
-                 : o.seconds ? std::numeric_limits<int>::max()
-                             : ck.settings.targetPasses;
-    if (o.seconds)
-        job.seconds = o.seconds;
-    else if (!o.passes && ck.settings.targetSeconds > 0)
-        job.seconds = ck.settings.targetSeconds;
-    // The checkpoint remembers this run's target for the next resume's default.
-    ck.settings.targetPasses = job.passes;
-    ck.settings.targetSeconds = job.seconds.value_or(0.0);
-    job.writeEvery = o.writeEvery;
-    job.stats = o.stats;
-    job.quiet = o.quiet;
-
     std::optional<tbb::global_control> threads;
     if (o.threads) threads.emplace(tbb::global_control::max_allowed_parallelism, *o.threads);
-    return runSppm(std::move(job), cluster);
+    return runSppm(std::move(job), o.stats, o.quiet, o.fault, cluster);
 }
 
 /// Every rank loads the scene and renders its share; rank 0 alone writes files and prints.
@@ -478,6 +298,7 @@ int runRender(const RenderOptions& o, const pm::Cluster& cluster) {
         if (!cluster.isRoot()) return;
         for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     };
+    const pm::RenderOverrides& values = o.values;
     pm::SceneDescription desc;
     // All ranks stop together, with one message, if any cannot load the scene.
     pm::agreeOn(cluster, [&] {
@@ -487,48 +308,31 @@ int runRender(const RenderOptions& o, const pm::Cluster& cluster) {
             pm::checkImageWritable(o.output);
             if (!o.stats.empty()) pm::checkWritable(o.stats);
         }
-
-        // A directory opens as an empty stream and would read as "invalid JSON".
-        if (!o.scene.empty() && std::filesystem::is_directory(o.scene))
-            throw pm::Error(pm::FileLoc{o.scene}, "is a directory, not a scene file");
         try {
-            desc = o.scene.empty()   ? pm::parseScene(pm::kDefaultSceneJson, kBuiltInSceneName,
-                                                      std::filesystem::current_path(), &warnings)
-                   : isPbrt(o.scene) ? pm::loadPbrtScene(o.scene, &warnings, o.strict)
-                                     : pm::loadScene(o.scene, &warnings);
+            desc = pm::loadSceneFile(o.scene, &warnings, o.strict);
         } catch (...) {
             printWarnings();
             throw;
         }
         printWarnings();
-        applyOverrides(o, desc);
+        pm::applyOverrides(values, desc);
         const bool sppm = desc.render.integrator == pm::Integrator::Sppm;
         if (sppm && cluster.isRoot() && !o.checkpoint.empty()) pm::checkWritable(o.checkpoint);
     });
 
     std::optional<tbb::global_control> threads;
-    if (o.threads) threads.emplace(tbb::global_control::max_allowed_parallelism, *o.threads);
+    if (values.threads)
+        threads.emplace(tbb::global_control::max_allowed_parallelism, *values.threads);
 
     if (desc.render.integrator == pm::Integrator::Sppm) {
-        SppmJob job;
-        job.checkpoint.scenePath =
-            o.scene.empty() ? std::string() : std::filesystem::absolute(o.scene).string();
-        job.checkpoint.inputs = sceneInputs(o.scene, desc);
-        job.checkpoint.output = std::filesystem::absolute(o.output).string();
-        // --time alone: as many passes as the budget allows.
-        job.passes = o.passes    ? *o.passes
-                     : o.seconds ? std::numeric_limits<int>::max()
-                                 : desc.render.passCount();
-        job.desc = std::move(desc);
-        job.seconds = o.seconds;
+        const int passes = pm::passTarget(values, desc.render);
+        pm::SppmJob job = pm::freshSppmJob(std::move(desc), o.scene, o.output, passes);
+        job.seconds = values.seconds;
         job.writeEvery = o.writeEvery;
         job.checkpointPath = o.checkpoint;
-        job.stats = o.stats;
-        job.quiet = o.quiet;
-        job.fault = o.fault;
-        return runSppm(std::move(job), cluster);
+        return runSppm(std::move(job), o.stats, o.quiet, o.fault, cluster);
     }
-    if (o.anySppmOnlyOption())
+    if (pm::anySppmOnlyOption(values) || !o.checkpoint.empty())
         throw UsageError(
             "--photons-per-pass, --initial-radius and --checkpoint apply to --integrator sppm "
             "only");
@@ -546,11 +350,8 @@ int runRender(const RenderOptions& o, const pm::Cluster& cluster) {
         std::optional<pm::app::InterruptScope> interruptible;
         if (cluster.size() == 1) interruptible.emplace();
         pm::ProgressiveControl control;
-        // --time alone: as many passes as the budget allows.
-        control.passes = o.passes    ? *o.passes
-                         : o.seconds ? std::numeric_limits<int>::max()
-                                     : scene.settings().passCount();
-        control.seconds = o.seconds;
+        control.passes = pm::passTarget(values, scene.settings());
+        control.seconds = values.seconds;
         control.cancel = &pm::app::interrupted();
         if (o.writeEvery && cluster.isRoot()) {
             control.snapshotSeconds = *o.writeEvery;

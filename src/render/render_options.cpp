@@ -1,0 +1,214 @@
+#include "render/render_options.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace pm {
+namespace {
+
+using O = RenderOverrides;
+using B = OptionBound;
+
+constexpr std::array<std::string_view, 4> kIntegrators{"photonmap", "path", "light", "sppm"};
+constexpr std::array<std::string_view, 2> kModes{"full", "photons"};
+constexpr std::array<std::string_view, 3> kEstimateFilters{"box", "cone", "gaussian"};
+constexpr std::array<std::string_view, 6> kPixelFilters{"box",      "triangle", "gaussian",
+                                                        "mitchell", "sinc",     "lanczos"};
+constexpr int64_t kMaxPhotons = int64_t{1} << 31;
+
+RenderOption range(std::string_view name, std::string_view help, OptionField field, int64_t min,
+                   int64_t max) {
+    return {name, help, field, B::Range, min, max, {}};
+}
+RenderOption bounded(std::string_view name, std::string_view help, OptionField field, B bound) {
+    return {name, help, field, bound, 0, 0, {}};
+}
+RenderOption choice(std::string_view name, std::string_view help, OptionField field,
+                    std::span<const std::string_view> choices) {
+    return {name, help, field, B::Choice, 0, 0, choices};
+}
+RenderOption flag(std::string_view name, std::string_view help, bool O::*field) {
+    return {name, help, field, B::None, 0, 0, {}};
+}
+
+const std::array kOptions{
+    range("width", "Image width in pixels", &O::width, 1, 16384),
+    range("height", "Image height in pixels", &O::height, 1, 16384),
+    range("spp", "Jittered camera samples per pixel", &O::spp, 1, 1 << 16),
+    range("photons", "Photons emitted for the global map", &O::photons, 0, kMaxPhotons),
+    range("caustic-photons", "Photons emitted toward specular objects for the caustic map",
+          &O::causticPhotons, 0, kMaxPhotons),
+    range("k", "Photons per radiance estimate", &O::k, 1, 10000),
+    bounded("max-radius", "Largest radius of a radiance estimate", &O::maxRadius, B::Positive),
+    range("gather-rays", "Final-gathering rays per diffuse hit", &O::gatherRays, 0, 1 << 16),
+    choice("integrator",
+           "photonmap: Jensen's photon mapper (default); path: unbiased reference path tracer (no "
+           "photons); light: light tracer, photons splatted into the camera (reference for "
+           "caustics); sppm: stochastic progressive photon mapping",
+           &O::integrator, kIntegrators),
+    choice("mode", "full: direct + caustics + final gathering; photons: global map seen directly",
+           &O::mode, kModes),
+    flag("no-projection-maps", "Emit photons in every direction instead of only toward geometry",
+         &O::noProjectionMaps),
+    range("caustic-k", "Photons per caustic estimate (default k / 2)", &O::causticK, 1, 100000),
+    bounded("caustic-max-radius", "Largest radius of a caustic estimate (default max-radius / 4)",
+            &O::causticMaxRadius, B::Positive),
+    choice("caustic-filter", "Caustic estimate filter (default cone)", &O::causticFilter,
+           kEstimateFilters),
+    choice("filter",
+           "Pixel filter, with pbrt-v4's default radius (default: the scene's; box for JSON, "
+           "gaussian for pbrt)",
+           &O::filter, kPixelFilters),
+    flag("no-precompute",
+         "Final gathering estimates from the photons at every gather ray instead of looking up "
+         "irradiance precomputed at every 4th photon (Christensen)",
+         &O::noPrecompute),
+    flag("gather-importance",
+         "Importance-sample final-gather rays from the photons' directions (Jensen 1995)",
+         &O::gatherImportance),
+    flag("guide-emission",
+         "Emit photons where the camera looks: a pilot of photons finds which parts of each "
+         "light's emission reach what the camera sees (interiors lit through windows)",
+         &O::guideEmission),
+    range("threads", "Worker threads (default: all cores)", &O::threads, 1, 4096),
+    bounded("seed", "Random seed", &O::seed, B::NonNegative),
+    bounded("exposure", "Exposure in stops for .png output", &O::exposure, B::Finite),
+    bounded("max-memory",
+            "Refuse renders estimated to need more memory than this (e.g. 8GB, 512MiB; default: "
+            "what the machine has available)",
+            &O::maxMemory, B::ByteSize),
+    range("passes",
+          "Passes to render and average (default: 64 for sppm, 1 for the others; unbounded with "
+          "--time)",
+          &O::passes, 1, 1 << 30),
+    bounded("time", "Wall-clock budget in seconds; no pass starts after it (one always runs)",
+            &O::seconds, B::Positive),
+    range("photons-per-pass", "SPPM: photons emitted per pass", &O::photonsPerPass, 1, kMaxPhotons),
+    bounded("initial-radius",
+            "SPPM: first search radius (default: 2 pixel footprints at the scene's median camera "
+            "distance)",
+            &O::initialRadius, B::Positive),
+    bounded("alpha",
+            "Fraction of new photons kept per pass (sppm) or the radii's shrinking from pass to "
+            "pass (photonmap, Knaus and Zwicker); default 2/3",
+            &O::alpha, B::OpenUnit),
+};
+
+/// "'x' " and then `problem`: built by snprintf, which GCC 12's -Wrestrict does not misread
+/// as std::string's operator+ on a literal.
+std::string problem(const char* value, const char* problem) {
+    char text[512];
+    std::snprintf(text, sizeof text, "'%s' %s", value, problem);
+    return text;
+}
+std::string problem(double x, const char* what) {
+    char value[32];
+    std::snprintf(value, sizeof value, "%.9g", x);
+    return problem(value, what);
+}
+
+}  // namespace
+
+std::string RenderOption::keyword() const {
+    std::string k(name);
+    std::replace(k.begin(), k.end(), '-', '_');
+    return k;
+}
+
+std::span<const RenderOption> renderOptions() { return kOptions; }
+
+const RenderOption* findRenderOption(std::string_view name) {
+    std::string dashed(name);
+    std::replace(dashed.begin(), dashed.end(), '_', '-');
+    for (const RenderOption& o : kOptions)
+        if (o.name == dashed) return &o;
+    return nullptr;
+}
+
+std::string checkValue(const RenderOption& option, double value) {
+    const bool integer = std::isfinite(value) && value == std::floor(value);
+    switch (option.bound) {
+        case B::Range:
+            if (integer && value >= static_cast<double>(option.min) &&
+                value <= static_cast<double>(option.max))
+                return {};
+            return problem(value, ("is not an integer in [" + std::to_string(option.min) + ", " +
+                                   std::to_string(option.max) + "]")
+                                      .c_str());
+        case B::Finite:
+            return std::isfinite(value) ? std::string() : problem(value, "is not a finite number");
+        case B::Positive:
+            return std::isfinite(value) && value > 0 ? std::string()
+                                                     : problem(value, "is not a finite number > 0");
+        case B::OpenUnit:
+            return value > 0 && value < 1 ? std::string()
+                                          : problem(value, "is not a number in (0, 1)");
+        case B::NonNegative:
+            return integer && value >= 0 ? std::string() : problem(value, "is not an integer >= 0");
+        case B::ByteSize:
+            return integer && value >= 1 ? std::string()
+                                         : problem(value, "is not a byte count >= 1");
+        case B::Choice:
+        case B::None:
+            break;
+    }
+    return {};
+}
+
+std::string checkChoice(const RenderOption& option, std::string_view value) {
+    if (std::find(option.choices.begin(), option.choices.end(), value) != option.choices.end())
+        return {};
+    std::string names = "is not one of";
+    for (size_t i = 0; i < option.choices.size(); ++i)
+        names.append(i == 0 ? " " : ", ").append(option.choices[i]);
+    return problem(std::string(value).c_str(), names.c_str());
+}
+
+void applyOverrides(const RenderOverrides& o, SceneDescription& desc) {
+    RenderSettings& r = desc.render;
+    if (o.width) desc.camera.width = *o.width;
+    if (o.height) desc.camera.height = *o.height;
+    if (o.spp) r.spp = *o.spp;
+    if (o.photons) r.photons = *o.photons;
+    if (o.causticPhotons) r.causticPhotons = *o.causticPhotons;
+    if (o.k) r.k = *o.k;
+    if (o.maxRadius) r.maxRadius = *o.maxRadius;
+    if (o.gatherRays) r.gatherRays = *o.gatherRays;
+    if (o.integrator)
+        r.integrator = *o.integrator == "path"    ? Integrator::Path
+                       : *o.integrator == "light" ? Integrator::Light
+                       : *o.integrator == "sppm"  ? Integrator::Sppm
+                                                  : Integrator::PhotonMap;
+    if (o.mode) r.mode = *o.mode == "photons" ? RenderMode::Photons : RenderMode::Full;
+    if (o.noProjectionMaps) r.projectionMaps = false;
+    if (o.causticK) r.causticK = *o.causticK;
+    if (o.causticMaxRadius) r.causticMaxRadius = *o.causticMaxRadius;
+    if (o.causticFilter)
+        r.causticFilter = *o.causticFilter == "box"    ? EstimateFilter::Box
+                          : *o.causticFilter == "cone" ? EstimateFilter::Cone
+                                                       : EstimateFilter::Gaussian;
+    if (o.filter) r.filter = PixelFilterDesc::defaults(*pixelFilterType(*o.filter));
+    if (o.noPrecompute) r.precomputeIrradiance = false;
+    if (o.gatherImportance) r.gatherImportance = true;
+    if (o.guideEmission) r.guideEmission = true;
+    if (o.seed) r.seed = *o.seed;
+    if (o.maxMemory) r.maxMemoryBytes = *o.maxMemory;
+    if (o.exposure) r.exposure = *o.exposure;
+    if (o.passes) r.passes = *o.passes;
+    if (o.photonsPerPass) r.photonsPerPass = *o.photonsPerPass;
+    if (o.initialRadius) r.initialRadius = *o.initialRadius;
+    if (o.alpha) r.alpha = *o.alpha;
+}
+
+int passTarget(const RenderOverrides& o, const RenderSettings& settings) {
+    return o.passes    ? *o.passes
+           : o.seconds ? std::numeric_limits<int>::max()
+                       : settings.passCount();
+}
+
+bool anySppmOnlyOption(const RenderOverrides& o) { return o.photonsPerPass || o.initialRadius; }
+
+}  // namespace pm
