@@ -8,6 +8,8 @@ packages=(
   clang libclang-rt-14-dev  # the libFuzzer targets (fuzz/, scripts/fuzz.sh)
   libopenmpi-dev openmpi-bin  # the optional MPI build (-DPHOTONMAP_MPI=ON, docs/distributed.md)
   clang-tidy  # the static checks (.clang-tidy, scripts/tidy.sh)
+  # The Python module (python/, docs/python.md) and its tests, for Debian's /usr/bin/python3
+  python3 python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
 )
 missing=()
 for p in "${packages[@]}"; do

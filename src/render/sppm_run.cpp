@@ -89,7 +89,8 @@ void SppmRun::save(const SppmState& state) const {
     writeCheckpoint(job_.checkpointPath, snapshot);
 }
 
-Stats SppmRun::run(const std::atomic<bool>* cancel, Progress::Style progress) {
+Stats SppmRun::run(const std::atomic<bool>* cancel, Progress::Style progress,
+                   const std::function<void(int passes)>& onPass, double onPassSeconds) {
     SppmControl control;
     control.passes = job_.passes;
     control.seconds = job_.seconds;
@@ -97,6 +98,9 @@ Stats SppmRun::run(const std::atomic<bool>* cancel, Progress::Style progress) {
     if (job_.writeEvery) {
         control.snapshotSeconds = *job_.writeEvery;
         control.onSnapshot = [this](const SppmState& state) { save(state); };
+    } else if (onPass) {
+        control.snapshotSeconds = onPassSeconds;
+        control.onSnapshot = [&onPass](const SppmState& state) { onPass(state.pass); };
     }
     Stats stats;
     sppm_->run(job_.checkpoint.state, control, progress, stats);

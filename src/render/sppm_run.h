@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -64,8 +65,10 @@ class SppmRun {
 
     /// Runs the passes until the target, the budget or `cancel`, rank 0 writing the image and
     /// checkpoint at every snapshot and at the end; returns the stats of the run (timings from
-    /// the constructor on, peak memory).
-    Stats run(const std::atomic<bool>* cancel, Progress::Style progress);
+    /// the constructor on, peak memory). A job that writes no snapshots (no writeEvery) calls
+    /// `onPass` instead, with the passes done, after a pass at most every `onPassSeconds`.
+    Stats run(const std::atomic<bool>* cancel, Progress::Style progress,
+              const std::function<void(int passes)>& onPass = {}, double onPassSeconds = 0.25);
 
     const SppmState& state() const { return job_.checkpoint.state; }
     Image image() const { return sppm_->image(state()); }
