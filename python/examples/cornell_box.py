@@ -30,7 +30,7 @@ print(f"{len(maps.global_map)} global and {len(caustic)} caustic photons, "
 # 3. A line across the floor through the glass sphere's caustic, and where it is in the image:
 #    the camera of scenes/cornell-box.json (eye, look-at, up, vertical fov 39°, square image).
 x = np.linspace(-0.95, 0.95, 200)
-line = np.stack([x, np.zeros_like(x), np.full_like(x, 0.6)], axis=1).astype(np.float32)
+line = np.stack([x, np.zeros_like(x), np.full_like(x, 0.4)], axis=1).astype(np.float32)
 up = np.tile(np.float32([0, 1, 0]), (len(x), 1))
 eye, target = np.array([0, 1, 3.4]), np.array([0, 1, 0])
 forward = (target - eye) / np.linalg.norm(target - eye)
@@ -62,13 +62,13 @@ axes[0].axis("off")
 p = caustic.positions[on_floor]
 power = caustic.powers[on_floor].sum(axis=1)
 axes[1].scatter(p[:, 0], p[:, 2], s=0.2, c=power, cmap="inferno")
-axes[1].axhline(0.6, color="c", lw=1)
+axes[1].axhline(0.4, color="c", lw=1)
 axes[1].set(xlim=(-1, 1), ylim=(1, -1), aspect="equal", xlabel="x", ylabel="z",
             title=f"caustic map: {len(p)} photons on the floor")
 axes[2].plot(x, image_l[:, 1], "k-", lw=1, label="image, mode photons (green)")
 axes[2].plot(x, global_l[:, 1], "b--", lw=1, label="global_map.estimate × ρ/π")
 axes[2].plot(x, caustic_l[:, 1], "r-", lw=1, label="caustic_map.estimate × ρ/π")
-axes[2].set(xlabel="x on the floor (z = 0.6)", ylabel="radiance (W sr⁻¹ m⁻²)",
+axes[2].set(xlabel="x on the floor (z = 0.4)", ylabel="radiance (W sr⁻¹ m⁻²)",
             title="along the line")
 axes[2].legend(fontsize=8)
 fig.tight_layout()
