@@ -15,6 +15,7 @@ using B = OptionBound;
 constexpr std::array<std::string_view, 4> kIntegrators{"photonmap", "path", "light", "sppm"};
 constexpr std::array<std::string_view, 2> kModes{"full", "photons"};
 constexpr std::array<std::string_view, 3> kEstimateFilters{"box", "cone", "gaussian"};
+constexpr std::array<std::string_view, 2> kVolumeEstimates{"beam", "collision"};
 constexpr std::array<std::string_view, 6> kPixelFilters{"box",      "triangle", "gaussian",
                                                         "mitchell", "sinc",     "lanczos"};
 constexpr int64_t kMaxPhotons = int64_t{1} << 31;
@@ -73,6 +74,11 @@ const std::array kOptions{
          "Emit photons where the camera looks: a pilot of photons finds which parts of each "
          "light's emission reach what the camera sees (interiors lit through windows)",
          &O::guideEmission),
+    choice("volume-estimate",
+           "How camera rays take the volume photon map's light: beam (the beam radiance "
+           "estimate along the whole ray) or collision (the 3-D estimate at one collision; "
+           "default beam)",
+           &O::volumeEstimate, kVolumeEstimates),
     range("threads", "Worker threads (default: all cores)", &O::threads, 1, 4096),
     bounded("seed", "Random seed", &O::seed, B::NonNegative),
     bounded("exposure", "Exposure in stops for .png output", &O::exposure, B::Finite),
@@ -193,6 +199,9 @@ void applyOverrides(const RenderOverrides& o, SceneDescription& desc) {
     if (o.filter) r.filter = PixelFilterDesc::defaults(*pixelFilterType(*o.filter));
     if (o.noPrecompute) r.precomputeIrradiance = false;
     if (o.gatherImportance) r.gatherImportance = true;
+    if (o.volumeEstimate)
+        r.volumeEstimate =
+            *o.volumeEstimate == "collision" ? VolumeEstimate::Collision : VolumeEstimate::Beam;
     if (o.guideEmission) r.guideEmission = true;
     if (o.seed) r.seed = *o.seed;
     if (o.maxMemory) r.maxMemoryBytes = *o.maxMemory;

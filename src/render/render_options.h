@@ -23,7 +23,7 @@ struct RenderOverrides {
     std::optional<float> maxRadius, causticMaxRadius, exposure, initialRadius, alpha;
     std::optional<double> seconds;
     std::optional<uint64_t> seed, maxMemory;
-    std::optional<std::string> integrator, mode, causticFilter, filter;
+    std::optional<std::string> integrator, mode, causticFilter, filter, volumeEstimate;
     bool noProjectionMaps = false;
     bool noPrecompute = false;
     bool gatherImportance = false;
