@@ -77,7 +77,7 @@ const std::array kOptions{
     choice("volume-estimate",
            "How camera rays take the volume photon map's light: beam (the beam radiance "
            "estimate along the whole ray) or collision (the 3-D estimate at one collision; "
-           "default beam)",
+           "default collision)",
            &O::volumeEstimate, kVolumeEstimates),
     range("threads", "Worker threads (default: all cores)", &O::threads, 1, 4096),
     bounded("seed", "Random seed", &O::seed, B::NonNegative),
@@ -201,7 +201,7 @@ void applyOverrides(const RenderOverrides& o, SceneDescription& desc) {
     if (o.gatherImportance) r.gatherImportance = true;
     if (o.volumeEstimate)
         r.volumeEstimate =
-            *o.volumeEstimate == "collision" ? VolumeEstimate::Collision : VolumeEstimate::Beam;
+            *o.volumeEstimate == "beam" ? VolumeEstimate::Beam : VolumeEstimate::Collision;
     if (o.guideEmission) r.guideEmission = true;
     if (o.seed) r.seed = *o.seed;
     if (o.maxMemory) r.maxMemoryBytes = *o.maxMemory;

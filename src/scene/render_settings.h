@@ -24,8 +24,8 @@ enum class RenderMode {
 /// How the photon mapper's camera rays take in-scattered light from the volume photon map
 /// (docs/media.md).
 enum class VolumeEstimate {
+    Collision,  ///< the 3-D density estimate at one real collision per ray (the default)
     Beam,       ///< the beam radiance estimate along the whole ray (Jarosz et al. 2008)
-    Collision,  ///< the 3-D density estimate at one real collision per ray
 };
 
 /// The camera pass's estimator of radiance (render/renderer.h).
@@ -67,7 +67,7 @@ struct RenderSettings {
     bool precomputeIrradiance = true;
     /// Final-gather rays importance-sampled from the nearby photons' directions (Jensen 1995).
     bool gatherImportance = false;
-    VolumeEstimate volumeEstimate = VolumeEstimate::Beam;
+    VolumeEstimate volumeEstimate = VolumeEstimate::Collision;
     /// Importance-driven emission (photon/emission_pilot.h): a pilot of photons finds which
     /// cells of each light's emission reach what the camera sees; the pass emits through them.
     bool guideEmission = false;
