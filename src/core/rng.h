@@ -2,7 +2,9 @@
 // photon and pixel sample derives its random numbers from (seed, stream) and not from a thread.
 #pragma once
 
+#include <bit>
 #include <cstdint>
+#include <initializer_list>
 
 namespace pm {
 
@@ -44,6 +46,13 @@ constexpr uint64_t mixBits(uint64_t v) {
 }
 constexpr uint64_t streamId(uint64_t a, uint64_t b) {
     return mixBits(a * 0x9E3779B97F4A7C15ULL + b);
+}
+
+/// A hash of the bits of some floats, from `h`: random numbers that must be a fixed function of
+/// directions or points (a layered BSDF's estimates) seed a generator with it.
+inline uint64_t hashFloats(uint64_t h, std::initializer_list<float> values) {
+    for (float v : values) h = streamId(h, std::bit_cast<uint32_t>(v));
+    return h;
 }
 
 }  // namespace pm

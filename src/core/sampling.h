@@ -70,4 +70,11 @@ inline void cosineHemispherePolarInverse(Vec3 d, float& u1, float& u2) {
     u2 = std::min(u2, 1.0f - 0x1p-24f);
 }
 
+/// Veach's power heuristic (β = 2) for strategy a against strategy b, one sample each.
+inline float powerHeuristic(float pa, float pb) {
+    if (!(pa > 0)) return 0.0f;
+    const float r = pb / pa;  // as a ratio: pa² would overflow for near-grazing light samples
+    return 1.0f / (1.0f + r * r);
+}
+
 }  // namespace pm

@@ -263,9 +263,11 @@ float glassIndex(const JsonValue& v) {
     return positive(v);
 }
 
-/// pbrt's "roughness" (both), "uroughness", "vroughness" (>= 0) and "remaproughness".
-Roughness roughness(const JsonObject& o) {
-    auto read = [&](const char* key, float fallback) {
+/// pbrt's "roughness" (both), "uroughness", "vroughness" (>= 0), after `prefix` (a coated
+/// conductor's "interface." and "conductor."), and "remaproughness".
+Roughness roughness(const JsonObject& o, const std::string& prefix = "") {
+    auto read = [&](const char* name, float fallback) {
+        const std::string key = prefix + name;
         if (!o.has(key)) return fallback;
         JsonValue v = o[key];
         const float r = v.number();
@@ -278,6 +280,48 @@ Roughness roughness(const JsonObject& o) {
     r.v.value = read("vroughness", both);
     r.remap = o.boolean("remaproughness", true);
     return r;
+}
+
+/// pbrt-v4's conductor keys after `prefix` ("conductor." in a coated conductor): "eta" and "k"
+/// (copper), or "reflectance" (never prefixed, as in pbrt-v4), and the roughness keys.
+ConductorModel conductor(const JsonObject& o, const std::string& prefix) {
+    ConductorModel c;
+    const std::string eta = prefix + "eta", k = prefix + "k";
+    if (o.has("reflectance")) {
+        c.reflectance = RGBParam{colour(o["reflectance"])};
+        for (const std::string& unused : {eta, k})
+            if (o.has(unused))
+                o[unused].fail("a conductor takes 'reflectance' or '" + eta + "' and '" + k +
+                               "', not both");
+    } else {
+        c.eta = RGBParam{o.has(eta) ? metalSpectrum(o[eta], "eta") : kCopper.eta};
+        c.k = RGBParam{o.has(k) ? metalSpectrum(o[k], "k") : kCopper.k};
+    }
+    c.roughness = roughness(o, prefix);
+    return c;
+}
+
+/// The coat of a coateddiffuse ("eta", "roughness"...) or coatedconductor ("interface.eta",
+/// "interface.roughness"...) and the slab's "thickness" (0.01), "albedo" (0), "g" (0),
+/// "maxdepth" (10) and "nsamples" (1), as pbrt-v4 names them.
+CoatModel coat(const JsonObject& o, const std::string& prefix) {
+    CoatModel c;
+    if (o.has(prefix + "eta")) c.eta = glassIndex(o[prefix + "eta"]);
+    c.roughness = roughness(o, prefix);
+    if (o.has("thickness")) {
+        JsonValue v = o["thickness"];
+        c.thickness.value = v.number();
+        if (!(c.thickness.value >= 0)) v.fail("must be >= 0, got " + v.node.dump());
+    }
+    if (o.has("albedo")) c.albedo = RGBParam{colour(o["albedo"])};
+    if (o.has("g")) {
+        JsonValue v = o["g"];
+        c.g.value = v.number();
+        if (!(c.g.value > -1 && c.g.value < 1)) v.fail("must be in (-1, 1), got " + v.node.dump());
+    }
+    c.maxDepth = static_cast<int>(o.integer("maxdepth", c.maxDepth, 1, 1 << 16));
+    c.nSamples = static_cast<int>(o.integer("nsamples", c.nSamples, 1, 1 << 16));
+    return c;
 }
 
 /// A mesh shape's optional "transform", applied to every mesh it loads (pbrt's transformMesh:
@@ -626,18 +670,7 @@ void SceneParser::material(const JsonObject& o, const std::string& name) {
         j.diffuse = o.has("reflectance") ? colour(o["reflectance"]) : RGB(0.5f);
         m.model = j;
     } else if (type == "conductor") {
-        ConductorModel c;
-        if (o.has("reflectance")) {
-            c.reflectance = RGBParam{colour(o["reflectance"])};
-            for (const char* unused : {"eta", "k"})
-                if (o.has(unused))
-                    o[unused].fail("a conductor takes 'reflectance' or 'eta' and 'k', not both");
-        } else {
-            c.eta = RGBParam{o.has("eta") ? metalSpectrum(o["eta"], "eta") : kCopper.eta};
-            c.k = RGBParam{o.has("k") ? metalSpectrum(o["k"], "k") : kCopper.k};
-        }
-        c.roughness = roughness(o);
-        m.model = c;
+        m.model = conductor(o, "");
     } else if (type == "dielectric") {
         DielectricModel d;
         d.eta = o.has("eta") ? glassIndex(o["eta"]) : 1.5f;
@@ -645,6 +678,13 @@ void SceneParser::material(const JsonObject& o, const std::string& name) {
         m.model = d;
     } else if (type == "thindielectric") {
         m.model = ThinDielectricModel{o.has("eta") ? glassIndex(o["eta"]) : 1.5f};
+    } else if (type == "coateddiffuse") {
+        CoatedDiffuseModel c{coat(o, "")};
+        if (o.has("reflectance")) c.reflectance = RGBParam{colour(o["reflectance"])};
+        m.model = c;
+    } else if (type == "coatedconductor") {
+        CoatedConductorModel c{coat(o, "interface."), conductor(o, "conductor.")};
+        m.model = c;
     } else if (type == "diffusetransmission") {
         DiffuseTransmissionModel d;
         if (o.has("reflectance")) d.reflectance = RGBParam{colour(o["reflectance"])};
@@ -673,7 +713,7 @@ void SceneParser::material(const JsonObject& o, const std::string& name) {
     } else {
         o["type"].fail("unknown material type '" + type +
                        "' (known: jensen, diffuse, conductor, dielectric, thindielectric, "
-                       "diffusetransmission, mix)");
+                       "diffusetransmission, coateddiffuse, coatedconductor, mix)");
     }
     o.warnUnknownKeys();
     addMaterial(std::move(m), o.loc(), o.title());

@@ -104,6 +104,13 @@ std::optional<LobeSample> Bsdf::sample(LobeFlags filter, float uLobe, float uc, 
         s->pdf *= prob;
         return s;
     }
+    if (estimatedPdf_) {
+        // f |cos| / pdf of the mixture would be biased by a pdf that is not a density.
+        s->weight = s->weight / prob;
+        s->pdf = pdf(s->wi, filter);
+        s->f = f(s->wi, filter);
+        return s;
+    }
     // A mixture of non-delta lobes: any of them could have produced wi (one-sample MIS).
     s->f = f(s->wi, filter);
     s->pdf = pdf(s->wi, filter);

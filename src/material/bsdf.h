@@ -15,6 +15,7 @@
 #include "material/conductor.h"
 #include "material/dielectric.h"
 #include "material/lambertian.h"
+#include "material/layered.h"
 #include "material/lobe.h"
 #include "material/phong.h"
 #include "material/specular.h"
@@ -23,7 +24,8 @@
 namespace pm {
 
 using Lobe = std::variant<LambertianLobe, MirrorLobe, SmoothDielectricLobe, PhongLobe,
-                          ConductorLobe, DielectricLobe, ThinDielectricLobe>;
+                          ConductorLobe, DielectricLobe, ThinDielectricLobe, CoatedDiffuseLobe,
+                          CoatedConductorLobe, CoatedMirrorLobe>;
 
 /// True if a lobe (or event) of flags `lobe` is among the kinds (diffuse, glossy, specular)
 /// that `filter` names.
@@ -58,6 +60,7 @@ class Bsdf {
         albedoSum_ += albedo;
         nonDeltaTransmission_ =
             nonDeltaTransmission_ || (!isSpecular(e.flags) && isTransmission(e.flags));
+        if constexpr (requires { L::kEstimatedPdf; }) estimatedPdf_ = true;
     }
 
     int size() const { return count_; }
@@ -81,9 +84,11 @@ class Bsdf {
     /// The solid-angle density with which sample(filter, ...) returns wi (its non-delta part).
     float pdf(Vec3 wi, LobeFlags filter = LobeFlags::NonDelta) const;
     /// One direction from the lobes in `filter`, the lobe chosen by uLobe in proportion to its
-    /// mean albedo. A non-delta sample's weight is the mixture's f |cos θ| / pdf; a delta one's
-    /// is the event's weight over its probability. World wi; nullopt if nothing is sampled or
-    /// the direction falls on the wrong side of the geometric normal.
+    /// mean albedo. A non-delta sample's weight is the mixture's f |cos θ| / pdf (one-sample
+    /// MIS), or with a lobe whose pdf is an estimate (layered) the lobe's own weight over its
+    /// choice, which is unbiased for any pdf (the pdf is then the mixture's, for MIS alone); a
+    /// delta one's is the event's weight over its probability. World wi; nullopt if nothing is
+    /// sampled or the direction falls on the wrong side of the geometric normal.
     std::optional<LobeSample> sample(LobeFlags filter, float uLobe, float uc, Vec2 u) const;
     /// Every branch of the delta lobes, world wi, weights not divided by any probability.
     /// Returns their number (at most 2 per lobe).
@@ -128,6 +133,7 @@ class Bsdf {
     int count_ = 0;
     LobeFlags flags_ = LobeFlags::None;
     bool nonDeltaTransmission_ = false;
+    bool estimatedPdf_ = false;  ///< a lobe's pdf is an estimate, not its sampler's density
     const Entry& entry(int i) const { return slots_.entry[i]; }
 };
 

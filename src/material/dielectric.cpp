@@ -118,7 +118,9 @@ bool DielectricLobe::halfVector(Vec3 wo, Vec3 wi, Vec3& wm, float& etap) const {
 RGB DielectricLobe::f(Vec3 wo, Vec3 wi, TransportMode mode) const {
     Vec3 wm;
     float etap;
-    if (!halfVector(wo, wi, wm, etap)) return RGB(0.0f);
+    if (!halfVector(wo, wi, wm, etap) ||
+        !any(events, wi.z > 0 ? LobeFlags::Reflection : LobeFlags::Transmission))
+        return RGB(0.0f);
     const float fr = fresnelDielectric(dot(wo, wm), eta);
     const float dg = distribution.D(wm) * distribution.G(wo, wi);
     if (wi.z > 0) return t * (dg * fr / (4 * wo.z * wi.z));
@@ -135,11 +137,14 @@ float DielectricLobe::pdf(Vec3 wo, Vec3 wi, TransportMode) const {
     if (!halfVector(wo, wi, wm, etap)) return 0.0f;
     const float woM = dot(wo, wm);
     const float fr = fresnelDielectric(woM, eta);
+    const float pr = any(events, LobeFlags::Reflection) ? fr : 0.0f;
+    const float pt = any(events, LobeFlags::Transmission) ? 1 - fr : 0.0f;
+    if (!(pr + pt > 0)) return 0.0f;
     const float visible = distribution.visibleD(wo, wm);
-    if (wi.z > 0) return fr * visible / (4 * woM);
+    if (wi.z > 0) return pr / (pr + pt) * visible / (4 * woM);
     const float wiM = dot(wi, wm);
     const float denom = (wiM + woM / etap) * (wiM + woM / etap);
-    return (1 - fr) * visible * std::abs(wiM) / denom;
+    return pt / (pr + pt) * visible * std::abs(wiM) / denom;
 }
 
 std::optional<LobeSample> DielectricLobe::sample(Vec3 wo, float uc, Vec2 u,
@@ -147,9 +152,12 @@ std::optional<LobeSample> DielectricLobe::sample(Vec3 wo, float uc, Vec2 u,
     if (wo.z <= 0) return std::nullopt;
     const Vec3 wm = distribution.sampleVisibleNormal(wo, u);
     const float fr = fresnelDielectric(dot(wo, wm), eta);
+    const float pr = any(events, LobeFlags::Reflection) ? fr : 0.0f;
+    const float pt = any(events, LobeFlags::Transmission) ? 1 - fr : 0.0f;
+    if (!(pr + pt > 0)) return std::nullopt;
     Vec3 wi;
     LobeFlags event;
-    if (uc < fr) {
+    if (uc * (pr + pt) < pr) {
         wi = normalize(reflect(wo, wm));
         if (wi.z <= 0) return std::nullopt;
         event = LobeFlags::Glossy | LobeFlags::Reflection;
@@ -171,7 +179,8 @@ RGB DielectricLobe::albedo(Vec3 wo, TransportMode mode) const {
     const float ax = distribution.alphaX(), ay = distribution.alphaY();
     const auto e = table.lookup(wo.z, std::sqrt((ax * ax + ay * ay) * 0.5f), eta);
     const float s = mode == TransportMode::Radiance ? 1 / (eta * eta) : 1.0f;
-    return t * (e.reflected + e.transmitted * s);
+    const float r = any(events, LobeFlags::Reflection) ? e.reflected : 0.0f;
+    return t * (r + (any(events, LobeFlags::Transmission) ? e.transmitted * s : 0.0f));
 }
 
 }  // namespace pm

@@ -20,15 +20,20 @@ struct DielectricLobe {
     TrowbridgeReitz distribution;
     float eta = 1.5f;  ///< η_t / η_i, the other side over wo's
     RGB t{1.0f};       ///< tint of both events (pbrt's dielectric: 1)
+    /// The events kept (pbrt-v4's BxDFReflTransFlags): with one, the lobe is that part alone,
+    /// sampled with probability 1 (as a layered BSDF's walk asks, src/material/layered.h).
+    LobeFlags events = LobeFlags::Reflection | LobeFlags::Transmission;
 
     LobeFlags flags() const {
-        return LobeFlags::Glossy | LobeFlags::Reflection | LobeFlags::Transmission;
+        return LobeFlags::Glossy | (events & (LobeFlags::Reflection | LobeFlags::Transmission));
     }
     RGB f(Vec3 wo, Vec3 wi, TransportMode mode) const;
     /// Visible normals' density through the half vector's Jacobian, times the event's Fresnel
-    /// share: R · D_ωo / (4 |ω_o·ω_m|), or T · D_ωo |ω_i·ω_m| / (ω_i·ω_m + ω_o·ω_m/η)².
+    /// share: R · D_ωo / (4 |ω_o·ω_m|), or T · D_ωo |ω_i·ω_m| / (ω_i·ω_m + ω_o·ω_m/η)² (the
+    /// share 1 when one event is kept).
     float pdf(Vec3 wo, Vec3 wi, TransportMode mode) const;
-    /// A visible normal, then reflection with probability F(ω_o·ω_m) (uc < F), else refraction
+    /// A visible normal, then reflection with probability F(ω_o·ω_m) (uc < F; 1 or 0 when one
+    /// event is kept), else refraction
     /// through it; nullopt when the direction falls on the wrong side (the single-scattering
     /// model's loss). Weight t G / G1(ω_o), and 1/η² for refraction in radiance mode.
     std::optional<LobeSample> sample(Vec3 wo, float uc, Vec2 u, TransportMode mode) const;

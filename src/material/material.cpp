@@ -33,6 +33,40 @@ RGB clamp01(RGB c) {
     return {std::clamp(c.r, 0.0f, 1.0f), std::clamp(c.g, 0.0f, 1.0f), std::clamp(c.b, 0.0f, 1.0f)};
 }
 
+/// The conductor's complex index at a hit: η and k, or η = 1 and the k reflecting
+/// `reflectance` at normal incidence (pbrt-v4).
+void conductorIndex(const ConductorModel& m, const TextureContext& ctx, const TextureSet& textures,
+                    RGB& eta, RGB& k) {
+    if (m.reflectance) {
+        const RGB r = textures.evaluate(*m.reflectance, ctx);
+        eta = RGB(1.0f);
+        k = {conductorKFromReflectance(r.r), conductorKFromReflectance(r.g),
+             conductorKFromReflectance(r.b)};
+    } else {
+        eta = textures.evaluate(m.eta, ctx);
+        k = textures.evaluate(m.k, ctx);
+    }
+}
+
+/// A coated material's coat and slab at a hit, and the coat's reflection lobe (layered.h).
+struct Coat {
+    CoatInterface top;
+    CoatSlab slab;
+};
+Coat addCoat(Bsdf& bsdf, const CoatModel& c, const TextureContext& ctx,
+             const TextureSet& textures) {
+    const Coat coat{
+        {distributionOf(c.roughness, ctx, textures), c.eta},
+        {std::max(textures.evaluate(c.thickness, ctx), 0.0f),
+         clamp01(textures.evaluate(c.albedo, ctx)),
+         std::clamp(textures.evaluate(c.g, ctx), -0.99f, 0.99f), c.maxDepth, c.nSamples}};
+    if (coat.top.smooth())
+        bsdf.add(SmoothDielectricLobe{RGB(1.0f), c.eta, LobeFlags::Reflection});
+    else
+        bsdf.add(DielectricLobe{coat.top.distribution, c.eta, RGB(1.0f), LobeFlags::Reflection});
+    return coat;
+}
+
 /// A uniform number in [0, 1) from the bits of (p, wo) and the mix's index: the same hit seen
 /// the same way picks the same component in every pass and integrator.
 float hashUniform(Vec3 p, Vec3 wo, int mix) {
@@ -55,6 +89,10 @@ bool Material::mayBeSpecular(const std::vector<Material>& all) const {
         }
         bool operator()(const ThinDielectricModel&) const { return true; }
         bool operator()(const DiffuseTransmissionModel&) const { return false; }
+        bool operator()(const CoatedDiffuseModel& m) const { return maybeSmooth(m.coat.roughness); }
+        bool operator()(const CoatedConductorModel& m) const {
+            return maybeSmooth(m.coat.roughness);
+        }
         bool operator()(const MixModel& m) const {
             for (int i : m.materials)
                 if (all[static_cast<size_t>(i)].mayBeSpecular(all)) return true;
@@ -85,6 +123,12 @@ float Material::storingAlbedoBound(const std::vector<Material>& all) const {
         float operator()(const DiffuseTransmissionModel& m) const {
             return std::min(1.0f, bound(m.reflectance, m.scale) + bound(m.transmittance, m.scale));
         }
+        // The base's reflectance and a rough coat's reflection (F0 = 0.04 at η = 1.5, more at
+        // grazing angles: 0.1 as a typical figure).
+        float operator()(const CoatedDiffuseModel& m) const {
+            return std::min(1.0f, bound(m.reflectance, 1) + 0.1f);
+        }
+        float operator()(const CoatedConductorModel&) const { return 1.0f; }
         float operator()(const MixModel& m) const {
             float a = 0;
             for (int i : m.materials)
@@ -98,6 +142,10 @@ float Material::storingAlbedoBound(const std::vector<Material>& all) const {
 bool Material::anisotropic() const {
     if (const auto* c = std::get_if<ConductorModel>(&model)) return !c->roughness.isotropic();
     if (const auto* d = std::get_if<DielectricModel>(&model)) return !d->roughness.isotropic();
+    if (const auto* c = std::get_if<CoatedDiffuseModel>(&model))
+        return !c->coat.roughness.isotropic();
+    if (const auto* c = std::get_if<CoatedConductorModel>(&model))
+        return !c->coat.roughness.isotropic() || !c->conductor.roughness.isotropic();
     return false;
 }
 
@@ -117,17 +165,26 @@ void Material::addLobes(Bsdf& bsdf, bool front, const TextureContext& ctx,
             if (!m.glossy.isBlack()) bsdf.add(PhongLobe{m.glossy, m.exponent});
         }
         void operator()(const ConductorModel& m) const {
-            RGB eta(1.0f), k;
-            if (m.reflectance) {
-                // pbrt-v4: η = 1 and the k that reflects r at normal incidence.
-                const RGB r = textures.evaluate(*m.reflectance, ctx);
-                k = {conductorKFromReflectance(r.r), conductorKFromReflectance(r.g),
-                     conductorKFromReflectance(r.b)};
-            } else {
-                eta = textures.evaluate(m.eta, ctx);
-                k = textures.evaluate(m.k, ctx);
-            }
+            RGB eta, k;
+            conductorIndex(m, ctx, textures, eta, k);
             bsdf.add(ConductorLobe{distributionOf(m.roughness, ctx, textures), eta, k});
+        }
+        // Coated materials are two-sided (pbrt-v4's twoSided = true): `front` does not matter.
+        void operator()(const CoatedDiffuseModel& m) const {
+            const Coat c = addCoat(bsdf, m.coat, ctx, textures);
+            bsdf.add(CoatedDiffuseLobe{
+                c.top, LambertianLobe{clamp01(textures.evaluate(m.reflectance, ctx))}, c.slab});
+        }
+        void operator()(const CoatedConductorModel& m) const {
+            const Coat c = addCoat(bsdf, m.coat, ctx, textures);
+            RGB eta, k;
+            conductorIndex(m.conductor, ctx, textures, eta, k);
+            // pbrt-v4: the conductor lies in the coat, its index relative to the coat's.
+            const ConductorLobe base{distributionOf(m.conductor.roughness, ctx, textures),
+                                     eta / m.coat.eta, k / m.coat.eta};
+            const bool mirror = c.top.smooth() && base.distribution.effectivelySmooth();
+            if (mirror) bsdf.add(CoatedMirrorLobe{m.coat.eta, base.eta, base.k, c.slab});
+            if (!mirror || c.slab.scatters()) bsdf.add(CoatedConductorLobe{c.top, base, c.slab});
         }
         void operator()(const DielectricModel& m) const {
             const float eta = front ? m.eta : 1.0f / m.eta;

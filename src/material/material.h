@@ -3,8 +3,9 @@
 // - Jensen's material, the JSON default: RGB coefficients for diffuse (Lambertian) reflection d,
 //   perfect specular reflection s, smooth dielectric transmission t with index of refraction
 //   `ior`, and glossy reflection g (normalised modified Phong with an exponent);
-// - pbrt-v4's conductor, dielectric, thindielectric, diffusetransmission and mix, with pbrt's
-//   parameters and defaults (its materials.cpp GetBxDF), texturable where pbrt's are.
+// - pbrt-v4's conductor, dielectric, thindielectric, diffusetransmission, coateddiffuse,
+//   coatedconductor and mix, with pbrt's parameters and defaults (its materials.cpp GetBxDF),
+//   texturable where pbrt's are.
 #pragma once
 
 #include <array>
@@ -71,6 +72,32 @@ struct DiffuseTransmissionModel {
     float scale = 1.0f;
 };
 
+/// The coat of pbrt-v4's coateddiffuse and coatedconductor (layered.h): a dielectric of index
+/// `eta` and `roughness` over a slab of `thickness`, scattering `albedo` and HG `g`, estimated
+/// by walks of at most `maxDepth` events, `nSamples` per estimate.
+struct CoatModel {
+    float eta = 1.5f;
+    Roughness roughness;
+    FloatParam thickness{0.01f};
+    RGBParam albedo{RGB(0.0f)};
+    FloatParam g{0.0f};
+    int maxDepth = 10;
+    int nSamples = 1;
+};
+
+/// pbrt-v4's "coateddiffuse": the coat over a Lambertian base of `reflectance`.
+struct CoatedDiffuseModel {
+    CoatModel coat;
+    RGBParam reflectance{RGB(0.5f)};
+};
+
+/// pbrt-v4's "coatedconductor": the coat (`interface.*`) over a conductor (`conductor.*`, or
+/// `reflectance`), whose η and k are taken relative to the coat's index.
+struct CoatedConductorModel {
+    CoatModel coat;
+    ConductorModel conductor;
+};
+
 /// pbrt-v4's "mix": at each hit materials[1] with probability `amount`, else materials[0]
 /// (indices into the scene's materials), decided by a hash of the point and direction.
 struct MixModel {
@@ -78,8 +105,9 @@ struct MixModel {
     FloatParam amount{0.5f};
 };
 
-using MaterialModel = std::variant<JensenModel, ConductorModel, DielectricModel,
-                                   ThinDielectricModel, DiffuseTransmissionModel, MixModel>;
+using MaterialModel =
+    std::variant<JensenModel, ConductorModel, DielectricModel, ThinDielectricModel,
+                 DiffuseTransmissionModel, MixModel, CoatedDiffuseModel, CoatedConductorModel>;
 
 struct Material {
     std::string name;

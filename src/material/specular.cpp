@@ -18,6 +18,14 @@ std::optional<LobeSample> SmoothDielectricLobe::sample(Vec3 wo, float uc, Vec2,
     const float fr = fresnelDielectric(cosTheta(wo), eta);
     Vec3 wt;
     float scale = 1;
+    if (!any(events, LobeFlags::Transmission))
+        return LobeSample{mirrorLocal(wo), t * fr, RGB(0.0f), 1.0f,
+                          LobeFlags::Specular | LobeFlags::Reflection};
+    if (!any(events, LobeFlags::Reflection)) {
+        if (fr >= 1 || !refracted(wo, mode, wt, scale)) return std::nullopt;
+        return LobeSample{wt, t * ((1 - fr) * scale), RGB(0.0f), 1.0f,
+                          LobeFlags::Specular | LobeFlags::Transmission};
+    }
     if (uc < fr || !refracted(wo, mode, wt, scale))
         return LobeSample{mirrorLocal(wo), t, RGB(0.0f), fr,
                           LobeFlags::Specular | LobeFlags::Reflection};
@@ -29,17 +37,21 @@ RGB SmoothDielectricLobe::albedo(Vec3 wo, TransportMode mode) const {
     const float fr = fresnelDielectric(cosTheta(wo), eta);
     Vec3 wt;
     float scale = 1;
-    if (!refracted(wo, mode, wt, scale)) return t;
-    return t * (fr + (1 - fr) * scale);
+    const float r = any(events, LobeFlags::Reflection) ? 1.0f : 0.0f;
+    if (!refracted(wo, mode, wt, scale)) return t * r;
+    const float tr = any(events, LobeFlags::Transmission) ? 1.0f : 0.0f;
+    return t * (r * fr + tr * (1 - fr) * scale);
 }
 
 SpecularBranches SmoothDielectricLobe::branches(Vec3 wo, TransportMode mode) const {
     const float fr = fresnelDielectric(cosTheta(wo), eta);
     SpecularBranches b;
-    b.branch[b.count++] = {mirrorLocal(wo), t * fr, LobeFlags::Specular | LobeFlags::Reflection};
+    if (any(events, LobeFlags::Reflection))
+        b.branch[b.count++] = {mirrorLocal(wo), t * fr,
+                               LobeFlags::Specular | LobeFlags::Reflection};
     Vec3 wt;
     float scale = 1;
-    if (fr < 1 && refracted(wo, mode, wt, scale))
+    if (any(events, LobeFlags::Transmission) && fr < 1 && refracted(wo, mode, wt, scale))
         b.branch[b.count++] = {wt, t * ((1 - fr) * scale),
                                LobeFlags::Specular | LobeFlags::Transmission};
     return b;

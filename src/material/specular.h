@@ -41,16 +41,21 @@ struct MirrorLobe {
 
 /// A smooth interface between wo's side (index 1) and the other (relative index eta = η_t/η_i),
 /// scaled by t: reflection F·t, refraction (1 − F)·t, which carries 1/η² in radiance mode.
+/// `events` may keep one of the two (pbrt-v4's BxDFReflTransFlags): the lobe is then that
+/// part alone (a coat's reflection, src/material/layered.h), sampled with probability 1.
 struct SmoothDielectricLobe {
     RGB t;
     float eta = 1.5f;
+    LobeFlags events = LobeFlags::Reflection | LobeFlags::Transmission;
 
     LobeFlags flags() const {
-        return LobeFlags::Specular | LobeFlags::Reflection | LobeFlags::Transmission;
+        return LobeFlags::Specular | (events & (LobeFlags::Reflection | LobeFlags::Transmission));
     }
     RGB f(Vec3, Vec3, TransportMode) const { return RGB(0.0f); }
     float pdf(Vec3, Vec3, TransportMode) const { return 0.0f; }
     /// Reflection with probability F (uc < F), else refraction: weight t, or t/η² (radiance).
+    /// With one event kept: that event, its weight t F (or t (1 − F), /η²) and probability 1;
+    /// nullopt if it has none (refraction under total internal reflection).
     std::optional<LobeSample> sample(Vec3 wo, float uc, Vec2, TransportMode mode) const;
     RGB albedo(Vec3 wo, TransportMode mode) const;
     SpecularBranches branches(Vec3 wo, TransportMode mode) const;

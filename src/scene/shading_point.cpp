@@ -21,12 +21,6 @@ TextureContext textureContext(const SurfaceHit& hit, Vec3 wo, Vec3 ns) {
 
 }  // namespace
 
-float powerHeuristic(float pa, float pb) {
-    if (!(pa > 0)) return 0.0f;
-    float r = pb / pa;  // as a ratio: pa² would overflow for near-grazing light samples
-    return 1.0f / (1.0f + r * r);
-}
-
 ShadingPoint::ShadingPoint(const Scene& scene, const SurfaceHit& hit, Vec3 wo_, TransportMode mode,
                            int rayMedium)
     : p(hit.p),

@@ -7,6 +7,7 @@
 #include "core/ray.h"
 #include "core/rgb.h"
 #include "core/rng.h"
+#include "core/sampling.h"
 #include "material/bsdf.h"
 #include "material/material.h"
 #include "scene/light.h"
@@ -70,8 +71,5 @@ class ShadingPoint {
     MediumInterface media_;
     int rayMedium_;
 };
-
-/// Veach's power heuristic (β = 2) for strategy a against strategy b, one sample each.
-float powerHeuristic(float pa, float pb);
 
 }  // namespace pm

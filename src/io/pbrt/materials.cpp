@@ -71,12 +71,14 @@ Roughness roughnessOf(const ParameterDictionary& d, const Textures& tex,
     return r;
 }
 
-/// pbrt-v4's conductor parameters (after `prefix`): `reflectance`, or `eta` and `k` (rgb,
-/// constant or named metal spectra; copper by default), and the roughness.
+/// pbrt-v4's conductor parameters (after `prefix`): `reflectance` (unprefixed in pbrt-v4's
+/// coatedconductor), or `eta` and `k` (rgb, constant or named metal spectra; copper by
+/// default), and the roughness.
 ConductorModel conductorOf(const ParameterDictionary& d, const Textures& tex,
-                           const std::string& prefix, const FileLoc& loc) {
+                           const std::string& prefix, const FileLoc& loc,
+                           const std::string& reflectance = "reflectance") {
     ConductorModel c;
-    const std::string eta = prefix + "eta", k = prefix + "k", r = prefix + "reflectance";
+    const std::string eta = prefix + "eta", k = prefix + "k", r = reflectance;
     if (d.has(r)) {
         if (d.has(eta) || d.has(k))
             throw Error(loc, "conductor: both '" + r + "' and '" + eta + "'/'" + k +
@@ -101,7 +103,27 @@ ConductorModel conductorOf(const ParameterDictionary& d, const Textures& tex,
     return c;
 }
 
-float dielectricF0(float eta) { return (eta - 1) * (eta - 1) / ((eta + 1) * (eta + 1)); }
+/// The coat of pbrt-v4's coateddiffuse (`eta`, `roughness`...) or coatedconductor
+/// (`interface.eta`, `interface.roughness`...) and its slab.
+CoatModel coatOf(const ParameterDictionary& d, const Textures& tex, const std::string& prefix) {
+    CoatModel c;
+    c.eta = eta(d, prefix + "eta", 1.5f);
+    c.roughness = roughnessOf(d, tex, prefix);
+    c.thickness = floatParam(d, "thickness", 0.01f, tex);
+    if (!(c.thickness.value >= 0))
+        throw Error(d.find("thickness")->loc, "'thickness' must be >= 0");
+    c.albedo = colourParam(d, "albedo", RGB(0.0f), tex);
+    c.g = floatParam(d, "g", 0.0f, tex);
+    if (!(c.g.value > -1 && c.g.value < 1)) throw Error(d.find("g")->loc, "'g' must be in (-1, 1)");
+    auto count = [&](const char* name, int def) {
+        const int n = d.getInt(name, def);
+        if (n < 1) throw Error(d.find(name)->loc, "'" + std::string(name) + "' must be >= 1");
+        return n;
+    };
+    c.maxDepth = count("maxdepth", 10);
+    c.nSamples = count("nsamples", 1);
+    return c;
+}
 
 /// pbrt-v3's materials that pbrt-v4 kept under other names or that map exactly: matte,
 /// mirror, glass (Kr = Kt), metal. nullopt for the others.
@@ -281,30 +303,11 @@ std::optional<Material> convertMaterial(const std::string& type, const Parameter
         if (!(t.scale >= 0)) throw Error(d.find("scale")->loc, "'scale' must be >= 0");
         m.model = t;
     } else if (type == "coateddiffuse") {
-        JensenModel j;
-        const float f0 = dielectricF0(eta(d, "eta", 1.5f));
-        const Roughness r = roughnessOf(d, tex, "");
-        const float rough = 0.5f * (r.u.value + r.v.value);
-        const float alpha = r.remap ? TrowbridgeReitz::roughnessToAlpha(rough) : rough;
-        j.diffuse = colour(d, "reflectance", RGB(0.5f), tex) * (1 - f0);
-        if (alpha == 0) {
-            j.specular = RGB(f0);
-        } else {
-            j.glossy = RGB(f0);
-            j.exponent = phongExponentFromAlpha(alpha);
-        }
-        for (const char* p : {"thickness", "albedo", "g", "maxdepth", "nsamples"}) d.markUsed(p);
-        diag.approximated(loc, "coateddiffuse approximated by diffuse × (1 − F0) plus a " +
-                                   std::string(alpha == 0 ? "mirror" : "glossy") +
-                                   " coat of F0 = " + std::to_string(f0));
-        m.model = j;
+        m.model =
+            CoatedDiffuseModel{coatOf(d, tex, ""), colourParam(d, "reflectance", RGB(0.5f), tex)};
     } else if (type == "coatedconductor") {
-        m.model = conductorOf(d, tex, "conductor.", loc);
-        for (const char* p :
-             {"interface.eta", "interface.roughness", "interface.uroughness",
-              "interface.vroughness", "thickness", "albedo", "g", "maxdepth", "nsamples"})
-            d.markUsed(p);
-        diag.approximated(loc, "coatedconductor rendered as its conductor without the coat");
+        m.model = CoatedConductorModel{coatOf(d, tex, "interface."),
+                                       conductorOf(d, tex, "conductor.", loc)};
     } else if (std::optional<MaterialModel> exact = v3Exact(type, d, tex, loc)) {
         m.model = *exact;
     } else if (JensenModel j; v3Approximate(type, j, d, tex)) {
