@@ -44,6 +44,12 @@ bool usable(const std::optional<LobeSample>& s) {
     return s && !s->weight.isBlack() && s->pdf > 0 && s->wi.z != 0;
 }
 
+/// pbrt-v4 keeps the slab at least the smallest float thick: the coat and the base are apart.
+CoatSlab clamped(CoatSlab slab) {
+    slab.thickness = std::max(slab.thickness, std::numeric_limits<float>::min());
+    return slab;
+}
+
 /// Σ_{k<K} x^k: the bounces a walk of maxDepth events allows (K = maxDepth / 2 round trips).
 RGB geometricSum(RGB x, int terms) {
     RGB sum;
@@ -146,6 +152,7 @@ RGB LayeredLobe<Base>::f(Vec3 wo, Vec3 wi, TransportMode mode) const {
     if (wo.z <= 0 || wi.z <= 0) return RGB(0.0f);
     // The walk enters through the top and leaves through it (exit height = thickness); the base
     // is the other interface. Every term below is one of pbrt-v4's (§14.3.2).
+    const CoatSlab slab = clamped(this->slab);
     const float exitZ = slab.thickness;
     const bool baseSpecular = isSpecular(base.flags()), topSpecular = top.smooth();
     RGB sum;
@@ -190,10 +197,13 @@ RGB LayeredLobe<Base>::f(Vec3 wo, Vec3 wi, TransportMode mode) const {
                     w = ps.wi;
                     z = zp;
                     if (z < exitZ && w.z > 0 && !topSpecular) {
-                        // ... and toward ω_i through the coat along the phase sample.
+                        // ... and toward ω_i through the coat along the phase sample, MIS
+                        // against the coat's sampling from ω_i of −w (layered.h: not pbrt-v4's
+                        // pdf(−w → ω_i), which biases f up under a rough coat).
                         const RGB fExit = top.f(-w, wi, mode);
                         if (!fExit.isBlack()) {
-                            const float exitPdf = top.pdf(-w, wi, mode, LobeFlags::Transmission);
+                            const float exitPdf =
+                                top.pdf(wi, -w, adjoint(mode), LobeFlags::Transmission);
                             sum += beta * fExit *
                                    (slab.transmittance(zp - exitZ, w) *
                                     powerHeuristic(ps.pdf, exitPdf));
@@ -213,7 +223,8 @@ RGB LayeredLobe<Base>::f(Vec3 wo, Vec3 wi, TransportMode mode) const {
                 continue;
             }
             // At the base: next-event estimation toward ω_i along wis, then a bounce, then
-            // toward ω_i along the bounce (the two strategies weighted by the power heuristic).
+            // toward ω_i along the bounce (the two strategies weighted by the power heuristic,
+            // each against the other's density of the same interior direction).
             if (!baseSpecular) {
                 const float wt =
                     topSpecular ? 1.0f : powerHeuristic(wis->pdf, base.pdf(-w, -wis->wi, mode));
@@ -229,8 +240,8 @@ RGB LayeredLobe<Base>::f(Vec3 wo, Vec3 wi, TransportMode mode) const {
                 if (!fExit.isBlack()) {
                     const float wt =
                         baseSpecular ? 1.0f
-                                     : powerHeuristic(
-                                           bs->pdf, top.pdf(-w, wi, mode, LobeFlags::Transmission));
+                                     : powerHeuristic(bs->pdf, top.pdf(wi, -w, adjoint(mode),
+                                                                       LobeFlags::Transmission));
                     sum += beta * fExit * (slab.transmittance(slab.thickness, bs->wi) * wt);
                 }
             }
@@ -277,6 +288,7 @@ template <class Base>
 std::optional<LobeSample> LayeredLobe<Base>::sample(Vec3 wo, float uc, Vec2 u,
                                                     TransportMode mode) const {
     if (wo.z <= 0) return std::nullopt;
+    const CoatSlab slab = clamped(this->slab);
     std::optional<LobeSample> bs = top.sample(wo, uc, u, mode, LobeFlags::Transmission);
     if (!usable(bs)) return std::nullopt;
     bool specularPath = isSpecular(bs->flags);

@@ -75,7 +75,11 @@ struct LayeredLobe {
     /// pbrt-v4's estimate (§14.3.2) less the coat's reflection: nSamples walks from ω_o into
     /// the slab, each joined to ω_i by next-event estimation through the coat at every
     /// base bounce and medium scattering (MIS by the power heuristic against the walk's own
-    /// next direction). Reflection only (the base is opaque): 0 unless both are above.
+    /// next direction). One change: the MIS weight of the walk's own direction w takes the
+    /// density with which the coat sampled from ω_i gives −w, pdf(ω_i → −w); pbrt-v4 takes
+    /// pdf(−w → ω_i), which differs for a rough coat and biases f up (+7% of the light through
+    /// a coat of α = 0.3 against a brute-force simulation, tests/layered_test.cpp).
+    /// Reflection only (the base is opaque): 0 unless both are above.
     RGB f(Vec3 wo, Vec3 wi, TransportMode mode) const;
     /// pbrt-v4's estimate (§14.3.3) less the coat's reflection: the coat–base–coat (TRT) term,
     /// mixed as pbrt-v4 does with the uniform density, 0.9 / 4π + 0.1 × estimate.
