@@ -75,10 +75,9 @@ Roughness roughnessOf(const ParameterDictionary& d, const Textures& tex,
 /// coatedconductor), or `eta` and `k` (rgb, constant or named metal spectra; copper by
 /// default), and the roughness.
 ConductorModel conductorOf(const ParameterDictionary& d, const Textures& tex,
-                           const std::string& prefix, const FileLoc& loc,
-                           const std::string& reflectance = "reflectance") {
+                           const std::string& prefix, const FileLoc& loc) {
     ConductorModel c;
-    const std::string eta = prefix + "eta", k = prefix + "k", r = reflectance;
+    const std::string eta = prefix + "eta", k = prefix + "k", r = "reflectance";
     if (d.has(r)) {
         if (d.has(eta) || d.has(k))
             throw Error(loc, "conductor: both '" + r + "' and '" + eta + "'/'" + k +
