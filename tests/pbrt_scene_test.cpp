@@ -104,9 +104,8 @@ TEST(PbrtScene, CornellBoxMatchesItsJsonTwin) {
 TEST(PbrtScene, EveryDirective) {
     std::vector<std::string> w;
     SceneDescription d = loadPbrtScene(kPbrtData / "every-directive.pbrt", &w);
-    // Approximations only, each named by its place.
-    ASSERT_EQ(w.size(), 1u);
-    EXPECT_NE(w[0].find(":49:3: coateddiffuse approximated"), std::string::npos) << w[0];
+    // Nothing approximated (the coateddiffuse disk is pbrt-v4's layered BSDF).
+    EXPECT_TRUE(w.empty()) << w.front();
 
     const RenderSettings& r = d.render;
     EXPECT_EQ(r.filter, PixelFilterDesc::defaults(PixelFilterType::Gaussian));
@@ -152,7 +151,8 @@ TEST(PbrtScene, EveryDirective) {
     Vec3 n = cross(d.meshes[1].positions[t0[1]] - d.meshes[1].positions[t0[0]],
                    d.meshes[1].positions[t0[2]] - d.meshes[1].positions[t0[0]]);
     EXPECT_LT(n.y, 0);  // Rotate 90 about x turned the disk's +z to -y
-    EXPECT_NEAR(test::jensen(mat(d.meshes[1].material)).diffuse.r, 0.4f * 0.96f, 1e-6);
+    EXPECT_EQ(std::get<CoatedDiffuseModel>(mat(d.meshes[1].material).model).reflectance.value,
+              RGB(0.4f));
     const TriangleMesh& tri = d.prototypes[0].meshes.at(0);
     EXPECT_TRUE(near(d.instances[0].toWorld.point(tri.positions[1]), {-0.5f, 0.1f, 2}));
     EXPECT_TRUE(
@@ -346,7 +346,7 @@ TEST(PbrtScene, MaterialsMapToPbrtV4Models) {
         Shape "sphere"
         Material "dielectric" "float eta" 1.33 "float roughness" 0.2
         Shape "sphere"
-        Material "coateddiffuse" "rgb reflectance" [0.5 0.5 0.5] "float roughness" 0
+        Material "coateddiffuse" "rgb reflectance" [0.5 0.5 0.5] "float roughness" 0 "float thickness" 0.2 "rgb albedo" [0.3 0.3 0.3] "integer maxdepth" 30
         Shape "sphere"
         Material "thindielectric"
         Shape "sphere"
@@ -377,9 +377,14 @@ TEST(PbrtScene, MaterialsMapToPbrtV4Models) {
     const auto water = std::get<DielectricModel>(m(3));
     EXPECT_EQ(water.eta, 1.33f);
     EXPECT_EQ(water.roughness.u.value, 0.2f);
-    // coateddiffuse is approximated until the layered BSDF: diffuse × (1 − F0) and a coat.
-    EXPECT_NEAR(std::get<JensenModel>(m(4)).specular.r, 0.04f, 1e-6);
-    EXPECT_NEAR(std::get<JensenModel>(m(4)).diffuse.r, 0.5f * 0.96f, 1e-6);
+    const auto coated = std::get<CoatedDiffuseModel>(m(4));
+    EXPECT_EQ(coated.reflectance.value, RGB(0.5f));
+    EXPECT_EQ(coated.coat.eta, 1.5f);
+    EXPECT_EQ(coated.coat.thickness.value, 0.2f);
+    EXPECT_EQ(coated.coat.albedo.value, RGB(0.3f));
+    EXPECT_EQ(coated.coat.g.value, 0.0f);
+    EXPECT_EQ(coated.coat.maxDepth, 30);
+    EXPECT_EQ(coated.coat.nSamples, 1);
     EXPECT_EQ(std::get<ThinDielectricModel>(m(5)).eta, 1.5f);
     const auto leaf = std::get<DiffuseTransmissionModel>(m(6));
     EXPECT_EQ(leaf.reflectance.value, RGB(0.25f));  // pbrt's default
@@ -389,10 +394,35 @@ TEST(PbrtScene, MaterialsMapToPbrtV4Models) {
     EXPECT_NEAR(std::get<DielectricModel>(m(8)).eta, 1.5185f, 1e-4f);  // BK7 at 550 nm
     EXPECT_EQ(std::get<JensenModel>(d.materials[d.meshes[0].material].model).diffuse,
               RGB(0.5f));  // pbrt's default
-    // Only the coat and the glass's dispersion are approximations.
-    ASSERT_EQ(w.size(), 2u);
-    EXPECT_NE(w[0].find("t.pbrt:15:9: coateddiffuse approximated"), std::string::npos) << w[0];
-    EXPECT_NE(w[1].find("dispersion is not rendered"), std::string::npos) << w[1];
+    // Only the glass's dispersion is an approximation.
+    ASSERT_EQ(w.size(), 1u);
+    EXPECT_NE(w[0].find("dispersion is not rendered"), std::string::npos) << w[0];
+}
+
+TEST(PbrtScene, CoatedConductorTakesPbrtV4sNames) {
+    std::vector<std::string> w;
+    SceneDescription d = parse(world(R"(
+        Material "coatedconductor" "float interface.eta" 1.4 "float interface.roughness" 0.1 "spectrum conductor.eta" "metal-Au-eta" "spectrum conductor.k" "metal-Au-k" "float conductor.uroughness" 0.2 "float g" 0.5 "integer nsamples" 2
+        Shape "sphere"
+        Material "coatedconductor" "rgb reflectance" [0.9 0.6 0.3]
+        Shape "sphere"
+    )"),
+                               &w);
+    ASSERT_EQ(d.spheres.size(), 2u);
+    const auto gold = std::get<CoatedConductorModel>(d.materials[d.spheres[0].material].model);
+    EXPECT_EQ(gold.coat.eta, 1.4f);
+    EXPECT_EQ(gold.coat.roughness.u.value, 0.1f);
+    EXPECT_EQ(gold.conductor.eta.value, *pbrt::namedSpectrumRgb("metal-Au-eta"));
+    EXPECT_EQ(gold.conductor.roughness.u.value, 0.2f);
+    EXPECT_EQ(gold.conductor.roughness.v.value, 0.0f);
+    EXPECT_EQ(gold.coat.g.value, 0.5f);
+    EXPECT_EQ(gold.coat.nSamples, 2);
+    // pbrt-v4's "reflectance" (not "conductor.reflectance"); copper and smooth by default.
+    const auto tinted = std::get<CoatedConductorModel>(d.materials[d.spheres[1].material].model);
+    ASSERT_TRUE(tinted.conductor.reflectance);
+    EXPECT_EQ(tinted.conductor.reflectance->value, RGB(0.9f, 0.6f, 0.3f));
+    EXPECT_EQ(tinted.coat.eta, 1.5f);
+    EXPECT_TRUE(d.materials[d.spheres[1].material].mayBeSpecular(d.materials));
 }
 
 TEST(PbrtScene, MixPicksNamedMaterialsByAmount) {

@@ -202,11 +202,13 @@ TEST(SceneJson, PbrtMaterialTypesTakePbrtsParameterNames) {
         "frosted": {"type": "dielectric", "eta": "glass-BK7", "roughness": 0.05},
         "sheet": {"type": "thindielectric", "eta": 1.33},
         "leaf": {"type": "diffusetransmission", "transmittance": [0.5, 0.4, 0.3], "scale": 2},
-        "blend": {"type": "mix", "materials": ["matte", "gold"], "amount": 0.25}})";
+        "blend": {"type": "mix", "materials": ["matte", "gold"], "amount": 0.25},
+        "plastic": {"type": "coateddiffuse", "reflectance": [0.7, 0.3, 0.1], "roughness": 0.05, "thickness": 0.1, "albedo": 0.5, "g": 0.2, "maxdepth": 20, "nsamples": 2},
+        "lacquer": {"type": "coatedconductor", "interface.eta": 1.4, "interface.roughness": 0, "conductor.eta": "metal-Au-eta", "conductor.k": "metal-Au-k", "conductor.uroughness": 0.1, "conductor.vroughness": 0.2}})";
     std::vector<std::string> warnings;
     SceneDescription d = parse(p.text(), &warnings);
     EXPECT_TRUE(warnings.empty()) << warnings.front();
-    ASSERT_EQ(d.materials.size(), 9u);
+    ASSERT_EQ(d.materials.size(), 11u);
     EXPECT_EQ(test::jensen(d.materials[1]).diffuse, RGB(0.3f));
     const auto& gold = std::get<ConductorModel>(d.materials[2].model);
     EXPECT_EQ(gold.eta.value, *pbrt::namedSpectrumRgb("metal-Au-eta"));
@@ -235,6 +237,23 @@ TEST(SceneJson, PbrtMaterialTypesTakePbrtsParameterNames) {
     EXPECT_EQ(blend.materials[0], 1);
     EXPECT_EQ(blend.materials[1], 2);
     EXPECT_EQ(blend.amount.value, 0.25f);
+    const auto& plastic = std::get<CoatedDiffuseModel>(d.materials[9].model);
+    EXPECT_EQ(plastic.reflectance.value, RGB(0.7f, 0.3f, 0.1f));
+    EXPECT_EQ(plastic.coat.eta, 1.5f);  // pbrt's default
+    EXPECT_EQ(plastic.coat.roughness.u.value, 0.05f);
+    EXPECT_EQ(plastic.coat.thickness.value, 0.1f);
+    EXPECT_EQ(plastic.coat.albedo.value, RGB(0.5f));
+    EXPECT_EQ(plastic.coat.g.value, 0.2f);
+    EXPECT_EQ(plastic.coat.maxDepth, 20);
+    EXPECT_EQ(plastic.coat.nSamples, 2);
+    const auto& lacquer = std::get<CoatedConductorModel>(d.materials[10].model);
+    EXPECT_EQ(lacquer.coat.eta, 1.4f);
+    EXPECT_EQ(lacquer.coat.thickness.value, 0.01f);  // pbrt's default
+    EXPECT_EQ(lacquer.coat.maxDepth, 10);
+    EXPECT_EQ(lacquer.conductor.eta.value, *pbrt::namedSpectrumRgb("metal-Au-eta"));
+    EXPECT_EQ(lacquer.conductor.roughness.v.value, 0.2f);
+    EXPECT_TRUE(d.materials[10].anisotropic());
+    EXPECT_TRUE(d.materials[10].mayBeSpecular(d.materials));  // the smooth coat's reflection
 }
 
 TEST(SceneJson, AreaLightPowerFromRadianceIsPiAL) {
@@ -600,7 +619,8 @@ std::vector<BadCase> badCases() {
          with(&P::materials, R"({"white": {"type": "plastic"}})").text(),
          "\"plastic\"",
          {"materials.white.type: unknown material type 'plastic' (known: jensen, diffuse, "
-          "conductor, dielectric, thindielectric, diffusetransmission, mix)"}},
+          "conductor, dielectric, thindielectric, diffusetransmission, coateddiffuse, "
+          "coatedconductor, mix)"}},
         {"UnknownMetalSpectrum",
          with(&P::materials, R"({"white": {"type": "conductor", "eta": "metal-Xx-eta"}})").text(),
          "\"metal-Xx",
