@@ -270,10 +270,11 @@ float glassIndex(const JsonValue& v) {
     return positive(v);
 }
 
-/// pbrt's "roughness" (both), "uroughness", "vroughness" (>= 0, or float textures) and
-/// "remaproughness".
-Roughness roughness(const JsonObject& o, JsonTextures& textures) {
-    auto read = [&](const char* key, FloatParam fallback) {
+/// pbrt's "roughness" (both), "uroughness", "vroughness" (>= 0, or float textures), after
+/// `prefix` (a coated conductor's "interface." and "conductor."), and "remaproughness".
+Roughness roughness(const JsonObject& o, JsonTextures& textures, const std::string& prefix = "") {
+    auto read = [&](const char* name, FloatParam fallback) {
+        const std::string key = prefix + name;
         if (!o.has(key)) return fallback;
         return numberOrTexture(o[key], 0, kMaxFloat, ">= 0", textures);
     };
@@ -283,6 +284,53 @@ Roughness roughness(const JsonObject& o, JsonTextures& textures) {
     r.v = read("vroughness", both);
     r.remap = o.boolean("remaproughness", true);
     return r;
+}
+
+/// pbrt-v4's conductor keys after `prefix` ("conductor." in a coated conductor): "eta" and "k"
+/// (copper), or "reflectance" (never prefixed, as in pbrt-v4), and the roughness keys; each
+/// may name a texture.
+ConductorModel conductor(const JsonObject& o, JsonTextures& textures, const std::string& prefix) {
+    ConductorModel c;
+    const std::string eta = prefix + "eta", k = prefix + "k";
+    if (o.has("reflectance")) {
+        c.reflectance = colour(o["reflectance"], textures);
+        for (const std::string& unused : {eta, k})
+            if (o.has(unused))
+                o[unused].fail("a conductor takes 'reflectance' or '" + eta + "' and '" + k +
+                               "', not both");
+    } else {
+        c.eta = o.has(eta) ? metalSpectrum(o[eta], "eta", textures) : kCopper.eta;
+        c.k = o.has(k) ? metalSpectrum(o[k], "k", textures) : kCopper.k;
+    }
+    c.roughness = roughness(o, textures, prefix);
+    return c;
+}
+
+/// The coat of a coateddiffuse ("eta", "roughness"...) or coatedconductor ("interface.eta",
+/// "interface.roughness"...) and the slab's "thickness" (0.01), "albedo" (0), "g" (0),
+/// "maxdepth" (10) and "nsamples" (1), as pbrt-v4 names them; thickness, albedo, g and the
+/// roughness may name textures.
+CoatModel coat(const JsonObject& o, JsonTextures& textures, const std::string& prefix) {
+    CoatModel c;
+    if (o.has(prefix + "eta")) c.eta = glassIndex(o[prefix + "eta"]);
+    c.roughness = roughness(o, textures, prefix);
+    if (o.has("thickness"))
+        c.thickness = numberOrTexture(o["thickness"], 0, kMaxFloat, ">= 0", textures);
+    if (o.has("albedo")) c.albedo = colour(o["albedo"], textures);
+    if (o.has("g")) {
+        // A texture's g is clamped into (-1, 1) at each hit (Material::addLobes).
+        JsonValue v = o["g"];
+        if (v.node.is_string()) {
+            c.g = textures.number(v, -1, 1);
+        } else {
+            c.g = v.number();
+            if (!(c.g.value > -1 && c.g.value < 1))
+                v.fail("must be in (-1, 1), got " + v.node.dump());
+        }
+    }
+    c.maxDepth = static_cast<int>(o.integer("maxdepth", c.maxDepth, 1, 1 << 16));
+    c.nSamples = static_cast<int>(o.integer("nsamples", c.nSamples, 1, 1 << 16));
+    return c;
 }
 
 /// A mesh shape's optional "transform", applied to every mesh it loads (pbrt's transformMesh:
@@ -650,18 +698,7 @@ void SceneParser::material(const JsonObject& o, const std::string& name) {
         j.diffuse = o.has("reflectance") ? colour(o["reflectance"], *textures_) : RGB(0.5f);
         m.model = j;
     } else if (type == "conductor") {
-        ConductorModel c;
-        if (o.has("reflectance")) {
-            c.reflectance = colour(o["reflectance"], *textures_);
-            for (const char* unused : {"eta", "k"})
-                if (o.has(unused))
-                    o[unused].fail("a conductor takes 'reflectance' or 'eta' and 'k', not both");
-        } else {
-            c.eta = o.has("eta") ? metalSpectrum(o["eta"], "eta", *textures_) : kCopper.eta;
-            c.k = o.has("k") ? metalSpectrum(o["k"], "k", *textures_) : kCopper.k;
-        }
-        c.roughness = roughness(o, *textures_);
-        m.model = c;
+        m.model = conductor(o, *textures_, "");
     } else if (type == "dielectric") {
         DielectricModel d;
         d.eta = o.has("eta") ? glassIndex(o["eta"]) : 1.5f;
@@ -669,6 +706,13 @@ void SceneParser::material(const JsonObject& o, const std::string& name) {
         m.model = d;
     } else if (type == "thindielectric") {
         m.model = ThinDielectricModel{o.has("eta") ? glassIndex(o["eta"]) : 1.5f};
+    } else if (type == "coateddiffuse") {
+        CoatedDiffuseModel c{coat(o, *textures_, "")};
+        if (o.has("reflectance")) c.reflectance = colour(o["reflectance"], *textures_);
+        m.model = c;
+    } else if (type == "coatedconductor") {
+        m.model = CoatedConductorModel{coat(o, *textures_, "interface."),
+                                       conductor(o, *textures_, "conductor.")};
     } else if (type == "diffusetransmission") {
         DiffuseTransmissionModel d;
         if (o.has("reflectance")) d.reflectance = colour(o["reflectance"], *textures_);
@@ -693,7 +737,7 @@ void SceneParser::material(const JsonObject& o, const std::string& name) {
     } else {
         o["type"].fail("unknown material type '" + type +
                        "' (known: jensen, diffuse, conductor, dielectric, thindielectric, "
-                       "diffusetransmission, mix)");
+                       "diffusetransmission, coateddiffuse, coatedconductor, mix)");
     }
     // Any surface may bend its shading normal.
     if (o.has("displacement"))

@@ -71,12 +71,13 @@ Roughness roughnessOf(const ParameterDictionary& d, const Textures& tex,
     return r;
 }
 
-/// pbrt-v4's conductor parameters (after `prefix`): `reflectance`, or `eta` and `k` (rgb,
-/// constant or named metal spectra; copper by default), and the roughness.
+/// pbrt-v4's conductor parameters (after `prefix`): `reflectance` (unprefixed in pbrt-v4's
+/// coatedconductor), or `eta` and `k` (rgb, constant or named metal spectra; copper by
+/// default), and the roughness.
 ConductorModel conductorOf(const ParameterDictionary& d, const Textures& tex,
                            const std::string& prefix, const FileLoc& loc) {
     ConductorModel c;
-    const std::string eta = prefix + "eta", k = prefix + "k", r = prefix + "reflectance";
+    const std::string eta = prefix + "eta", k = prefix + "k", r = "reflectance";
     if (d.has(r)) {
         if (d.has(eta) || d.has(k))
             throw Error(loc, "conductor: both '" + r + "' and '" + eta + "'/'" + k +
@@ -98,7 +99,27 @@ ConductorModel conductorOf(const ParameterDictionary& d, const Textures& tex,
     return c;
 }
 
-float dielectricF0(float eta) { return (eta - 1) * (eta - 1) / ((eta + 1) * (eta + 1)); }
+/// The coat of pbrt-v4's coateddiffuse (`eta`, `roughness`...) or coatedconductor
+/// (`interface.eta`, `interface.roughness`...) and its slab.
+CoatModel coatOf(const ParameterDictionary& d, const Textures& tex, const std::string& prefix) {
+    CoatModel c;
+    c.eta = eta(d, prefix + "eta", 1.5f);
+    c.roughness = roughnessOf(d, tex, prefix);
+    c.thickness = floatParam(d, "thickness", 0.01f, tex);
+    if (!(c.thickness.value >= 0))
+        throw Error(d.find("thickness")->loc, "'thickness' must be >= 0");
+    c.albedo = colourParam(d, "albedo", RGB(0.0f), tex);
+    c.g = floatParam(d, "g", 0.0f, tex);
+    if (!(c.g.value > -1 && c.g.value < 1)) throw Error(d.find("g")->loc, "'g' must be in (-1, 1)");
+    auto count = [&](const char* name, int def) {
+        const int n = d.getInt(name, def);
+        if (n < 1) throw Error(d.find(name)->loc, "'" + std::string(name) + "' must be >= 1");
+        return n;
+    };
+    c.maxDepth = count("maxdepth", 10);
+    c.nSamples = count("nsamples", 1);
+    return c;
+}
 
 /// The mean microfacet α of pbrt's roughness parameters after `prefix` (a texture by its
 /// whole-surface value), the roughness `def` when none is given: for the approximations that
@@ -201,7 +222,7 @@ bool v3Approximate(const std::string& type, JensenModel& m, const ParameterDicti
 float phongExponentFromAlpha(float alpha) { return std::max(1.0f, 2.0f / (alpha * alpha) - 2.0f); }
 
 std::optional<Material> convertMaterial(const std::string& type, const ParameterDictionary& d,
-                                        Textures& tex, const FileLoc& loc) {
+                                        const Textures& tex, const FileLoc& loc) {
     if (type == "interface" || type.empty() || type == "none") return std::nullopt;
     Material m;
     const Diagnostics& diag = d.diagnostics();
@@ -226,28 +247,11 @@ std::optional<Material> convertMaterial(const std::string& type, const Parameter
         if (!(t.scale >= 0)) throw Error(d.find("scale")->loc, "'scale' must be >= 0");
         m.model = t;
     } else if (type == "coateddiffuse") {
-        JensenModel j;
-        const float f0 = dielectricF0(eta(d, "eta", 1.5f));
-        const float alpha = meanAlpha(d, tex, "", 0);
-        j.diffuse = scaled(colourParam(d, "reflectance", RGB(0.5f), tex), 1 - f0, tex);
-        if (alpha == 0) {
-            j.specular = RGB(f0);
-        } else {
-            j.glossy = RGB(f0);
-            j.exponent = phongExponentFromAlpha(alpha);
-        }
-        for (const char* p : {"thickness", "albedo", "g", "maxdepth", "nsamples"}) d.markUsed(p);
-        diag.approximated(loc, "coateddiffuse approximated by diffuse × (1 − F0) plus a " +
-                                   std::string(alpha == 0 ? "mirror" : "glossy") +
-                                   " coat of F0 = " + std::to_string(f0));
-        m.model = j;
+        m.model =
+            CoatedDiffuseModel{coatOf(d, tex, ""), colourParam(d, "reflectance", RGB(0.5f), tex)};
     } else if (type == "coatedconductor") {
-        m.model = conductorOf(d, tex, "conductor.", loc);
-        for (const char* p :
-             {"interface.eta", "interface.roughness", "interface.uroughness",
-              "interface.vroughness", "thickness", "albedo", "g", "maxdepth", "nsamples"})
-            d.markUsed(p);
-        diag.approximated(loc, "coatedconductor rendered as its conductor without the coat");
+        m.model = CoatedConductorModel{coatOf(d, tex, "interface."),
+                                       conductorOf(d, tex, "conductor.", loc)};
     } else if (std::optional<MaterialModel> exact = v3Exact(type, d, tex, loc)) {
         m.model = *exact;
     } else if (JensenModel j; v3Approximate(type, j, d, tex, loc)) {

@@ -225,11 +225,6 @@ FloatParam floatParam(const ParameterDictionary& d, const std::string& name, flo
     return d.getFloat(name, def);
 }
 
-RGBParam scaled(const RGBParam& p, float k, Textures& tex) {
-    if (p.isConstant()) return p.value * k;
-    return RGBParam(RGB(0), tex.set->add(RGBTexture(ScaleTexture<RGB>{p, FloatParam(k)})));
-}
-
 float wholeSurfaceValue(const FloatParam& p, const TextureSet& set) {
     return set.evaluate(p, wholeSurface());
 }
