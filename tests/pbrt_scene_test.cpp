@@ -430,6 +430,51 @@ TEST(PbrtScene, CoatedConductorTakesPbrtV4sNames) {
     EXPECT_TRUE(d.materials[d.spheres[1].material].mayBeSpecular(d.materials));
 }
 
+TEST(PbrtScene, CoatedMaterialsTakeTextures) {
+    // Each textured parameter of the coat, the diffuse base and the conductor stays a texture
+    // (looked up at each hit), with no approximation warning.
+    std::vector<std::string> w;
+    SceneDescription d = parse(world(R"(
+        Texture "c" "spectrum" "checkerboard" "rgb tex1" [0.1 0.2 0.3] "rgb tex2" [0.9 0.9 0.9]
+        Texture "f" "float" "checkerboard" "float tex1" 0.1 "float tex2" 0.3
+        Material "coateddiffuse" "texture reflectance" "c" "texture roughness" "f" "texture thickness" "f" "texture albedo" "c" "texture g" "f"
+        Shape "sphere"
+        Material "coatedconductor" "texture interface.roughness" "f" "texture conductor.eta" "c" "texture conductor.k" "c" "texture conductor.roughness" "f"
+        Shape "sphere"
+        Material "coatedconductor" "texture reflectance" "c"
+        Shape "sphere"
+    )"),
+                               &w);
+    EXPECT_TRUE(w.empty()) << (w.empty() ? "" : w[0]);
+    ASSERT_EQ(d.spheres.size(), 3u);
+    auto model = [&](size_t i) { return d.materials[d.spheres[i].material].model; };
+    TextureContext at;
+    at.uv = Vec2(0.25f, 0.25f);  // the checkerboards' tex1
+    auto expectFloat = [&](const FloatParam& p) {
+        ASSERT_FALSE(p.isConstant());
+        EXPECT_NEAR(d.textures.evaluate(p, at), 0.1f, 1e-6f);
+    };
+    auto expectColour = [&](const RGBParam& p) {
+        ASSERT_FALSE(p.isConstant());
+        EXPECT_EQ(d.textures.evaluate(p, at), RGB(0.1f, 0.2f, 0.3f));
+    };
+    const auto diffuse = std::get<CoatedDiffuseModel>(model(0));
+    expectColour(diffuse.reflectance);
+    expectFloat(diffuse.coat.roughness.u);
+    expectFloat(diffuse.coat.roughness.v);
+    expectFloat(diffuse.coat.thickness);
+    expectColour(diffuse.coat.albedo);
+    expectFloat(diffuse.coat.g);
+    const auto metal = std::get<CoatedConductorModel>(model(1));
+    expectFloat(metal.coat.roughness.u);
+    expectColour(metal.conductor.eta);
+    expectColour(metal.conductor.k);
+    expectFloat(metal.conductor.roughness.u);
+    const auto tinted = std::get<CoatedConductorModel>(model(2));
+    ASSERT_TRUE(tinted.conductor.reflectance);
+    expectColour(*tinted.conductor.reflectance);
+}
+
 TEST(PbrtScene, MixPicksNamedMaterialsByAmount) {
     SceneDescription d = parse(world(R"(
         MakeNamedMaterial "a" "string type" "diffuse"

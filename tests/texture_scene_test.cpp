@@ -137,6 +137,48 @@ TEST_F(TextureScene, PbrtModelsTakeTexturedParameters) {
     EXPECT_NEAR(s.textures().evaluate(metal.roughness.v, c), 0.375f, 1e-6f);
 }
 
+TEST_F(TextureScene, CoatedModelsTakeTexturedParametersPerHit) {
+    // A coated diffuse whose base is the red | green image under a smooth clear coat: the
+    // layered lobe's f at each hit carries only the texel's channel there (the coat's own
+    // reflection is a delta lobe, outside f).
+    const Scene s(scene(R"("img": {"type": "image", "file": "half.png", "filter": "point"})",
+                        R"({"type": "coateddiffuse", "reflectance": "img"})"));
+    const Vec3 wi = normalize(Vec3(0.3f, 0.2f, 1));
+    std::optional<ShadingPoint> left = shadeAt(s, -0.5f, 0), right = shadeAt(s, 0.5f, 0);
+    ASSERT_TRUE(left && right);
+    const RGB fl = left->f(wi), fr = right->f(wi);
+    EXPECT_GT(fl.r, 0.0f);
+    EXPECT_EQ(fl.g, 0.0f);
+    EXPECT_EQ(fr.r, 0.0f);
+    EXPECT_GT(fr.g, 0.0f);
+
+    // A coated conductor's coat and conductor parameters, each a texture, at a hit.
+    const Scene c(scene(
+        R"("img": {"type": "image", "file": "half.png", "filter": "point"},
+           "ramp": {"type": "bilerp", "v00": 0, "v10": 0.5, "v01": 0, "v11": 0.5},
+           "etas": {"type": "bilerp", "v00": [1, 1, 1], "v10": [2, 2, 2], "v01": [1, 1, 1],
+                    "v11": [2, 2, 2]})",
+        R"({"type": "coatedconductor", "interface.roughness": "ramp", "thickness": "ramp",
+            "albedo": "img", "g": "ramp", "conductor.eta": "etas", "conductor.k": "img",
+            "conductor.roughness": "ramp"})"));
+    std::optional<ShadingPoint> hit = shadeAt(c, 0.5f, 0);
+    ASSERT_TRUE(hit);
+    const auto& m = std::get<CoatedConductorModel>(hit->material().model);
+    TextureContext at;
+    at.uv = Vec2(0.75f, 0.5f);  // the right texel, a quarter of the ramp from its end
+    for (const FloatParam* p :
+         {&m.coat.roughness.u, &m.coat.thickness, &m.coat.g, &m.conductor.roughness.v}) {
+        ASSERT_FALSE(p->isConstant());
+        EXPECT_NEAR(c.textures().evaluate(*p, at), 0.375f, 1e-6f);
+    }
+    for (const RGBParam* p : {&m.coat.albedo, &m.conductor.k}) {
+        ASSERT_FALSE(p->isConstant());
+        EXPECT_EQ(c.textures().evaluate(*p, at), RGB(0, 1, 0));
+    }
+    ASSERT_FALSE(m.conductor.eta.isConstant());
+    EXPECT_NEAR(c.textures().evaluate(m.conductor.eta, at).g, 1.75f, 1e-6f);
+}
+
 TEST_F(TextureScene, AlphaCutOutsLetCameraAndShadowRaysThrough) {
     // The quad's left half is cut out (a checkerboard of alpha 0 | 1 along u); a grey floor
     // lies behind it at z = -1.
