@@ -39,8 +39,6 @@ RGBParam colourParam(const ParameterDictionary& d, const std::string& name, RGB 
 /// A float parameter that may name a float texture; `def` if absent.
 FloatParam floatParam(const ParameterDictionary& d, const std::string& name, float def,
                       const Textures& textures);
-/// p · k: a constant's value scaled, or a scale texture over p added to the set.
-RGBParam scaled(const RGBParam& p, float k, Textures& textures);
 /// The value of p over the whole surface (its texture looked up with an unbounded
 /// footprint: an image's mean, a checkerboard's average), where a constant is needed.
 float wholeSurfaceValue(const FloatParam& p, const TextureSet& set);
