@@ -103,6 +103,22 @@ TEST(PbrtScene, CornellBoxMatchesItsJsonTwin) {
               RGB(0.63f, 0.065f, 0.05f));
 }
 
+TEST(PbrtScene, OtherIntegratorsAreNotReadAndTheWarningNamesNone) {
+    // The command line may choose any integrator after loading: the warning must not say the
+    // scene renders with the photon mapper.
+    std::vector<std::string> w;
+    const SceneDescription d = parse(R"(Integrator "volpath" "integer maxdepth" [ 5 ]
+        WorldBegin
+        LightSource "point" "rgb I" [1 1 1]
+        Shape "sphere" "float radius" 1)",
+                                     &w);
+    EXPECT_EQ(d.render.integrator, Integrator::PhotonMap);
+    ASSERT_EQ(w.size(), 1u);
+    EXPECT_EQ(w[0],
+              "t.pbrt:1:1: Integrator \"volpath\" is not read: --integrator chooses "
+              "(default photonmap)");
+}
+
 TEST(PbrtScene, EveryDirective) {
     std::vector<std::string> w;
     SceneDescription d = loadPbrtScene(kPbrtData / "every-directive.pbrt", &w);

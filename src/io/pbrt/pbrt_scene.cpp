@@ -585,7 +585,10 @@ void PbrtParser::integrator(const Token& d) {
     ParameterDictionary p = params();
     RenderSettings& r = desc_.render;
     if (type != "sppm") {
-        diag_.approximated(d.loc, "Integrator \"" + type + "\" is rendered by the photon mapper");
+        // The scene renders with photonmap's --integrator (the photon mapper unless given):
+        // the warning must not name one, since the command line may choose another.
+        diag_.approximated(d.loc, "Integrator \"" + type +
+                                      "\" is not read: --integrator chooses (default photonmap)");
         p.markAllUsed();
         return;
     }
