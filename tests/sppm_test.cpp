@@ -183,6 +183,19 @@ TEST(Sppm, GridFindsEveryPointWithinACell) {
     }
 }
 
+TEST(Sppm, GridCellsOfATinyRadiusFarFromTheOriginStayDefined) {
+    // A radius of 1e-30 (1/cell is infinite in float) and points at ±1e10 and 0: every cell
+    // index would be a float beyond int64 or a NaN; clamped, the points are still found.
+    const std::vector<Vec3> points{{1e10f, 0, 0}, {1e10f, 0, 0}, {-1e10f, 5, 0}, {0, 0, 0}};
+    VisiblePointGrid grid(points, 1e-30f);
+    for (const Vec3& x : points) {
+        std::vector<int> seen(points.size(), 0);
+        grid.forEachNear(x, [&](uint32_t i) { ++seen[i]; });
+        for (size_t i = 0; i < points.size(); ++i)
+            if (points[i] == x) EXPECT_EQ(seen[i], 1) << "point " << i;
+    }
+}
+
 TEST(Sppm, SceneKeysSetItsSettings) {
     auto scene = [](const std::string& render) {
         return R"({"camera": {"position": [0, -3, 3], "look_at": [0, 0, 0], "up": [0, 0, 1]},

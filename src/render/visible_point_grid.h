@@ -40,7 +40,18 @@ class VisiblePointGrid {
     }
 
   private:
-    int64_t cellOf(float x) const { return static_cast<int64_t>(std::floor(x * invCell_)); }
+    /// The cell index along one axis, clamped to ±2^60: a radius tiny against the scene's
+    /// coordinates (or a cell so small that 1/cell is infinite) would otherwise cast a float
+    /// beyond int64 or a NaN, which is undefined. Clamping is monotonic, so points within a
+    /// cell of each other still land in neighbouring or equal cells; the caller tests the
+    /// distance of every point visited.
+    int64_t cellOf(float x) const {
+        constexpr float kLimit = 0x1p60f;
+        const float c = std::floor(x * invCell_);
+        if (c >= kLimit) return int64_t{1} << 60;
+        if (c <= -kLimit) return -(int64_t{1} << 60);
+        return c == c ? static_cast<int64_t>(c) : 0;  // NaN: 0 · ∞ at the origin
+    }
     uint32_t slotOf(int64_t x, int64_t y, int64_t z) const {
         // Teschner et al. 2003's primes.
         uint64_t h = static_cast<uint64_t>(x) * 73856093u ^ static_cast<uint64_t>(y) * 19349663u ^
