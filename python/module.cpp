@@ -420,9 +420,8 @@ Raises photonmap.SceneError with the command line's message (file:line:column: p
                 std::string(py::str(py::module_::import("os").attr("fspath")(path)))));
         },
         py::arg("path"),
-        "read(path) -> numpy.ndarray: an .exr or .pfm image as float32 H x W x 3, linear, top row "
-        "first. Raises photonmap.Error naming the file (also for .png, which the library does "
-        "not read back).");
+        "read(path) -> numpy.ndarray: an .exr, .pfm or .png (sRGB) image as float32 H x W x 3, "
+        "linear, top row first. Raises photonmap.Error naming the file.");
     m.def(
         "write",
         [](const py::object& path, const py::object& image, float exposure) {

@@ -295,9 +295,21 @@ TEST_F(ImageIo, EmptyOrInconsistentImageIsAnError) {
     EXPECT_TRUE(entries(dir_).empty());
 }
 
-TEST_F(ImageIo, ReadingPngIsRefused) {
-    EXPECT_EQ(errorOf([&] { readImage(dir_ / "a.png"); }),
-              (dir_ / "a.png").string() + ": reading .png is not supported (use .exr or .pfm)");
+TEST_F(ImageIo, PngReadsBackWithinItsQuantisation) {
+    Image image(3, 2);
+    for (size_t i = 0; i < image.pixels.size(); ++i) {
+        const float v = static_cast<float>(i) / 6.0f;
+        image.pixels[i] = RGB(v, 1 - v, 0.5f * v);
+    }
+    writeImage(dir_ / "a.png", image);
+    const Image back = readImage(dir_ / "a.png");
+    ASSERT_EQ(back.width, 3);
+    ASSERT_EQ(back.height, 2);
+    // 8-bit sRGB codes: half a code is 1/510, and the sRGB curve's slope is at most 2.4 in
+    // linear per code unit near white: at most 0.0047 off.
+    for (size_t i = 0; i < image.pixels.size(); ++i)
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(back.pixels[i][c], image.pixels[i][c], 0.005f);
+    EXPECT_THROW(readImage(dir_ / "missing.png"), Error);
 }
 
 }  // namespace

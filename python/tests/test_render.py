@@ -62,9 +62,8 @@ def test_write_read_round_trip_and_compare_match_the_command_line(tmp_path, cli)
     photonmap.write(tmp_path / "a.png", a)
     assert np.array_equal(photonmap.read(tmp_path / "a.pfm"), a)
     assert (tmp_path / "a.png").stat().st_size > 0
-    # The library reads .exr and .pfm only (io/image_io.h): the message says so.
-    with pytest.raises(photonmap.Error, match=r"a\.png: reading \.png is not supported"):
-        photonmap.read(tmp_path / "a.png")
+    # 8-bit sRGB: half a code is at most 0.0047 in linear (io/image_io.h).
+    assert np.allclose(photonmap.read(tmp_path / "a.png"), a, atol=0.005)
     code, err = cli("compare", tmp_path / "a.pfm", tmp_path / "b.exr", "--json",
                     tmp_path / "c.json")
     assert code == 0, err

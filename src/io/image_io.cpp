@@ -21,6 +21,8 @@
 #include "core/error.h"
 #include "io/atomic_file.h"
 #include "io/file_bytes.h"
+#include "io/pbrt/image_texture.h"
+#include "texture/color_encoding.h"
 
 namespace pm {
 
@@ -275,9 +277,11 @@ Image readImage(const fs::path& path) {
         case Format::Pfm:
             return readPfm(path);
         case Format::Png:
-            break;
+            // 8-bit sRGB, as writeImage stores it: decoded to linear by the texture reader's
+            // decoder (stb_image), the one the project has.
+            return pbrt::readImageFile(path, ColorEncoding{});
     }
-    fail(path, "reading .png is not supported (use .exr or .pfm)");
+    fail(path, "unknown image format");
 }
 
 void checkImageWritable(const fs::path& path) {

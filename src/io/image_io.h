@@ -21,9 +21,10 @@ const std::vector<std::string>& supportedImageExtensions();
 /// an existing file at path is left untouched and no temporary file remains.
 void writeImage(const std::filesystem::path& path, const Image& image, float exposure = 0);
 
-/// Reads a .pfm ("PF" or "Pf", either byte order) or .exr file into linear RGB, top row first.
-/// A one-channel image (PFM "Pf", EXR with only Y) is copied to all three channels. Throws
-/// pm::Error naming path for an unknown extension, a missing, truncated or malformed file.
+/// Reads a .pfm ("PF" or "Pf", either byte order), .exr or .png (sRGB, as writeImage writes
+/// it) file into linear RGB, top row first. A one-channel image (PFM "Pf", EXR with only Y, a
+/// grey PNG) is copied to all three channels. Throws pm::Error naming path for an unknown
+/// extension, a missing, truncated or malformed file.
 Image readImage(const std::filesystem::path& path);
 
 /// Throws pm::Error unless writeImage(path, ...) could succeed now: the extension is supported
