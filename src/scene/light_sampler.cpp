@@ -25,7 +25,8 @@ LightSampler::LightSampler(const std::vector<Light>& lights) {
 int LightSampler::sample(float u, float& pmf) const {
     const auto it = std::upper_bound(cdf_.begin(), cdf_.end(), double{u});
     // Rounding can leave the last cdf entry just below u: the last light with a share.
-    auto i = static_cast<int>(std::min<std::ptrdiff_t>(it - cdf_.begin(), cdf_.size() - 1));
+    auto i = static_cast<int>(
+        std::min<std::ptrdiff_t>(it - cdf_.begin(), static_cast<std::ptrdiff_t>(cdf_.size()) - 1));
     while (i >= 0 && pmf_[static_cast<size_t>(i)] == 0) --i;
     pmf = i >= 0 ? pmf_[static_cast<size_t>(i)] : 0.0f;
     return i;
