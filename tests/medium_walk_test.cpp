@@ -249,6 +249,25 @@ TEST(MediumWalk, LightTracerSeesSingleScatteringOfADirectionalLight) {
     EXPECT_NEAR(sumImage / sumL, 1.0, 0.02);
 }
 
+/// The emissive furnace filled with fog: walls of albedo 0.25 emitting 1 inward, a fog of
+/// σs = 1.5 and HG g inside and out, the camera at the centre in the fog (`camera` adds keys
+/// to its object). Le / (1 − ρ) = 4/3 everywhere.
+std::string fogFurnace(float g, const std::string& camera = "") {
+    return R"({"media": {"fog": {"sigma_s": [1.5, 1.5, 1.5], "g": )" + std::to_string(g) +
+           R"(}},
+      "camera": {"position": [0, 0, 0], "look_at": [0, 0, 1], "width": 8, "height": 8, )" +
+           camera + R"("medium": "fog"},
+      "render": {"max_depth": 10000},
+      "materials": {"wall": {"diffuse": [0.25, 0.25, 0.25]}},
+      "shapes": [)" +
+           boxQuads({-1, -1, -1}, {1, 1, 1},
+                    R"("material": "wall", "emission": [1, 1, 1], )"
+                    R"("exterior": "fog", "interior": "fog")",
+                    true) +
+           R"(],
+      "lights": []})";
+}
+
 /// The photon mapper's camera pass in the furnace with an isotropic fog (mode photons): single
 /// scattering by next-event estimation, the rest from the volume photon map, surfaces from the
 /// global map. The walls face inward and emit on that side only, into the fog, which fills the box
@@ -263,20 +282,7 @@ TEST(MediumWalk, PhotonMapperFurnaceWithAScatteringMedium) {
           std::pair{0.6f, VolumeEstimate::Collision}}) {
         SCOPED_TRACE("g = " + std::to_string(g) +
                      (estimate == VolumeEstimate::Beam ? ", beam" : ", collision"));
-        const std::string text = R"({"media": {"fog": {"sigma_s": [1.5, 1.5, 1.5], "g": )" +
-                                 std::to_string(g) +
-                                 R"(}},
-      "camera": {"position": [0, 0, 0], "look_at": [0, 0, 1], "width": 8, "height": 8,
-                 "medium": "fog"},
-      "render": {"max_depth": 10000},
-      "materials": {"wall": {"diffuse": [0.25, 0.25, 0.25]}},
-      "shapes": [)" +
-                                 boxQuads({-1, -1, -1}, {1, 1, 1},
-                                          R"("material": "wall", "emission": [1, 1, 1], )"
-                                          R"("exterior": "fog", "interior": "fog")",
-                                          true) +
-                                 R"(],
-      "lights": []})";
+        const std::string text = fogFurnace(g);
         SceneDescription d = parse(text);
         d.render.photons = 50000;
         d.render.k = 50;
@@ -317,18 +323,7 @@ TEST(MediumWalk, FinalGatherRaysScatterInTheMedium) {
     // gathering, whose rays collide in the fog and take its in-scattered light (single
     // scattering and the volume map). Gather rays that ignored the fog would see the walls'
     // estimate unattenuated and miss the fog's own light.
-    const std::string text = R"({"media": {"fog": {"sigma_s": [1.5, 1.5, 1.5], "g": 0.3}},
-      "camera": {"position": [0, 0, 0], "look_at": [0, 0, 1], "width": 8, "height": 8,
-                 "medium": "fog"},
-      "render": {"max_depth": 10000},
-      "materials": {"wall": {"diffuse": [0.25, 0.25, 0.25]}},
-      "shapes": [)" +
-                             boxQuads({-1, -1, -1}, {1, 1, 1},
-                                      R"("material": "wall", "emission": [1, 1, 1], )"
-                                      R"("exterior": "fog", "interior": "fog")",
-                                      true) +
-                             R"(],
-      "lights": []})";
+    const std::string text = fogFurnace(0.3f);
     SceneDescription d = parse(text);
     d.render.photons = 50000;
     d.render.k = 50;
@@ -391,18 +386,7 @@ TEST(MediumWalk, SppmFurnaceWithAScatteringMedium) {
     // SPPM in the fog furnace (g = 0.3): camera paths that collide in the fog leave volumetric
     // visible points that take the photons' collisions within their sphere; those that reach
     // a wall leave surface points.
-    const std::string text = R"({"media": {"fog": {"sigma_s": [1.5, 1.5, 1.5], "g": 0.3}},
-      "camera": {"position": [0, 0, 0], "look_at": [0, 0, 1], "width": 8, "height": 8,
-                 "fov": 90, "medium": "fog"},
-      "render": {"max_depth": 10000},
-      "materials": {"wall": {"diffuse": [0.25, 0.25, 0.25]}},
-      "shapes": [)" +
-                             boxQuads({-1, -1, -1}, {1, 1, 1},
-                                      R"("material": "wall", "emission": [1, 1, 1], )"
-                                      R"("exterior": "fog", "interior": "fog")",
-                                      true) +
-                             R"(],
-      "lights": []})";
+    const std::string text = fogFurnace(0.3f, R"("fov": 90, )");
     SceneDescription d = parse(text);
     d.render.photonsPerPass = 20000;
     d.render.initialRadius = 0.2f;
