@@ -1,7 +1,9 @@
-// The photon mapper against the unbiased path tracer on the default Cornell box (issue 3).
+// The photon mapper against the unbiased path tracer on the default Cornell box (issue 3) and
+// on a room of thin objects (issue 14).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 
 #include "core/image_compare.h"
 #include "default_scene.h"
@@ -44,6 +46,37 @@ TEST(Accuracy, CornellBoxFullModeMatchesThePathTracer) {
     }
     EXPECT_GE(used, 14);
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(sumA[c] / sumB[c], 1.0, 0.02) << "channel " << c;
+}
+
+TEST(Accuracy, ThinObjectsPhotonGuidedPathsMatchThePathTracer) {
+    // Stools with 3 cm legs and slatted seats, a grille of slats: a k-nearest disc reaches past
+    // their edges. One gather ray per sample that path-traces one more vertex before the map
+    // (gather_bounces 1, k = 20) keeps the mean within the issue's 2%; Jensen's gather at
+    // k = 100 is −4% in red there (docs/rendering.md). 80 × 64 pixels, 20 blocks.
+    auto renderThin = [](Integrator integrator, int spp, uint64_t seed) {
+        SceneDescription desc = test::shippedScene("thin-objects.json");
+        desc.camera.width = 80;
+        desc.camera.height = 64;
+        desc.render.integrator = integrator;
+        desc.render.spp = spp;
+        desc.render.gatherRays = 1;
+        desc.render.gatherBounces = 1;
+        desc.render.k = 20;
+        desc.render.seed = seed;
+        Scene scene(std::move(desc));
+        return render(scene, Progress::Style::Quiet).image;
+    };
+    // Seeds of their own: the same seed would share camera samples between the two.
+    const Image reference = renderThin(Integrator::Path, 1024, 0);
+    const Image photons = renderThin(Integrator::PhotonMap, 64, 1);
+    // Noise, measured over seeds: a block's mean has σ ≈ 0.3% in the photon mapper at 64 spp
+    // (the seed-to-seed spread of the 20 blocks) and ≈ 0.1% in the reference; 4σ of their
+    // difference is 1.3%, and the 2% allows 0.7% of the estimate's own edge bias, the most a
+    // block showed (a seat seen edge-on, +1%). The means average the blocks: σ below 0.1%.
+    for (const BlockError& b : blockErrors(photons, reference))
+        EXPECT_LT(b.relative, 0.02) << "block at (" << b.x << ", " << b.y << ")";
+    const ImageComparison c = compareImages(photons, reference);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(c.meanA[i] / c.meanB[i], 1.0, 0.02) << "channel " << i;
 }
 
 }  // namespace

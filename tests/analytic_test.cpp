@@ -24,12 +24,14 @@ struct Variant {
     RenderMode mode;
     bool precompute;      ///< final gathering from precomputed irradiance (Christensen)
     bool guided = false;  ///< final-gather rays importance-sampled from the photons
+    int bounces = 0;      ///< vertices a gather ray path-traces before its estimate
 };
 void PrintTo(const Variant& v, std::ostream* os) { *os << v.name; }
 const Variant kVariants[] = {{"Photons", RenderMode::Photons, false},
                              {"Full", RenderMode::Full, true},
                              {"FullExactGather", RenderMode::Full, false},
-                             {"FullGuidedGather", RenderMode::Full, true, true}};
+                             {"FullGuidedGather", RenderMode::Full, true, true},
+                             {"FullPathTracedGather", RenderMode::Full, true, false, 2}};
 std::string variantName(const ::testing::TestParamInfo<Variant>& info) { return info.param.name; }
 
 /// Furnace: a point light of power Φ at the centre of a closed diffuse sphere of radius R and
@@ -42,15 +44,20 @@ TEST_P(Furnace, RadianceMatchesClosedForm) {
     desc.render.mode = GetParam().mode;
     desc.render.precomputeIrradiance = GetParam().precompute;
     desc.render.gatherImportance = GetParam().guided;
+    desc.render.gatherBounces = GetParam().bounces;
     Scene scene(std::move(desc));
     RenderResult r = render(scene, Progress::Style::Quiet);
     const double expected = 1.0;
     const int k = scene.settings().k;
     // Noise: 1M paths store ~2M photons (1 + ρ + ρ² ...), ~8% of them in view, so the image
     // mean averages ~1.6e5 photons of equal power: σ ≈ 0.25%; the 2% tolerance is the known
-    // bias (mode photons: 1/(k-1); mode full: half of it, only the gathered half is estimated)
+    // bias (mode photons: 1/(k-1); mode full: ρ^(1+b) of it, b the gather ray's path-traced
+    // vertices: only light of 2 + b bounces and more is estimated, a fraction ρ^(1+b) of L)
     // plus 4σ. A 16×16 block sees 1/16 of that: σ ≈ 1%, and the 5% tolerance allows 4σ.
-    double bias = GetParam().mode == RenderMode::Photons ? knownBias(k) : 0.5 * knownBias(k);
+    const double rho = 0.5;
+    double bias = GetParam().mode == RenderMode::Photons
+                      ? knownBias(k)
+                      : std::pow(rho, 1 + GetParam().bounces) * knownBias(k);
     EXPECT_NEAR(test::imageMean(r.image), expected * (1 + bias), 0.02 - bias);
     for (int by = 0; by < r.image.height / 16; ++by)
         for (int bx = 0; bx < r.image.width / 16; ++bx)
@@ -70,6 +77,7 @@ TEST_P(PointLightPlane, ProfileMatchesClosedForm) {
     SceneDescription desc = test::shippedScene("point-light-plane.json");
     desc.render.mode = GetParam().mode;
     desc.render.precomputeIrradiance = GetParam().precompute;
+    desc.render.gatherBounces = GetParam().bounces;
     Scene scene(std::move(desc));
     Stats stats;
     PhotonMaps maps = buildPhotonMaps(scene, stats);

@@ -8,6 +8,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -237,6 +238,11 @@ TEST_F(SppmCli, TimeBudgetEndsTheRender) {
     ASSERT_EQ(run("render " + kSmall + " --time 0.2 --checkpoint run.ck -o out.pfm"), 0) << err();
     EXPECT_GE(pm::readCheckpoint(dir_ / "run.ck").state.pass, 1);
     EXPECT_EQ(pm::readImage(dir_ / "out.pfm").width, 32);
+}
+
+TEST_F(SppmCli, StatsCountThePasses) {
+    ASSERT_EQ(run("render " + kSmall + " --passes 3 --stats stats.json -o out.pfm"), 0) << err();
+    EXPECT_EQ(nlohmann::json::parse(readFile(dir_ / "stats.json")).at("passes").get<int>(), 3);
 }
 
 }  // namespace

@@ -13,18 +13,23 @@
 
 namespace pm {
 
-FinalGather::FinalGather(const Scene& scene, const PhotonMap& global,
+FinalGather::FinalGather(const Scene& scene, const PhotonMap& global, const PhotonMap& caustic,
                          const IrradianceMap& irradiance, const EstimateOptions& options,
-                         int maxDepth, bool importance, const PhotonMap* volume)
+                         const EstimateOptions& causticOptions, int maxDepth, bool importance,
+                         int bounces, const PhotonMap* volume)
     : scene_(scene),
       global_(global),
+      caustic_(caustic),
       irradiance_(irradiance),
       volume_(volume),
       options_(options),
+      causticOptions_(causticOptions),
       maxDepth_(maxDepth),
-      importance_(importance) {}
+      importance_(importance),
+      bounces_(bounces) {}
 
-RGB FinalGather::radiance(Ray ray, int medium, Rng& rng, EstimateScratch& scratch) const {
+RGB FinalGather::radiance(Ray ray, int medium, int bounces, Rng& rng,
+                          EstimateScratch& scratch) const {
     RGB throughput(1.0f);
     SpectralMis mis = startPath(scene_, rng);
     for (int depth = 0; depth < maxDepth_; ++depth) {
@@ -42,6 +47,8 @@ RGB FinalGather::radiance(Ray ray, int medium, Rng& rng, EstimateScratch& scratc
         mis = startPath(scene_, rng);
         const SurfaceHit& hit = step.hit;
         ShadingPoint sp(scene_, hit, -ray.d, TransportMode::Radiance, medium);
+        if (sp.scattersDiffusely() && bounces > 0)
+            return throughput * pathVertex(sp, bounces, rng, scratch);
         if (sp.scattersDiffusely()) {
             // Precomputed irradiance serves a Lambertian surface only; any other takes the
             // estimate with its BSDF toward the ray's origin (eq. 6).
@@ -63,6 +70,25 @@ RGB FinalGather::radiance(Ray ray, int medium, Rng& rng, EstimateScratch& scratc
         medium = sp.mediumToward(s->wi);
     }
     return RGB(0.0f);
+}
+
+RGB FinalGather::pathVertex(const ShadingPoint& sp, int bounces, Rng& rng,
+                            EstimateScratch& scratch) const {
+    // A k-nearest estimate divides by a disc that reaches past edges and thin objects (dark
+    // there) and blurs; looked up one vertex later, its error is weighed by this vertex's
+    // albedo. The light sources (found by NEE, eq. for MIS in ShadingPoint::directLight) and
+    // L S+ D light (the caustic map) are this vertex's own, as at a camera hit.
+    RGB L = sp.directLight(rng);
+    if (!caustic_.empty())
+        L += estimateRadiance(
+            caustic_, sp.p, sp.ns, causticOptions_, scratch, [&sp](Vec3 wp) { return sp.f(wp); },
+            sp.bsdf().transmitsNonDelta());
+    const float ul = rng.uniform(), uc = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
+    std::optional<LobeSample> s = sp.bsdf().sample(LobeFlags::NonDelta, ul, uc, Vec2(u1, u2));
+    if (s && !s->weight.isBlack())
+        L += s->weight *
+             radiance(sp.spawn(s->wi), sp.mediumToward(s->wi), bounces - 1, rng, scratch);
+    return L;
 }
 
 RGB FinalGather::gather(const ShadingPoint& sp, int rays, Rng& rng,

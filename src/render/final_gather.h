@@ -19,8 +19,12 @@ class FinalGather {
     /// `irradiance` may be empty: gather rays then estimate from the global map itself.
     /// `importance`: rays follow the directions the nearby photons came from (GatherGuide).
     /// `volume`: the volume photon map for rays that collide in a medium (may be null).
-    FinalGather(const Scene& scene, const PhotonMap& global, const IrradianceMap& irradiance,
-                const EstimateOptions& options, int maxDepth, bool importance,
+    /// `bounces`: diffuse or glossy vertices a gather ray path-traces (direct light, the
+    /// caustic map, one continuation ray) before it looks the global map up; 0 is Jensen's
+    /// final gather, which looks it up at the first.
+    FinalGather(const Scene& scene, const PhotonMap& global, const PhotonMap& caustic,
+                const IrradianceMap& irradiance, const EstimateOptions& options,
+                const EstimateOptions& causticOptions, int maxDepth, bool importance, int bounces,
                 const PhotonMap* volume = nullptr);
 
     /// Indirect light reflected toward sp.wo by the diffuse lobes of sp's BSDF, from `rays`
@@ -34,21 +38,31 @@ class FinalGather {
     /// following mirrors and glass (one branch chosen by Russian roulette), or scattered toward
     /// it at a collision in a medium (`medium`: the ray's at its origin), attenuated by the
     /// media on the way. Light sources seen directly count nothing: direct light and caustics
-    /// are computed apart.
-    RGB radiance(Ray ray, int medium, Rng& rng, EstimateScratch& scratch) const;
+    /// are computed apart. The surface's light is the global map's estimate, or, for the
+    /// first `bounces` surfaces, path traced.
+    RGB radiance(const Ray& ray, int medium, Rng& rng, EstimateScratch& scratch) const {
+        return radiance(ray, medium, bounces_, rng, scratch);
+    }
 
   private:
+    RGB radiance(Ray ray, int medium, int bounces, Rng& rng, EstimateScratch& scratch) const;
+    /// Light leaving sp by a path-traced vertex: direct light (MIS), the caustic map, and one
+    /// continuation ray whose radiance() has `bounces` path-traced vertices left.
+    RGB pathVertex(const ShadingPoint& sp, int bounces, Rng& rng, EstimateScratch& scratch) const;
     /// The mean incident radiance over the hemisphere weighted by cos θ / π, by rays
     /// importance-sampled from the photons and weighted back (see gather()).
     RGB gatherGuided(const ShadingPoint& sp, int rays, Rng& rng, EstimateScratch& scratch) const;
 
     const Scene& scene_;
     const PhotonMap& global_;
+    const PhotonMap& caustic_;
     const IrradianceMap& irradiance_;
     const PhotonMap* volume_;
     EstimateOptions options_;
+    EstimateOptions causticOptions_;
     int maxDepth_;
     bool importance_;
+    int bounces_;
 };
 
 }  // namespace pm

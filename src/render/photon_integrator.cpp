@@ -57,8 +57,8 @@ PhotonIntegrator::PhotonIntegrator(const Scene& scene, const PhotonMap& global,
       globalOptions_(globalEstimateOptions(settings)),
       causticOptions_(causticEstimateOptions(settings)),
       volumeOptions_(globalEstimateOptions(settings)),
-      gather_(scene, global, irradiance, globalOptions_, settings.maxDepth,
-              settings.gatherImportance, volume_) {
+      gather_(scene, global, caustic, irradiance, globalOptions_, causticOptions_,
+              settings.maxDepth, settings.gatherImportance, settings.gatherBounces, volume_) {
     if (volume_ && settings.volumeEstimate == VolumeEstimate::Beam)
         beams_ = VolumeBeamMap(scene.device(), *volume_, volumeOptions_.photonCount,
                                volumeOptions_.maxRadius);

@@ -45,6 +45,10 @@ const std::array kOptions{
     range("k", "Photons per radiance estimate", &O::k, 1, 10000),
     bounded("max-radius", "Largest radius of a radiance estimate", &O::maxRadius, B::Positive),
     range("gather-rays", "Final-gathering rays per diffuse hit", &O::gatherRays, 0, 1 << 16),
+    range("gather-bounces",
+          "Diffuse or glossy hits a gather ray path-traces before it looks the global map up "
+          "(default 0: at its first hit, as Jensen)",
+          &O::gatherBounces, 0, 16),
     choice("integrator",
            "photonmap: Jensen's photon mapper (default); path: unbiased reference path tracer (no "
            "photons); light: light tracer, photons splatted into the camera (reference for "
@@ -183,6 +187,7 @@ void applyOverrides(const RenderOverrides& o, SceneDescription& desc) {
     if (o.k) r.k = *o.k;
     if (o.maxRadius) r.maxRadius = *o.maxRadius;
     if (o.gatherRays) r.gatherRays = *o.gatherRays;
+    if (o.gatherBounces) r.gatherBounces = *o.gatherBounces;
     if (o.integrator)
         r.integrator = *o.integrator == "path"    ? Integrator::Path
                        : *o.integrator == "light" ? Integrator::Light

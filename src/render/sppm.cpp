@@ -406,6 +406,7 @@ void SppmRenderer::run(SppmState& st, const SppmControl& control, Progress::Styl
     }
     progress.finish();
     stats.lights = lightStats_;
+    stats.passes = st.pass;
 }
 
 Image SppmRenderer::image(const SppmState& st) const {

@@ -46,6 +46,9 @@ struct RenderSettings {
     /// Gaussian (radius 1.5, σ 0.5) unless a pbrt file says otherwise.
     PixelFilterDesc filter;
     int gatherRays = 64;  ///< final-gathering rays per diffuse camera hit
+    /// Diffuse or glossy vertices a final-gather ray path-traces before it looks the global
+    /// map up (render/final_gather.h); 0: at its first hit, as Jensen.
+    int gatherBounces = 0;
     Integrator integrator = Integrator::PhotonMap;
     RenderMode mode = RenderMode::Full;
     bool projectionMaps = true;
