@@ -49,7 +49,7 @@ render() {  # scene output [options...]
 for scene in $SCENES; do
     mkdir -p "$OUT/$scene"
     if [ -n "${REFERENCE_SPP:-}" ]; then
-        render "$scene" "$OUT/$scene/reference.exr" --integrator path --spp "$REFERENCE_SPP" ||
+        render "$scene" "$OUT/$scene/reference.exr" --integrator path --spp "$REFERENCE_SPP" --passes 1 ||
             echo "$scene: reference failed, see $OUT/$scene/reference.log" >&2
         continue
     fi

@@ -128,7 +128,11 @@ TEST(PbrtScene, EveryDirective) {
     const RenderSettings& r = d.render;
     EXPECT_EQ(r.filter, PixelFilterDesc::defaults(PixelFilterType::Gaussian));
     EXPECT_EQ(r.integrator, Integrator::Sppm);
-    EXPECT_EQ(r.passes, 8);
+    EXPECT_EQ(r.passCount(), 8);
+    // The iterations are SPPM's: the same file under --integrator path renders one pass.
+    RenderSettings path = r;
+    path.integrator = Integrator::Path;
+    EXPECT_EQ(path.passCount(), 1);
     EXPECT_EQ(r.photonsPerPass, 5000);
     EXPECT_EQ(r.initialRadius, 0.05f);
     EXPECT_EQ(r.maxDepth, 7);

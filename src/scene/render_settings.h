@@ -84,8 +84,15 @@ struct RenderSettings {
     std::optional<float> initialRadius;
     float alpha = 2.0f / 3.0f;
 
-    /// The passes to render: `passes`, else 64 for SPPM and one image for the others.
-    int passCount() const { return passes.value_or(integrator == Integrator::Sppm ? 64 : 1); }
+    /// SPPM's passes when `passes` is unset: a pbrt file's `Integrator "sppm"` iterations, which
+    /// are SPPM's alone (the file rendered with --integrator path stays one pass).
+    std::optional<int> sppmPasses;
+
+    /// The passes to render: `passes`, else sppmPasses (64 unset) for SPPM and one image for
+    /// the others.
+    int passCount() const {
+        return passes.value_or(integrator == Integrator::Sppm ? sppmPasses.value_or(64) : 1);
+    }
 };
 
 }  // namespace pm

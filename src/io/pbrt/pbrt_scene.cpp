@@ -593,9 +593,9 @@ void PbrtParser::integrator(const Token& d) {
         return;
     }
     r.integrator = Integrator::Sppm;
-    r.passes = p.getInt("iterations", r.passCount());
-    if (p.has("numiterations")) r.passes = p.getInt("numiterations", *r.passes);
-    if (*r.passes < 1) throw Error(d.loc, "sppm: iterations must be >= 1");
+    r.sppmPasses = p.getInt("iterations", r.passCount());
+    if (p.has("numiterations")) r.sppmPasses = p.getInt("numiterations", *r.sppmPasses);
+    if (*r.sppmPasses < 1) throw Error(d.loc, "sppm: iterations must be >= 1");
     int perPass = p.getInt("photonsperiteration", -1);
     if (perPass > 0) r.photonsPerPass = perPass;
     if (p.has("radius")) {
