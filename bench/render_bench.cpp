@@ -157,14 +157,18 @@ void BM_CameraPass(benchmark::State& state) {
     state.SetLabel(photonsMode ? "photons" : "full");
 }
 
-/// Every texture of `desc` replaced by its value over the whole surface (an image's mean), and
-/// bump and normal maps dropped: the same scene with uniform materials.
+/// Every texture of Jensen's materials in `desc` replaced by its value over the whole surface
+/// (an image's mean), every alpha too, and bump and normal maps dropped: the same scene with
+/// uniform materials. pbrt-v4's material models keep their textures (the texture set stays, so
+/// their indices stay valid): the default scene's textures are all Jensen diffuse colours.
 void removeTextures(SceneDescription& desc) {
     const TextureSet& set = desc.textures;
     for (Material& m : desc.materials) {
-        for (RGBParam* p : {&m.diffuse, &m.specular, &m.transmission, &m.glossy})
-            *p = RGBParam(pbrt::wholeSurfaceValue(*p, set));
-        m.exponent = FloatParam(pbrt::wholeSurfaceValue(m.exponent, set));
+        if (JensenModel* j = m.jensen()) {
+            for (RGBParam* p : {&j->diffuse, &j->specular, &j->transmission, &j->glossy})
+                *p = RGBParam(pbrt::wholeSurfaceValue(*p, set));
+            j->exponent = FloatParam(pbrt::wholeSurfaceValue(j->exponent, set));
+        }
         m.displacement = FloatParam(0);
         m.normalMap = -1;
     }
@@ -172,7 +176,6 @@ void removeTextures(SceneDescription& desc) {
         mesh.alpha = FloatParam(pbrt::wholeSurfaceValue(mesh.alpha, set));
     for (Sphere& sphere : desc.spheres)
         sphere.alpha = FloatParam(pbrt::wholeSurfaceValue(sphere.alpha, set));
-    desc.textures = TextureSet{};
 }
 
 /// The default scene with each diffuse colour an image texture: a 256×256 grey pattern of 8-bit
@@ -192,12 +195,13 @@ SceneDescription texturedDefaultScene() {
     auto mip = std::make_shared<const MipMap>(std::move(image), srgb);
     const float mean = mip->texel<float>(mip->levels() - 1, 0, 0, WrapMode::Repeat);
     for (Material& m : desc.materials) {
-        if (m.diffuse.value.isBlack()) continue;
+        JensenModel* j = m.jensen();
+        if (!j || j->diffuse.value.isBlack()) continue;
         ImageTexture<RGB> t;
         t.image = mip;
         t.filter.filter = FilterFunction::Trilinear;
-        t.scale = m.diffuse.value.average() / mean;
-        m.diffuse = RGBParam(m.diffuse.value, desc.textures.add(RGBTexture(t)));
+        t.scale = j->diffuse.value.average() / mean;
+        j->diffuse = RGBParam(j->diffuse.value, desc.textures.add(RGBTexture(t)));
     }
     return desc;
 }
