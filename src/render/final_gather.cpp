@@ -76,8 +76,8 @@ RGB FinalGather::pathVertex(const ShadingPoint& sp, int bounces, Rng& rng,
                             EstimateScratch& scratch) const {
     // A k-nearest estimate divides by a disc that reaches past edges and thin objects (dark
     // there) and blurs; looked up one vertex later, its error is weighed by this vertex's
-    // albedo. The light sources (found by NEE, eq. for MIS in ShadingPoint::directLight) and
-    // L S+ D light (the caustic map) are this vertex's own, as at a camera hit.
+    // albedo. The light sources (next-event estimation with MIS, ShadingPoint::directLight)
+    // and L S+ D light (the caustic map) are this vertex's own, as at a camera hit.
     RGB L = sp.directLight(rng);
     if (!caustic_.empty())
         L += estimateRadiance(
