@@ -191,8 +191,11 @@ TEST(Sppm, GridCellsOfATinyRadiusFarFromTheOriginStayDefined) {
     for (const Vec3& x : points) {
         std::vector<int> seen(points.size(), 0);
         grid.forEachNear(x, [&](uint32_t i) { ++seen[i]; });
-        for (size_t i = 0; i < points.size(); ++i)
-            if (points[i] == x) EXPECT_EQ(seen[i], 1) << "point " << i;
+        for (size_t i = 0; i < points.size(); ++i) {
+            if (points[i] == x) {
+                EXPECT_EQ(seen[i], 1) << "point " << i;
+            }
+        }
     }
 }
 
