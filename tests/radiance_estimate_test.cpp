@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -249,6 +250,24 @@ TEST(RadianceEstimateTest, ExactSumOverAFewPhotons) {
     EXPECT_NEAR(cone.r, 0.5f * (5.0f / 6 * 1 + 2.0f / 3 * 2 + 0.5f * 4) / norm, 1e-4f);
     EXPECT_NEAR(cone.g, 1.0f * (5.0f / 6 * 2 + 2.0f / 3 * 2 + 0.5f * 0) / norm, 1e-4f);
     EXPECT_NEAR(cone.b, 2.0f * (5.0f / 6 * 3 + 2.0f / 3 * 2 + 0.5f * 1) / norm, 1e-4f);
+
+    // A photon alone within maxRadius, lying at x itself (as an irradiance site's photon does):
+    // the search disc is still the area it was counted in, so it is not black.
+    options.filter = EstimateFilter::Box;
+    PhotonMap lone;
+    lone.push_back(Photon({0, 0, 0}, {0, 0, 1}, RGB(1, 2, 3), {0, 0, 1}));
+    lone.build();
+    options.photonCount = 10;
+    RGB alone =
+        estimateRadiance(lone, {0, 0, 0}, {0, 0, 1}, options, scratch, [&](Vec3) { return f; });
+    EXPECT_NEAR(alone.g, 1.0f * 2 / kPi, 1e-5f);
+    // n photons all at x and no search limit: no disc to divide by, black.
+    options.photonCount = 1;
+    options.maxRadius = std::numeric_limits<float>::infinity();
+    EXPECT_TRUE(estimateRadiance(lone, {0, 0, 0}, {0, 0, 1}, options, scratch, [&](Vec3) {
+                    return f;
+                }).isBlack());
+    options.photonCount = 3;
 
     options.maxRadius = 0.05f;  // nothing within reach
     EXPECT_TRUE(estimateRadiance(map, {0, 0, 0}, {0, 0, 1}, options, scratch, [&](Vec3) {

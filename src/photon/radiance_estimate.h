@@ -57,7 +57,7 @@ struct EstimateScratch {
 /// radius of the disc they fill. `f(Vec3 wp)` returns f_r(x, wp, w) as RGB for the fixed outgoing
 /// direction w (a Lambertian caller returns a constant). When fewer than photonCount photons lie
 /// within a finite maxRadius, r is maxRadius. Returns black when no photon is found, or when all
-/// found photons lie exactly at x (r = 0: no disc to divide by).
+/// photonCount photons lie exactly at x (r = 0: no disc to divide by).
 ///
 /// Expectation, for photons of a uniform density E / Delta Phi on a plane: the n-th photon lies on
 /// the boundary of the disc, so the plain estimate averages f E n / (n - 1) (bias 1 / (n - 1)); the
@@ -75,7 +75,7 @@ RGB estimateRadiance(const PhotonMap& map, Vec3 x, Vec3 n, const EstimateOptions
                          if (p.arrivedFromSideOf(n)) return p.normalWithin(n, minCosine);
                          return bothSides && p.normalWithin(-n, minCosine);
                      });
-    if (found.empty() || found.maxDistance2 <= 0) return RGB(0.0f);
+    if (found.empty()) return RGB(0.0f);
 
     // Σ_p f_r ΔΦ_p w_p / (N π r²): N the filter's normalisation, so that a uniform density is
     // estimated unchanged (eq. 7 for the box filter).
@@ -85,6 +85,10 @@ RGB estimateRadiance(const PhotonMap& map, Vec3 x, Vec3 n, const EstimateOptions
     const bool radiusLimited =
         found.size() < options.photonCount && std::isfinite(options.maxRadius);
     const float r2 = radiusLimited ? options.maxRadius * options.maxRadius : found.maxDistance2;
+    // All n photons exactly at x: no disc to divide by. (A photon alone within maxRadius is
+    // divided by the search disc, also when it lies at x itself, as the irradiance sites'
+    // photons do: returning black there darkened sparse scenes' precomputed irradiance.)
+    if (r2 <= 0) return RGB(0.0f);
     float normalisation = 1.0f;
     auto weight = [&](float d2) -> float {
         switch (options.filter) {

@@ -27,10 +27,11 @@ inline RGB estimateVolumeRadiance(const PhotonMap& map, Vec3 x, Vec3 wo,
         scratch.neighbors.resize(options.photonCount);
     const KNearestResult found =
         map.kNearest(x, options.photonCount, options.maxRadius, scratch.neighbors);
-    if (found.empty() || found.maxDistance2 <= 0) return RGB(0.0f);
+    if (found.empty()) return RGB(0.0f);
     const bool radiusLimited =
         found.size() < options.photonCount && std::isfinite(options.maxRadius);
     const float r2 = radiusLimited ? options.maxRadius * options.maxRadius : found.maxDistance2;
+    if (r2 <= 0) return RGB(0.0f);  // all photonCount photons at x: no ball to divide by
     RGB sum;
     for (const PhotonNeighbor& nb : found.neighbors) {
         const Photon& p = map[nb.index];
