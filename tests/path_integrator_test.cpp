@@ -159,6 +159,26 @@ TEST(PathIntegrator, AreaLightsMisMatchesClosedFormAndEachStrategy) {
     EXPECT_LT(sigmaLight, sigmaBsdf);
 }
 
+TEST(PathIntegrator, MaxDepthOneIsAllOfTheDirectLight) {
+    // pbrt-v4's maxdepth 1: one scattering event, its light sample and the emitter its BSDF
+    // sample finds. The plane's radiance is direct light alone, so each strategy, MIS too,
+    // still gives the closed form (a last bounce that dropped the BSDF strategy's share would
+    // leave MIS short by it and cosine sampling black). Tolerance as above.
+    Scene scene(parseScene(kTwoLightsScene, "two-lights", ".", nullptr));
+    RenderSettings settings = scene.settings();
+    settings.maxDepth = 1;
+    const PathIntegrator mis(scene, settings, DirectLighting::Mis);
+    const PathIntegrator bsdf(scene, settings, DirectLighting::BsdfSampling);
+    Rng rng(12, 3);
+    for (double px : {-1.0, 0.3, 0.8})
+        for (const PathIntegrator* integrator : {&mis, &bsdf}) {
+            const double expected = kSmall.reflected(px, 0.0, 0.5) + kLarge.reflected(px, 0.0, 0.5);
+            Estimate e = estimateAt(*integrator, px, 0.0, 32768, rng);
+            EXPECT_NEAR(e.mean, expected, 4 * e.sigma + 1e-4 * expected)
+                << "at x = " << px << (integrator == &mis ? ", mis" : ", bsdf");
+        }
+}
+
 /// The image as render() makes it, on the Cornell box (area light, mirror, glass): smaller
 /// and with fewer samples than shipped.
 Image renderCornell(uint64_t seed) {

@@ -56,7 +56,10 @@ RGB PathIntegrator::Li(const Ray& cameraRay, Rng& rng) const {
         return true;
     };
     int medium = scene_.cameraMedium();  // the medium the ray travels in
-    for (int depth = 0; depth < maxDepth_; ++depth) {
+    // pbrt-v4's maxdepth: at most maxDepth_ scattering events (surface or medium), each with
+    // its light sample; the vertex after the last one still adds the emitter it hits, the BSDF
+    // strategy's share of that last light sample.
+    for (int depth = 0; depth <= maxDepth_; ++depth) {
         // The next surface, or a collision in a medium by delta tracking.
         MediumStep step = nextEvent(scene_, ray, medium, rng, mis, beta);
         if (step.kind == MediumStep::Kind::Absorbed) break;
@@ -67,6 +70,7 @@ RGB PathIntegrator::Li(const Ray& cameraRay, Rng& rng) const {
             break;
         }
         if (step.kind == MediumStep::Kind::Medium) {
+            if (depth == maxDepth_) break;
             std::optional<PhaseSample> s =
                 scatterInMedium(step.event, -ray.d, medium, mis, rng, beta, L);
             if (!s) break;
@@ -83,6 +87,7 @@ RGB PathIntegrator::Li(const Ray& cameraRay, Rng& rng) const {
             const Light& light = scene_.lights()[static_cast<size_t>(hit.emitter)];
             emitted(hit.emitter, sp.p, hit.ng, light.emittedRadiance(sp.wo, hit.ng, hit.uv));
         }
+        if (depth == maxDepth_) break;
 
         // Choose the non-delta lobes (diffuse, glossy) or the delta ones (mirror, glass) by
         // their mean albedo toward wo.
