@@ -115,8 +115,24 @@ TEST(PbrtScene, OtherIntegratorsAreNotReadAndTheWarningNamesNone) {
     EXPECT_EQ(d.render.integrator, Integrator::PhotonMap);
     ASSERT_EQ(w.size(), 1u);
     EXPECT_EQ(w[0],
-              "t.pbrt:1:1: Integrator \"volpath\" is not read: --integrator chooses "
+              "t.pbrt:1:1: Integrator \"volpath\": only maxdepth is read; --integrator chooses "
               "(default photonmap)");
+    EXPECT_EQ(d.render.maxDepth, 5);
+}
+
+TEST(PbrtScene, MaxDepthBoundsEveryIntegratorAsInPbrt) {
+    // pbrt-v4's maxdepth, whatever the integrator, and its default 5 when the file has none:
+    // the path length changes the image (volumetric-caustic's fog at 7 against 64).
+    const std::string scene = world("");
+    EXPECT_EQ(parse("Integrator \"bdpt\" \"integer maxdepth\" [ 7 ]\n" + scene).render.maxDepth, 7);
+    EXPECT_EQ(parse(scene).render.maxDepth, 5);
+    EXPECT_EQ(parse("Integrator \"path\"\n" + scene).render.maxDepth, 5);
+    std::vector<std::string> w;
+    EXPECT_EQ(parse("Integrator \"path\" \"integer maxdepth\" 0\n" + scene, &w).render.maxDepth, 1);
+    ASSERT_EQ(w.size(), 2u);
+    EXPECT_EQ(w[0], "t.pbrt:1:19: maxdepth 0 (emitted light only) renders as maxdepth 1");
+    EXPECT_EQ(errorOf("Integrator \"path\" \"integer maxdepth\" -2\n" + scene),
+              "t.pbrt:1:19: maxdepth must be >= 0");
 }
 
 TEST(PbrtScene, EveryDirective) {

@@ -55,12 +55,14 @@ TEST(RenderOptions, OverridesSetTheSceneAndLeaveTheRest) {
     o.causticFilter = "gaussian";
     o.noPrecompute = true;
     o.height = 10;
+    o.maxDepth = 7;
     applyOverrides(o, desc);
     EXPECT_EQ(desc.render.spp, 9);
     EXPECT_EQ(desc.render.integrator, Integrator::Sppm);
     EXPECT_EQ(desc.render.causticFilter, EstimateFilter::Gaussian);
     EXPECT_FALSE(desc.render.precomputeIrradiance);
     EXPECT_EQ(desc.camera.height, 10);
+    EXPECT_EQ(desc.render.maxDepth, 7);
     EXPECT_EQ(desc.camera.width, 320);
     EXPECT_EQ(desc.render.k, 77);
 }

@@ -49,6 +49,10 @@ const std::array kOptions{
           "Diffuse or glossy hits a gather ray path-traces before it looks the global map up "
           "(default 0: at its first hit, as Jensen)",
           &O::gatherBounces, 0, 16),
+    range("max-depth",
+          "Most scattering events on a path (default: the scene's; 64 for JSON, the pbrt file's "
+          "maxdepth or 5)",
+          &O::maxDepth, 1, 1 << 16),
     choice("integrator",
            "photonmap: Jensen's photon mapper (default); path: unbiased reference path tracer (no "
            "photons); light: light tracer, photons splatted into the camera (reference for "
@@ -188,6 +192,7 @@ void applyOverrides(const RenderOverrides& o, SceneDescription& desc) {
     if (o.maxRadius) r.maxRadius = *o.maxRadius;
     if (o.gatherRays) r.gatherRays = *o.gatherRays;
     if (o.gatherBounces) r.gatherBounces = *o.gatherBounces;
+    if (o.maxDepth) r.maxDepth = *o.maxDepth;
     if (o.integrator)
         r.integrator = *o.integrator == "path"    ? Integrator::Path
                        : *o.integrator == "light" ? Integrator::Light

@@ -18,7 +18,8 @@ namespace pm {
 /// size as they are (their defaults: docs/scene-format.md); the flags only ever turn a feature
 /// on or off against its default.
 struct RenderOverrides {
-    std::optional<int> width, height, spp, k, gatherRays, gatherBounces, causticK, passes, threads;
+    std::optional<int> width, height, spp, k, gatherRays, gatherBounces, causticK, passes, threads,
+        maxDepth;
     std::optional<int64_t> photons, causticPhotons, photonsPerPass;
     std::optional<float> maxRadius, causticMaxRadius, exposure, initialRadius, alpha;
     std::optional<double> seconds;

@@ -251,8 +251,10 @@ void PbrtParser::requireWorld(const Token& d, bool inWorld) {
 
 SceneDescription PbrtParser::parse(TokenStream& tokens) {
     tokens_ = &tokens;
-    // pbrt-v4's filter when the file names none.
+    // pbrt-v4's filter and path length when the file names none (every integrator's maxdepth
+    // defaults to 5).
     desc_.render.filter = PixelFilterDesc::defaults(PixelFilterType::Gaussian);
+    desc_.render.maxDepth = 5;
     while (std::optional<Token> t = tokens.next()) {
         if (t->kind != TokenKind::Word)
             throw Error(t->loc, "expected a directive, got " + (t->kind == TokenKind::String
@@ -584,11 +586,20 @@ void PbrtParser::integrator(const Token& d) {
     std::string type = stringArg(d);
     ParameterDictionary p = params();
     RenderSettings& r = desc_.render;
+    // The path length bounds every integrator, as in pbrt-v4 (render_settings.h).
+    if (const Parameter* depth = p.find("maxdepth")) {
+        const int v = p.getInt("maxdepth", 5);
+        if (v < 0) throw Error(depth->loc, "maxdepth must be >= 0");
+        if (v == 0)
+            diag_.approximated(depth->loc, "maxdepth 0 (emitted light only) renders as maxdepth 1");
+        r.maxDepth = std::max(1, v);
+    }
     if (type != "sppm") {
         // The scene renders with photonmap's --integrator (the photon mapper unless given):
         // the warning must not name one, since the command line may choose another.
         diag_.approximated(d.loc, "Integrator \"" + type +
-                                      "\" is not read: --integrator chooses (default photonmap)");
+                                      "\": only maxdepth is read; --integrator chooses "
+                                      "(default photonmap)");
         p.markAllUsed();
         return;
     }
@@ -603,7 +614,6 @@ void PbrtParser::integrator(const Token& d) {
         if (!(radius > 0)) throw Error(p.find("radius")->loc, "sppm: radius must be > 0");
         r.initialRadius = radius;
     }
-    if (p.has("maxdepth")) r.maxDepth = std::max(1, p.getInt("maxdepth", 5));
     if (p.has("seed")) r.seed = uint64_t(std::max(0, p.getInt("seed", 0)));
     p.reportUnused("Integrator \"sppm\"");
 }
