@@ -83,6 +83,61 @@ TEST(Furnace, PathTracedGatherAtCoarseSettings) {
     EXPECT_NEAR(test::imageMean(render(scene, Progress::Style::Quiet).image), 1.0 + bias, 0.005);
 }
 
+/// One integrator's configuration for FurnaceAtMaxDepth.
+struct DepthCase {
+    const char* name;
+    Integrator integrator;
+    RenderMode mode = RenderMode::Full;
+    bool precompute = true;
+    int bounces = 0;
+};
+void PrintTo(const DepthCase& c, std::ostream* os) { *os << c.name; }
+class FurnaceAtMaxDepth : public ::testing::TestWithParam<DepthCase> {};
+
+TEST_P(FurnaceAtMaxDepth, KeepsPathsOfAtMostMaxDepthEvents) {
+    // pbrt-v4's maxdepth: paths of at most N scattering events. In the furnace each event
+    // takes a factor ρ, so L = Σ_{n=1..N} ρⁿ Φ / (4π²R²) = 1 − 0.5^N here: 0.75 for N = 2.
+    // The photon mapper and SPPM count the camera's events and the photon's together (without
+    // that, full mode gave paths of a camera hit and a gather ray's photon of two: 0.875).
+    // Coarse settings, as PathTracedGatherAtCoarseSettings above; the estimates' 1/(k − 1)
+    // bias applies to their share of L (all of it in photons mode, the gathered ρ² = 0.25 in
+    // full mode). Measured over seeds 0 to 4: σ ≈ 0.005 for the light tracer and photons mode
+    // (100k photons, each pixel a few of them), 0.001 for SPPM, 0.0001 for full mode, and the
+    // path tracer and the path-traced gather are exact (shadow rays to the centre); the
+    // tolerances are 4σ.
+    const DepthCase& c = GetParam();
+    SceneDescription desc = test::shippedScene("furnace.json");
+    desc.camera.width = desc.camera.height = 32;
+    desc.render.photons = 100000;
+    desc.render.photonsPerPass = 100000;
+    desc.render.passes = c.integrator == Integrator::Sppm ? 8 : 1;
+    desc.render.maxDepth = 2;
+    desc.render.integrator = c.integrator;
+    desc.render.mode = c.mode;
+    desc.render.precomputeIrradiance = c.precompute;
+    desc.render.gatherBounces = c.bounces;
+    desc.render.spp = c.integrator == Integrator::Path ? 16 : 1;
+    Scene scene(std::move(desc));
+    const double k = scene.settings().k;
+    const double estimated = c.integrator != Integrator::PhotonMap ? 0.0
+                             : c.mode == RenderMode::Photons       ? 0.75
+                                                                   : 0.25;
+    const bool noisy = c.integrator == Integrator::Light || c.mode == RenderMode::Photons;
+    EXPECT_NEAR(test::imageMean(render(scene, Progress::Style::Quiet).image),
+                0.75 + estimated / (k - 1), noisy ? 0.02 : 0.004);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Integrators, FurnaceAtMaxDepth,
+    ::testing::Values(DepthCase{"Path", Integrator::Path}, DepthCase{"Light", Integrator::Light},
+                      DepthCase{"Sppm", Integrator::Sppm},
+                      DepthCase{"Photons", Integrator::PhotonMap, RenderMode::Photons},
+                      DepthCase{"Full", Integrator::PhotonMap},
+                      DepthCase{"FullExactGather", Integrator::PhotonMap, RenderMode::Full, false},
+                      DepthCase{"FullPathTracedGather", Integrator::PhotonMap, RenderMode::Full,
+                                true, 1}),
+    [](const ::testing::TestParamInfo<DepthCase>& info) { return info.param.name; });
+
 /// A point light of power Φ at height h over a diffuse plane of albedo ρ: L = ρΦh / (4π²d³),
 /// d the distance from the point to the light (scenes/point-light-plane.json: Φ = 100, h = 1,
 /// ρ = 0.6). The profile is sampled along rings around the foot of the light, so that each

@@ -57,17 +57,20 @@ std::vector<float> sortedDistances(const PhotonMap& map, Vec3 x, const KNearestR
 }
 
 TEST(PhotonTest, DirectionAndNormalRoundTripWithinOctahedralQuantisation) {
-    // 16 bits per octahedral coordinate: a step of 1/32767, stretched at most ~2x by the
-    // octahedral warp, so every direction comes back within 1e-4 rad (measured: ~5e-5).
+    // 16 bits per octahedral coordinate of the direction: a step of 1/32767, stretched at most
+    // ~2x by the octahedral warp, so every direction comes back within 1e-4 rad (measured:
+    // ~5e-5). The normal's 12 bits: a step of 1/2047, within 2e-3 rad.
     Rng rng(7, 0);
-    float worst = 0;
+    float worstDirection = 0, worstNormal = 0;
     for (int i = 0; i < 100000; ++i) {
         Vec3 d = randomDirection(rng);
         Vec3 normal = randomDirection(rng);
-        Photon p({1, 2, 3}, d * 3.0f, RGB(1, 2, 3), normal * 0.5f);
+        const int depth = i % 256;
+        Photon p({1, 2, 3}, d * 3.0f, RGB(1, 2, 3), normal * 0.5f, depth);
+        EXPECT_EQ(p.depth(), depth);
         Vec3 back = p.direction();
         EXPECT_NEAR(length(p.normal()), 1.0f, 1e-6f);
-        worst = std::max(worst, length(p.normal() - normal));
+        worstNormal = std::max(worstNormal, length(p.normal() - normal));
         EXPECT_NEAR(length(back), 1.0f, 1e-6f);
         Vec3 n = randomDirection(rng);
         EXPECT_EQ(p.arrivedFromSideOf(n), dot(back, n) > 0) << dot(back, n);
@@ -76,17 +79,22 @@ TEST(PhotonTest, DirectionAndNormalRoundTripWithinOctahedralQuantisation) {
                 EXPECT_EQ(p.normalWithin(n, c), dot(p.normal(), n) >= c) << c;
             }
         // The chord length equals the angle to first order (acos near 1 is too coarse in float).
-        worst = std::max(worst, length(back - d));
+        worstDirection = std::max(worstDirection, length(back - d));
     }
-    EXPECT_LT(worst, 1e-4f);
+    EXPECT_LT(worstDirection, 1e-4f);
+    EXPECT_LT(worstNormal, 2e-3f);
     for (Vec3 axis : {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0), Vec3(0, 0, 1),
                       Vec3(0, 0, -1)}) {
-        Vec3 back = Photon({}, axis, RGB(), axis).direction();
-        EXPECT_GT(dot(back, axis), 1.0f - 1e-6f);
+        const Photon a({}, axis, RGB(), axis, 255);
+        EXPECT_GT(dot(a.direction(), axis), 1.0f - 1e-6f);
+        EXPECT_GT(dot(a.normal(), axis), 1.0f - 1e-6f);
+        EXPECT_EQ(a.depth(), 255);
     }
     Photon p({1, 2, 3}, {0, 1, 0}, RGB(0.5f, 0.25f, 0.125f), {0, 0, 1});
     EXPECT_EQ(p.position, Vec3(1, 2, 3));
     EXPECT_EQ(p.power, RGB(0.5f, 0.25f, 0.125f));
+    EXPECT_EQ(p.depth(), 1);  // straight from the light unless told
+    EXPECT_EQ(Photon({}, {0, 0, 1}, RGB(), {0, 0, 1}, 1000).depth(), 255);  // saturates
 }
 
 TEST(PhotonMapTest, KNearestEqualsBruteForce) {

@@ -35,6 +35,7 @@ bool tracePhoton(const Scene& scene, const PhotonEmitter& em, PhotonPass pass, i
     // scattering is the camera pass's, by next-event estimation), L S+ V from the caustic pass
     // when it runs, else from the global one. The direction is not a surface's: the normal
     // slot holds +z and no estimate reads it.
+    // A photon's depth counts its path's scattering events, this one included.
     auto onScatter = [&](const MediumEvent& e, Vec3 wo, int, const RGB& power, bool specularPath,
                          int depth) {
         const bool keep = pass == PhotonPass::Caustic
@@ -45,12 +46,12 @@ bool tracePhoton(const Scene& scene, const PhotonEmitter& em, PhotonPass pass, i
             ++out.invalid;
             return;
         }
-        out.volume.emplace_back(e.p, wo, power, Vec3(0, 0, 1));
+        out.volume.emplace_back(e.p, wo, power, Vec3(0, 0, 1), depth + 1);
     };
     return walkPhoton(
         scene, em, pass, maxDepth, rng,
         [&](const SurfaceHit& hit, const ShadingPoint& sp, const RGB& power, bool specularPath,
-            int) {
+            int depth) {
             // Photons are stored at diffuse and glossy surfaces; the caustic map keeps L S+ D
             // paths with D diffuse or glossy (Jensen's path notation; the glossy lobe is not a
             // delta, so the camera pass cannot find those paths by tracing toward the light).
@@ -61,7 +62,7 @@ bool tracePhoton(const Scene& scene, const PhotonEmitter& em, PhotonPass pass, i
             }
             if (pass == PhotonPass::Global && stride > 0 && out.photons.size() % stride == 0)
                 out.sites.push_back({hit.p, sp.ns});
-            out.photons.emplace_back(hit.p, sp.wo, power, sp.ns);
+            out.photons.emplace_back(hit.p, sp.wo, power, sp.ns, depth + 1);
         },
         onScatter);
 }

@@ -27,6 +27,16 @@ struct EstimateOptions {
     float minNormalCosine = 0.5f;
     EstimateFilter filter = EstimateFilter::Box;
     float coneK = 1.0f;  ///< k >= 1; 1 gives zero weight at the boundary
+    /// Photons whose paths have more scattering events than this (Photon::depth) are not used:
+    /// the camera side's events plus the photon's keep the whole path within max_depth.
+    int maxPhotonDepth = std::numeric_limits<int>::max();
+
+    /// These options for a photon path of at most `depth` events.
+    EstimateOptions withMaxPhotonDepth(int depth) const {
+        EstimateOptions o = *this;
+        o.maxPhotonDepth = depth;
+        return o;
+    }
 };
 
 /// The Gaussian filter's constants. Jensen prints α = 0.918 with β = 1.953, which integrates to
@@ -49,7 +59,8 @@ struct EstimateScratch {
 
 /// L_r(x, w) ~ (1 / (pi r^2)) sum_p f_r(x, w_p, w) Delta Phi_p   (Jensen eqs. 6 and 7)
 /// over the photonCount nearest photons within maxRadius that arrived on the side of n
-/// (dot(w_p, n) > 0) and lie on a surface like x's (near its tangent plane, normal close to n);
+/// (dot(w_p, n) > 0), lie on a surface like x's (near its tangent plane, normal close to n) and
+/// whose paths have at most options.maxPhotonDepth scattering events;
 /// with `bothSides` (a BSDF that transmits diffusely or glossily) also those that arrived from
 /// behind, stored with the normal on their own side (close to −n);
 /// r is the distance to the farthest of them. Photons from behind are skipped
@@ -68,9 +79,11 @@ RGB estimateRadiance(const PhotonMap& map, Vec3 x, Vec3 n, const EstimateOptions
     if (scratch.neighbors.size() < options.photonCount)
         scratch.neighbors.resize(options.photonCount);
     const float thickness = options.maxPlaneDistance, minCosine = options.minNormalCosine;
+    const int maxDepth = options.maxPhotonDepth;
     const KNearestResult found =
         map.kNearest(x, options.photonCount, options.maxRadius, scratch.neighbors,
-                     [n, x, thickness, minCosine, bothSides](const Photon& p) {
+                     [n, x, thickness, minCosine, bothSides, maxDepth](const Photon& p) {
+                         if (p.depth() > maxDepth) return false;
                          if (std::abs(dot(p.position - x, n)) > thickness) return false;
                          if (p.arrivedFromSideOf(n)) return p.normalWithin(n, minCosine);
                          return bothSides && p.normalWithin(-n, minCosine);

@@ -28,11 +28,14 @@ FinalGather::FinalGather(const Scene& scene, const PhotonMap& global, const Phot
       importance_(importance),
       bounces_(bounces) {}
 
-RGB FinalGather::radiance(Ray ray, int medium, int bounces, Rng& rng,
+RGB FinalGather::radiance(Ray ray, int medium, int events, int bounces, Rng& rng,
                           EstimateScratch& scratch) const {
     RGB throughput(1.0f);
     SpectralMis mis = startPath(scene_, rng);
-    for (int depth = 0; depth < maxDepth_; ++depth) {
+    // The next event is the path's (events + 1)-th: a photon stored there may have max_depth −
+    // events of its own, that one included.
+    for (; events < maxDepth_; ++events) {
+        const int photonDepth = maxDepth_ - events;
         // Delta tracking through media, as the camera rays (photon_integrator.cpp): the
         // collision estimator's weight goes into throughput, its spectral MIS weight applies
         // to what is returned.
@@ -41,24 +44,24 @@ RGB FinalGather::radiance(Ray ray, int medium, int bounces, Rng& rng,
             return RGB(0.0f);
         if (step.kind == MediumStep::Kind::Medium)
             return throughput * mis.weight() *
-                   mediumInScattered(scene_, step.event, -ray.d, medium, volume_, options_, rng,
-                                     scratch);
+                   mediumInScattered(scene_, step.event, -ray.d, medium, volume_,
+                                     options_.withMaxPhotonDepth(photonDepth), rng, scratch);
         throughput *= mis.weight();
         mis = startPath(scene_, rng);
         const SurfaceHit& hit = step.hit;
         ShadingPoint sp(scene_, hit, -ray.d, TransportMode::Radiance, medium);
         if (sp.scattersDiffusely() && bounces > 0)
-            return throughput * pathVertex(sp, bounces, rng, scratch);
+            return throughput * pathVertex(sp, events + 1, bounces, rng, scratch);
         if (sp.scattersDiffusely()) {
             // Precomputed irradiance serves a Lambertian surface only; any other takes the
             // estimate with its BSDF toward the ray's origin (eq. 6).
             RGB e;
             if (const LambertianLobe* lambert = sp.bsdf().soleLambertian();
-                lambert && irradiance_.lookup(sp.p, sp.ns, options_.maxRadius, e))
+                lambert && irradiance_.lookup(sp.p, sp.ns, options_.maxRadius, photonDepth, e))
                 return throughput * lambert->albedoValue * kInvPi * e;
             return throughput * estimateRadiance(
-                                    global_, sp.p, sp.ns, options_, scratch,
-                                    [&sp](Vec3 wp) { return sp.f(wp); },
+                                    global_, sp.p, sp.ns, options_.withMaxPhotonDepth(photonDepth),
+                                    scratch, [&sp](Vec3 wp) { return sp.f(wp); },
                                     sp.bsdf().transmitsNonDelta());
         }
         // A purely specular surface: follow one of its branches.
@@ -72,7 +75,7 @@ RGB FinalGather::radiance(Ray ray, int medium, int bounces, Rng& rng,
     return RGB(0.0f);
 }
 
-RGB FinalGather::pathVertex(const ShadingPoint& sp, int bounces, Rng& rng,
+RGB FinalGather::pathVertex(const ShadingPoint& sp, int events, int bounces, Rng& rng,
                             EstimateScratch& scratch) const {
     // A k-nearest estimate divides by a disc that reaches past edges and thin objects (dark
     // there) and blurs; looked up one vertex later, its error is weighed by this vertex's
@@ -81,23 +84,23 @@ RGB FinalGather::pathVertex(const ShadingPoint& sp, int bounces, Rng& rng,
     RGB L = sp.directLight(rng);
     if (!caustic_.empty())
         L += estimateRadiance(
-            caustic_, sp.p, sp.ns, causticOptions_, scratch, [&sp](Vec3 wp) { return sp.f(wp); },
-            sp.bsdf().transmitsNonDelta());
+            caustic_, sp.p, sp.ns, causticOptions_.withMaxPhotonDepth(maxDepth_ - events + 1),
+            scratch, [&sp](Vec3 wp) { return sp.f(wp); }, sp.bsdf().transmitsNonDelta());
     const float ul = rng.uniform(), uc = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
     std::optional<LobeSample> s = sp.bsdf().sample(LobeFlags::NonDelta, ul, uc, Vec2(u1, u2));
     if (s && !s->weight.isBlack())
         L += s->weight *
-             radiance(sp.spawn(s->wi), sp.mediumToward(s->wi), bounces - 1, rng, scratch);
+             radiance(sp.spawn(s->wi), sp.mediumToward(s->wi), events, bounces - 1, rng, scratch);
     return L;
 }
 
-RGB FinalGather::gather(const ShadingPoint& sp, int rays, Rng& rng,
+RGB FinalGather::gather(const ShadingPoint& sp, int events, int rays, Rng& rng,
                         EstimateScratch& scratch) const {
     if (rays <= 0) return RGB(0.0f);
     const Bsdf& bsdf = sp.bsdf();
     if (const LambertianLobe* lambert = bsdf.soleLambertian(LobeFlags::Diffuse);
         lambert && importance_ && !global_.empty())
-        return lambert->albedoValue * gatherGuided(sp, rays, rng, scratch);
+        return lambert->albedoValue * gatherGuided(sp, events, rays, rng, scratch);
     // Rays from the diffuse lobes' own sampler (cosine-distributed for a Lambertian one), the
     // first ⌊√M⌋² stratified on a grid.
     const int side = static_cast<int>(std::sqrt(static_cast<float>(rays)));
@@ -112,12 +115,13 @@ RGB FinalGather::gather(const ShadingPoint& sp, int rays, Rng& rng,
         }
         std::optional<LobeSample> s = bsdf.sample(LobeFlags::Diffuse, ul, uc, Vec2(u1, u2));
         if (s && !s->weight.isBlack())
-            sum += s->weight * radiance(sp.spawn(s->wi), sp.mediumToward(s->wi), rng, scratch);
+            sum +=
+                s->weight * radiance(sp.spawn(s->wi), sp.mediumToward(s->wi), events, rng, scratch);
     }
     return sum / static_cast<float>(rays);
 }
 
-RGB FinalGather::gatherGuided(const ShadingPoint& sp, int rays, Rng& rng,
+RGB FinalGather::gatherGuided(const ShadingPoint& sp, int events, int rays, Rng& rng,
                               EstimateScratch& scratch) const {
     // Jensen 1995: sample where the nearby photons came from; stratified over the cells.
     const Vec3 p = sp.p, n = sp.ns;
@@ -137,7 +141,7 @@ RGB FinalGather::gatherGuided(const ShadingPoint& sp, int rays, Rng& rng,
         const Vec3 dir = frame.toWorld(sampleCosineHemispherePolar(s1, s2));
         // Below the true surface (the shading normal differs): nothing.
         if (dot(dir, sp.ng) > 0)
-            sum += radiance(sp.spawn(dir), sp.mediumToward(dir), rng, scratch) * weight;
+            sum += radiance(sp.spawn(dir), sp.mediumToward(dir), events, rng, scratch) * weight;
     }
     return sum / static_cast<float>(rays);
 }

@@ -31,27 +31,35 @@ class FinalGather {
     /// stratified rays sampled from those lobes, each weighted f |cos θ| / pdf. A lone
     /// Lambertian lobe R is R times the mean incident radiance over the hemisphere weighted by
     /// cos θ / π: its rays are cosine-distributed, or importance-sampled from the photons and
-    /// weighted back to that mean.
-    RGB gather(const ShadingPoint& sp, int rays, Rng& rng, EstimateScratch& scratch) const;
+    /// weighted back to that mean. `events`: the scattering events of the camera path up to
+    /// sp's included; the gathered paths keep within max_depth events in all.
+    RGB gather(const ShadingPoint& sp, int events, int rays, Rng& rng,
+               EstimateScratch& scratch) const;
 
     /// Radiance leaving the first diffuse or glossy surface along `ray` toward its origin,
     /// following mirrors and glass (one branch chosen by Russian roulette), or scattered toward
     /// it at a collision in a medium (`medium`: the ray's at its origin), attenuated by the
     /// media on the way. Light sources seen directly count nothing: direct light and caustics
     /// are computed apart. The surface's light is the global map's estimate, or, for the
-    /// first `bounces` surfaces, path traced.
-    RGB radiance(const Ray& ray, int medium, Rng& rng, EstimateScratch& scratch) const {
-        return radiance(ray, medium, bounces_, rng, scratch);
+    /// first `bounces` surfaces, path traced. `events`: scattering events on the path before
+    /// the ray's next one (the camera path's, up to the ray's origin); with the photons' own,
+    /// no path has more than max_depth.
+    RGB radiance(const Ray& ray, int medium, int events, Rng& rng, EstimateScratch& scratch) const {
+        return radiance(ray, medium, events, bounces_, rng, scratch);
     }
 
   private:
-    RGB radiance(Ray ray, int medium, int bounces, Rng& rng, EstimateScratch& scratch) const;
-    /// Light leaving sp by a path-traced vertex: direct light (MIS), the caustic map, and one
-    /// continuation ray whose radiance() has `bounces` path-traced vertices left.
-    RGB pathVertex(const ShadingPoint& sp, int bounces, Rng& rng, EstimateScratch& scratch) const;
+    RGB radiance(Ray ray, int medium, int events, int bounces, Rng& rng,
+                 EstimateScratch& scratch) const;
+    /// Light leaving sp by a path-traced vertex, the path's `events`-th event: direct light
+    /// (MIS), the caustic map, and one continuation ray whose radiance() has `bounces`
+    /// path-traced vertices left.
+    RGB pathVertex(const ShadingPoint& sp, int events, int bounces, Rng& rng,
+                   EstimateScratch& scratch) const;
     /// The mean incident radiance over the hemisphere weighted by cos θ / π, by rays
     /// importance-sampled from the photons and weighted back (see gather()).
-    RGB gatherGuided(const ShadingPoint& sp, int rays, Rng& rng, EstimateScratch& scratch) const;
+    RGB gatherGuided(const ShadingPoint& sp, int events, int rays, Rng& rng,
+                     EstimateScratch& scratch) const;
 
     const Scene& scene_;
     const PhotonMap& global_;

@@ -75,7 +75,8 @@ RGB mediumInScattered(const Scene& scene, const MediumEvent& e, Vec3 wo, int med
 }
 
 RGB beamRadiance(const Scene& scene, const Ray& ray, int medium, const PhotonMap& volume,
-                 const VolumeBeamMap& beams, Rng& rng, std::vector<BeamPhoton>& scratch) {
+                 const VolumeBeamMap& beams, int maxPhotonDepth, Rng& rng,
+                 std::vector<BeamPhoton>& scratch) {
     RGB L;
     RGB T(1.0f);  // from the ray's origin to the current stretch's start
     SurfaceHit hit;
@@ -88,6 +89,7 @@ RGB beamRadiance(const Scene& scene, const Ray& ray, int medium, const PhotonMap
             t = b.t;
             if (T.isBlack()) return false;
             const Photon& photon = volume[b.index];
+            if (photon.depth() > maxPhotonDepth) continue;
             const float kernel = 1.0f / (kPi * b.radius * b.radius);
             L += T * m.at(photon.position).albedo() * photon.power *
                  (m.phase().p(-unit.d, photon.direction()) * kernel);

@@ -50,8 +50,10 @@ RGB mediumInScattered(const Scene& scene, const MediumEvent& e, Vec3 wo, int med
 /// T the media's transmittance from the origin to the photon's projection t_i. The volume map
 /// holds every real collision but single scattering (density σt times the fluence), so this
 /// estimates ∫ T σs L_s dt for the light scattered more than once; single scattering is the
-/// caller's (next-event estimation at a collision).
+/// caller's (next-event estimation at a collision). Photons of more than maxPhotonDepth
+/// scattering events are left out (the camera path's events and theirs within max_depth).
 RGB beamRadiance(const Scene& scene, const Ray& ray, int medium, const PhotonMap& volume,
-                 const VolumeBeamMap& beams, Rng& rng, std::vector<BeamPhoton>& scratch);
+                 const VolumeBeamMap& beams, int maxPhotonDepth, Rng& rng,
+                 std::vector<BeamPhoton>& scratch);
 
 }  // namespace pm

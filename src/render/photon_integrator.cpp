@@ -75,7 +75,8 @@ RGB PhotonIntegrator::trace(const Ray& ray, int medium, int depth, bool emission
     // ray meets (so the collision below takes single scattering only).
     RGB L = traceEvent(ray, medium, depth, emission, rng, scratch);
     if (!beams_.empty())
-        L += beamRadiance(scene_, ray, medium, *volume_, beams_, rng, scratch.beam);
+        L += beamRadiance(scene_, ray, medium, *volume_, beams_, settings_.maxDepth - depth, rng,
+                          scratch.beam);
     return L;
 }
 
@@ -87,10 +88,13 @@ RGB PhotonIntegrator::traceEvent(const Ray& ray, int medium, int depth, bool emi
     MediumStep step = nextEvent(scene_, ray, medium, rng, mis, beta);
     if (step.kind == MediumStep::Kind::Absorbed) return RGB(0.0f);
     beta *= mis.weight();
+    // Events so far: `depth` before this one, so a photon stored at it may have
+    // max_depth − depth of its own.
     if (step.kind == MediumStep::Kind::Medium)
-        return beta * mediumInScattered(scene_, step.event, -ray.d, medium,
-                                        beams_.empty() ? volume_ : nullptr, volumeOptions_, rng,
-                                        scratch);
+        return beta * mediumInScattered(
+                          scene_, step.event, -ray.d, medium, beams_.empty() ? volume_ : nullptr,
+                          volumeOptions_.withMaxPhotonDepth(settings_.maxDepth - depth), rng,
+                          scratch);
     // Light sources seen directly or through mirrors and glass (never after a diffuse bounce:
     // that light is in the direct, caustic and gathered terms).
     if (step.kind == MediumStep::Kind::Escaped) {
@@ -127,16 +131,20 @@ RGB PhotonIntegrator::traceEvent(const Ray& ray, int medium, int depth, bool emi
 RGB PhotonIntegrator::reflected(const ShadingPoint& sp, int depth, Rng& rng,
                                 EstimateScratch& scratch) const {
     // The estimates evaluate f_r(x, w_p, w) per photon (Jensen eq. 6): the non-delta lobes.
+    // sp is the camera path's (depth + 1)-th event, and a photon stored here shares it.
     auto brdf = [&sp](Vec3 wp) { return sp.f(wp); };
+    const int photonDepth = settings_.maxDepth - depth;
     if (settings_.mode == RenderMode::Photons)
-        return estimateRadiance(global_, sp.p, sp.ns, globalOptions_, scratch, brdf,
+        return estimateRadiance(global_, sp.p, sp.ns,
+                                globalOptions_.withMaxPhotonDepth(photonDepth), scratch, brdf,
                                 sp.bsdf().transmitsNonDelta());
     RGB L = sp.directLight(rng);
     if (!caustic_.empty())
-        L += estimateRadiance(caustic_, sp.p, sp.ns, causticOptions_, scratch, brdf,
-                              sp.bsdf().transmitsNonDelta());
+        L +=
+            estimateRadiance(caustic_, sp.p, sp.ns, causticOptions_.withMaxPhotonDepth(photonDepth),
+                             scratch, brdf, sp.bsdf().transmitsNonDelta());
     if (sp.bsdf().has(LobeFlags::Diffuse))
-        L += gather_.gather(sp, settings_.gatherRays, rng, scratch);
+        L += gather_.gather(sp, depth + 1, settings_.gatherRays, rng, scratch);
     if (sp.bsdf().has(LobeFlags::Glossy)) L += glossyIndirect(sp, depth, rng, scratch);
     return L;
 }
@@ -153,7 +161,7 @@ RGB PhotonIntegrator::glossyIndirect(const ShadingPoint& sp, int depth, Rng& rng
     Ray ray = sp.spawn(s->wi);
     RGB Li = depth + 1 < kGlossyTraceDepth
                  ? trace(ray, sp.mediumToward(s->wi), depth + 1, false, rng, scratch)
-                 : gather_.radiance(ray, sp.mediumToward(s->wi), rng, scratch);
+                 : gather_.radiance(ray, sp.mediumToward(s->wi), depth + 1, rng, scratch);
     return s->weight * Li;
 }
 

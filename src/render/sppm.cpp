@@ -40,6 +40,9 @@ struct VisiblePoint {
     /// collision estimator weighs the volume photons' σt L_s (render/medium_direct.h).
     RGB beta;
     uint32_t pixel;
+    /// The camera path's scattering events up to this point's included: a photon deposits
+    /// here only if its own events (the shared one once) keep the path within max_depth.
+    int events = 1;
 };
 
 double secondsSince(std::chrono::steady_clock::time_point t0) {
@@ -90,7 +93,8 @@ std::optional<VisiblePoint> cameraPath(const Scene& scene, int x, int y, Rng& rn
                                 medium,
                                 &scene.media()[static_cast<size_t>(medium)].phase(),
                                 w,
-                                pixel};
+                                pixel,
+                                depth + 1};
         }
         const SurfaceHit& hit = step.hit;
         ShadingPoint sp(scene, hit, -ray.d, TransportMode::Radiance, medium);
@@ -106,7 +110,7 @@ std::optional<VisiblePoint> cameraPath(const Scene& scene, int x, int y, Rng& rn
         if (u < wd) {
             beta *= total / wd;
             L += beta * sp.directLight(rng);
-            return VisiblePoint{sp, sp.p, sp.wo, -1, nullptr, beta, pixel};
+            return VisiblePoint{sp, sp.p, sp.wo, -1, nullptr, beta, pixel, depth + 1};
         }
         const float uc = rng.uniform();
         std::optional<LobeSample> s = bsdf.sample(LobeFlags::Specular, (u - wd) / ws, uc, Vec2());
@@ -296,7 +300,8 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
                     if (depth == 0) return;
                     grid.forEachNear(hit.p, [&](uint32_t j) {
                         const VisiblePoint& vp = *vps[j];
-                        if (!vp.sp) return;
+                        // The photon's depth + 1 events, this one shared with the point's.
+                        if (!vp.sp || depth + vp.events > s.maxDepth) return;
                         const float r = st.radius[vp.pixel];
                         const Vec3 d = vp.p - hit.p;
                         if (dot(d, d) > r * r) return;
@@ -308,7 +313,7 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
                     if (depth == 0) return;
                     grid.forEachNear(e.p, [&](uint32_t j) {
                         const VisiblePoint& vp = *vps[j];
-                        if (vp.sp || vp.medium != medium) return;
+                        if (vp.sp || vp.medium != medium || depth + vp.events > s.maxDepth) return;
                         const float r = st.radius[vp.pixel];
                         const Vec3 d = vp.p - e.p;
                         if (dot(d, d) > r * r) return;

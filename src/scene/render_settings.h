@@ -53,9 +53,9 @@ struct RenderSettings {
     RenderMode mode = RenderMode::Full;
     bool projectionMaps = true;
     int projectionResolution = 64;  ///< cells per side of each projection map
-    /// The most scattering events (surface or medium) on a path, pbrt-v4's maxdepth: exact in
-    /// the path and light tracers; the photon mapper and SPPM bound the camera path and each
-    /// photon path by it, as pbrt-v4's SPPM does. Photons it ends are counted.
+    /// The most scattering events (surface or medium) on a path, pbrt-v4's maxdepth, in every
+    /// integrator: the photon mapper and SPPM count the camera's events and each photon's
+    /// (Photon::depth) together. Photons it ends are counted.
     int maxDepth = 64;
     uint64_t seed = 0;
     /// Refuse a render whose estimated memory exceeds this (bytes); 0: what the machine has
