@@ -261,6 +261,17 @@ void bindPhotonMaps(py::module_& m) {
             },
             "float32 N x 3: the unit surface normal at each photon, on the side it arrived. A "
             "decoded copy, like directions.")
+        .def_property_readonly(
+            "depths",
+            [](const MapHandle& h) {
+                const size_t n = h.map->size();
+                py::array_t<uint8_t> a(static_cast<py::ssize_t>(n));
+                uint8_t* out = a.mutable_data();
+                for (size_t i = 0; i < n; ++i) out[i] = static_cast<uint8_t>((*h.map)[i].depth());
+                return a;
+            },
+            "uint8 N: the scattering events on each photon's path, the one it is stored at "
+            "included (1: straight from the light; at most 255). A copy.")
         .def("estimate", &estimate, py::arg("points"), py::arg("normals"), py::kw_only(),
              py::arg("k") = py::none(), py::arg("max_radius") = py::none(),
              py::arg("filter") = py::none(), py::arg("max_plane_distance") = py::none(),

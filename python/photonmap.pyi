@@ -31,6 +31,7 @@ class PhotonMap:
     powers: npt.NDArray[np.float32]
     directions: npt.NDArray[np.float32]
     normals: npt.NDArray[np.float32]
+    depths: npt.NDArray[np.uint8]
     def __len__(self) -> int: ...
     def estimate(self, points: FloatArray, normals: FloatArray, *, k: Optional[int] = None,
                  max_radius: Optional[float] = None,

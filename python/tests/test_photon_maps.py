@@ -80,6 +80,16 @@ def test_nearest_equals_a_brute_force_search():
     assert np.all(np.isinf(distances[~inside]))
 
 
+def test_depths_count_the_events_of_each_photons_path(furnace):
+    # Every photon lands on the sphere (depth 1) and survives each hit with probability ρ, so
+    # depth d + 1 holds a binomial share ρ of depth d's photons: σ = sqrt(ρ(1 − ρ) / n_d); the
+    # tolerance is 5σ.
+    counts = np.bincount(furnace.global_map.depths)
+    assert counts[0] == 0 and counts[1] == EMITTED
+    for d in range(1, 6):
+        assert abs(counts[d + 1] / counts[d] - RHO) < 5 * math.sqrt(RHO * (1 - RHO) / counts[d])
+
+
 def test_arrays_are_views_where_the_layout_allows(furnace):
     g = furnace.global_map
     positions, powers = g.positions, g.powers
