@@ -54,6 +54,7 @@ TEST(RenderOptions, OverridesSetTheSceneAndLeaveTheRest) {
     o.integrator = "sppm";
     o.causticFilter = "gaussian";
     o.noPrecompute = true;
+    o.noDiscCoverage = true;
     o.height = 10;
     o.maxDepth = 7;
     applyOverrides(o, desc);
@@ -61,6 +62,7 @@ TEST(RenderOptions, OverridesSetTheSceneAndLeaveTheRest) {
     EXPECT_EQ(desc.render.integrator, Integrator::Sppm);
     EXPECT_EQ(desc.render.causticFilter, EstimateFilter::Gaussian);
     EXPECT_FALSE(desc.render.precomputeIrradiance);
+    EXPECT_FALSE(desc.render.discCoverage);
     EXPECT_EQ(desc.camera.height, 10);
     EXPECT_EQ(desc.render.maxDepth, 7);
     EXPECT_EQ(desc.camera.width, 320);

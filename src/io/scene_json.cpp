@@ -662,6 +662,7 @@ void SceneParser::render(const JsonObject& o) {
         o.integer("seed", static_cast<int64_t>(r.seed), 0, std::numeric_limits<int64_t>::max()));
     r.exposure = o.number("exposure", r.exposure);
     r.precomputeIrradiance = o.boolean("precompute_irradiance", r.precomputeIrradiance);
+    r.discCoverage = o.boolean("disc_coverage", r.discCoverage);
     r.gatherImportance = o.boolean("gather_importance", r.gatherImportance);
     r.guideEmission = o.boolean("guide_emission", r.guideEmission);
     if (o.has("volume_estimate"))

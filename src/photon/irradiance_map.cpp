@@ -5,6 +5,7 @@
 
 #include "core/parallel.h"
 #include "distributed/cluster.h"
+#include "photon/disc_coverage.h"
 
 namespace pm {
 namespace {
@@ -15,18 +16,28 @@ constexpr float kMinNormalCosine = 0.9f;
 }  // namespace
 
 IrradianceMap::IrradianceMap(const PhotonMap& global, std::span<const SurfacePoint> sites,
-                             const EstimateOptions& options, const Cluster* cluster) {
+                             const EstimateOptions& options, const Cluster* cluster,
+                             const Scene* scene) {
     const LocalCluster local;
     const Cluster& c = cluster ? *cluster : local;
     const Share share = shareOf(sites.size(), c.rank(), c.size());
+    const size_t first = share.begin;
     sites = sites.subspan(share.begin, share.end - share.begin);
     std::vector<Photon> points(sites.size());
     parallelForRanges(sites.size(), 1024, [&](size_t begin, size_t end) {
         EstimateScratch scratch;
         for (size_t i = begin; i < end; ++i) {
             const SurfacePoint& s = sites[i];
-            RGB e = estimateRadiance(global, s.position, s.normal, options, scratch,
-                                     [](Vec3) { return RGB(1.0f); });
+            auto one = [](Vec3) { return RGB(1.0f); };
+            RGB e;
+            if (scene) {
+                // The probes from the site's index: the same on any number of ranks.
+                Rng rng(0, first + i);
+                e = coveredEstimate(*scene, global, s.position, s.normal, options, scratch, one,
+                                    false, rng);
+            } else {
+                e = estimateRadiance(global, s.position, s.normal, options, scratch, one);
+            }
             points[i] = Photon(s.position, s.normal, e, s.normal);
         }
     });

@@ -13,6 +13,7 @@
 namespace pm {
 
 class Cluster;
+class Scene;
 
 /// A point on a surface with its unit normal (on the side the photon arrived from).
 struct SurfacePoint {
@@ -26,9 +27,12 @@ class IrradianceMap {
     /// Estimates irradiance E = (1 / πr²) Σ ΔΦ_p (eq. 7 with f_r = 1) from `global` at every
     /// site, in parallel, from the photons of at most options.maxPhotonDepth events. With a
     /// `cluster` of several ranks, each rank estimates a contiguous share of the sites and the
-    /// estimates are gathered in rank order: every rank builds the single process's map.
+    /// estimates are gathered in rank order: every rank builds the single process's map. With
+    /// `scene` and options.discCoverage, radius-limited estimates are divided by their disc's
+    /// coverage (photon/disc_coverage.h).
     IrradianceMap(const PhotonMap& global, std::span<const SurfacePoint> sites,
-                  const EstimateOptions& options, const Cluster* cluster = nullptr);
+                  const EstimateOptions& options, const Cluster* cluster = nullptr,
+                  const Scene* scene = nullptr);
 
     bool empty() const { return points_.empty(); }
     size_t size() const { return points_.size(); }

@@ -30,6 +30,9 @@ struct EstimateOptions {
     /// Photons whose paths have more scattering events than this (Photon::depth) are not used:
     /// the camera side's events plus the photon's keep the whole path within max_depth.
     int maxPhotonDepth = std::numeric_limits<int>::max();
+    /// A radius-limited estimate at a surface divides by the part of its disc that the surface
+    /// covers (photon/disc_coverage.h), where the caller knows the scene.
+    bool discCoverage = false;
 
     /// These options for a photon path of at most `depth` events.
     EstimateOptions withMaxPhotonDepth(int depth) const {
@@ -73,9 +76,12 @@ struct EstimateScratch {
 /// Expectation, for photons of a uniform density E / Delta Phi on a plane: the n-th photon lies on
 /// the boundary of the disc, so the plain estimate averages f E n / (n - 1) (bias 1 / (n - 1)); the
 /// cone filter with coneK = 1 gives that photon zero weight and averages exactly f E.
+/// `radiusLimited`, if given, is set when fewer than photonCount photons lay within a finite
+/// maxRadius (the search disc was the area: photon/disc_coverage.h corrects it at edges).
 template <class F>
 RGB estimateRadiance(const PhotonMap& map, Vec3 x, Vec3 n, const EstimateOptions& options,
-                     EstimateScratch& scratch, F&& f, bool bothSides = false) {
+                     EstimateScratch& scratch, F&& f, bool bothSides = false,
+                     bool* radiusLimited = nullptr) {
     if (scratch.neighbors.size() < options.photonCount)
         scratch.neighbors.resize(options.photonCount);
     const float thickness = options.maxPlaneDistance, minCosine = options.minNormalCosine;
@@ -95,9 +101,9 @@ RGB estimateRadiance(const PhotonMap& map, Vec3 x, Vec3 n, const EstimateOptions
     // Fewer than n photons within maxRadius: the search disc itself is the area they were
     // counted in. (The distance to the farthest of a few photons would bias the estimate by
     // m / (m - 1) for m photons: twice the radiance for two, unbounded for one.)
-    const bool radiusLimited =
-        found.size() < options.photonCount && std::isfinite(options.maxRadius);
-    const float r2 = radiusLimited ? options.maxRadius * options.maxRadius : found.maxDistance2;
+    const bool limited = found.size() < options.photonCount && std::isfinite(options.maxRadius);
+    if (radiusLimited) *radiusLimited = limited;
+    const float r2 = limited ? options.maxRadius * options.maxRadius : found.maxDistance2;
     // All n photons exactly at x: no disc to divide by. (A photon alone within maxRadius is
     // divided by the search disc, also when it lies at x itself, as the irradiance sites'
     // photons do: returning black there darkened sparse scenes' precomputed irradiance.)

@@ -5,6 +5,7 @@
 
 #include "core/frame.h"
 #include "core/sampling.h"
+#include "photon/disc_coverage.h"
 #include "render/gather_guide.h"
 #include "render/medium_direct.h"
 #include "scene/medium_walk.h"
@@ -59,10 +60,11 @@ RGB FinalGather::radiance(Ray ray, int medium, int events, int bounces, Rng& rng
             if (const LambertianLobe* lambert = sp.bsdf().soleLambertian();
                 lambert && irradiance_.lookup(sp.p, sp.ns, options_.maxRadius, photonDepth, e))
                 return throughput * lambert->albedoValue * kInvPi * e;
-            return throughput * estimateRadiance(
-                                    global_, sp.p, sp.ns, options_.withMaxPhotonDepth(photonDepth),
-                                    scratch, [&sp](Vec3 wp) { return sp.f(wp); },
-                                    sp.bsdf().transmitsNonDelta());
+            return throughput * coveredEstimate(
+                                    scene_, global_, sp.p, sp.ns,
+                                    options_.withMaxPhotonDepth(photonDepth), scratch,
+                                    [&sp](Vec3 wp) { return sp.f(wp); },
+                                    sp.bsdf().transmitsNonDelta(), rng);
         }
         // A purely specular surface: follow one of its branches.
         const float ul = rng.uniform(), uc = rng.uniform();
@@ -83,9 +85,10 @@ RGB FinalGather::pathVertex(const ShadingPoint& sp, int events, int bounces, Rng
     // and L S+ D light (the caustic map) are this vertex's own, as at a camera hit.
     RGB L = sp.directLight(rng);
     if (!caustic_.empty())
-        L += estimateRadiance(
-            caustic_, sp.p, sp.ns, causticOptions_.withMaxPhotonDepth(maxDepth_ - events + 1),
-            scratch, [&sp](Vec3 wp) { return sp.f(wp); }, sp.bsdf().transmitsNonDelta());
+        L += coveredEstimate(
+            scene_, caustic_, sp.p, sp.ns,
+            causticOptions_.withMaxPhotonDepth(maxDepth_ - events + 1), scratch,
+            [&sp](Vec3 wp) { return sp.f(wp); }, sp.bsdf().transmitsNonDelta(), rng);
     const float ul = rng.uniform(), uc = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
     std::optional<LobeSample> s = sp.bsdf().sample(LobeFlags::NonDelta, ul, uc, Vec2(u1, u2));
     if (s && !s->weight.isBlack())

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "core/sampling.h"
+#include "photon/disc_coverage.h"
 #include "render/final_gather.h"
 #include "render/medium_direct.h"
 #include "scene/medium_walk.h"
@@ -34,6 +35,7 @@ EstimateOptions globalEstimateOptions(const RenderSettings& s) {
     o.photonCount = static_cast<uint32_t>(s.k);
     o.maxRadius = s.maxRadius;
     o.maxPlaneDistance = kPlaneDistanceFraction * s.maxRadius;
+    o.discCoverage = s.discCoverage;
     return o;
 }
 
@@ -43,6 +45,7 @@ EstimateOptions causticEstimateOptions(const RenderSettings& s) {
     o.maxRadius = s.causticMaxRadius.value_or(0.25f * s.maxRadius);
     o.maxPlaneDistance = kPlaneDistanceFraction * o.maxRadius;
     o.filter = s.causticFilter;
+    o.discCoverage = s.discCoverage;
     return o;
 }
 
@@ -135,14 +138,14 @@ RGB PhotonIntegrator::reflected(const ShadingPoint& sp, int depth, Rng& rng,
     auto brdf = [&sp](Vec3 wp) { return sp.f(wp); };
     const int photonDepth = settings_.maxDepth - depth;
     if (settings_.mode == RenderMode::Photons)
-        return estimateRadiance(global_, sp.p, sp.ns,
-                                globalOptions_.withMaxPhotonDepth(photonDepth), scratch, brdf,
-                                sp.bsdf().transmitsNonDelta());
+        return coveredEstimate(scene_, global_, sp.p, sp.ns,
+                               globalOptions_.withMaxPhotonDepth(photonDepth), scratch, brdf,
+                               sp.bsdf().transmitsNonDelta(), rng);
     RGB L = sp.directLight(rng);
     if (!caustic_.empty())
-        L +=
-            estimateRadiance(caustic_, sp.p, sp.ns, causticOptions_.withMaxPhotonDepth(photonDepth),
-                             scratch, brdf, sp.bsdf().transmitsNonDelta());
+        L += coveredEstimate(scene_, caustic_, sp.p, sp.ns,
+                             causticOptions_.withMaxPhotonDepth(photonDepth), scratch, brdf,
+                             sp.bsdf().transmitsNonDelta(), rng);
     if (sp.bsdf().has(LobeFlags::Diffuse))
         L += gather_.gather(sp, depth + 1, settings_.gatherRays, rng, scratch);
     if (sp.bsdf().has(LobeFlags::Glossy)) L += glossyIndirect(sp, depth, rng, scratch);

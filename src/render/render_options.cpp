@@ -71,6 +71,10 @@ const std::array kOptions{
            "Pixel filter, with pbrt-v4's default radius (default: the scene's; box for JSON, "
            "gaussian for pbrt)",
            &O::filter, kPixelFilters),
+    flag("no-disc-coverage",
+         "Radius-limited estimates divide by their whole disc (Jensen eq. 7), not by the part the "
+         "surface covers (dark at edges and thin objects)",
+         &O::noDiscCoverage),
     flag("no-precompute",
          "Final gathering estimates from the photons at every gather ray instead of looking up "
          "irradiance precomputed at every 4th photon (Christensen)",
@@ -208,6 +212,7 @@ void applyOverrides(const RenderOverrides& o, SceneDescription& desc) {
                                                        : EstimateFilter::Gaussian;
     if (o.filter) r.filter = PixelFilterDesc::defaults(*pixelFilterType(*o.filter));
     if (o.noPrecompute) r.precomputeIrradiance = false;
+    if (o.noDiscCoverage) r.discCoverage = false;
     if (o.gatherImportance) r.gatherImportance = true;
     if (o.volumeEstimate)
         r.volumeEstimate =

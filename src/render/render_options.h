@@ -27,6 +27,7 @@ struct RenderOverrides {
     std::optional<std::string> integrator, mode, causticFilter, filter, volumeEstimate;
     bool noProjectionMaps = false;
     bool noPrecompute = false;
+    bool noDiscCoverage = false;
     bool gatherImportance = false;
     bool guideEmission = false;
 };

@@ -79,9 +79,9 @@ PhotonMaps buildPhotonMaps(const Scene& scene, const RenderSettings& s, Stats& s
         auto t2 = std::chrono::steady_clock::now();
         // For gather rays from a camera ray's first hit: the photon's path may have all but
         // that hit's event.
-        maps.irradiance =
-            IrradianceMap(maps.global, traced.irradianceSites,
-                          globalEstimateOptions(s).withMaxPhotonDepth(s.maxDepth - 1), cluster);
+        maps.irradiance = IrradianceMap(maps.global, traced.irradianceSites,
+                                        globalEstimateOptions(s).withMaxPhotonDepth(s.maxDepth - 1),
+                                        cluster, &scene);
         stats.irradianceSeconds = secondsSince(t2);
         stats.irradiancePoints = static_cast<int64_t>(maps.irradiance.size());
     }

@@ -71,6 +71,9 @@ struct RenderSettings {
     /// Final gathering looks up irradiance precomputed at every 4th global photon
     /// (Christensen 1999) instead of estimating at each gather ray.
     bool precomputeIrradiance = true;
+    /// Radius-limited estimates at surfaces divide by the part of their disc that the surface
+    /// covers (photon/disc_coverage.h): no dark rims at edges and thin objects.
+    bool discCoverage = true;
     /// Final-gather rays importance-sampled from the nearby photons' directions (Jensen 1995).
     bool gatherImportance = false;
     VolumeEstimate volumeEstimate = VolumeEstimate::Collision;
