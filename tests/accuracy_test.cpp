@@ -48,7 +48,7 @@ TEST(Accuracy, CornellBoxFullModeMatchesThePathTracer) {
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(sumA[c] / sumB[c], 1.0, 0.02) << "channel " << c;
 }
 
-TEST(Accuracy, ThinObjectsPhotonGuidedPathsMatchThePathTracer) {
+TEST(Accuracy, ThinObjectsPhotonMapperMatchesThePathTracer) {
     // Stools with 3 cm legs and slatted seats, a grille of slats: a k-nearest disc reaches past
     // their edges. One gather ray per sample that path-traces one more vertex before the map
     // (gather_bounces 1, k = 20) keeps the mean within the 2%; Jensen's gather at
@@ -77,6 +77,23 @@ TEST(Accuracy, ThinObjectsPhotonGuidedPathsMatchThePathTracer) {
         EXPECT_LT(b.relative, 0.02) << "block at (" << b.x << ", " << b.y << ")";
     const ImageComparison c = compareImages(photons, reference);
     for (int i = 0; i < 3; ++i) EXPECT_NEAR(c.meanA[i] / c.meanB[i], 1.0, 0.02) << "channel " << i;
+
+    // The default photon mapper (Jensen's gather: 64 rays looking the map up at their first
+    // hit, k = 100, precomputed irradiance), whose disc coverage (photon/disc_coverage.h)
+    // removes the −4% the disc's reach past the edges gave. Measured over seeds 1 to 4: means
+    // within +0.5%, the blocks' spread σ ≈ 1% (the worst block 3.5%); the tolerances are the
+    // issue's 2% for the mean and 4σ for a block.
+    SceneDescription desc = test::shippedScene("thin-objects.json");
+    desc.camera.width = 80;
+    desc.camera.height = 64;
+    desc.render.seed = 1;
+    Scene defaults(std::move(desc));
+    const Image jensen = render(defaults, Progress::Style::Quiet).image;
+    for (const BlockError& b : blockErrors(jensen, reference))
+        EXPECT_LT(b.relative, 0.04) << "default settings, block at (" << b.x << ", " << b.y << ")";
+    const ImageComparison d = compareImages(jensen, reference);
+    for (int i = 0; i < 3; ++i)
+        EXPECT_NEAR(d.meanA[i] / d.meanB[i], 1.0, 0.02) << "default settings, channel " << i;
 }
 
 }  // namespace
