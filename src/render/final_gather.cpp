@@ -79,9 +79,9 @@ RGB FinalGather::radiance(Ray ray, int medium, int events, int bounces, Rng& rng
 
 RGB FinalGather::pathVertex(const ShadingPoint& sp, int events, int bounces, Rng& rng,
                             EstimateScratch& scratch) const {
-    // A k-nearest estimate divides by a disc that reaches past edges and thin objects (dark
-    // there) and blurs; looked up one vertex later, its error is weighed by this vertex's
-    // albedo. The light sources (next-event estimation with MIS, ShadingPoint::directLight)
+    // A k-nearest estimate blurs over its disc (and, without disc coverage, is dark where the
+    // disc reaches past edges and thin objects); looked up one vertex later, its error is
+    // weighed by this vertex's albedo. The light sources (next-event estimation with MIS, ShadingPoint::directLight)
     // and L S+ D light (the caustic map) are this vertex's own, as at a camera hit.
     RGB L = sp.directLight(rng);
     if (!caustic_.empty())
