@@ -23,12 +23,14 @@ float discCoverage(const Scene& scene, Vec3 x, Vec3 n, float radius, float thick
     const float h = std::isfinite(thickness) ? thickness : radius;
     const Frame frame(n);
     int covered = 0;
+    constexpr float kStratum = 1.0f / kProbeSide;
     for (int i = 0; i < kProbes; ++i) {
         // A point of the i-th stratum of the square, mapped to the disc with equal areas.
+        const int column = i % kProbeSide, row = i / kProbeSide;
         const float u1 = rng.uniform(), u2 = rng.uniform();
         float a, b;
-        sampleConcentricDisk((static_cast<float>(i % kProbeSide) + u1) / kProbeSide,
-                             (static_cast<float>(i / kProbeSide) + u2) / kProbeSide, a, b);
+        sampleConcentricDisk((static_cast<float>(column) + u1) * kStratum,
+                             (static_cast<float>(row) + u2) * kStratum, a, b);
         const Vec3 y = x + (frame.s * a + frame.t * b) * radius;
         Ray probe{y + n * h, -n, 0.0f};
         probe.tfar = 2.0f * h;
