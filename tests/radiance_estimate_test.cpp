@@ -280,5 +280,33 @@ TEST(RadianceEstimateTest, ExactSumOverAFewPhotons) {
                 }).isBlack());
 }
 
+TEST(RadianceEstimateTest, ABsdfSubsetIsTheWholeEstimateOnAverage) {
+    // f evaluated for m = 8 of the 100 photons found, a systematic sample from a random start,
+    // the sum scaled by 100/8: over starts spread evenly on [0, 1) every photon is taken
+    // equally often, so the mean is the full estimate (to float rounding); one start is a
+    // noisy estimate of it.
+    const PhotonMap map = planeMap();
+    EstimateOptions options;
+    options.photonCount = 100;
+    EstimateScratch scratch;
+    auto f = [](Vec3 wp) { return RGB(0.1f + wp.z * wp.z); };  // varies from photon to photon
+    const Vec3 x{0.5f, 0.5f, 0}, n{0, 0, 1};
+    const RGB full = estimateRadiance(map, x, n, options, scratch, f);
+    options.bsdfSubset = 8;
+    double sum = 0;
+    const int starts = 1000;
+    bool varies = false;
+    float first = -1;
+    for (int i = 0; i < starts; ++i) {
+        options.subsetOffset = (static_cast<float>(i) + 0.5f) / starts;
+        const float g = estimateRadiance(map, x, n, options, scratch, f).g;
+        varies = varies || (first >= 0 && g != first);
+        if (first < 0) first = g;
+        sum += g;
+    }
+    EXPECT_NEAR(sum / starts / full.g, 1.0, 1e-3);
+    EXPECT_TRUE(varies);
+}
+
 }  // namespace
 }  // namespace pm

@@ -67,6 +67,8 @@ class Bsdf {
     /// The union of the lobes' flags.
     LobeFlags flags() const { return flags_; }
     bool has(LobeFlags kinds) const { return matches(flags_, kinds); }
+    /// A lobe's f and pdf are estimates by random walks (layered): costly to evaluate.
+    bool estimated() const { return estimatedPdf_; }
     /// A non-delta lobe transmits: light from behind reaches wo diffusely or glossily, so
     /// photons from both sides count in a radiance estimate.
     bool transmitsNonDelta() const { return nonDeltaTransmission_; }

@@ -1,6 +1,7 @@
 // Reflected radiance from the photon map: the density estimate of Jensen eqs. 6 and 7.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -33,6 +34,12 @@ struct EstimateOptions {
     /// A radius-limited estimate at a surface divides by the part of its disc that the surface
     /// covers (photon/disc_coverage.h), where the caller knows the scene.
     bool discCoverage = false;
+    /// When more photons than this are found (0: never), f is evaluated for this many of them
+    /// only, a systematic sample from subsetOffset in [0, 1), and the sum scaled back: for a
+    /// BSDF whose f is itself a random walk (layered), a hundred of them per estimate is most
+    /// of a render's time.
+    uint32_t bsdfSubset = 0;
+    float subsetOffset = 0.5f;
 
     /// These options for a photon path of at most `depth` events.
     EstimateOptions withMaxPhotonDepth(int depth) const {
@@ -124,9 +131,26 @@ RGB estimateRadiance(const PhotonMap& map, Vec3 x, Vec3 n, const EstimateOptions
     if (options.filter == EstimateFilter::Cone)
         normalisation = 1.0f - 2.0f / (3.0f * options.coneK);
     RGB sum;
-    for (const PhotonNeighbor& nb : found.neighbors) {
-        const Photon& p = map[nb.index];
-        sum += f(p.direction()) * p.power * weight(nb.distance2);
+    const auto count = static_cast<uint32_t>(found.size());
+    if (options.bsdfSubset > 0 && count > options.bsdfSubset) {
+        // Systematic sampling of m of the N photons (stride N/m from a random start): each is
+        // taken with probability m/N, so the sum over them times N/m is the whole sum's
+        // unbiased estimate, for m evaluations of f.
+        const float stride = static_cast<float>(count) / static_cast<float>(options.bsdfSubset);
+        for (uint32_t j = 0; j < options.bsdfSubset; ++j) {
+            const auto i = std::min(
+                count - 1,
+                static_cast<uint32_t>((options.subsetOffset + static_cast<float>(j)) * stride));
+            const PhotonNeighbor& nb = found.neighbors[i];
+            const Photon& p = map[nb.index];
+            sum += f(p.direction()) * p.power * weight(nb.distance2);
+        }
+        sum = sum * stride;
+    } else {
+        for (const PhotonNeighbor& nb : found.neighbors) {
+            const Photon& p = map[nb.index];
+            sum += f(p.direction()) * p.power * weight(nb.distance2);
+        }
     }
     return sum * (1.0f / (normalisation * std::numbers::pi_v<float> * r2));  // eqs. 6, 7
 }

@@ -13,6 +13,12 @@
 #include "scene/shading_point.h"
 
 namespace pm {
+namespace {
+
+/// Photons whose f a gather ray's estimate evaluates at a layered surface.
+constexpr uint32_t kLayeredEvaluations = 8;
+
+}  // namespace
 
 FinalGather::FinalGather(const Scene& scene, const PhotonMap& global, const PhotonMap& caustic,
                          const IrradianceMap& irradiance, const EstimateOptions& options,
@@ -60,9 +66,15 @@ RGB FinalGather::radiance(Ray ray, int medium, int events, int bounces, Rng& rng
             if (const LambertianLobe* lambert = sp.bsdf().soleLambertian();
                 lambert && irradiance_.lookup(sp.p, sp.ns, options_.maxRadius, photonDepth, e))
                 return throughput * lambert->albedoValue * kInvPi * e;
+            EstimateOptions o = options_.withMaxPhotonDepth(photonDepth);
+            if (sp.bsdf().estimated()) {
+                // A layered BSDF's f is a random walk: a few photons' worth per gather ray
+                // (the gather's rays average the subset's noise away).
+                o.bsdfSubset = kLayeredEvaluations;
+                o.subsetOffset = rng.uniform();
+            }
             return throughput * coveredEstimate(
-                                    scene_, global_, sp.p, sp.ns,
-                                    options_.withMaxPhotonDepth(photonDepth), scratch,
+                                    scene_, global_, sp.p, sp.ns, o, scratch,
                                     [&sp](Vec3 wp) { return sp.f(wp); },
                                     sp.bsdf().transmitsNonDelta(), rng);
         }
@@ -81,8 +93,9 @@ RGB FinalGather::pathVertex(const ShadingPoint& sp, int events, int bounces, Rng
                             EstimateScratch& scratch) const {
     // A k-nearest estimate blurs over its disc (and, without disc coverage, is dark where the
     // disc reaches past edges and thin objects); looked up one vertex later, its error is
-    // weighed by this vertex's albedo. The light sources (next-event estimation with MIS, ShadingPoint::directLight)
-    // and L S+ D light (the caustic map) are this vertex's own, as at a camera hit.
+    // weighed by this vertex's albedo. The light sources (next-event estimation with MIS,
+    // ShadingPoint::directLight) and L S+ D light (the caustic map) are this vertex's own, as at a
+    // camera hit.
     RGB L = sp.directLight(rng);
     if (!caustic_.empty())
         L += coveredEstimate(
