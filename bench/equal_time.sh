@@ -80,7 +80,7 @@ for scene in $SCENES; do
         if [ -f "$ref" ]; then
             "$PM" compare "$img" "$ref" --json "$OUT/$scene/$name.compare.json" >/dev/null
             rmse=$(/usr/bin/python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); print("%.4f" % d["clamped_rmse"])' "$OUT/$scene/$name.compare.json")
-            mean=$(/usr/bin/python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); print(", ".join("%+.1f%%" % (100 * e) for e in d["mean_relative_error"]))' "$OUT/$scene/$name.compare.json")
+            mean=$(/usr/bin/python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); print(", ".join("n/a" if e is None else "%+.1f%%" % (100 * e) for e in d["mean_relative_error"]))' "$OUT/$scene/$name.compare.json")
         else
             rmse="(no reference)"
             mean=""

@@ -5,7 +5,6 @@
 
 #include <gtest/gtest.h>
 
-#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -13,7 +12,6 @@ namespace pm {
 namespace {
 
 constexpr float kPi = std::numbers::pi_v<float>;
-constexpr int kAnyDepth = std::numeric_limits<int>::max();
 
 EstimateOptions sparseOptions() {
     EstimateOptions options;
@@ -34,7 +32,7 @@ TEST(IrradianceMapTest, ALonePhotonsSiteHoldsItsPowerOverTheSearchDisc) {
     const IrradianceMap map(global, sites, sparseOptions());
     ASSERT_EQ(map.size(), 1u);
     RGB e;
-    ASSERT_TRUE(map.lookup({0.05f, 0, 0}, {0, 0, 1}, 0.1f, kAnyDepth, e));
+    ASSERT_TRUE(map.lookup({0.05f, 0, 0}, {0, 0, 1}, 0.1f, e));
     const float area = kPi * 0.1f * 0.1f;
     EXPECT_NEAR(e.r, 1 / area, 1e-3f);
     EXPECT_NEAR(e.g, 2 / area, 1e-3f);
@@ -48,17 +46,16 @@ TEST(IrradianceMapTest, LookupsNeedASiteWithinReachFacingTheSameWay) {
     const std::vector<SurfacePoint> sites{{{0, 0, 0}, {0, 0, 1}}};
     const IrradianceMap map(global, sites, sparseOptions());
     RGB e;
-    EXPECT_FALSE(map.lookup({0.2f, 0, 0}, {0, 0, 1}, 0.1f, kAnyDepth, e));  // beyond the radius
-    EXPECT_FALSE(
-        map.lookup({0, 0, 0}, {0, 0, -1}, 0.1f, kAnyDepth, e));          // the surface's other side
-    EXPECT_FALSE(map.lookup({0, 0, 0}, {0, 1, 0}, 0.1f, kAnyDepth, e));  // a wall beside the floor
-    EXPECT_FALSE(IrradianceMap().lookup({0, 0, 0}, {0, 0, 1}, 0.1f, kAnyDepth, e));
+    EXPECT_FALSE(map.lookup({0.2f, 0, 0}, {0, 0, 1}, 0.1f, e));  // beyond the radius
+    EXPECT_FALSE(map.lookup({0, 0, 0}, {0, 0, -1}, 0.1f, e));    // the surface's other side
+    EXPECT_FALSE(map.lookup({0, 0, 0}, {0, 1, 0}, 0.1f, e));     // a wall beside the floor
+    EXPECT_FALSE(IrradianceMap().lookup({0, 0, 0}, {0, 0, 1}, 0.1f, e));
 }
 
-TEST(IrradianceMapTest, SitesServeOnlyPathsAsShortAsTheirPhotons) {
+TEST(IrradianceMapTest, SitesHoldOnlyPathsWithinTheirLimit) {
     // A photon straight from the light and one of three events beside it. Sites that keep
-    // paths within two events hold the first alone, and serve lookups that allow at least
-    // two; sites of every photon serve only lookups that allow the longest one stored.
+    // paths within two events (a gather ray from a camera ray's first hit, max_depth 3) hold
+    // the first alone; sites of every photon hold both.
     PhotonMap global;
     global.push_back(Photon({0, 0, 0}, {0, 0, 1}, RGB(1.0f), {0, 0, 1}, 1));
     global.push_back(Photon({0.05f, 0, 0}, {0, 0, 1}, RGB(10.0f), {0, 0, 1}, 3));
@@ -66,15 +63,12 @@ TEST(IrradianceMapTest, SitesServeOnlyPathsAsShortAsTheirPhotons) {
     const std::vector<SurfacePoint> sites{{{0, 0, 0}, {0, 0, 1}}};
     const float area = kPi * 0.1f * 0.1f;
     RGB e;
-    const IrradianceMap short2(global, sites, sparseOptions().withMaxPhotonDepth(2));
-    ASSERT_TRUE(short2.lookup({0, 0, 0}, {0, 0, 1}, 0.1f, 2, e));
+    ASSERT_TRUE(IrradianceMap(global, sites, sparseOptions().withMaxPhotonDepth(2))
+                    .lookup({0, 0, 0}, {0, 0, 1}, 0.1f, e));
     EXPECT_NEAR(e.g, 1 / area, 1e-3f);
-    EXPECT_TRUE(short2.lookup({0, 0, 0}, {0, 0, 1}, 0.1f, 7, e));
-    EXPECT_FALSE(short2.lookup({0, 0, 0}, {0, 0, 1}, 0.1f, 1, e));
-    const IrradianceMap all(global, sites, sparseOptions());
-    ASSERT_TRUE(all.lookup({0, 0, 0}, {0, 0, 1}, 0.1f, 3, e));
+    ASSERT_TRUE(
+        IrradianceMap(global, sites, sparseOptions()).lookup({0, 0, 0}, {0, 0, 1}, 0.1f, e));
     EXPECT_NEAR(e.g, 11 / area, 1e-3f);
-    EXPECT_FALSE(all.lookup({0, 0, 0}, {0, 0, 1}, 0.1f, 2, e));
 }
 
 }  // namespace

@@ -150,7 +150,7 @@ TEST(SceneJson, RenderBlockReadsEverySetting) {
         "gather_rays": 0, "mode": "photons", "projection_maps": false, "max_depth": 9,
         "seed": 1234567890123, "exposure": -1.5, "projection_resolution": 32,
         "caustic_filter": "gaussian", "caustic_k": 11, "caustic_max_radius": 0.05,
-        "filter": {"type": "mitchell", "radius": [1, 2], "B": 0.2}})";
+        "disc_coverage": false, "filter": {"type": "mitchell", "radius": [1, 2], "B": 0.2}})";
     p.camera = R"({"position": [0, 1, 3], "look_at": [0, 1, 0], "up": [0, 0, 1], "fov": 30,
         "width": 64, "height": 2e1})";
     p.camera = R"({"position": [1, 1, 3], "look_at": [0, 1, 0], "up": [0, 1, 0], "fov": 30,
@@ -171,6 +171,7 @@ TEST(SceneJson, RenderBlockReadsEverySetting) {
     EXPECT_EQ(d.render.causticFilter, EstimateFilter::Gaussian);
     EXPECT_EQ(d.render.causticK, 11);
     EXPECT_FLOAT_EQ(d.render.causticMaxRadius.value(), 0.05f);
+    EXPECT_FALSE(d.render.discCoverage);
     EXPECT_EQ(d.render.filter.type, PixelFilterType::Mitchell);
     EXPECT_EQ(d.render.filter.radius, Vec2(1, 2));
     EXPECT_FLOAT_EQ(d.render.filter.b, 0.2f);
@@ -186,6 +187,7 @@ TEST(SceneJson, DefaultsApplyWhenOptionalKeysAreAbsent) {
     EXPECT_EQ(d.render.photons, defaults.photons);
     EXPECT_EQ(d.render.k, defaults.k);
     EXPECT_EQ(d.render.mode, defaults.mode);
+    EXPECT_TRUE(d.render.discCoverage);
     EXPECT_EQ(d.render.filter, PixelFilterDesc::defaults(PixelFilterType::Box));
     EXPECT_EQ(d.camera.up, Vec3(0, 1, 0));
     EXPECT_FLOAT_EQ(d.camera.fovDeg, CameraDesc{}.fovDeg);

@@ -1,6 +1,5 @@
 #include "photon/irradiance_map.h"
 
-#include <algorithm>
 #include <vector>
 
 #include "core/parallel.h"
@@ -44,14 +43,10 @@ IrradianceMap::IrradianceMap(const PhotonMap& global, std::span<const SurfacePoi
     if (c.size() > 1) points = allgather(c, points);
     points_.append(points);
     points_.build();
-    int longest = 0;
-    for (size_t i = 0; i < global.size(); ++i) longest = std::max(longest, global[i].depth());
-    minLookupDepth_ = std::min(options.maxPhotonDepth, longest);
 }
 
-bool IrradianceMap::lookup(Vec3 x, Vec3 n, float maxRadius, int maxPhotonDepth,
-                           RGB& irradiance) const {
-    if (points_.empty() || maxPhotonDepth < minLookupDepth_) return false;
+bool IrradianceMap::lookup(Vec3 x, Vec3 n, float maxRadius, RGB& irradiance) const {
+    if (points_.empty()) return false;
     PhotonNeighbor nearest[1];
     KNearestResult found = points_.kNearest(x, 1, maxRadius, nearest, [n](const Photon& p) {
         return dot(p.normal(), n) > kMinNormalCosine;

@@ -37,16 +37,11 @@ class IrradianceMap {
     bool empty() const { return points_.empty(); }
     size_t size() const { return points_.size(); }
 
-    /// Irradiance of the nearest site within maxRadius whose normal is within ~25° of n, for
-    /// photon paths of at most maxPhotonDepth events; false when there is none, or when the
-    /// sites hold photons of longer paths than that (the caller then estimates from the
-    /// photons).
-    bool lookup(Vec3 x, Vec3 n, float maxRadius, int maxPhotonDepth, RGB& irradiance) const;
+    /// Irradiance of the nearest site within maxRadius whose normal is within ~25° of n;
+    /// false when there is none (the caller then estimates from the photons).
+    bool lookup(Vec3 x, Vec3 n, float maxRadius, RGB& irradiance) const;
 
   private:
-    /// Lookups for photon paths of at least this many events may use the sites: the sites'
-    /// own limit, or the longest path stored if that is shorter.
-    int minLookupDepth_ = 0;
     /// Sites as photon records: position, normal in the direction slot, irradiance as power.
     PhotonMap points_;
 };

@@ -61,10 +61,12 @@ RGB FinalGather::radiance(Ray ray, int medium, int events, int bounces, Rng& rng
             return throughput * pathVertex(sp, events + 1, bounces, rng, scratch);
         if (sp.scattersDiffusely()) {
             // Precomputed irradiance serves a Lambertian surface only; any other takes the
-            // estimate with its BSDF toward the ray's origin (eq. 6).
+            // estimate with its BSDF toward the ray's origin (eq. 6). Its sites hold the paths
+            // a gather ray from a camera ray's first hit may use; after mirrors and glass,
+            // their longest paths pass max_depth by those bounces (renderer.cpp).
             RGB e;
             if (const LambertianLobe* lambert = sp.bsdf().soleLambertian();
-                lambert && irradiance_.lookup(sp.p, sp.ns, options_.maxRadius, photonDepth, e))
+                lambert && irradiance_.lookup(sp.p, sp.ns, options_.maxRadius, e))
                 return throughput * lambert->albedoValue * kInvPi * e;
             EstimateOptions o = options_.withMaxPhotonDepth(photonDepth);
             if (sp.bsdf().estimated()) {

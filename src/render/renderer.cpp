@@ -78,7 +78,9 @@ PhotonMaps buildPhotonMaps(const Scene& scene, const RenderSettings& s, Stats& s
     if (!traced.irradianceSites.empty()) {
         auto t2 = std::chrono::steady_clock::now();
         // For gather rays from a camera ray's first hit: the photon's path may have all but
-        // that hit's event.
+        // that hit's event. Gathers after mirrors and glass use the sites too (estimating
+        // from the photons with a lower limit made water-caustic's pass 7 times as long), so
+        // their longest paths pass max_depth by those bounces.
         maps.irradiance = IrradianceMap(maps.global, traced.irradianceSites,
                                         globalEstimateOptions(s).withMaxPhotonDepth(s.maxDepth - 1),
                                         cluster, &scene);
