@@ -15,6 +15,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import NullFormatter, ScalarFormatter  # noqa: E402
 
 
 def points(dirs):
@@ -44,6 +45,10 @@ def main():
             pts.sort()
             ax.loglog([t for t, _ in pts], [e for _, e in pts], "o-", label=name)
         ax.set_title(scene)
+        ax.set_xticks([t for t in (5, 10, 20, 40, 80, 160, 320) if t <= 1.5 * max(
+            t for pts in curves.values() for t, _ in pts)])
+        ax.xaxis.set_major_formatter(ScalarFormatter())
+        ax.xaxis.set_minor_formatter(NullFormatter())
         ax.set_xlabel("wall time (s)")
         ax.set_ylabel("clamped RMSE")
         ax.grid(True, which="both", alpha=0.3)
