@@ -131,26 +131,23 @@ RGB estimateRadiance(const PhotonMap& map, Vec3 x, Vec3 n, const EstimateOptions
     if (options.filter == EstimateFilter::Cone)
         normalisation = 1.0f - 2.0f / (3.0f * options.coneK);
     RGB sum;
+    auto add = [&](const PhotonNeighbor& nb) {
+        const Photon& p = map[nb.index];
+        sum += f(p.direction()) * p.power * weight(nb.distance2);
+    };
     const auto count = static_cast<uint32_t>(found.size());
     if (options.bsdfSubset > 0 && count > options.bsdfSubset) {
         // Systematic sampling of m of the N photons (stride N/m from a random start): each is
         // taken with probability m/N, so the sum over them times N/m is the whole sum's
         // unbiased estimate, for m evaluations of f.
         const float stride = static_cast<float>(count) / static_cast<float>(options.bsdfSubset);
-        for (uint32_t j = 0; j < options.bsdfSubset; ++j) {
-            const auto i = std::min(
+        for (uint32_t j = 0; j < options.bsdfSubset; ++j)
+            add(found.neighbors[std::min(
                 count - 1,
-                static_cast<uint32_t>((options.subsetOffset + static_cast<float>(j)) * stride));
-            const PhotonNeighbor& nb = found.neighbors[i];
-            const Photon& p = map[nb.index];
-            sum += f(p.direction()) * p.power * weight(nb.distance2);
-        }
+                static_cast<uint32_t>((options.subsetOffset + static_cast<float>(j)) * stride))]);
         sum = sum * stride;
     } else {
-        for (const PhotonNeighbor& nb : found.neighbors) {
-            const Photon& p = map[nb.index];
-            sum += f(p.direction()) * p.power * weight(nb.distance2);
-        }
+        for (const PhotonNeighbor& nb : found.neighbors) add(nb);
     }
     return sum * (1.0f / (normalisation * std::numbers::pi_v<float> * r2));  // eqs. 6, 7
 }
