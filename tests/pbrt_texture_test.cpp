@@ -107,12 +107,27 @@ TEST_F(PbrtImageTexture, LinearAndGammaEncodings) {
         expectNear(
             reflectance("\"string filename\" \"tex.png\" \"string encoding\" \"gamma 2.2\"", i),
             texelOf(i, [](double c) { return std::pow(c, 2.2); }), 1e-6f);
-        // pbrt-v4 decodes sRGB by default for .png files only: a TGA is linear unless told.
-        expectNear(reflectance("\"string filename\" \"tex.tga\"", i),
-                   texelOf(i, [](double c) { return c; }), 1e-6f);
-        expectNear(reflectance("\"string filename\" \"tex.tga\" \"string encoding\" \"sRGB\"", i),
-                   texelOf(i, srgbToLinear), 1e-6f);
     }
+}
+
+TEST_F(PbrtImageTexture, OtherFormatsThanPngAreDecodedFromSrgbAsPbrtV4Does) {
+    // pbrt-v4's textures default to "linear" for files other than PNG, but its Image::Read
+    // decodes every 8-bit format but PNG from sRGB whatever it is asked: a TGA is sRGB.
+    std::vector<std::string> w;
+    for (int i = 0; i < 4; ++i) {
+        expectNear(reflectance("\"string filename\" \"tex.tga\"", i, &w), texelOf(i, srgbToLinear),
+                   1e-6f);
+        expectNear(
+            reflectance("\"string filename\" \"tex.tga\" \"string encoding\" \"sRGB\"", i, &w),
+            texelOf(i, srgbToLinear), 1e-6f);
+    }
+    EXPECT_TRUE(w.empty()) << w[0];
+    // An encoding it would ignore is ignored with a warning at its place.
+    expectNear(reflectance("\"string filename\" \"tex.tga\" \"string encoding\" \"linear\"", 1, &w),
+               texelOf(1, srgbToLinear), 1e-6f);
+    ASSERT_EQ(w.size(), 1u);
+    EXPECT_NE(w[0].find("t.pbrt:3:"), std::string::npos) << w[0];
+    EXPECT_NE(w[0].find("\"encoding\" of \"tex.tga\""), std::string::npos) << w[0];
 }
 
 TEST_F(PbrtImageTexture, ScaleAndInvertPerTexel) {

@@ -331,7 +331,7 @@ TextureParam<T> JsonTextures::build(const std::string& name) {
         const ColorEncoding encoding =
             o.has("encoding") ? pbrt::parseEncoding(o["encoding"].string(),
                                                     o["encoding"].ctx.loc(o["encoding"].pointer))
-                              : pbrt::defaultEncoding(file.string());
+                              : ColorEncoding{};  // sRGB: 8-bit images are stored so
         t.mapping = mapping2D(o, textureFromWorld);
         t.filter = filterOf(o);
         t.wrap = wrapOf(o);

@@ -93,6 +93,12 @@ ColorEncoding defaultEncoding(const fs::path& file) {
     return e;
 }
 
+ColorEncoding fileEncoding(const fs::path& file, const ColorEncoding& requested) {
+    const std::string ext = lowerExtension(file);
+    const bool floats = ext == ".exr" || ext == ".pfm" || ext == ".hdr";  // no codes to decode
+    return ext == ".png" || floats ? requested : ColorEncoding{};
+}
+
 TexelImage readTexelImage(const fs::path& file) {
     const std::string ext = lowerExtension(file);
     if (ext != ".exr" && ext != ".pfm") return readStbTexels(file);

@@ -20,8 +20,13 @@ using pm::ColorEncoding;
 
 /// "linear", "sRGB" or "gamma <value>" (pbrt-v4's ColorEncoding::Get); Error at loc otherwise.
 ColorEncoding parseEncoding(const std::string& text, const FileLoc& loc);
-/// pbrt-v4's default (ImageTexture::Create): sRGB for .png files, linear for any other.
+/// pbrt-v4's default "encoding" of an image texture (ImageTexture::Create): sRGB for .png
+/// files, linear for any other. Only PNG files are decoded by it: see fileEncoding.
 ColorEncoding defaultEncoding(const std::filesystem::path& file);
+/// The encoding pbrt-v4's Image::Read decodes a file's codes with when asked for `requested`:
+/// `requested` for PNG and float images (which are linear whatever it says); sRGB for every
+/// other format (TGA, JPEG, BMP: stb_image's reader, to which pbrt-v4 passes no encoding).
+ColorEncoding fileEncoding(const std::filesystem::path& file, const ColorEncoding& requested);
 /// The encoding of light images (environment maps, area light images): pbrt-v4's Image::Read
 /// decodes their 8- and 16-bit files from sRGB (they take no "encoding"); float images are
 /// linear whatever it says.

@@ -663,11 +663,13 @@ void PbrtParser::bumpAndNormalMap(Material& m, const ParameterDictionary& p) {
     if (!p.has("normalmap")) return;
     const std::string file = p.getString("normalmap", "");
     const FileLoc& at = p.find("normalmap")->loc;
-    // pbrt-v4 reads normal maps with linear encoding, whatever the file type.
+    // pbrt-v4 asks for linear codes, which its Image::Read honours for PNG only (a JPEG or TGA
+    // normal map is decoded from sRGB there, so here too).
     ColorEncoding linear;
     linear.kind = ColorEncoding::Kind::Linear;
     try {
-        std::shared_ptr<const MipMap> image = images_.get(tokens_->resolve(file), linear);
+        std::shared_ptr<const MipMap> image =
+            images_.get(tokens_->resolve(file), fileEncoding(file, linear));
         if (image->channels() != 3) throw Error("a normal map needs three channels (RGB)");
         m.normalMap = desc_.textures.addImage(std::move(image));
     } catch (const Error& e) {

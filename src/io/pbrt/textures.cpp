@@ -156,9 +156,14 @@ std::optional<Param<T>> make(Textures& tex, const std::string& name, const std::
         image.wrap = wrapMode(d);
         image.scale = d.getFloat("scale", 1);
         image.invert = d.getBool("invert", false);
-        const ColorEncoding encoding =
-            d.has("encoding") ? parseEncoding(d.getString("encoding", ""), d.find("encoding")->loc)
-                              : defaultEncoding(file);
+        const Parameter* given = d.find("encoding");
+        const ColorEncoding requested =
+            given ? parseEncoding(d.getString("encoding", ""), given->loc) : defaultEncoding(file);
+        const ColorEncoding encoding = fileEncoding(file, requested);
+        if (given && !(encoding == requested))
+            d.diagnostics().ignored(given->loc, "\"encoding\" of \"" + file +
+                                                    "\": pbrt-v4 decodes its 8-bit files other "
+                                                    "than PNG from sRGB");
         try {
             image.image = tex.images->get(resolve(file), encoding);
         } catch (const Error& e) {
