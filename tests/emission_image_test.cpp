@@ -1,13 +1,15 @@
 // Area lights with an image (src/scene/emission_image.h, Light::meshArea with an image, pbrt's
 // area light "filename"): the radiance as pbrt-v4 looks it up, the power π ∫L dA, photons
 // leaving in proportion to the radiance (their powers adding up region by region), direct
-// light by area sampling against a quadrature, and the pbrt reader.
+// light by area sampling against a quadrature, the same on a sphere, and the pbrt reader.
 #include "scene/emission_image.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -162,6 +164,130 @@ TEST(EmissionImage, DirectLightByAreaSamplingMatchesQuadrature) {
     EXPECT_NEAR(mean, quad, 4 * sigma + 1e-4 * quad);
 }
 
+/// A sphere of radius 0.5 at (1, 2, 3) whose axes are turned (its pole along world x).
+Sphere turnedSphere() {
+    Sphere s;
+    s.center = Vec3(1, 2, 3);
+    s.radius = 0.5f;
+    s.axes = {Vec3(0, 1, 0), Vec3(0, 0, 1), Vec3(1, 0, 0)};
+    return s;
+}
+
+/// The point of `s` at (u, cos θ) in its axes, its outward normal n and its radiance.
+struct SphereSpot {
+    Vec3 p, n;
+    RGB L;
+};
+SphereSpot sphereSpot(const Sphere& s, const EmissionImage& e, double u, double z) {
+    const double r = std::sqrt(std::max(0.0, 1 - z * z)), phi = 2 * std::numbers::pi * u;
+    const Vec3 local(float(r * std::cos(phi)), float(r * std::sin(phi)), float(z));
+    const Vec3 n = s.axes[0] * local.x + s.axes[1] * local.y + s.axes[2] * local.z;
+    return {s.center + n * s.radius, n, e.radiance(sphereUv(local, s.radius).uv)};
+}
+
+/// ∫ L dA over u ∈ [u0, u1], cos θ ∈ [z0, z1] of the sphere (dA = 2π r² du dz), midpoint rule
+/// on 400².
+RGB sphereIntegral(const Sphere& s, const EmissionImage& e, double u0, double u1, double z0,
+                   double z1) {
+    const int n = 400;
+    const double du = (u1 - u0) / n, dz = (z1 - z0) / n;
+    const double dA = 2 * std::numbers::pi * s.radius * s.radius * du * dz;
+    double sum[3] = {0, 0, 0};
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+            const RGB L = sphereSpot(s, e, u0 + (i + 0.5) * du, z0 + (j + 0.5) * dz).L;
+            for (int c = 0; c < 3; ++c) sum[c] += L[c] * dA;
+        }
+    return RGB(float(sum[0]), float(sum[1]), float(sum[2]));
+}
+
+TEST(EmissionImage, OnASphereThePowerIsPiTimesTheIntegral) {
+    const Sphere s = turnedSphere();
+    const Light light = Light::sphereArea(s, RGB(3), testImage());
+    ASSERT_NE(light.emissionImage(), nullptr);
+    const RGB integral = sphereIntegral(s, *light.emissionImage(), 0, 1, -1, 1);
+    // The cells' midpoint rule (about two cells per texel along each axis): ~0.3% at the
+    // block's edges.
+    for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(light.power()[c], kPi * integral[c], 5e-3f * kPi * integral[c]);
+    // Radiance at the sphere's own texture coordinates: the bright block's texel (8, 8), at
+    // u = 8.5 / 32 and v = 1 − 8.5 / 32, is 3 × (5, 4, 3).
+    EXPECT_EQ(light.emittedRadiance(Vec3(1, 0, 0), Vec3(1, 0, 0), Vec2(8.5f / 32, 23.5f / 32)),
+              RGB(15, 12, 9));
+}
+
+TEST(EmissionImage, OnASpherePhotonsLeaveInProportionToTheRadiance) {
+    const Sphere s = turnedSphere();
+    const Light light = Light::sphereArea(s, RGB(1), testImage());
+    const EmissionImage& e = *light.emissionImage();
+    // As for the square: the sum of w over a region of 4 × 4 in (u, cos θ) is
+    // n ∫_region L dA / ∫ L dA per channel, within 4σ of the samples' spread.
+    const int n = 200000, k = 4;
+    std::vector<double> sum(k * k * 3, 0), sum2(k * k * 3, 0);
+    Rng rng(27, 28);
+    for (int i = 0; i < n; ++i) {
+        const EmittedPhoton p =
+            light.emit(rng.uniform(), rng.uniform(), rng.uniform(), rng.uniform());
+        const Vec3 n0 = (p.origin - s.center) / s.radius;
+        ASSERT_NEAR(length(n0), 1.0f, 1e-4f);
+        ASSERT_GT(dot(p.direction, n0), 0.0f);  // outward
+        const Vec3 local(dot(n0, s.axes[0]), dot(n0, s.axes[1]), dot(n0, s.axes[2]));
+        const float u = sphereUv(local, s.radius).uv.x;
+        const int region =
+            std::min(k - 1, int(u * k)) + k * std::clamp(int((local.z + 1) / 2 * k), 0, k - 1);
+        for (int c = 0; c < 3; ++c) {
+            sum[size_t(region * 3 + c)] += p.weight[c];
+            sum2[size_t(region * 3 + c)] += double(p.weight[c]) * p.weight[c];
+        }
+    }
+    const RGB total = sphereIntegral(s, e, 0, 1, -1, 1);
+    for (int r = 0; r < k * k; ++r) {
+        const double u0 = double(r % k) / k, z0 = -1 + 2.0 * (r / k) / k;
+        const RGB part = sphereIntegral(s, e, u0, u0 + 1.0 / k, z0, z0 + 2.0 / k);
+        for (int c = 0; c < 3; ++c) {
+            const double sm = sum[size_t(r * 3 + c)], s2 = sum2[size_t(r * 3 + c)];
+            const double sigma = std::sqrt(std::max(0.0, s2 - sm * sm / n));
+            EXPECT_NEAR(sm, n * part[c] / total[c], 4 * sigma + 1e-3 * n * part[c] / total[c])
+                << "region " << r << " channel " << c;
+        }
+    }
+}
+
+TEST(EmissionImage, OnASphereDirectLightMatchesQuadrature) {
+    const Sphere s = turnedSphere();
+    const Light light = Light::sphereArea(s, RGB(1), testImage());
+    // A point 0.3 from the surface, its normal toward the centre: E = ∫ L cos θ_x cos θ_l / d²
+    // dA over the part of the sphere it sees (cos θ_l > 0), by quadrature on 800².
+    const Vec3 x = s.center + normalize(Vec3(0.3f, -0.8f, 0.5f)) * 0.8f;
+    const Vec3 nx = normalize(s.center - x);
+    const int g = 800;
+    double quad = 0;
+    for (int i = 0; i < g; ++i)
+        for (int j = 0; j < g; ++j) {
+            const SphereSpot sp =
+                sphereSpot(s, *light.emissionImage(), (i + 0.5) / g, -1 + 2 * (j + 0.5) / g);
+            const Vec3 d = sp.p - x;
+            const double d2 = lengthSquared(d), dist = std::sqrt(d2);
+            const double cosL = -dot(d, sp.n) / dist, cosX = dot(d, nx) / dist;
+            if (cosL <= 0 || cosX <= 0) continue;
+            quad += sp.L.g * cosX * cosL / d2 * (4 * std::numbers::pi * s.radius * s.radius) /
+                    (double(g) * g);
+        }
+    Rng rng(29, 30);
+    double sum = 0, sum2 = 0;
+    const int n = 200000;
+    for (int i = 0; i < n; ++i) {
+        LightSample ls;
+        double v = 0;
+        if (light.sampleLi(x, rng.uniform(), rng.uniform(), ls))
+            v = std::max(0.0f, dot(ls.wi, nx)) * ls.radiance.g;
+        sum += v;
+        sum2 += v * v;
+    }
+    const double mean = sum / n, sigma = std::sqrt((sum2 / n - mean * mean) / n);
+    EXPECT_NEAR(mean, quad, 4 * sigma + 2e-3 * quad);
+}
+
 class PbrtAreaLightImage : public ::testing::Test {
   protected:
     void SetUp() override {
@@ -205,6 +331,20 @@ TEST_F(PbrtAreaLightImage, FilenameScaleAndPower) {
         }
         return std::string("no error");
     };
+    // On a sphere: the image at the sphere's texture coordinates, not its mean colour.
+    std::vector<std::string> warnings;
+    d = parsePbrtScene(
+        "WorldBegin\nAttributeBegin\nAreaLightSource \"diffuse\" \"string filename\" "
+        "\"lamp.pfm\"\nShape \"sphere\" \"float radius\" 2\nAttributeEnd\n",
+        "t.pbrt", dir_, &warnings);
+    EXPECT_TRUE(warnings.empty()) << warnings[0];
+    ASSERT_EQ(d.lights.size(), 1u);
+    ASSERT_NE(d.lights[0].emissionImage(), nullptr);
+    EXPECT_EQ(d.lights[0].emittedRadiance(Vec3(0, 0, 1), Vec3(0, 0, 1), Vec2(7 / 8.0f, 3 / 4.0f)),
+              RGB(4));
+    // Φ = π ∫ L dA: the top row (v > 1/2) is the upper hemisphere, mean 2.5 there, 2π r² each.
+    EXPECT_NEAR(d.lights[0].power().g, kPi * 2.5f * 8 * kPi, 0.01f * kPi * 2.5f * 8 * kPi);
+
     EXPECT_EQ(error(R"(AreaLightSource "diffuse" "string filename" "lamp.pfm" "rgb L" [1 1 1])"),
               "t.pbrt:3:56: AreaLightSource \"diffuse\": give either \"L\" or \"filename\", not "
               "both (as pbrt-v4)");

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/sampling.h"
 
 namespace pm {
 namespace {
@@ -21,18 +22,26 @@ void warp(float a, float b, float& b1, float& b2) {
     b2 = s * b;
 }
 
-}  // namespace
-
-EmissionImage::EmissionImage(std::shared_ptr<const Image> image, RGB scale,
-                             const std::vector<EmitterTriangle>& triangles)
-    : image_(std::move(image)), scale_(scale) {
-    const Image& im = *image_;
+/// Throws pm::Error for an empty image or one with a NaN or infinite texel.
+void checkImage(const Image& im) {
     if (im.width < 1 || im.height < 1) throw Error("the emission image is empty");
     for (int y = 0; y < im.height; ++y)
         for (int x = 0; x < im.width; ++x)
             if (!im.at(x, y).isFinite())
                 throw Error("the emission image has a NaN or infinite value at pixel (" +
                             std::to_string(x) + ", " + std::to_string(y) + ")");
+}
+
+/// The sphere's v = (π − θ) / π at cos θ = z.
+float sphereV(float z) { return 1 - std::acos(std::clamp(z, -1.0f, 1.0f)) / kPi; }
+
+}  // namespace
+
+EmissionImage::EmissionImage(std::shared_ptr<const Image> image, RGB scale,
+                             const std::vector<EmitterTriangle>& triangles)
+    : image_(std::move(image)), scale_(scale) {
+    const Image& im = *image_;
+    checkImage(im);
     // About four cells per texel of each triangle's footprint in the image (a midpoint rule
     // on the bilinear radiance then errs by well under 1% of Φ), at least 8 × 8.
     double total = 0;
@@ -80,6 +89,36 @@ RGB EmissionImage::radiance(Vec2 uv) const {
     const RGB v = texel(fx, fy) * ((1 - dx) * (1 - dy)) + texel(fx + 1, fy) * (dx * (1 - dy)) +
                   texel(fx, fy + 1) * ((1 - dx) * dy) + texel(fx + 1, fy + 1) * (dx * dy);
     return RGB(std::max(0.0f, v.r), std::max(0.0f, v.g), std::max(0.0f, v.b)) * scale_;
+}
+
+EmissionImage::EmissionImage(std::shared_ptr<const Image> image, RGB scale, float radius)
+    : image_(std::move(image)), scale_(scale) {
+    checkImage(*image_);
+    columns_ = std::clamp(2 * image_->width, 16, 1024);
+    rows_ = std::clamp(2 * image_->height, 8, 512);
+    // Equal steps of cos θ are cells of equal area (Archimedes): 4π r² / (columns · rows).
+    cellArea_ = 4 * kPi * radius * radius / float(columns_ * rows_);
+    std::vector<float> weights;
+    weights.reserve(size_t(columns_) * size_t(rows_));
+    double sum[3] = {0, 0, 0};
+    for (int j = 0; j < rows_; ++j) {
+        const float v = sphereV(-1 + 2 * (float(j) + 0.5f) / float(rows_));
+        for (int k = 0; k < columns_; ++k) {
+            const RGB L = radiance(Vec2((float(k) + 0.5f) / float(columns_), v));
+            for (int c = 0; c < 3; ++c) sum[c] += double(L[c]) * cellArea_;
+            weights.push_back(L.average());
+        }
+    }
+    integral_ = RGB(float(sum[0]), float(sum[1]), float(sum[2]));
+    cells_ = PiecewiseConstant1D(weights);
+}
+
+EmissionImage::SpherePoint EmissionImage::sampleSphere(float u1, float u2) const {
+    const size_t cell = cells_.sampleDiscrete(u1);
+    const size_t column = cell % size_t(columns_), row = cell / size_t(columns_);
+    const float z = -1 + 2 * (float(row) + u2) / float(rows_);
+    return {Vec2((float(column) + u1) / float(columns_), sphereV(z)),
+            cells_.cellProbability(cell) / cellArea_};
 }
 
 EmissionImage::Point EmissionImage::sample(float u1, float u2) const {

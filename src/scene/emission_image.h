@@ -38,6 +38,10 @@ class EmissionImage {
     /// infinite texel.
     EmissionImage(std::shared_ptr<const Image> image, RGB scale,
                   const std::vector<EmitterTriangle>& triangles);
+    /// The same over a whole sphere of `radius` in its own texture coordinates (sphereUv:
+    /// u = φ / 2π, v = (π − θ) / π): cells of equal Δu and equal Δ cos θ, about two per texel
+    /// along each axis (between 16 × 8 and 1024 × 512).
+    EmissionImage(std::shared_ptr<const Image> image, RGB scale, float radius);
 
     /// Radiance at texture coordinates uv.
     RGB radiance(Vec2 uv) const;
@@ -52,6 +56,13 @@ class EmissionImage {
     /// A point drawn in proportion to the cells' radiance (channel mean) for u ∈ [0, 1)².
     Point sample(float u1, float u2) const;
 
+    struct SpherePoint {
+        Vec2 uv;        ///< the sphere's texture coordinates
+        float pdfArea;  ///< density per unit area of the sphere
+    };
+    /// For the sphere's image: a point drawn as sample() draws one.
+    SpherePoint sampleSphere(float u1, float u2) const;
+
   private:
     std::shared_ptr<const Image> image_;
     RGB scale_;
@@ -60,6 +71,8 @@ class EmissionImage {
     std::vector<size_t> firstCell_;    ///< per triangle, and the total at the end
     std::vector<int> side_;            ///< per triangle: its cells are side × side
     std::vector<float> triangleArea_;  ///< per triangle
+    int columns_ = 0, rows_ = 0;  ///< a sphere's cells: Δu = 1 / columns, Δ cos θ = 2 / rows
+    float cellArea_ = 0;          ///< the area of each of them
 };
 
 }  // namespace pm

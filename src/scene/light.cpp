@@ -104,18 +104,38 @@ Light Light::meshArea(const TriangleMesh& mesh, RGB radiance, bool twoSided,
     return l;
 }
 
-Light Light::sphereArea(const Sphere& sphere, RGB radiance) {
+Light Light::sphereArea(const Sphere& sphere, RGB radiance, std::shared_ptr<const Image> image) {
     Light l;
     l.type_ = LightType::Area;
     l.sphere_ = true;
     l.radius_ = sphere.radius;
+    l.sphereAxes_ = sphere.axes;
     l.position_ = sphere.center;
     l.area_ = 4.0f * kPi * sphere.radius * sphere.radius;
     l.spread_ = sphere.radius;
     l.projectable_ = false;  // the emission frame turns with the point on the sphere
     l.radiance_ = radiance;
     l.power_ = radiance * (kPi * l.area_);  // Φ = π L A for a Lambertian emitter
+    if (image) {
+        l.emissionImage_ =
+            std::make_shared<const EmissionImage>(std::move(image), radiance, sphere.radius);
+        l.power_ = l.emissionImage_->integral() * kPi;  // Φ = π ∫ L dA
+    }
     return l;
+}
+
+Vec3 Light::sphereNormal(Vec2 uv) const {
+    const float phi = 2 * kPi * uv.x, cosTheta = -std::cos(kPi * uv.y);  // θ = π (1 − v)
+    const float sinTheta = std::sqrt(std::max(0.0f, 1 - cosTheta * cosTheta));
+    return normalize(sphereAxes_[0] * (sinTheta * std::cos(phi)) +
+                     sphereAxes_[1] * (sinTheta * std::sin(phi)) + sphereAxes_[2] * cosTheta);
+}
+
+Vec2 Light::sphereUvAt(Vec3 normal) const {
+    return sphereUv(Vec3(dot(normal, sphereAxes_[0]), dot(normal, sphereAxes_[1]),
+                         dot(normal, sphereAxes_[2])),
+                    radius_)
+        .uv;
 }
 
 void Light::finishArea(RGB radiance, std::shared_ptr<const Image> image) {
@@ -203,7 +223,15 @@ EmittedPhoton Light::emit(float u1, float u2, float v1, float v2) const {
         case LightType::Area: {
             Vec3 origin, normal;
             RGB weight(1.0f);
-            if (sphere_) {
+            if (sphere_ && emissionImage_) {
+                // In proportion to the radiance, as for the triangles below.
+                const EmissionImage::SpherePoint p = emissionImage_->sampleSphere(v1, v2);
+                normal = sphereNormal(p.uv);
+                origin = position_ + normal * radius_;
+                const RGB L = emissionImage_->radiance(p.uv);
+                for (int c = 0; c < 3; ++c)
+                    weight[c] = power_[c] > 0 ? kPi * L[c] / (p.pdfArea * power_[c]) : 0.0f;
+            } else if (sphere_) {
                 normal = sampleUniformSphere(v1, v2);
                 origin = position_ + normal * radius_;
             } else if (emissionImage_) {
@@ -364,7 +392,11 @@ bool Light::sampleSphere(Vec3 x, float u1, float u2, LightSample& out) const {
     out.dist = b - std::sqrt(std::max(0.0f, radius_ * radius_ - h2));
     if (!(out.dist > 0)) return false;
     out.pdf = 1.0f / (2.0f * kPi * oneMinusCos);
-    out.radiance = radiance_ * (2.0f * kPi * oneMinusCos);
+    const RGB L =
+        emissionImage_
+            ? emissionImage_->radiance(sphereUvAt(normalize(x + out.wi * out.dist - position_)))
+            : radiance_;
+    out.radiance = L * (2.0f * kPi * oneMinusCos);
     return true;
 }
 

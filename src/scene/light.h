@@ -2,6 +2,7 @@
 // emit a photon, and sample incident light at a point for direct lighting.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -64,8 +65,10 @@ class Light {
     /// mesh without uvs has pbrt-v4's (0, 0), (1, 0), (1, 1) on each triangle).
     static Light meshArea(const TriangleMesh& mesh, RGB radiance, bool twoSided,
                           std::shared_ptr<const Image> image = nullptr);
-    /// A diffuse emitter of radiance L on the outside of `sphere` (set sphere.emitter).
-    static Light sphereArea(const Sphere& sphere, RGB radiance);
+    /// A diffuse emitter of radiance L on the outside of `sphere` (set sphere.emitter); with
+    /// an `image`, L times the image at the sphere's texture coordinates (sphereUv).
+    static Light sphereArea(const Sphere& sphere, RGB radiance,
+                            std::shared_ptr<const Image> image = nullptr);
     /// Parallel light travelling along `direction`; irradiance in W/m² on a perpendicular
     /// surface. Needs setSceneBounds() before use.
     static Light directional(Vec3 direction, RGB irradiance);
@@ -140,6 +143,9 @@ class Light {
     float sampleSpotCosine(float u) const;
     bool sampleTriangles(Vec3 x, float u1, float u2, LightSample& out) const;
     bool sampleSphere(Vec3 x, float u1, float u2, LightSample& out) const;
+    /// A sphere emitter's outward unit normal at texture coordinates uv, and the inverse.
+    Vec3 sphereNormal(Vec2 uv) const;
+    Vec2 sphereUvAt(Vec3 normal) const;
     void finishArea(RGB radiance, std::shared_ptr<const Image> image = nullptr);
 
     LightType type_ = LightType::Point;
@@ -155,7 +161,8 @@ class Light {
     std::vector<EmitterTriangle> triangles_;
     PiecewiseConstant1D triangleDistribution_;  ///< by area
     bool sphere_ = false;
-    float radius_ = 0;  ///< sphere emitter
+    float radius_ = 0;                  ///< sphere emitter
+    std::array<Vec3, 3> sphereAxes_{};  ///< sphere emitter: Sphere::axes, for its image
     float area_ = 0;
     float spread_ = 0;
     float discRadius_ = 0;

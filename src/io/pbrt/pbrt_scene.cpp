@@ -957,16 +957,12 @@ void PbrtParser::addGeometry(ShapeGeometry g, const FileLoc& loc) {
     if (state_.emission && material >= 0) {
         const AreaEmission& e = *state_.emission;
         RGB L = e.radiance;
-        // An image's mean colour and luminance (sRGB's Y), per texel as pbrt-v4's k_e.
-        RGB mean(1.0f);
+        // An image's mean luminance (sRGB's Y), per texel as pbrt-v4's k_e.
         double meanY = 1;
         if (e.image) {
-            double sum[3] = {0, 0, 0};
-            for (const RGB& c : e.image->pixels)
-                for (int k = 0; k < 3; ++k) sum[k] += c[k];
-            const double n = double(e.image->pixels.size());
-            mean = RGB(float(sum[0] / n), float(sum[1] / n), float(sum[2] / n));
-            meanY = (0.2126 * sum[0] + 0.7152 * sum[1] + 0.0722 * sum[2]) / n;
+            double sum = 0;
+            for (const RGB& c : e.image->pixels) sum += 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b;
+            meanY = sum / double(e.image->pixels.size());
         }
         // pbrt-v4: "power" P scales by P / k_e, k_e = π A (2 if two-sided) · mean Y.
         if (e.power > 0)
@@ -988,11 +984,9 @@ void PbrtParser::addGeometry(ShapeGeometry g, const FileLoc& loc) {
         for (Sphere sphere : g.spheres) {
             if (e.twoSided || state_.reverseOrientation)
                 diag_.approximated(loc, "an emissive sphere emits outward only");
-            if (e.image)
-                diag_.approximated(loc, "an area light image on a sphere: its mean colour");
             sphere.center = ours(sphere.center);
             for (Vec3& a : sphere.axes) a = oursDir(a);
-            desc_.lights.push_back(Light::sphereArea(sphere, L * mean));
+            desc_.lights.push_back(Light::sphereArea(sphere, L, e.image));
             useMedia(MediumUse::Light, desc_.lights.size() - 1, loc);
             sphere.emitter = int(desc_.lights.size() - 1);
             useMedia(MediumUse::Sphere, desc_.spheres.size(), loc);
