@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <variant>
 #include <vector>
 
 #include "core/rng.h"
@@ -178,6 +179,23 @@ void removeTextures(SceneDescription& desc) {
         sphere.alpha = FloatParam(pbrt::wholeSurfaceValue(sphere.alpha, set));
 }
 
+/// removeTextures, and then every material but the dielectrics a Lambertian: of its base's
+/// reflectance for the coated diffuse ones, of 0.8 for the conductors and the rest. Classroom
+/// as it rendered before pbrt-v4's material models (issue 13's "uniform materials").
+void makeLambertian(SceneDescription& desc) {
+    removeTextures(desc);
+    for (Material& m : desc.materials) {
+        if (m.jensen() || std::holds_alternative<DielectricModel>(m.model) ||
+            std::holds_alternative<ThinDielectricModel>(m.model))
+            continue;
+        JensenModel lambertian;
+        lambertian.diffuse = RGBParam(RGB(0.8f));
+        if (const auto* c = std::get_if<CoatedDiffuseModel>(&m.model))
+            lambertian.diffuse = RGBParam(pbrt::wholeSurfaceValue(c->reflectance, desc.textures));
+        m.model = lambertian;
+    }
+}
+
 /// The default scene with each diffuse colour an image texture: a 256×256 grey pattern of 8-bit
 /// sRGB texels, trilinear, scaled to the material's mean albedo (as many lookups per hit as an
 /// image-textured interior, at about the same brightness).
@@ -208,9 +226,11 @@ SceneDescription texturedDefaultScene() {
 
 /// The path tracer's camera pass at spp 1 (Scene built once, untimed): range(0) 0 for the
 /// default scene, 1 for classroom at 320×180 (PHOTONMAP_CLASSROOM; skipped without it);
-/// range(1) 1 with its textures, 0 with each replaced by its mean. Items are camera samples.
+/// range(1) 1 with its textures, 0 with each replaced by its mean, 2 (classroom) with
+/// Lambertian materials too (makeLambertian). Items are camera samples.
 void BM_PathSamples(benchmark::State& state) {
     const bool classroom = state.range(0) == 1, textured = state.range(1) == 1;
+    const bool lambertian = state.range(1) == 2;
     SceneDescription desc;
     if (classroom) {
         const char* file = std::getenv("PHOTONMAP_CLASSROOM");
@@ -222,7 +242,10 @@ void BM_PathSamples(benchmark::State& state) {
         desc = loadPbrtScene(file, &warnings);
         desc.camera.width = 320;
         desc.camera.height = 180;
-        if (!textured) removeTextures(desc);
+        if (lambertian)
+            makeLambertian(desc);
+        else if (!textured)
+            removeTextures(desc);
     } else {
         desc = textured ? texturedDefaultScene() : defaultDescription();
         desc.camera.width = desc.camera.height = 128;
@@ -235,8 +258,9 @@ void BM_PathSamples(benchmark::State& state) {
         benchmark::DoNotOptimize(r.image.at(0, 0));
     }
     state.SetItemsProcessed(state.iterations() * scene.camera().width() * scene.camera().height());
-    state.SetLabel(std::string(classroom ? "classroom" : "default") +
-                   (textured ? ", textured" : ", uniform"));
+    state.SetLabel(std::string(classroom ? "classroom" : "default") + (textured     ? ", textured"
+                                                                       : lambertian ? ", Lambertian"
+                                                                                    : ", uniform"));
 }
 
 BENCHMARK(BM_TracePhotons)
@@ -268,6 +292,7 @@ BENCHMARK(BM_PathSamples)
     ->Args({0, 1})
     ->Args({1, 0})
     ->Args({1, 1})
+    ->Args({1, 2})
     ->MeasureProcessCPUTime()
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
