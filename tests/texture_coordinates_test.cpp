@@ -21,7 +21,7 @@ constexpr float kPi = std::numbers::pi_v<float>;
 
 SceneDescription json(const std::string& shapes, const std::string& dir = ".") {
     return parseScene(R"({"camera": {"position": [0, -5, 0], "look_at": [0, 0, 0], "up": [0, 0, 1]},
-        "materials": {"m": {"diffuse": [0.5, 0.5, 0.5]}},
+        "textures": {"checks": {"type": "checkerboard"}}, "materials": {"m": {"diffuse": "checks"}},
         "shapes": [)" + shapes +
                           R"(],
         "lights": [{"type": "point", "position": [0, -3, 3], "power": [1, 1, 1]}]})",
@@ -31,10 +31,14 @@ SceneDescription json(const std::string& shapes, const std::string& dir = ".") {
 SceneDescription pbrtScene(const std::string& world) {
     return parsePbrtScene(
         "LookAt 0 0 -5  0 0 0  0 1 0\nCamera \"perspective\"\nWorldBegin\n"
-        "LightSource \"point\" \"point3 from\" [0 0 -4]\n" +
+        "LightSource \"point\" \"point3 from\" [0 0 -4] Texture \"checks\" \"spectrum\" "
+        "\"checkerboard\" Material \"diffuse\" \"texture reflectance\" \"checks\"\n" +
             world,
         "t.pbrt", ".", nullptr, false);
 }
+
+// Every scene here has a texture: only a scene that reads a hit's uv and ∂p/∂u, ∂p/∂v gets them
+// (Scene::readsSurfaceDerivatives, the last test).
 
 /// The hit of the ray from `from` toward `to`; fails the test if there is none.
 SurfaceHit hitOf(const Scene& scene, Vec3 from, Vec3 to) {
@@ -196,7 +200,7 @@ TEST(TextureCoordinates, PbrtSphereDiskAndBilinearPatch) {
 TEST(TextureCoordinates, InstancesCarryDpduIntoTheWorld) {
     SceneDescription d =
         parseScene(R"({"camera": {"position": [0, -5, 0], "look_at": [0, 0, 0], "up": [0, 0, 1]},
-        "materials": {"m": {"diffuse": [0.5, 0.5, 0.5]}},
+        "textures": {"checks": {"type": "checkerboard"}}, "materials": {"m": {"diffuse": "checks"}},
         "objects": {"q": [{"type": "quad", "corner": [0, 0, 0], "edge1": [1, 0, 0],
                            "edge2": [0, 0, 1], "material": "m"}]},
         "shapes": [{"type": "instance", "object": "q", "transform": [{"scale": [3, 1, 1]}]}],
@@ -219,6 +223,34 @@ TEST(TextureCoordinates, AreaLightQuadsHaveTheQuadsUvs) {
     expectUv(hit, 0.75f, 0.25f, "light");
     hit = hitOf(scene, {-0.5f, 3, 0.5f}, {-0.5f, 2, 0.5f});
     expectUv(hit, 0.25f, 0.75f, "light");
+}
+
+TEST(TextureCoordinates, OnlyASceneThatReadsThemComputesThem) {
+    // Without a texture, an anisotropic material or an emission image nothing reads them: the
+    // hits leave them zero (the photon tracer's hits would pay for them).
+    const std::string quad = R"({"type": "quad", "corner": [-1, 0, -1], "edge1": [2, 0, 0],
+                                 "edge2": [0, 0, 4], "material": "m"})";
+    SceneDescription d = json(quad);
+    d.textures = TextureSet();
+    d.materials.at(0).jensen()->diffuse = RGBParam(RGB(0.5f));
+    const Scene plain(std::move(d));
+    EXPECT_FALSE(plain.readsSurfaceDerivatives());
+    SurfaceHit hit = hitOf(plain, {0, -1, 0}, {0, 0, 0});
+    expectUv(hit, 0, 0, "plain");
+    expectVec(hit.dpdu, {0, 0, 0}, "plain dpdu");
+    // An anisotropic conductor reads ∂p/∂u for its frame.
+    d = json(quad);
+    d.textures = TextureSet();
+    ConductorModel metal;
+    metal.eta = RGBParam(RGB(0.2f));
+    metal.k = RGBParam(RGB(3.0f));
+    metal.roughness = Roughness{FloatParam(0.1f), FloatParam(0.3f), false};
+    d.materials.at(0).model = metal;
+    const Scene anisotropic(std::move(d));
+    EXPECT_TRUE(anisotropic.readsSurfaceDerivatives());
+    hit = hitOf(anisotropic, {0, -1, 0}, {0, 0, 0});
+    expectUv(hit, 0.5f, 0.25f, "anisotropic");
+    expectVec(hit.dpdu, {2, 0, 0}, "anisotropic dpdu");
 }
 
 }  // namespace

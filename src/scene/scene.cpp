@@ -261,6 +261,12 @@ Scene::Scene(SceneDescription desc)
     for (Light& l : desc_.lights) l.setSceneBounds(bounds_);
     lightSampler_ = LightSampler(desc_.lights);
     for (const Light& l : desc_.lights) findableLights_ = findableLights_ || !l.isDelta();
+    surfaceDerivatives_ =
+        !desc_.textures.empty() ||
+        std::any_of(desc_.materials.begin(), desc_.materials.end(),
+                    [](const Material& m) { return m.anisotropic() || m.bumped(); }) ||
+        std::any_of(desc_.lights.begin(), desc_.lights.end(),
+                    [](const Light& l) { return l.emissionImage() != nullptr; });
     checkInstanceTransforms();
 
     device_ = rtcNewDevice(nullptr);
@@ -477,15 +483,17 @@ bool Scene::intersect(const Ray& r, SurfaceHit& hit, Hits hits) const {
         hit.p = toWorld ? toWorld->point(p) : p;
         hit.ng = normalToWorld(n);
         hit.ns = hit.ng;
-        const Vec3 local(dot(n, s.axes[0]), dot(n, s.axes[1]), dot(n, s.axes[2]));
-        const SphereUv suv = sphereUv(local, s.radius);
-        hit.uv = suv.uv;
-        auto axesToWorld = [&](Vec3 v) {
-            Vec3 w = s.axes[0] * v.x + s.axes[1] * v.y + s.axes[2] * v.z;
-            return toWorld ? toWorld->vector(w) : w;
-        };
-        hit.dpdu = hit.shadingDpdu = axesToWorld(suv.dpdu);
-        hit.dpdv = hit.shadingDpdv = axesToWorld(suv.dpdv);
+        if (surfaceDerivatives_) {
+            const Vec3 local(dot(n, s.axes[0]), dot(n, s.axes[1]), dot(n, s.axes[2]));
+            const SphereUv suv = sphereUv(local, s.radius);
+            hit.uv = suv.uv;
+            auto axesToWorld = [&](Vec3 v) {
+                Vec3 w = s.axes[0] * v.x + s.axes[1] * v.y + s.axes[2] * v.z;
+                return toWorld ? toWorld->vector(w) : w;
+            };
+            hit.dpdu = hit.shadingDpdu = axesToWorld(suv.dpdu);
+            hit.dpdv = hit.shadingDpdv = axesToWorld(suv.dpdv);
+        }
         hit.material = s.material;
         hit.emitter = s.emitter;
         hit.media = s.media;
@@ -498,9 +506,9 @@ bool Scene::intersect(const Ray& r, SurfaceHit& hit, Hits hits) const {
     hit.ng = normalToWorld(nObject);
     hit.ns = hit.ng;
     const float b1 = rh.hit.u, b2 = rh.hit.v, b0 = 1 - b1 - b2;  // Embree's barycentrics
-    const std::array<Vec2, 3> uv = m.triangleUvs(rh.hit.primID);
-    hit.uv = uv[0] * b0 + uv[1] * b1 + uv[2] * b2;
-    {
+    if (surfaceDerivatives_) {
+        const std::array<Vec2, 3> uv = m.triangleUvs(rh.hit.primID);
+        hit.uv = uv[0] * b0 + uv[1] * b1 + uv[2] * b2;
         // ∂p/∂u, ∂p/∂v of the plane through the three vertices and their uvs (pbrt-v4
         // Triangle), or any tangents when the uvs do not span it.
         const Vec2 duv02 = uv[0] - uv[2], duv12 = uv[1] - uv[2];
@@ -526,15 +534,17 @@ bool Scene::intersect(const Ray& r, SurfaceHit& hit, Hits hits) const {
         if (len > 0) {
             n = n / len;
             hit.ns = dot(n, hit.ng) < 0 ? -n : n;
-            // pbrt-v4's shading tangents: dpdu made perpendicular to ns, and ns × it.
-            Vec3 ts = cross(hit.ns, hit.dpdu);
-            if (lengthSquared(ts) > 0) {
-                hit.shadingDpdu = cross(ts, hit.ns);
-                hit.shadingDpdv = ts;
-            } else {
-                const Frame f(hit.ns);
-                hit.shadingDpdu = f.s;
-                hit.shadingDpdv = f.t;
+            if (surfaceDerivatives_) {
+                // pbrt-v4's shading tangents: dpdu made perpendicular to ns, and ns × it.
+                Vec3 ts = cross(hit.ns, hit.dpdu);
+                if (lengthSquared(ts) > 0) {
+                    hit.shadingDpdu = cross(ts, hit.ns);
+                    hit.shadingDpdv = ts;
+                } else {
+                    const Frame f(hit.ns);
+                    hit.shadingDpdu = f.s;
+                    hit.shadingDpdv = f.t;
+                }
             }
         }
     }

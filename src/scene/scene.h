@@ -29,7 +29,9 @@ struct SurfaceHit {
     Vec3 ns;  ///< unit shading normal, on the same side as ng
     int material = -1;
     int emitter = -1;  ///< area light index when the surface is a light, else -1
-    Vec2 uv;           ///< texture coordinates of the surface at p
+    // The surface's derivatives below are computed only in a scene that reads them
+    // (Scene::readsSurfaceDerivatives()), else left zero: every photon hit would pay for them.
+    Vec2 uv;  ///< texture coordinates of the surface at p
     /// ∂p/∂u and ∂p/∂v of the surface (world space, not normalised): the texture's axes on
     /// it; ∂p/∂u is also the tangent the shading frame's x follows, along which anisotropic
     /// roughness has α_x.
@@ -118,6 +120,8 @@ class Scene {
     int environmentIndex() const { return environment_; }
     /// Some light is not a delta light: a BSDF-sampled ray can find it (MIS applies).
     bool hasFindableLights() const { return findableLights_; }
+    /// Some texture, anisotropic material or emission image reads a hit's uv and ∂p/∂u, ∂p/∂v.
+    bool readsSurfaceDerivatives() const { return surfaceDerivatives_; }
     /// The environment light, seen by every ray that leaves the scene; nullptr if none.
     const Light* environment() const {
         return environment_ < 0 ? nullptr : &desc_.lights[static_cast<size_t>(environment_)];
@@ -142,6 +146,7 @@ class Scene {
     int environment_ = -1;  ///< index into lights(), or -1
     LightSampler lightSampler_;
     bool findableLights_ = false;
+    bool surfaceDerivatives_ = true;
     /// The Embree scene of the world or of one prototype, and what its geometry ids are.
     struct Group {
         RTCScene scene = nullptr;
