@@ -135,6 +135,19 @@ TEST(PbrtScene, MaxDepthBoundsEveryIntegratorAsInPbrt) {
               "t.pbrt:1:19: maxdepth must be >= 0");
 }
 
+TEST(PbrtScene, PixelSamplesSetSppAndGatherRaysFollow) {
+    // pixelsamples is a path tracer's budget: the photon mapper keeps a pixel's gather rays at
+    // 512 (64 at 8 spp, 8 at coffee's 64) unless --gather-rays says otherwise.
+    const SceneDescription d =
+        parse("Sampler \"sobol\" \"integer pixelsamples\" [ 64 ]\n" + world(""));
+    EXPECT_EQ(d.render.spp, 64);
+    EXPECT_FALSE(d.render.gatherRays.has_value());
+    EXPECT_EQ(d.render.gatherRaysPerHit(), 8);
+    EXPECT_EQ(parse("Sampler \"sobol\" \"integer pixelsamples\" 8\n" + world(""))
+                  .render.gatherRaysPerHit(),
+              64);
+}
+
 TEST(PbrtScene, EveryDirective) {
     std::vector<std::string> w;
     SceneDescription d = loadPbrtScene(kPbrtData / "every-directive.pbrt", &w);

@@ -144,6 +144,22 @@ std::string placeOf(const std::string& text, size_t offset) {
     return "bad.json:" + std::to_string(line) + ":" + std::to_string(col) + ": ";
 }
 
+TEST(SceneJson, GatherRaysByDefaultKeepAPixelAt512) {
+    // Unset, 64 per hit up to 8 spp and 512 / spp above it (at least 1); given, as given.
+    auto perHit = [](const std::string& render) {
+        Parts p;
+        p.render = render;
+        return parse(p.text()).render.gatherRaysPerHit();
+    };
+    EXPECT_EQ(perHit("{}"), 64);  // spp 4
+    EXPECT_EQ(perHit(R"({"spp": 8})"), 64);
+    EXPECT_EQ(perHit(R"({"spp": 64})"), 8);
+    EXPECT_EQ(perHit(R"({"spp": 100})"), 5);
+    EXPECT_EQ(perHit(R"({"spp": 4096})"), 1);
+    EXPECT_EQ(perHit(R"({"spp": 64, "gather_rays": 64})"), 64);
+    EXPECT_EQ(perHit(R"({"spp": 1, "gather_rays": 200})"), 200);
+}
+
 TEST(SceneJson, RenderBlockReadsEverySetting) {
     Parts p;
     p.render = R"({"photons": 5, "caustic_photons": 0, "k": 7, "max_radius": 0.25, "spp": 2,

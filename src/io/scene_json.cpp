@@ -643,7 +643,8 @@ void SceneParser::render(const JsonObject& o) {
                                                  {"gaussian", EstimateFilter::Gaussian}});
     if (o.has("filter")) r.filter = pixelFilterOf(o["filter"]);
     r.spp = static_cast<int>(o.integer("spp", r.spp, 1, 1 << 20));
-    r.gatherRays = static_cast<int>(o.integer("gather_rays", r.gatherRays, 0, 1 << 20));
+    if (o.has("gather_rays"))
+        r.gatherRays = static_cast<int>(o.integer("gather_rays", 0, 0, 1 << 20));
     r.gatherBounces = static_cast<int>(o.integer("gather_bounces", r.gatherBounces, 0, 16));
     if (o.has("integrator"))
         r.integrator = oneOf<Integrator>(o["integrator"], "integrator",

@@ -50,7 +50,7 @@ MemoryEstimate estimateMemory(const Scene& scene) {
             parts.emplace_back("caustic photons",
                                static_cast<double>(s.causticPhotons) * perPhoton);
             // A site per 4th global photon during tracing, then a 32-byte point each.
-            if (s.precomputeIrradiance && s.gatherRays > 0)
+            if (s.precomputeIrradiance && s.gatherRaysPerHit() > 0)
                 parts.emplace_back("precomputed irradiance",
                                    global / 4 * (sizeof(SurfacePoint) + sizeof(Photon) + 1.0));
         }

@@ -147,7 +147,7 @@ RGB PhotonIntegrator::reflected(const ShadingPoint& sp, int depth, Rng& rng,
                              causticOptions_.withMaxPhotonDepth(photonDepth), scratch, brdf,
                              sp.bsdf().transmitsNonDelta(), rng);
     if (sp.bsdf().has(LobeFlags::Diffuse))
-        L += gather_.gather(sp, depth + 1, settings_.gatherRays, rng, scratch);
+        L += gather_.gather(sp, depth + 1, settings_.gatherRaysPerHit(), rng, scratch);
     if (sp.bsdf().has(LobeFlags::Glossy)) L += glossyIndirect(sp, depth, rng, scratch);
     return L;
 }

@@ -51,11 +51,11 @@ PhotonMaps buildPhotonMaps(const Scene& scene, const RenderSettings& s, Stats& s
     opt.maxDepth = s.maxDepth;
     opt.seed = s.seed;
     const bool precompute =
-        s.mode == RenderMode::Full && s.gatherRays > 0 && s.precomputeIrradiance;
+        s.mode == RenderMode::Full && s.gatherRaysPerHit() > 0 && s.precomputeIrradiance;
     opt.irradianceStride = precompute ? kIrradianceStride : 0;
     // Where the camera looks, for the photons' statistics and the guided emission.
     const ImportanceIndex importance(scene, kImportancePaths, s.maxRadius, s.seed,
-                                     s.mode == RenderMode::Full && s.gatherRays > 0);
+                                     s.mode == RenderMode::Full && s.gatherRaysPerHit() > 0);
     opt.importance = &importance;
     opt.guideEmission = s.guideEmission;
 

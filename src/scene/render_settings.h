@@ -1,6 +1,7 @@
 // Render parameters: read from the scene's "render" block, overridden by the command line.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 
@@ -45,7 +46,8 @@ struct RenderSettings {
     /// How camera samples make pixels (scene/pixel_filter.h): box for JSON scenes, pbrt-v4's
     /// Gaussian (radius 1.5, σ 0.5) unless a pbrt file says otherwise.
     PixelFilterDesc filter;
-    int gatherRays = 64;  ///< final-gathering rays per diffuse camera hit
+    /// Final-gathering rays per diffuse camera hit; unset: gatherRaysPerHit()'s default.
+    std::optional<int> gatherRays;
     /// Diffuse or glossy vertices a final-gather ray path-traces before it looks the global
     /// map up (render/final_gather.h); 0: at its first hit, as Jensen.
     int gatherBounces = 0;
@@ -96,6 +98,13 @@ struct RenderSettings {
 
     /// The passes to render: `passes`, else sppmPasses (64 unset) for SPPM and one image for
     /// the others.
+    /// gatherRays, or where unset 64 up to 8 spp and 512 / spp above (at least 1): a scene
+    /// file's pixelsamples are a path tracer's budget, and at 64 gather rays each they made the
+    /// photon mapper's default render 8 times as long as at 8 spp.
+    int gatherRaysPerHit() const {
+        constexpr int kGatherRaysPerPixel = 512;
+        return gatherRays.value_or(std::clamp(kGatherRaysPerPixel / std::max(spp, 1), 1, 64));
+    }
     int passCount() const {
         return passes.value_or(integrator == Integrator::Sppm ? sppmPasses.value_or(64) : 1);
     }
