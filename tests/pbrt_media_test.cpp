@@ -100,12 +100,11 @@ TEST(PbrtMedia, BadMediaAreErrorsAtTheirPlace) {
               std::string::npos);
     EXPECT_EQ(medium("\"string type\" \"uniformgrid\" \"integer nx\" 2 \"float density\" [1]"),
               "t.pbrt:5:64: density has 1 values; nx · ny · nz = 2");
-    EXPECT_EQ(medium("\"string type\" \"nanovdb\" \"string filename\" \"cloud.nvdb\""),
-              "t.pbrt:5:45: nanovdb medium \"m\": cannot read \"cloud.nvdb\" (NanoVDB files are "
-              "not supported; convert the grid to a \"uniformgrid\" medium)");
+    EXPECT_EQ(medium("\"string type\" \"nanovdb\""),
+              "t.pbrt:5:1: nanovdb medium \"m\" needs \"string filename\"");
     EXPECT_EQ(medium("\"string type\" \"cloud\""),
               "t.pbrt:5:21: medium type \"cloud\" is not supported (known: homogeneous, "
-              "uniformgrid, rgbgrid)");
+              "uniformgrid, rgbgrid, nanovdb)");
     EXPECT_EQ(errorOf(scene("", "MediumInterface \"smoke\" \"\"\nShape \"sphere\"\n")),
               "t.pbrt:6:1: undefined medium \"smoke\" (no MakeNamedMedium)");
 }

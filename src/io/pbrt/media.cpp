@@ -1,9 +1,11 @@
 #include "io/pbrt/media.h"
 
 #include <cmath>
+#include <filesystem>
 #include <vector>
 
 #include "core/error.h"
+#include "io/nanovdb_grid.h"
 
 namespace pm::pbrt {
 namespace {
@@ -113,7 +115,7 @@ bool mediumPreset(const std::string& name, RGB& sigmaA, RGB& sigmaS) {
 }
 
 Medium convertMedium(const std::string& name, const ParameterDictionary& d, const Affine3& toMedium,
-                     const FileLoc& loc) {
+                     const FileLoc& loc, const PathResolver& resolve) {
     const std::string type = d.getString("type", "");
     if (!d.has("type")) throw Error(loc, "MakeNamedMedium \"" + name + "\" needs \"string type\"");
     const float scale = nonNegative(d, "scale", 1);
@@ -186,15 +188,33 @@ Medium convertMedium(const std::string& name, const ParameterDictionary& d, cons
             return Medium::rgbGrid(std::move(sa), std::move(ss), g, gridBox(d, loc), toMedium);
         }
         if (type == "nanovdb") {
+            refuseGridEmission(d, type);
+            if (!d.has("filename"))
+                throw Error(loc, "nanovdb medium \"" + name + "\" needs \"string filename\"");
             const std::string file = d.getString("filename", "");
-            throw Error(d.has("filename") ? d.find("filename")->loc : loc,
-                        "nanovdb medium \"" + name + "\": cannot read \"" + file +
-                            "\" (NanoVDB files are not supported; convert the grid to a "
-                            "\"uniformgrid\" medium)");
+            const FileLoc& at = d.find("filename")->loc;
+            const std::filesystem::path path = resolve(file);
+            DenseGrid grid;
+            try {
+                grid = readNanoVdbGrid(path, d.getString("gridname", "density"));
+            } catch (const Error& e) {
+                throw Error(at, "nanovdb medium \"" + name + "\": " + e.what());
+            }
+            // pbrt-v4 also reads a "temperature" grid when the file has one, for blackbody
+            // emission; grid media do not emit here.
+            const std::string temperature = d.getString("temperaturename", "temperature");
+            if (nanoVdbHasGrid(path, temperature))
+                d.diagnostics().approximated(at, "nanovdb medium \"" + name + "\": its \"" +
+                                                     temperature +
+                                                     "\" grid is ignored (grid media do not emit)");
+            const RGB sigmaA = coefficient(d, "sigma_a", RGB(1.0f)) * scale;
+            const RGB sigmaS = coefficient(d, "sigma_s", RGB(1.0f)) * scale;
+            return Medium::densityGrid(std::move(grid.values), sigmaA, sigmaS, g, grid.box,
+                                       toMedium);
         }
         throw Error(d.find("type")->loc, "medium type \"" + type +
                                              "\" is not supported (known: "
-                                             "homogeneous, uniformgrid, rgbgrid)");
+                                             "homogeneous, uniformgrid, rgbgrid, nanovdb)");
     }();
     m.name = name;
     return m;

@@ -1029,7 +1029,8 @@ void PbrtParser::makeNamedMedium(const Token& d) {
     std::string name = stringArg(d);
     ParameterDictionary p = params();
     // Placed in our world at the end of the file, once the camera has fixed the mirror.
-    Medium m = convertMedium(name, p, Affine3(), d.loc);
+    Medium m = convertMedium(name, p, Affine3(), d.loc,
+                             [this](const std::string& f) { return tokens_->resolve(f); });
     p.reportUnused("MakeNamedMedium \"" + name + "\"");
     if (auto it = namedMedia_.find(name); it != namedMedia_.end()) {
         diag_.approximated(d.loc, "medium \"" + name + "\" redefined");

@@ -1,0 +1,137 @@
+// NanoVDB media (src/io/nanovdb_grid.h, pbrt's "nanovdb" medium): a grid written here with
+// NanoVDB's own builder reads back as its values at its voxels' world positions, trilinear
+// between them and fading to 0 past the active voxels; the pbrt medium's σ = density · σ · scale
+// there; and unreadable files, missing or non-float grids and bad values are errors naming
+// the file and the place.
+#include <gtest/gtest.h>
+#include <nanovdb/util/GridBuilder.h>
+#include <nanovdb/util/IO.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "core/error.h"
+#include "expect_error.h"
+#include "io/nanovdb_grid.h"
+#include "io/pbrt/pbrt_scene.h"
+#include "temp_dir.h"
+
+namespace pm {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// The density of voxel (i, j, k) of the test grid: 4 × 3 × 2 active voxels from (−1, 0, 2).
+float density(int i, int j, int k) {
+    return 1.0f + float(i + 1) + 10.0f * float(j) + 0.5f * float(k - 2);
+}
+
+constexpr double kVoxel = 0.25;
+const nanovdb::Vec3d kOrigin(1, 2, 3);
+
+/// World position of voxel (i, j, k): origin + voxel size · ijk.
+Vec3 voxelPosition(int i, int j, int k) {
+    return Vec3(float(kOrigin[0] + kVoxel * i), float(kOrigin[1] + kVoxel * j),
+                float(kOrigin[2] + kVoxel * k));
+}
+
+class NanoVdb : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        dir_ = test::freshTestDirectory("pm-nanovdb");
+        write("density", nanovdb::GridClass::FogVolume,
+              [](int i, int j, int k) { return density(i, j, k); });
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+
+    template <typename F>
+    void write(const std::string& name, nanovdb::GridClass cls, F f,
+               const std::string& file = "grid.nvdb") {
+        nanovdb::GridBuilder<float> builder(0.0f, cls);
+        auto acc = builder.getAccessor();
+        for (int i = -1; i <= 2; ++i)
+            for (int j = 0; j <= 2; ++j)
+                for (int k = 2; k <= 3; ++k) acc.setValue(nanovdb::Coord(i, j, k), f(i, j, k));
+        nanovdb::io::writeGrid((dir_ / file).string(), builder.getHandle<>(kVoxel, kOrigin, name),
+                               nanovdb::io::Codec::ZIP);
+    }
+
+    fs::path dir_;
+};
+
+TEST_F(NanoVdb, ReadsTheValuesAtTheVoxelsAndTrilinearBetween) {
+    const DenseGrid g = readNanoVdbGrid(dir_ / "grid.nvdb", "density");
+    auto lookup = [&](Vec3 p) {
+        Vec3 u;
+        for (int a = 0; a < 3; ++a) u[a] = (p[a] - g.box.lo[a]) / (g.box.hi[a] - g.box.lo[a]);
+        return g.values.lookup(u);
+    };
+    for (int i = -1; i <= 2; ++i)
+        for (int j = 0; j <= 2; ++j)
+            for (int k = 2; k <= 3; ++k)
+                EXPECT_NEAR(lookup(voxelPosition(i, j, k)), density(i, j, k), 1e-4f)
+                    << i << " " << j << " " << k;
+    // Halfway between two voxels: their mean; a voxel past the last one: half of it (the
+    // background is 0); two voxels past: 0.
+    const Vec3 mid = (voxelPosition(0, 1, 2) + voxelPosition(1, 1, 2)) * 0.5f;
+    EXPECT_NEAR(lookup(mid), 0.5f * (density(0, 1, 2) + density(1, 1, 2)), 1e-4f);
+    const Vec3 past = (voxelPosition(2, 1, 3) + voxelPosition(3, 1, 3)) * 0.5f;
+    EXPECT_NEAR(lookup(past), 0.5f * density(2, 1, 3), 1e-4f);
+    EXPECT_EQ(lookup(voxelPosition(3, 1, 3) + Vec3(0.01f, 0, 0)), 0.0f);
+}
+
+TEST_F(NanoVdb, PbrtMediumScalesTheDensity) {
+    std::vector<std::string> w;
+    const SceneDescription d = parsePbrtScene(
+        "MakeNamedMedium \"smoke\" \"string type\" \"nanovdb\" \"string filename\" \"grid.nvdb\" "
+        "\"rgb sigma_a\" [0.5 1 2] \"rgb sigma_s\" [3 3 3] \"float scale\" 2\n"
+        "Camera \"perspective\"\nWorldBegin\nLightSource \"point\" \"point3 from\" [0 1 0]\n"
+        "Shape \"sphere\"\n",
+        "t.pbrt", dir_, &w, false);
+    EXPECT_TRUE(w.empty()) << w[0];
+    ASSERT_EQ(d.media.size(), 1u);
+    // pbrt's x is our −x (the handedness mirror).
+    const Vec3 p = voxelPosition(1, 2, 3);
+    const MediumPoint mp = d.media[0].at(Vec3(-p.x, p.y, p.z));
+    EXPECT_NEAR(mp.sigmaA.b, 2 * 2 * density(1, 2, 3), 1e-3f);
+    EXPECT_NEAR(mp.sigmaS.r, 3 * 2 * density(1, 2, 3), 1e-3f);
+}
+
+TEST_F(NanoVdb, BadFilesAndGridsAreErrorsNamingTheFile) {
+    const fs::path file = dir_ / "grid.nvdb";
+    EXPECT_EQ(test::errorMessage([&] { readNanoVdbGrid(file, "smoke"); }),
+              file.string() + ": no grid named \"smoke\" (it has \"density\")");
+    EXPECT_EQ(test::errorMessage([&] { readNanoVdbGrid(dir_ / "none.nvdb", "density"); }),
+              (dir_ / "none.nvdb").string() + ": no such file");
+    { std::ofstream(dir_ / "junk.nvdb") << "not a grid"; }
+    EXPECT_EQ(test::errorMessage([&] { readNanoVdbGrid(dir_ / "junk.nvdb", "density"); }),
+              (dir_ / "junk.nvdb").string() + ": not a NanoVDB file (no grid in it)");
+    write(
+        "density", nanovdb::GridClass::FogVolume, [](int, int, int) { return -1.0f; },
+        "negative.nvdb");
+    EXPECT_EQ(test::errorMessage([&] { readNanoVdbGrid(dir_ / "negative.nvdb", "density"); }),
+              (dir_ / "negative.nvdb").string() +
+                  ": the grid \"density\" has a negative or non-finite value at voxel (-1, 0, 2)");
+    write(
+        "density", nanovdb::GridClass::LevelSet, [](int, int, int) { return 1.0f; },
+        "levelset.nvdb");
+    EXPECT_EQ(test::errorMessage([&] { readNanoVdbGrid(dir_ / "levelset.nvdb", "density"); }),
+              (dir_ / "levelset.nvdb").string() +
+                  ": the grid \"density\" is not a fog volume (pbrt-v4 reads densities)");
+    // In a pbrt file: at the filename's place.
+    try {
+        parsePbrtScene(
+            "MakeNamedMedium \"smoke\" \"string type\" \"nanovdb\" \"string filename\" "
+            "\"none.nvdb\"\nCamera \"perspective\"\nWorldBegin\n",
+            "t.pbrt", dir_, nullptr, false);
+        ADD_FAILURE() << "no error";
+    } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()), "t.pbrt:1:49: nanovdb medium \"smoke\": " +
+                                             (dir_ / "none.nvdb").string() + ": no such file");
+    }
+}
+
+}  // namespace
+}  // namespace pm
