@@ -56,14 +56,15 @@ DenseGrid readNanoVdbGrid(const std::filesystem::path& file, const std::string& 
     // index → world: world = M · ijk + v, M row-major. Only a scale and a translation keep the
     // voxels on the axes of a VoxelGrid's box.
     const nanovdb::Map& map = grid->map();
+    auto matrix = [&](int r, int c) { return map.mMatD[static_cast<size_t>(3 * r + c)]; };
     for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c)
-            if (r != c && map.mMatD[3 * r + c] != 0)
+            if (r != c && matrix(r, c) != 0)
                 fail(file, "the grid \"" + gridName +
                                "\" rotates or shears its voxels (only scaled and translated "
                                "grids are read)");
     for (int a = 0; a < 3; ++a)
-        if (!(map.mMatD[4 * a] > 0) || !std::isfinite(map.mMatD[4 * a]))
+        if (!(matrix(a, a) > 0) || !std::isfinite(matrix(a, a)))
             fail(file, "the grid \"" + gridName + "\" has a voxel size that is not positive");
 
     DenseGrid out;
@@ -106,7 +107,7 @@ DenseGrid readNanoVdbGrid(const std::filesystem::path& file, const std::string& 
     // Voxel ijk's value sits at index coordinate ijk: the dense grid's centres lo + k, so its
     // box runs from lo − ½ to lo + n − ½ in index space.
     for (int a = 0; a < 3; ++a) {
-        const double s = map.mMatD[4 * a], t = map.mVecD[a];
+        const double s = matrix(a, a), t = map.mVecD[a];
         out.box.lo[a] = float(s * (lo[a] - 0.5) + t);
         out.box.hi[a] = float(s * (lo[a] + n[a] - 0.5) + t);
     }
