@@ -111,5 +111,37 @@ TEST(EmissionGuide, GuidedPhotonsKeepThePowerAndGoWhereTheCameraLooks) {
     EXPECT_GT(after, 3 * before) << before << " → " << after;
 }
 
+TEST(EmissionGuide, APlanServesLaterCallsWithItsGuidesAndKeepsThePower) {
+    // A progressive render plans (and pilots) once: the second call reuses the first call's
+    // maps and guides with another seed, its photons as unbiased as a fresh plan's.
+    const Scene scene(parseScene(kRoom, "room.json", ".", nullptr));
+    const ImportanceIndex index(scene, 4096, 0.2f, 1, false);
+    PhotonTracingOptions opt;
+    opt.globalPhotons = 400000;
+    opt.importance = &index;
+    opt.guideEmission = true;
+    EmissionPlan plan;
+    opt.plan = &plan;
+    opt.seed = 3;
+    const PhotonTracingResult first = tracePhotons(scene, opt);
+    ASSERT_TRUE(plan.passes[0].ready);
+    ASSERT_EQ(plan.passes[0].guides.size(), 1u);
+    const EmissionGuide* guide = plan.passes[0].guides.data();
+    EXPECT_EQ(plan.passes[0].emitters.at(0).guide, guide);
+    opt.seed = 4;
+    const PhotonTracingResult second = tracePhotons(scene, opt);
+    EXPECT_EQ(plan.passes[0].guides.data(), guide);  // not planned again
+    EXPECT_EQ(second.lights.at(0).global.photonsEmitted, first.lights.at(0).global.photonsEmitted);
+    EXPECT_EQ(second.lights.at(0).global.photonPower, first.lights.at(0).global.photonPower);
+    EXPECT_NE(second.global.size(), 0u);
+    // The reused guide's photons against a fresh plan's at the same seed: the same floor power
+    // within 4σ of the two sums (σ² ≈ Σ power², as above); and not the first call's photons.
+    opt.plan = nullptr;
+    const PhotonTracingResult fresh = tracePhotons(scene, opt);
+    const FloorPower a = floorPower(fresh.global), b = floorPower(second.global);
+    EXPECT_NEAR(b.sum, a.sum, 4 * std::sqrt(a.sumSquares + b.sumSquares));
+    EXPECT_NE(floorPower(first.global).sum, b.sum);
+}
+
 }  // namespace
 }  // namespace pm

@@ -185,18 +185,29 @@ PhotonTracingResult tracePhotons(const Scene& scene, const PhotonTracingOptions&
     PhotonTracingResult result;
     result.lights.resize(scene.lights().size());
     std::atomic<int64_t> depthLimited{0};
-    std::vector<ProjectionMap> maps;
     for (PhotonPass pass : {PhotonPass::Global, PhotonPass::Caustic}) {
-        std::vector<PhotonEmitter> plan = planPhotonPass(scene, opt, pass, maps, result.lights);
-        std::vector<EmissionGuide> guides;
-        if (opt.guideEmission && opt.importance) {
-            const int64_t photons =
-                pass == PhotonPass::Global ? opt.globalPhotons : opt.causticPhotons;
-            // Every rank runs the same pilot (its streams depend on the seed only).
-            guideEmission(scene, plan, guides, pass, *opt.importance, photons / kPilotFraction,
-                          opt.maxDepth, opt.seed);
+        EmissionPlan::Pass local;
+        EmissionPlan::Pass& plan =
+            opt.plan ? opt.plan->passes[pass == PhotonPass::Global ? 0 : 1] : local;
+        auto part = [&](size_t l) -> EmissionStats& {
+            return pass == PhotonPass::Global ? result.lights[l].global : result.lights[l].caustic;
+        };
+        if (!plan.ready) {
+            plan.emitters = planPhotonPass(scene, opt, pass, plan.maps, result.lights);
+            if (opt.guideEmission && opt.importance) {
+                const int64_t photons =
+                    pass == PhotonPass::Global ? opt.globalPhotons : opt.causticPhotons;
+                // Every rank runs the same pilot (its streams depend on the seed only).
+                guideEmission(scene, plan.emitters, plan.guides, pass, *opt.importance,
+                              photons / kPilotFraction, opt.maxDepth, opt.seed);
+            }
+            plan.stats.clear();
+            for (size_t l = 0; l < result.lights.size(); ++l) plan.stats.push_back(part(l));
+            plan.ready = true;
+        } else {
+            for (size_t l = 0; l < result.lights.size(); ++l) part(l) = plan.stats[l];
         }
-        PassOutput out = tracePass(scene, plan, pass, opt, cluster, depthLimited);
+        PassOutput out = tracePass(scene, plan.emitters, pass, opt, cluster, depthLimited);
         if (cluster.size() > 1) {
             // Every rank builds the same maps from all ranks' photons (32 B each).
             out.photons = allgather(cluster, out.photons);

@@ -2,6 +2,7 @@
 // at diffuse hits into the global and caustic photon lists.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -16,6 +17,22 @@ namespace pm {
 
 class Cluster;
 class Scene;
+
+/// What tracePhotons plans for each pass (global, caustic) and can reuse on later calls: the
+/// projection maps, the emission guides its pilot sets, and the per-light shares. A progressive
+/// render keeps one for all its passes, which differ only in their seed (render/progressive.h):
+/// the guides of the first pass's pilot then serve every pass, each unbiased (the photons carry
+/// the weights of the density they were drawn from), without a pilot per pass.
+struct EmissionPlan {
+    struct Pass {
+        bool ready = false;
+        std::vector<ProjectionMap> maps;
+        std::vector<EmissionGuide> guides;
+        std::vector<PhotonEmitter> emitters;  ///< point into maps, guides and the scene's lights
+        std::vector<EmissionStats> stats;     ///< per light: this pass's part of LightStats
+    };
+    std::array<Pass, 2> passes;
+};
 
 struct PhotonTracingOptions {
     int64_t globalPhotons = 0;   ///< photons emitted for the global map (all lights together)
@@ -32,6 +49,8 @@ struct PhotonTracingOptions {
     /// the pass emits. nullptr: neither.
     const ImportanceIndex* importance = nullptr;
     bool guideEmission = false;
+    /// Planned on the first call and reused after it; nullptr: planned at every call.
+    EmissionPlan* plan = nullptr;
 };
 
 struct PhotonTracingResult {

@@ -106,6 +106,8 @@ RenderResult renderProgressive(const Scene& scene, const ProgressiveControl& con
     Progress progress(single ? Progress::Style::Quiet : progressStyle, "render", kParts);
     int64_t shown = 0;
     int done = 0;
+    // The passes differ in their seed only: one emission plan (and one pilot) for all.
+    EmissionPlan plan;
     while (done < control.passes) {
         bool stop = control.seconds && done > 0 && secondsSince(t0) >= *control.seconds;
         stop = stop || (done > 0 && control.cancel && control.cancel->load());
@@ -121,7 +123,7 @@ RenderResult renderProgressive(const Scene& scene, const ProgressiveControl& con
         const auto tp = std::chrono::steady_clock::now();
         const Progress::Style inner = single ? progressStyle : Progress::Style::Quiet;
         const PhotonMaps maps = s.integrator == Integrator::PhotonMap
-                                    ? buildPhotonMaps(scene, s, stats, &cluster)
+                                    ? buildPhotonMaps(scene, s, stats, &cluster, &plan)
                                     : PhotonMaps{};
         const auto tc = std::chrono::steady_clock::now();
         Image image = renderImage(scene, s, maps, inner, stats, control.cancel, &cluster);

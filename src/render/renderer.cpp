@@ -41,7 +41,7 @@ PhotonMaps buildPhotonMaps(const Scene& scene, Stats& stats, const Cluster* clus
 }
 
 PhotonMaps buildPhotonMaps(const Scene& scene, const RenderSettings& s, Stats& stats,
-                           const Cluster* cluster) {
+                           const Cluster* cluster, EmissionPlan* plan) {
     PhotonTracingOptions opt;
     opt.globalPhotons = s.photons;
     // Photons mode reads the global map only.
@@ -58,6 +58,7 @@ PhotonMaps buildPhotonMaps(const Scene& scene, const RenderSettings& s, Stats& s
                                      s.mode == RenderMode::Full && s.gatherRaysPerHit() > 0);
     opt.importance = &importance;
     opt.guideEmission = s.guideEmission;
+    opt.plan = plan;
 
     auto t0 = std::chrono::steady_clock::now();
     PhotonTracingResult traced = tracePhotons(scene, opt, cluster);

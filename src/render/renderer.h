@@ -8,6 +8,7 @@
 #include "core/stats.h"
 #include "photon/irradiance_map.h"
 #include "photon/photon_map.h"
+#include "photon/photon_tracer.h"
 #include "render/progress.h"
 #include "scene/render_settings.h"
 
@@ -27,9 +28,10 @@ struct PhotonMaps {
 /// parts of `stats`. With a `cluster`, the ranks share the tracing and every rank builds the
 /// same maps (photon/photon_tracer.h).
 PhotonMaps buildPhotonMaps(const Scene& scene, Stats& stats, const Cluster* cluster = nullptr);
-/// The same with `settings` (a progressive pass's) instead of scene.settings().
+/// The same with `settings` (a progressive pass's) instead of scene.settings(); with a `plan`,
+/// the emission planned at the first call (projection maps, guides) serves every later one.
 PhotonMaps buildPhotonMaps(const Scene& scene, const RenderSettings& settings, Stats& stats,
-                           const Cluster* cluster = nullptr);
+                           const Cluster* cluster = nullptr, EmissionPlan* plan = nullptr);
 
 /// The camera pass over built maps: `spp` jittered samples per pixel, tiles in parallel. The
 /// image depends on the seed only, not on the number of threads. With Integrator::Path the
