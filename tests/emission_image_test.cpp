@@ -59,6 +59,26 @@ RGB integral(const EmissionImage& e, float u0, float u1, float v0, float v1) {
     return RGB(float(sum[0]), float(sum[1]), float(sum[2]));
 }
 
+struct Estimate {
+    double mean, sigma;  ///< the sample mean and its standard error
+};
+
+/// The green irradiance at x (normal n) by n light samples of `light`: mean of max(0, ω·n) L / p.
+Estimate irradianceBySampling(const Light& light, Vec3 x, Vec3 n, int samples, uint64_t seed) {
+    Rng rng(seed, seed + 1);
+    double sum = 0, sum2 = 0;
+    for (int i = 0; i < samples; ++i) {
+        LightSample ls;
+        double v = 0;
+        if (light.sampleLi(x, rng.uniform(), rng.uniform(), ls))
+            v = std::max(0.0f, dot(ls.wi, n)) * ls.radiance.g;
+        sum += v;
+        sum2 += v * v;
+    }
+    const double mean = sum / samples;
+    return {mean, std::sqrt((sum2 / samples - mean * mean) / samples)};
+}
+
 TEST(EmissionImage, RadianceIsPbrtsBilinearLookup) {
     auto image = std::make_shared<Image>(2, 2);
     image->at(0, 0) = RGB(1, 0, 0);  // top left
@@ -150,18 +170,8 @@ TEST(EmissionImage, DirectLightByAreaSamplingMatchesQuadrature) {
             const float d2 = lengthSquared(d), cosX = -d.z / std::sqrt(d2), cosL = cosX;
             quad += light.emissionImage()->radiance({p.x, p.y}).g * cosX * cosL / d2 / (g * g);
         }
-    Rng rng(25, 26);
-    double sum = 0, sum2 = 0;
-    const int n = 100000;
-    for (int i = 0; i < n; ++i) {
-        LightSample ls;
-        double v = 0;
-        if (light.sampleLi(x, rng.uniform(), rng.uniform(), ls)) v = -ls.wi.z * ls.radiance.g;
-        sum += v;
-        sum2 += v * v;
-    }
-    const double mean = sum / n, sigma = std::sqrt((sum2 / n - mean * mean) / n);
-    EXPECT_NEAR(mean, quad, 4 * sigma + 1e-4 * quad);
+    const Estimate e = irradianceBySampling(light, x, Vec3(0, 0, -1), 100000, 25);
+    EXPECT_NEAR(e.mean, quad, 4 * e.sigma + 1e-4 * quad);
 }
 
 /// A sphere of radius 0.5 at (1, 2, 3) whose axes are turned (its pole along world x).
@@ -273,19 +283,8 @@ TEST(EmissionImage, OnASphereDirectLightMatchesQuadrature) {
             quad += sp.L.g * cosX * cosL / d2 * (4 * std::numbers::pi * s.radius * s.radius) /
                     (double(g) * g);
         }
-    Rng rng(29, 30);
-    double sum = 0, sum2 = 0;
-    const int n = 200000;
-    for (int i = 0; i < n; ++i) {
-        LightSample ls;
-        double v = 0;
-        if (light.sampleLi(x, rng.uniform(), rng.uniform(), ls))
-            v = std::max(0.0f, dot(ls.wi, nx)) * ls.radiance.g;
-        sum += v;
-        sum2 += v * v;
-    }
-    const double mean = sum / n, sigma = std::sqrt((sum2 / n - mean * mean) / n);
-    EXPECT_NEAR(mean, quad, 4 * sigma + 2e-3 * quad);
+    const Estimate e = irradianceBySampling(light, x, nx, 200000, 29);
+    EXPECT_NEAR(e.mean, quad, 4 * e.sigma + 2e-3 * quad);
 }
 
 class PbrtAreaLightImage : public ::testing::Test {
