@@ -133,7 +133,8 @@ int64_t countNear(const std::vector<Photon>& photons, const ImportanceIndex& ind
 
 std::vector<PhotonEmitter> planPhotonPass(const Scene& scene, const PhotonTracingOptions& opt,
                                           PhotonPass pass, std::vector<ProjectionMap>& maps,
-                                          std::vector<LightStats>& stats) {
+                                          std::vector<LightStats>& stats,
+                                          std::vector<std::optional<ProjectionCells>>* cells) {
     const auto& lights = scene.lights();
     std::vector<BoundingSphere> targets = projectionTargets(scene, pass == PhotonPass::Caustic);
     maps.clear();
@@ -143,9 +144,12 @@ std::vector<PhotonEmitter> planPhotonPass(const Scene& scene, const PhotonTracin
         // A light in a medium sends global photons everywhere: they scatter in the medium on
         // their way, wherever the objects are.
         const bool inMedium = pass == PhotonPass::Global && scene.lightMedium(l) >= 0;
-        if (opt.projectionMaps && light.projectable() && !inMedium)
-            maps.emplace_back(light, targets, opt.projectionResolution);
-        else if (opt.guideEmission && opt.importance && light.type() == LightType::Environment)
+        if (opt.projectionMaps && light.projectable() && !inMedium) {
+            std::optional<ProjectionCells> own;
+            std::optional<ProjectionCells>& c = cells ? (*cells)[l] : own;
+            if (!c) c.emplace(light, opt.projectionResolution);
+            maps.emplace_back(*c, targets);
+        } else if (opt.guideEmission && opt.importance && light.type() == LightType::Environment)
             // Cells of the environment's directions for the guide (kEnvironmentDirectionCells²).
             maps.push_back(ProjectionMap::all(kEnvironmentDirectionCells));
         else
@@ -185,6 +189,7 @@ PhotonTracingResult tracePhotons(const Scene& scene, const PhotonTracingOptions&
     PhotonTracingResult result;
     result.lights.resize(scene.lights().size());
     std::atomic<int64_t> depthLimited{0};
+    std::vector<std::optional<ProjectionCells>> cells(scene.lights().size());
     for (PhotonPass pass : {PhotonPass::Global, PhotonPass::Caustic}) {
         EmissionPlan::Pass local;
         EmissionPlan::Pass& plan =
@@ -193,7 +198,7 @@ PhotonTracingResult tracePhotons(const Scene& scene, const PhotonTracingOptions&
             return pass == PhotonPass::Global ? result.lights[l].global : result.lights[l].caustic;
         };
         if (!plan.ready) {
-            plan.emitters = planPhotonPass(scene, opt, pass, plan.maps, result.lights);
+            plan.emitters = planPhotonPass(scene, opt, pass, plan.maps, result.lights, &cells);
             if (opt.guideEmission && opt.importance) {
                 const int64_t photons =
                     pass == PhotonPass::Global ? opt.globalPhotons : opt.causticPhotons;

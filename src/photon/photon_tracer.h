@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "core/stats.h"
@@ -79,8 +80,11 @@ PhotonTracingResult tracePhotons(const Scene& scene, const PhotonTracingOptions&
 /// carry about the same power), and the photon power of eqs. 1 and 2; fills the pass's part of
 /// `stats` (one per light). Photon i of share e draws from Rng(options.seed, streamId(e.stream,
 /// i)).
-std::vector<PhotonEmitter> planPhotonPass(const Scene& scene, const PhotonTracingOptions& options,
-                                          PhotonPass pass, std::vector<ProjectionMap>& maps,
-                                          std::vector<LightStats>& stats);
+/// `cells`, when given (one slot per light), keeps each light's ProjectionCells for the other
+/// pass: the two passes' maps differ only in their targets.
+std::vector<PhotonEmitter> planPhotonPass(
+    const Scene& scene, const PhotonTracingOptions& options, PhotonPass pass,
+    std::vector<ProjectionMap>& maps, std::vector<LightStats>& stats,
+    std::vector<std::optional<ProjectionCells>>* cells = nullptr);
 
 }  // namespace pm

@@ -1,6 +1,7 @@
 #include "photon/projection_map.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "core/affine.h"
@@ -18,18 +19,19 @@ constexpr int kSamplesPerEdge = 8;
 float angleBetween(Vec3 a, Vec3 b) { return std::acos(std::clamp(dot(a, b), -1.0f, 1.0f)); }
 
 /// The points of a cell's boundary in sample space, walked around its four edges.
-std::vector<std::pair<float, float>> cellBoundary(int x, int y, int res) {
-    std::vector<std::pair<float, float>> pts;
+std::array<std::pair<float, float>, 4 * kSamplesPerEdge> cellBoundary(int x, int y, int res) {
+    std::array<std::pair<float, float>, 4 * kSamplesPerEdge> pts;
+    size_t n = 0;
     float x0 = static_cast<float>(x) / res, x1 = static_cast<float>(x + 1) / res;
     float y0 = static_cast<float>(y) / res, y1 = static_cast<float>(y + 1) / res;
     // Keep samples strictly inside [0,1) so that every warp is evaluated in its domain.
     auto clamp01 = [](float v) { return std::min(v, 1.0f - 1e-6f); };
     for (int i = 0; i < kSamplesPerEdge; ++i) {
         float f = static_cast<float>(i) / kSamplesPerEdge;
-        pts.emplace_back(x0 + f * (x1 - x0), y0);
-        pts.emplace_back(clamp01(x1), y0 + f * (y1 - y0));
-        pts.emplace_back(x1 - f * (x1 - x0), clamp01(y1));
-        pts.emplace_back(x0, y1 - f * (y1 - y0));
+        pts[n++] = {x0 + f * (x1 - x0), y0};
+        pts[n++] = {clamp01(x1), y0 + f * (y1 - y0)};
+        pts[n++] = {x1 - f * (x1 - x0), clamp01(y1)};
+        pts[n++] = {x0, y1 - f * (y1 - y0)};
     }
     for (auto& p : pts) p = {clamp01(p.first), clamp01(p.second)};
     return pts;
@@ -79,17 +81,15 @@ std::vector<BoundingSphere> projectionTargets(const Scene& scene, bool specularO
 
 ProjectionMap ProjectionMap::all() { return ProjectionMap(); }
 
-ProjectionMap::ProjectionMap(const Light& light, const std::vector<BoundingSphere>& targets,
-                             int resolution)
-    : resolution_(resolution) {
-    occupied_.clear();
-    const bool directional = light.type() == LightType::Directional;
-    const Vec3 center = light.projectionCenter();
-    const float spread = light.projectionSpread();
-    // Cells are independent: mark them in parallel, then list the occupied ones in order.
-    std::vector<uint8_t> marked(static_cast<size_t>(resolution) * resolution, 0);
-    parallelFor(marked.size(), [&](size_t i) {
-        const int cell = static_cast<int>(i), x = cell % resolution, y = cell / resolution;
+ProjectionCells::ProjectionCells(const Light& light, int res)
+    : resolution(res),
+      directional(light.type() == LightType::Directional),
+      center(light.projectionCenter()),
+      spread(light.projectionSpread()),
+      mid(static_cast<size_t>(res) * static_cast<size_t>(res)),
+      extent(mid.size()) {
+    parallelFor(mid.size(), [&](size_t i) {
+        const int cell = static_cast<int>(i), x = cell % res, y = cell / res;
         // Bound the cell: a cone of directions, or a disc of origins for directional light.
         auto warp = [&](float u, float v) {
             EmittedPhoton e = light.emit(u, v, 0.5f, 0.5f);
@@ -98,37 +98,48 @@ ProjectionMap::ProjectionMap(const Light& light, const std::vector<BoundingSpher
         auto distance = [&](Vec3 a, Vec3 b) {
             return directional ? length(a - b) : angleBetween(a, b);
         };
-        EmittedPhoton mid =
-            light.emit((x + 0.5f) / resolution, (y + 0.5f) / resolution, 0.5f, 0.5f);
-        Vec3 midPoint = directional ? mid.origin : mid.direction;
-        std::vector<Vec3> boundary;
-        for (auto [u, v] : cellBoundary(x, y, resolution)) boundary.push_back(warp(u, v));
-        float extent = 0, step = 0;
-        for (size_t i = 0; i < boundary.size(); ++i) {
-            extent = std::max(extent, distance(boundary[i], midPoint));
-            step = std::max(step, distance(boundary[i], boundary[(i + 1) % boundary.size()]));
+        mid[i] = light.emit((x + 0.5f) / res, (y + 0.5f) / res, 0.5f, 0.5f);
+        const Vec3 midPoint = directional ? mid[i].origin : mid[i].direction;
+        std::array<Vec3, 4 * kSamplesPerEdge> boundary;
+        const std::array<std::pair<float, float>, 4 * kSamplesPerEdge> uv = cellBoundary(x, y, res);
+        for (size_t k = 0; k < uv.size(); ++k) boundary[k] = warp(uv[k].first, uv[k].second);
+        float far = 0, step = 0;
+        for (size_t k = 0; k < boundary.size(); ++k) {
+            far = std::max(far, distance(boundary[k], midPoint));
+            step = std::max(step, distance(boundary[k], boundary[(k + 1) % boundary.size()]));
         }
         // The boundary between two samples lies within one sample spacing of them.
-        extent += step;
+        extent[i] = far + step;
+    });
+}
 
+ProjectionMap::ProjectionMap(const ProjectionCells& cells,
+                             const std::vector<BoundingSphere>& targets)
+    : resolution_(cells.resolution) {
+    occupied_.clear();
+    // Cells are independent: mark them in parallel, then list the occupied ones in order.
+    std::vector<uint8_t> marked(cells.mid.size(), 0);
+    parallelFor(marked.size(), [&](size_t i) {
+        const EmittedPhoton& mid = cells.mid[i];
+        const float extent = cells.extent[i];
         bool seen = false;
         for (const BoundingSphere& t : targets) {
-            if (directional) {
+            if (cells.directional) {
                 // Distance from the sphere's centre to the cell's tube of parallel rays.
                 Vec3 rel = t.center - mid.origin;
                 Vec3 perp = rel - mid.direction * dot(rel, mid.direction);
                 seen = length(perp) <= t.radius + extent;
             } else {
                 // The target seen from the light's centre, grown by the light's own size.
-                Vec3 rel = t.center - center;
+                Vec3 rel = t.center - cells.center;
                 float dist = length(rel);
-                float r = t.radius + spread;
+                float r = t.radius + cells.spread;
                 seen = dist <= r ||
                        angleBetween(rel / dist, mid.direction) <= extent + std::asin(r / dist);
             }
             if (seen) break;
         }
-        marked[static_cast<size_t>(cell)] = seen;
+        marked[i] = seen;
     });
     for (size_t cell = 0; cell < marked.size(); ++cell)
         if (marked[cell]) occupied_.push_back(static_cast<uint32_t>(cell));

@@ -26,6 +26,20 @@ struct BoundingSphere {
 /// caustic map's targets). Emitters are left out: photons that reach them are absorbed.
 std::vector<BoundingSphere> projectionTargets(const Scene& scene, bool specularOnly);
 
+/// Each cell of a light's emission sample square as the projection map bounds it: the photon of
+/// its middle (its direction, or its origin for a directional light) and how far the cell's
+/// photons reach from it (an angle, or a distance). The same for both passes' maps: only their
+/// targets differ.
+struct ProjectionCells {
+    ProjectionCells(const Light& light, int resolution);
+    int resolution;
+    bool directional;
+    Vec3 center;   ///< the light's projection centre
+    float spread;  ///< and how far its origins spread around it
+    std::vector<EmittedPhoton> mid;
+    std::vector<float> extent;
+};
+
 class ProjectionMap {
   public:
     /// A map with every cell occupied: emission unchanged (projection maps switched off).
@@ -33,7 +47,9 @@ class ProjectionMap {
     /// The same over resolution² cells, to be weighted by an EmissionGuide.
     static ProjectionMap all(int resolution);
     /// Marks, conservatively, every cell through which a photon could reach a target.
-    ProjectionMap(const Light& light, const std::vector<BoundingSphere>& targets, int resolution);
+    ProjectionMap(const Light& light, const std::vector<BoundingSphere>& targets, int resolution)
+        : ProjectionMap(ProjectionCells(light, resolution), targets) {}
+    ProjectionMap(const ProjectionCells& cells, const std::vector<BoundingSphere>& targets);
 
     int cellsTotal() const { return resolution_ * resolution_; }
     int cellsOccupied() const { return static_cast<int>(occupied_.size()); }
