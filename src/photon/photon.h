@@ -43,7 +43,12 @@ struct Octahedral {
   private:
     static float signNotZero(float v) { return v < 0 ? -1.0f : 1.0f; }
     static int32_t snorm(float v) {
-        return static_cast<int32_t>(std::lround(std::fmin(std::fmax(v, -1.0f), 1.0f) * kScale));
+        // std::lround(std::fmin(std::fmax(v, −1), 1) · kScale), inline (a photon stores four of
+        // these): NaN goes to −1 as fmax sends it; in double, s ± ½ is exact, so truncating it
+        // rounds half away from zero as lround does.
+        const float c = v > -1.0f ? (v < 1.0f ? v : 1.0f) : -1.0f;
+        const double s = c * kScale;
+        return static_cast<int32_t>(s < 0 ? s - 0.5 : s + 0.5);
     }
 };
 
