@@ -38,9 +38,11 @@ find_package(tinyobjloader REQUIRED)
 find_package(OpenEXR 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
-# NanoVDB (libnanovdb-dev) is header-only; its reader inflates ZIP-compressed grids with zlib.
+# NanoVDB (libnanovdb-dev) is header-only; its reader inflates ZIP-compressed grids with zlib
+# and Blosc-compressed ones with libblosc (a dependency of libnanovdb-dev).
 find_path(NANOVDB_INCLUDE_DIR nanovdb/NanoVDB.h REQUIRED)
 find_package(ZLIB REQUIRED)
+find_library(BLOSC_LIBRARY blosc REQUIRED)
 
 # The built-in default scene: scenes/cornell-box.json embedded as a string.
 set(PM_DEFAULT_SCENE ${CMAKE_SOURCE_DIR}/scenes/cornell-box.json)
@@ -62,8 +64,9 @@ target_compile_options(pm PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(pm PUBLIC embree TBB::tbb nlohmann_json::nlohmann_json
                       tinyobjloader::tinyobjloader OpenEXR::OpenEXR PkgConfig::STB)
 target_include_directories(pm SYSTEM PRIVATE ${NANOVDB_INCLUDE_DIR})
-target_link_libraries(pm PRIVATE ZLIB::ZLIB)
-set_source_files_properties(src/io/nanovdb_grid.cpp PROPERTIES COMPILE_DEFINITIONS NANOVDB_USE_ZIP)
+target_link_libraries(pm PRIVATE ZLIB::ZLIB ${BLOSC_LIBRARY})
+set_source_files_properties(src/io/nanovdb_grid.cpp PROPERTIES COMPILE_DEFINITIONS
+                            "NANOVDB_USE_ZIP;NANOVDB_USE_BLOSC")
 if(PHOTONMAP_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
   target_link_libraries(pm PRIVATE MPI::MPI_CXX)
@@ -90,8 +93,9 @@ if(PHOTONMAP_BUILD_TESTS)
   target_link_libraries(photonmap_tests PRIVATE pm GTest::gtest GTest::gtest_main)
   # tests/nanovdb_test.cpp writes its grids with NanoVDB's builder.
   target_include_directories(photonmap_tests SYSTEM PRIVATE ${NANOVDB_INCLUDE_DIR})
-  target_link_libraries(photonmap_tests PRIVATE ZLIB::ZLIB)
-  set_source_files_properties(tests/nanovdb_test.cpp PROPERTIES COMPILE_DEFINITIONS NANOVDB_USE_ZIP)
+  target_link_libraries(photonmap_tests PRIVATE ZLIB::ZLIB ${BLOSC_LIBRARY})
+  set_source_files_properties(tests/nanovdb_test.cpp PROPERTIES COMPILE_DEFINITIONS
+                              "NANOVDB_USE_ZIP;NANOVDB_USE_BLOSC")
   add_dependencies(photonmap_tests photonmap)
   include(GoogleTest)
   gtest_discover_tests(photonmap_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

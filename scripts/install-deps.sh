@@ -5,7 +5,7 @@ packages=(
   build-essential cmake pkg-config git
   libembree-dev libtbb-dev nlohmann-json3-dev libcli11-dev libtinyobjloader-dev
   libopenexr-dev libstb-dev libgtest-dev libgmock-dev libbenchmark-dev libnanoflann-dev libfmt-dev
-  libnanovdb-dev zlib1g-dev  # pbrt's "nanovdb" media (src/io/nanovdb_grid.h)
+  libnanovdb-dev zlib1g-dev libblosc-dev  # pbrt's "nanovdb" media (src/io/nanovdb_grid.h)
   clang libclang-rt-14-dev  # the libFuzzer targets (fuzz/, scripts/fuzz.sh)
   libopenmpi-dev openmpi-bin  # the optional MPI build (-DPHOTONMAP_MPI=ON, docs/distributed.md)
   clang-tidy  # the static checks (.clang-tidy, scripts/tidy.sh)

@@ -48,14 +48,15 @@ class NanoVdb : public ::testing::Test {
 
     template <typename F>
     void write(const std::string& name, nanovdb::GridClass cls, F f,
-               const std::string& file = "grid.nvdb") {
+               const std::string& file = "grid.nvdb",
+               nanovdb::io::Codec codec = nanovdb::io::Codec::ZIP) {
         nanovdb::GridBuilder<float> builder(0.0f, cls);
         auto acc = builder.getAccessor();
         for (int i = -1; i <= 2; ++i)
             for (int j = 0; j <= 2; ++j)
                 for (int k = 2; k <= 3; ++k) acc.setValue(nanovdb::Coord(i, j, k), f(i, j, k));
         nanovdb::io::writeGrid((dir_ / file).string(), builder.getHandle<>(kVoxel, kOrigin, name),
-                               nanovdb::io::Codec::ZIP);
+                               codec);
     }
 
     fs::path dir_;
@@ -80,6 +81,23 @@ TEST_F(NanoVdb, ReadsTheValuesAtTheVoxelsAndTrilinearBetween) {
     const Vec3 past = (voxelPosition(2, 1, 3) + voxelPosition(3, 1, 3)) * 0.5f;
     EXPECT_NEAR(lookup(past), 0.5f * density(2, 1, 3), 1e-4f);
     EXPECT_EQ(lookup(voxelPosition(3, 1, 3) + Vec3(0.01f, 0, 0)), 0.0f);
+}
+
+TEST_F(NanoVdb, UncompressedAndBloscFilesReadTheSame) {
+    // grid.nvdb is ZIP-compressed; the same grid uncompressed and in Blosc reads the same.
+    const DenseGrid zip = readNanoVdbGrid(dir_ / "grid.nvdb", "density");
+    for (auto [codec, file] : {std::pair{nanovdb::io::Codec::NONE, "none.nvdb"},
+                               std::pair{nanovdb::io::Codec::BLOSC, "blosc.nvdb"}}) {
+        write(
+            "density", nanovdb::GridClass::FogVolume,
+            [](int i, int j, int k) { return density(i, j, k); }, file, codec);
+        const DenseGrid g = readNanoVdbGrid(dir_ / file, "density");
+        EXPECT_EQ(g.box.lo, zip.box.lo) << file;
+        EXPECT_EQ(g.box.hi, zip.box.hi) << file;
+        EXPECT_EQ(g.values.lookup(Vec3(0.4f, 0.5f, 0.6f)),
+                  zip.values.lookup(Vec3(0.4f, 0.5f, 0.6f)))
+            << file;
+    }
 }
 
 TEST_F(NanoVdb, PbrtMediumScalesTheDensity) {
