@@ -15,12 +15,13 @@ namespace {
 
 constexpr size_t kTrianglesPerChunk = 64;
 constexpr int kSamplesPerEdge = 8;
+constexpr size_t kBoundarySamples = 4 * static_cast<size_t>(kSamplesPerEdge);
 
 float angleBetween(Vec3 a, Vec3 b) { return std::acos(std::clamp(dot(a, b), -1.0f, 1.0f)); }
 
 /// The points of a cell's boundary in sample space, walked around its four edges.
-std::array<std::pair<float, float>, 4 * kSamplesPerEdge> cellBoundary(int x, int y, int res) {
-    std::array<std::pair<float, float>, 4 * kSamplesPerEdge> pts;
+std::array<std::pair<float, float>, kBoundarySamples> cellBoundary(int x, int y, int res) {
+    std::array<std::pair<float, float>, kBoundarySamples> pts;
     size_t n = 0;
     float x0 = static_cast<float>(x) / res, x1 = static_cast<float>(x + 1) / res;
     float y0 = static_cast<float>(y) / res, y1 = static_cast<float>(y + 1) / res;
@@ -100,8 +101,8 @@ ProjectionCells::ProjectionCells(const Light& light, int res)
         };
         mid[i] = light.emit((x + 0.5f) / res, (y + 0.5f) / res, 0.5f, 0.5f);
         const Vec3 midPoint = directional ? mid[i].origin : mid[i].direction;
-        std::array<Vec3, 4 * kSamplesPerEdge> boundary;
-        const std::array<std::pair<float, float>, 4 * kSamplesPerEdge> uv = cellBoundary(x, y, res);
+        std::array<Vec3, kBoundarySamples> boundary;
+        const std::array<std::pair<float, float>, kBoundarySamples> uv = cellBoundary(x, y, res);
         for (size_t k = 0; k < uv.size(); ++k) boundary[k] = warp(uv[k].first, uv[k].second);
         float far = 0, step = 0;
         for (size_t k = 0; k < boundary.size(); ++k) {
