@@ -86,13 +86,19 @@ FloorPower floorPower(const std::vector<Photon>& photons) {
     return f;
 }
 
-TEST(EmissionGuide, GuidedPhotonsKeepThePowerAndGoWhereTheCameraLooks) {
-    const Scene scene(parseScene(kRoom, "room.json", ".", nullptr));
-    const ImportanceIndex index(scene, 4096, 0.2f, 1, false);
+/// The room's tracing: 400k global photons, seed 3, where the camera looks as `index` says.
+PhotonTracingOptions roomOptions(const ImportanceIndex& index) {
     PhotonTracingOptions opt;
     opt.globalPhotons = 400000;
     opt.importance = &index;
     opt.seed = 3;
+    return opt;
+}
+
+TEST(EmissionGuide, GuidedPhotonsKeepThePowerAndGoWhereTheCameraLooks) {
+    const Scene scene(parseScene(kRoom, "room.json", ".", nullptr));
+    const ImportanceIndex index(scene, 4096, 0.2f, 1, false);
+    PhotonTracingOptions opt = roomOptions(index);
     const PhotonTracingResult uniform = tracePhotons(scene, opt);
     opt.guideEmission = true;
     const PhotonTracingResult guided = tracePhotons(scene, opt);
@@ -116,13 +122,10 @@ TEST(EmissionGuide, APlanServesLaterCallsWithItsGuidesAndKeepsThePower) {
     // maps and guides with another seed, its photons as unbiased as a fresh plan's.
     const Scene scene(parseScene(kRoom, "room.json", ".", nullptr));
     const ImportanceIndex index(scene, 4096, 0.2f, 1, false);
-    PhotonTracingOptions opt;
-    opt.globalPhotons = 400000;
-    opt.importance = &index;
+    PhotonTracingOptions opt = roomOptions(index);
     opt.guideEmission = true;
     EmissionPlan plan;
     opt.plan = &plan;
-    opt.seed = 3;
     const PhotonTracingResult first = tracePhotons(scene, opt);
     ASSERT_TRUE(plan.passes[0].ready);
     ASSERT_EQ(plan.passes[0].guides.size(), 1u);
