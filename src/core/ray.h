@@ -1,7 +1,9 @@
 // A ray segment o + t d, t in [tnear, tfar].
 #pragma once
 
-#include <cmath>
+#include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <limits>
 
 #include "core/vec3.h"
@@ -21,13 +23,16 @@ struct Ray {
 inline constexpr float kMaxRayComponent = 1.844e18f;
 
 /// True if Embree can trace the ray: origin and direction within ±kMaxRayComponent, tnear and
-/// tfar not NaN (RayK::valid() exactly). Branch-free enough for every ray of every pass.
+/// tfar not NaN (RayK::valid() exactly). Branch-free, on the bits: for every ray of every pass.
 inline bool traceable(const Ray& r) {
-    constexpr float m = kMaxRayComponent;
-    // Written as <= so that NaN fails every comparison.
-    return std::abs(r.o.x) <= m && std::abs(r.o.y) <= m && std::abs(r.o.z) <= m &&
-           std::abs(r.d.x) <= m && std::abs(r.d.y) <= m && std::abs(r.d.z) <= m &&
-           !std::isnan(r.tnear) && !std::isnan(r.tfar);
+    // |v| as the bits of a non-negative float order like the values, and a NaN's lie above
+    // the infinities': one unsigned maximum tests all six components.
+    auto magnitude = [](float v) { return std::bit_cast<uint32_t>(v) & 0x7fffffffu; };
+    const uint32_t most = std::max({magnitude(r.o.x), magnitude(r.o.y), magnitude(r.o.z),
+                                    magnitude(r.d.x), magnitude(r.d.y), magnitude(r.d.z)});
+    const uint32_t inf = std::bit_cast<uint32_t>(std::numeric_limits<float>::infinity());
+    return (most <= std::bit_cast<uint32_t>(kMaxRayComponent)) &
+           (std::max(magnitude(r.tnear), magnitude(r.tfar)) <= inf);
 }
 
 }  // namespace pm

@@ -29,7 +29,8 @@ struct RGB {
     constexpr float sum() const { return r + g + b; }
     constexpr float maxComponent() const { return std::max(r, std::max(g, b)); }
     constexpr float average() const { return sum() / 3.0f; }
-    constexpr bool isBlack() const { return r == 0 && g == 0 && b == 0; }
+    // & rather than &&: one branch, not three, at every lobe and hit that asks.
+    constexpr bool isBlack() const { return (r == 0) & (g == 0) & (b == 0); }
     bool isFinite() const { return std::isfinite(r) && std::isfinite(g) && std::isfinite(b); }
 };
 

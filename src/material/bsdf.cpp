@@ -5,9 +5,6 @@
 
 namespace pm {
 
-Bsdf::Bsdf(const Frame& shading, Vec3 ng, Vec3 wo, TransportMode mode)
-    : frame_(shading), ng_(ng), woLocal_(shading.toLocal(wo)), mode_(mode) {}
-
 RGB Bsdf::albedo(LobeFlags filter) const {
     RGB a;
     for (int i = 0; i < count_; ++i)
@@ -24,13 +21,6 @@ const LambertianLobe* Bsdf::soleLambertian(LobeFlags filter) const {
         found = l;
     }
     return found;
-}
-
-bool Bsdf::sideAllowed(LobeFlags lobeFlags, Vec3 wi) const {
-    // ng is on wo's side: wi on the same side is reflection, on the other transmission.
-    const float side = dot(wi, ng_);
-    return side > 0 ? any(lobeFlags, LobeFlags::Reflection)
-                    : side < 0 && any(lobeFlags, LobeFlags::Transmission);
 }
 
 RGB Bsdf::f(Vec3 wi, LobeFlags filter) const {

@@ -43,7 +43,8 @@ class Bsdf {
     /// `shading`: the frame of the shading normal; `ng`: the unit geometric normal on the side
     /// of wo; `wo`: unit direction toward the viewer (camera paths) or toward where the photon
     /// came from (photon paths), as `mode` says.
-    Bsdf(const Frame& shading, Vec3 ng, Vec3 wo, TransportMode mode);
+    Bsdf(const Frame& shading, Vec3 ng, Vec3 wo, TransportMode mode)
+        : frame_(shading), ng_(ng), woLocal_(shading.toLocal(wo)), mode_(mode) {}
 
     /// Adds a lobe (at most kMaxLobes) and its albedo toward wo. Black lobes are dropped.
     /// (A template on the lobe's type: no dispatch for what is known where the lobe is made.)
@@ -114,7 +115,13 @@ class Bsdf {
         RGB albedo;  ///< toward wo, in mode_
     };
     /// Whether wi (world) on its side of the geometric normal is an event `lobeFlags` can have.
-    bool sideAllowed(LobeFlags lobeFlags, Vec3 wi) const;
+    /// (Inline: a Vec3 passed to a call goes through the stack, a stall at every sample.)
+    bool sideAllowed(LobeFlags lobeFlags, Vec3 wi) const {
+        // ng is on wo's side: wi on the same side is reflection, on the other transmission.
+        const float side = dot(wi, ng_);
+        return side > 0 ? any(lobeFlags, LobeFlags::Reflection)
+                        : side < 0 && any(lobeFlags, LobeFlags::Transmission);
+    }
     /// Mean albedo of the lobes in `filter`: the normaliser of their selection probabilities.
     float selectionTotal(LobeFlags filter) const;
     /// Samples lobe i and turns the sample into world space with the geometric check.

@@ -10,13 +10,9 @@ SpectralMis startPath(const Scene& scene, Rng& rng) {
     return mis;
 }
 
-MediumStep nextEvent(const Scene& scene, const Ray& ray, int& medium, Rng& rng, SpectralMis& mis,
-                     RGB& beta) {
+MediumStep nextEventInMedia(const Scene& scene, const Ray& ray, int& medium, Rng& rng,
+                            SpectralMis& mis, RGB& beta) {
     MediumStep step{MediumStep::Kind::Escaped, {}, {}};
-    if (!scene.hasMedia()) {
-        if (scene.intersect(ray, step.hit)) step.kind = MediumStep::Kind::Surface;
-        return step;
-    }
     const WalkEnd end =
         walkMedia(scene, ray, medium, step.hit, [&](const Ray& unit, float tEnd, int inside) {
             const Medium& m = scene.media()[static_cast<size_t>(inside)];

@@ -22,15 +22,25 @@ struct MediumStep {
     MediumEvent event;
 };
 
+/// nextEvent in a scene with media.
+MediumStep nextEventInMedia(const Scene& scene, const Ray& ray, int& medium, Rng& rng,
+                            SpectralMis& mis, RGB& beta);
+
 /// Follows `ray` (d unit), which starts in `medium`, across medium boundaries (material "none";
 /// `medium` becomes the one on their far side) to the first surface or real collision. In a
 /// medium that scatters or emits, collisions are sampled by Medium::sampleCollision with
 /// mis.hero, whose ratios multiply both beta and mis.r; a medium that does neither multiplies
 /// beta by its transmittance instead (exact when homogeneous: a slab of ink costs no noise).
 /// Without media, Scene::intersect alone. hit.t is measured from the last boundary crossed:
-/// use hit.p.
-MediumStep nextEvent(const Scene& scene, const Ray& ray, int& medium, Rng& rng, SpectralMis& mis,
-                     RGB& beta);
+/// use hit.p. (Inline: without media a step is one intersection, at every bounce of every path.)
+inline MediumStep nextEvent(const Scene& scene, const Ray& ray, int& medium, Rng& rng,
+                            SpectralMis& mis, RGB& beta) {
+    if (scene.hasMedia()) return nextEventInMedia(scene, ray, medium, rng, mis, beta);
+    MediumStep step;
+    step.kind =
+        scene.intersect(ray, step.hit) ? MediumStep::Kind::Surface : MediumStep::Kind::Escaped;
+    return step;
+}
 
 /// How walkMedia ended.
 enum class WalkEnd {

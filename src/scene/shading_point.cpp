@@ -45,7 +45,8 @@ ShadingPoint::ShadingPoint(const Scene& scene, const SurfaceHit& hit, Vec3 wo_, 
     material_ = &resolveMaterial(scene.materials(), hit.material, ctx, textures);
     ShadingGeometry shading{hit.ns, hit.shadingDpdu, hit.shadingDpdv};
     // A bump or normal map bends the shading normal (and its tangents).
-    if (material_->bumped()) {
+    const bool bumped = material_->bumped();
+    if (bumped) {
         shading = material_->normalMap >= 0
                       ? normalMap(textures.image(material_->normalMap), hit.uv, shading, hit.ng)
                       : bumpMap(textures, material_->displacement, ctx, shading, hit.ng);
@@ -55,12 +56,10 @@ ShadingPoint::ShadingPoint(const Scene& scene, const SurfaceHit& hit, Vec3 wo_, 
     // the tangent (pbrt-v4's shading ∂p/∂u), and the other frames stay as they were.
     if (material_->anisotropic())
         bsdf_ = Bsdf(Frame(ns, shading.dpdu), ng, wo, mode);
-    else if (material_->bumped())
+    else if (bumped)
         bsdf_ = Bsdf(Frame(ns), ng, wo, mode);
     material_->addLobes(bsdf_, front, ctx, textures);
 }
-
-Ray ShadingPoint::spawn(Vec3 dir) const { return spawnRay(p, ng, dir, scene_->epsilon()); }
 
 Ray ShadingPoint::shadowRay(const LightSample& ls) const {
     float eps = scene_->epsilon();

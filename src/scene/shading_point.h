@@ -37,7 +37,7 @@ class ShadingPoint {
     float pdf(Vec3 wi) const { return bsdf_.pdf(wi); }
 
     /// A ray leaving the surface in direction dir, offset to the side it points to.
-    Ray spawn(Vec3 dir) const;
+    Ray spawn(Vec3 dir) const { return spawnRay(p, ng, dir, scene_->epsilon()); }
     /// The medium a ray leaving along dir is in: the shape's medium on that side if it is a
     /// boundary between media, else the arriving ray's.
     int mediumToward(Vec3 dir) const { return media_.toward(dir, front ? ng : -ng, rayMedium_); }

@@ -6,16 +6,19 @@ namespace pm {
 
 int TextureSet::add(FloatTexture texture) {
     floats_.push_back(std::move(texture));
+    empty_ = false;
     return static_cast<int>(floats_.size() - 1);
 }
 
 int TextureSet::add(RGBTexture texture) {
     rgbs_.push_back(std::move(texture));
+    empty_ = false;
     return static_cast<int>(rgbs_.size() - 1);
 }
 
 int TextureSet::addImage(std::shared_ptr<const MipMap> image) {
     images_.push_back(std::move(image));
+    empty_ = false;
     return static_cast<int>(images_.size() - 1);
 }
 

@@ -47,7 +47,7 @@ class TextureSet {
     const MipMap& image(int i) const { return *images_[static_cast<size_t>(i)]; }
 
     /// No textures at all: every parameter is a constant, no hit needs a footprint.
-    bool empty() const { return floats_.empty() && rgbs_.empty() && images_.empty(); }
+    bool empty() const { return empty_; }
     size_t floatCount() const { return floats_.size(); }
     size_t rgbCount() const { return rgbs_.size(); }
     /// Bytes of the distinct images the textures hold (each shared image once).
@@ -60,6 +60,7 @@ class TextureSet {
     std::vector<FloatTexture> floats_;
     std::vector<RGBTexture> rgbs_;
     std::vector<std::shared_ptr<const MipMap>> images_;
+    bool empty_ = true;  ///< asked at every hit: kept, not three vectors' sizes
 };
 
 }  // namespace pm
