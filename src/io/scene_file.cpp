@@ -8,6 +8,7 @@
 #include "default_scene.h"
 #include "io/pbrt/pbrt_scene.h"
 #include "io/scene_json.h"
+#include "scene/emissive_region.h"
 
 namespace pm {
 
@@ -26,7 +27,12 @@ SceneDescription loadSceneFile(const std::string& path, std::vector<std::string>
     // A directory opens as an empty stream and would read as "invalid JSON".
     if (std::filesystem::is_directory(path))
         throw Error(FileLoc{path}, "is a directory, not a scene file");
-    return isPbrtFile(path) ? loadPbrtScene(path, warnings, strict) : loadScene(path, warnings);
+    SceneDescription desc =
+        isPbrtFile(path) ? loadPbrtScene(path, warnings, strict) : loadScene(path, warnings);
+    if (warnings)
+        for (const std::string& w : emissionWarnings(desc))
+            warnings->push_back(FileLoc{path}.str() + ": " + w);
+    return desc;
 }
 
 }  // namespace pm

@@ -481,7 +481,7 @@ SceneDescription SceneParser::parse(const JsonValue& rootValue) {
     if (desc_.meshes.empty() && desc_.spheres.empty() && desc_.instances.empty())
         root.fail("no shapes: there is nothing for the light to fall on");
     dispatch(root["lights"], "lights", kLights);
-    if (desc_.lights.empty()) root.fail("no lights: there is nothing to render");
+    if (!desc_.emits()) root.fail("no lights: there is nothing to render");
     textures_->warnUnused();
     root.warnUnknownKeys();
     return std::move(desc_);

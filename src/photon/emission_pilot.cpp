@@ -25,7 +25,9 @@ constexpr int64_t kPilotBlock = 4096;
 
 /// The cells of a light's second sample v the guide distinguishes: the environment's photons
 /// start on a disc facing their direction, and where on it decides what they reach.
-int positionCells(const Light& light) { return light.type() == LightType::Environment ? 16 : 1; }
+int positionCells(const PhotonEmitter& em) {
+    return em.light && em.light->type() == LightType::Environment ? 16 : 1;
+}
 
 /// Adds `credit` to the cell and its neighbours in the position grid (vResolution² cells per
 /// direction cell), evenly: the pilot's few photons per cell find a window through some cells
@@ -114,7 +116,7 @@ PilotResult guideEmission(const Scene& scene, std::vector<PhotonEmitter>& emitte
     guides.reserve(emitters.size());
     int64_t total = 0;
     for (const PhotonEmitter& em : emitters) {
-        guides.emplace_back(*em.map, positionCells(*em.light));
+        guides.emplace_back(*em.map, positionCells(em));
         total += em.count;
     }
     PilotResult result;
@@ -176,7 +178,7 @@ PilotResult guideEmission(const Scene& scene, std::vector<PhotonEmitter>& emitte
     for (size_t e = 0; e < emitters.size(); ++e) credit[e].assign(guides[e].cells(), 0.0);
     for (const Block& b : blocks) {
         for (const Reach& r : b.reached)
-            spreadCredit(credit[r.emitter], r.cell, positionCells(*emitters[r.emitter].light),
+            spreadCredit(credit[r.emitter], r.cell, positionCells(emitters[r.emitter]),
                          1.0 / paths[r.point]);
         result.near += b.counts.near;
         result.stored += b.counts.stored;

@@ -31,16 +31,18 @@ struct PassOutput {
 /// `causticVolume`: the caustic pass runs, and keeps the volume photons of L S+ V paths.
 bool tracePhoton(const Scene& scene, const PhotonEmitter& em, PhotonPass pass, int maxDepth,
                  int stride, bool causticVolume, Rng& rng, PassOutput& out) {
-    // Volume photons: every scattering event but those straight from the light (single
-    // scattering is the camera pass's, by next-event estimation), L S+ V from the caustic pass
+    // Volume photons: every scattering event but those straight from a light (single
+    // scattering is the camera pass's, by next-event estimation; an emissive medium's are
+    // kept, as nothing samples it toward a point), L S+ V from the caustic pass
     // when it runs, else from the global one. The direction is not a surface's: the normal
     // slot holds +z and no estimate reads it.
     // A photon's depth counts its path's scattering events, this one included.
     auto onScatter = [&](const MediumEvent& e, Vec3 wo, int, const RGB& power, bool specularPath,
                          int depth) {
-        const bool keep = pass == PhotonPass::Caustic
-                              ? specularPath
-                              : depth > 0 && !(specularPath && causticVolume);
+        const bool keep =
+            pass == PhotonPass::Caustic
+                ? specularPath
+                : (depth > 0 || !em.directByLightSampling()) && !(specularPath && causticVolume);
         if (!keep) return;
         if (!power.isFinite()) {
             ++out.invalid;
@@ -160,6 +162,25 @@ std::vector<PhotonEmitter> planPhotonPass(const Scene& scene, const PhotonTracin
         const double average = (static_cast<double>(p.r) + p.g + p.b) / 3.0;
         weights.push_back(average * maps.back().powerScale());
     }
+    // Emissive media after the lights: photons everywhere from their boxes, weighed by the
+    // share of the box the medium fills (on a grid of points: only the split of the budget
+    // depends on it, the photons' power does not).
+    const std::vector<EmissiveRegion>& regions = scene.emissiveRegions();
+    for (const EmissiveRegion& r : regions) {
+        maps.push_back(ProjectionMap::all());
+        constexpr int kGrid = 8;
+        int inside = 0;
+        const Vec3 d = r.box.diagonal();
+        for (int i = 0; i < kGrid * kGrid * kGrid; ++i) {
+            const float x = (static_cast<float>(i % kGrid) + 0.5f) / kGrid;
+            const float y = (static_cast<float>(i / kGrid % kGrid) + 0.5f) / kGrid;
+            const float z = (static_cast<float>(i / (kGrid * kGrid)) + 0.5f) / kGrid;
+            const Vec3 p = r.box.lo + Vec3(d.x * x, d.y * y, d.z * z);
+            inside += scene.enclosingMedium(p) == r.medium ? 1 : 0;
+        }
+        const double average = (static_cast<double>(r.power.r) + r.power.g + r.power.b) / 3.0;
+        weights.push_back(average * inside / (kGrid * kGrid * kGrid));
+    }
     if (pass == PhotonPass::Caustic && targets.empty())
         std::fill(weights.begin(), weights.end(), 0.0);
     int64_t total = pass == PhotonPass::Global ? opt.globalPhotons : opt.causticPhotons;
@@ -177,6 +198,16 @@ std::vector<PhotonEmitter> planPhotonPass(const Scene& scene, const PhotonTracin
         uint64_t stream = streamId(pass == PhotonPass::Global ? 1 : 2, l);
         PhotonEmitter em{&lights[l], &maps[l], counts[l], es.photonPower, stream};
         em.medium = scene.lightMedium(l);
+        plan.push_back(em);
+    }
+    for (size_t r = 0; r < regions.size(); ++r) {
+        const size_t e = lights.size() + r;
+        if (counts[e] == 0) continue;
+        const uint64_t stream = streamId(pass == PhotonPass::Global ? 1 : 2, e);
+        PhotonEmitter em{nullptr, &maps[e], counts[e],
+                         regions[r].power / static_cast<float>(counts[e]), stream};  // eq. 1
+        em.medium = regions[r].medium;
+        em.region = &regions[r];
         plan.push_back(em);
     }
     return plan;

@@ -26,7 +26,8 @@ enum class PhotonPass {
     Caustic,  ///< photons toward specular objects; a path ends at its first diffuse bounce
 };
 
-/// One light's share of a pass.
+/// One light's share of a pass, or an emissive medium's (`region`; then `light` is null and
+/// `map` the one cell of ProjectionMap::all()).
 struct PhotonEmitter {
     const Light* light;
     const ProjectionMap* map;
@@ -37,6 +38,12 @@ struct PhotonEmitter {
     /// photon's power times its weight; nullptr: uniform over the map's cells.
     const EmissionGuide* guide = nullptr;
     int medium = -1;  ///< the medium its photons start in (Scene::lightMedium)
+    const EmissiveRegion* region = nullptr;
+
+    /// Its light arriving straight at a point is the camera pass's to take, by sampling the
+    /// light (next-event estimation): a light's is, an emissive medium's is not (nothing
+    /// samples a medium's emission toward a point), so its photons count from the first event.
+    bool directByLightSampling() const { return region == nullptr; }
 };
 
 /// A run of photons [begin, end) of one emitter: the unit of parallel work. Blocks are joined
@@ -74,6 +81,17 @@ inline PhotonStart emitPhoton(const Scene& scene, const PhotonEmitter& em, Rng& 
     float s1, s2;
     PhotonStart start;
     start.power = em.power;
+    if (em.region) {
+        // A point uniform in the region's box, a direction uniform on the sphere (isotropic
+        // emission); where the medium does not fill the box the photon carries nothing.
+        const Bounds3& box = em.region->box;
+        const Vec3 d = box.diagonal();
+        const Vec3 p = box.lo + Vec3(d.x * u0, d.y * u1, d.z * u2);
+        start.ray = Ray{p, sampleUniformSphere(v1, v2), 0.0f};
+        start.medium = em.medium;
+        if (scene.enclosingMedium(p) != em.medium) start.power = RGB(0.0f);
+        return start;
+    }
     if (em.guide) {
         const EmissionGuide::Sample g = em.guide->sample(u0, u1, u2, v1, v2);
         s1 = g.s1, s2 = g.s2, v1 = g.v1, v2 = g.v2;
@@ -102,6 +120,7 @@ inline PhotonStart emitPhoton(const Scene& scene, const PhotonEmitter& em, Rng& 
 template <typename OnHit, typename OnScatter>
 bool walkPhotonFrom(const Scene& scene, const PhotonStart& start, PhotonPass pass, int maxDepth,
                     Rng& rng, OnHit&& onHit, OnScatter&& onScatter) {
+    if (start.power.isBlack()) return false;  // e.g. an emissive region's, outside its medium
     Ray ray = start.ray;
     RGB power = start.power;
     bool specularPath = false;  // light followed by specular bounces only (L S+)

@@ -296,8 +296,9 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
                 scene_, em, PhotonPass::Global, s.maxDepth, rng,
                 [&](const SurfaceHit& hit, const ShadingPoint& psp, const RGB& power, bool,
                     int depth) {
-                    // Direct light is the camera pass's light sample.
-                    if (depth == 0) return;
+                    // Direct light is the camera pass's light sample (a light's, not an
+                    // emissive medium's).
+                    if (depth == 0 && em.directByLightSampling()) return;
                     grid.forEachNear(hit.p, [&](uint32_t j) {
                         const VisiblePoint& vp = *vps[j];
                         // The photon's depth + 1 events, this one shared with the point's.
@@ -310,7 +311,7 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
                 },
                 [&](const MediumEvent& e, Vec3 wp, int medium, const RGB& power, bool, int depth) {
                     // Single scattering is the camera pass's too.
-                    if (depth == 0) return;
+                    if (depth == 0 && em.directByLightSampling()) return;
                     grid.forEachNear(e.p, [&](uint32_t j) {
                         const VisiblePoint& vp = *vps[j];
                         if (vp.sp || vp.medium != medium || depth + vp.events > s.maxDepth) return;

@@ -260,6 +260,7 @@ Scene::Scene(SceneDescription desc)
     epsilon_ = std::max(1e-5f * extent, 1e-6f);
     for (Light& l : desc_.lights) l.setSceneBounds(bounds_);
     lightSampler_ = LightSampler(desc_.lights);
+    emissiveRegions_ = pm::emissiveRegions(desc_);
     for (const Light& l : desc_.lights) findableLights_ = findableLights_ || !l.isDelta();
     surfaceDerivatives_ =
         !desc_.textures.empty() ||
@@ -591,6 +592,19 @@ bool Scene::intersect(const Ray& ray, int& medium, Rng& rng, SurfaceHit& hit, RG
         r.tfar = tfar;
     }
     return false;
+}
+
+int Scene::enclosingMedium(Vec3 p) const {
+    // Not along an axis: a box's faces and edges are seldom met exactly.
+    const Vec3 d = normalize(Vec3(0.5377f, 0.6481f, 0.5393f));
+    Ray r{p, d, 0.0f};
+    for (int crossing = 0; crossing < kMaxCrossings; ++crossing) {
+        SurfaceHit hit;
+        if (!intersect(r, hit, Hits::SurfacesAndBoundaries)) return -1;
+        if (hit.media.isTransition()) return hit.media.toward(-d, hit.ng, -1);
+        r = spawnRay(hit.p, hit.ng, d, epsilon_);  // a surface within one medium: on past it
+    }
+    return -1;
 }
 
 RGB Scene::transmittance(const Ray& ray, int medium, Rng& rng) const {

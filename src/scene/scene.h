@@ -14,6 +14,7 @@
 #include "material/material.h"
 #include "scene/alpha_mask.h"
 #include "scene/camera.h"
+#include "scene/emissive_region.h"
 #include "scene/light.h"
 #include "scene/light_sampler.h"
 #include "scene/render_settings.h"
@@ -100,6 +101,11 @@ class Scene {
     const std::vector<Medium>& media() const { return desc_.media; }
     bool hasMedia() const { return !desc_.media.empty(); }
     int cameraMedium() const { return desc_.cameraMedium; }
+    /// The emissive media that send photons, each from the box of the shapes it fills.
+    const std::vector<EmissiveRegion>& emissiveRegions() const { return emissiveRegions_; }
+    /// The medium p is in, by the first medium boundary along a fixed direction from p (the
+    /// side of it that faces p); -1 if no boundary is there.
+    int enclosingMedium(Vec3 p) const;
     /// The Embree device the scene is built on, for other Embree scenes beside it.
     RTCDevice device() const { return device_; }
     int lightMedium(size_t light) const {
@@ -145,6 +151,7 @@ class Scene {
     float epsilon_ = 1e-4f;
     int environment_ = -1;  ///< index into lights(), or -1
     LightSampler lightSampler_;
+    std::vector<EmissiveRegion> emissiveRegions_;
     bool findableLights_ = false;
     bool surfaceDerivatives_ = true;
     /// The Embree scene of the world or of one prototype, and what its geometry ids are.

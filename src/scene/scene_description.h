@@ -1,6 +1,7 @@
 // Everything a scene file says, as plain data: the parser's output and the Scene's input.
 #pragma once
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -57,6 +58,12 @@ struct SceneDescription {
     /// Participating media, named by the shapes' MediumInterface, the camera and the lights.
     std::vector<Medium> media;
     int cameraMedium = -1;  ///< the medium the camera is in, -1 for none
+
+    /// Something gives light: a light, or a medium that emits.
+    bool emits() const {
+        return !lights.empty() ||
+               std::any_of(media.begin(), media.end(), [](const Medium& m) { return m.emits(); });
+    }
     /// Per light: the medium its photons start in (-1: none); empty: none for every light.
     std::vector<int> lightMedia;
 };

@@ -273,7 +273,7 @@ SceneDescription PbrtParser::parse(TokenStream& tokens) {
             "lights)");
     if (desc_.meshes.empty() && desc_.spheres.empty() && desc_.instances.empty())
         throw Error("no shapes: there is nothing for the light to fall on");
-    if (desc_.lights.empty()) throw Error("no lights: there is nothing to render");
+    if (!desc_.emits()) throw Error("no lights: there is nothing to render");
     resolveMedia();
     desc_.camera.width = filmWidth_;
     desc_.camera.height = filmHeight_;
