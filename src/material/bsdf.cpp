@@ -55,19 +55,24 @@ float Bsdf::pdf(Vec3 wi, LobeFlags filter) const {
     return p;
 }
 
+// sampleLobe, sample and scatter return one named object on every path, so that it is built
+// in the caller's slot (NRVO): a copy out of a stack temporary whose fields were just written
+// one by one stalls store-to-load forwarding at every sample (docs/performance.md).
 std::optional<LobeSample> Bsdf::sampleLobe(int i, float uc, Vec2 u) const {
     const Entry& e = entry(i);
     std::optional<LobeSample> s =
         std::visit([&](const auto& l) { return l.sample(woLocal_, uc, u, mode_); }, e.lobe);
-    if (!s) return std::nullopt;
-    s->wi = frame_.toWorld(s->wi);
-    if (!sideAllowed(s->flags, s->wi)) return std::nullopt;
+    if (s) {
+        s->wi = frame_.toWorld(s->wi);
+        if (!sideAllowed(s->flags, s->wi)) s.reset();
+    }
     return s;
 }
 
 std::optional<LobeSample> Bsdf::sample(LobeFlags filter, float uLobe, float uc, Vec2 u) const {
+    std::optional<LobeSample> s;
     const float total = selectionTotal(filter);
-    if (!(total > 0)) return std::nullopt;
+    if (!(total > 0)) return s;
     // The lobe whose share of the total uLobe falls in (the last one with a share, should
     // rounding carry uLobe past the end).
     const float target = uLobe * total;
@@ -86,26 +91,24 @@ std::optional<LobeSample> Bsdf::sample(LobeFlags filter, float uLobe, float uc, 
         below += a;
     }
     const float prob = entry(chosen).albedo.average() / total;
-    std::optional<LobeSample> s = sampleLobe(chosen, uc, u);
-    if (!s) return std::nullopt;
+    s = sampleLobe(chosen, uc, u);
+    if (!s) return s;
     if (isSpecular(s->flags) || nonDelta == 1) {
         // The lobe alone could have produced wi: its own weight over its choice.
         s->weight = s->weight / prob;
         s->pdf *= prob;
-        return s;
-    }
-    if (estimatedPdf_) {
+    } else if (estimatedPdf_) {
         // f |cos| / pdf of the mixture would be biased by a pdf that is not a density.
         s->weight = s->weight / prob;
         s->pdf = pdf(s->wi, filter);
         s->f = f(s->wi, filter);
-        return s;
+    } else {
+        // A mixture of non-delta lobes: any of them could have produced wi (one-sample MIS).
+        s->f = f(s->wi, filter);
+        s->pdf = pdf(s->wi, filter);
+        const float cosTheta = std::abs(dot(s->wi, frame_.n));
+        s->weight = s->pdf > 0 ? s->f * (cosTheta / s->pdf) : RGB(0.0f);
     }
-    // A mixture of non-delta lobes: any of them could have produced wi (one-sample MIS).
-    s->f = f(s->wi, filter);
-    s->pdf = pdf(s->wi, filter);
-    const float cosTheta = std::abs(dot(s->wi, frame_.n));
-    s->weight = s->pdf > 0 ? s->f * (cosTheta / s->pdf) : RGB(0.0f);
     return s;
 }
 
@@ -132,10 +135,11 @@ int Bsdf::specularBranches(BranchList& out) const {
 }
 
 std::optional<LobeSample> Bsdf::scatter(float xi, Vec2 u, RGB& power) const {
+    std::optional<LobeSample> s;
     const RGB& sum = albedoSum_;
     const float channelSums = sum.sum();
     const float pr = std::min(1.0f, sum.maxComponent());  // seed: P_r
-    if (!(pr > 0) || !(channelSums > 0)) return std::nullopt;
+    if (!(pr > 0) || !(channelSums > 0)) return s;
     float below = 0;
     for (int i = 0; i < count_; ++i) {
         const Entry& e = entry(i);
@@ -147,13 +151,12 @@ std::optional<LobeSample> Bsdf::scatter(float xi, Vec2 u, RGB& power) const {
         // ξ rescaled within the lobe's share is uniform again: it picks reflection or
         // refraction of a dielectric.
         const float uc = std::min((xi - below) / pj, 1.0f - 0x1p-24f);
-        std::optional<LobeSample> s = sampleLobe(i, uc, u);
-        if (!s) return std::nullopt;
+        s = sampleLobe(i, uc, u);
         // a_j / P_j · w / a_j = w / P_j per channel: for w = a_j the seed's factor exactly.
-        power *= s->weight / pj;
+        if (s) power *= s->weight / pj;
         return s;
     }
-    return std::nullopt;  // ξ >= P_r: absorbed
+    return s;  // ξ >= P_r: absorbed
 }
 
 }  // namespace pm
