@@ -29,7 +29,6 @@ declare -A OPTIONS=(
     [default]=""
     [jensen]="--integrator photonmap --mode full --spp 1 --gather-rays 64 --gather-bounces 0 --k 100"
     [paths]="--integrator photonmap --mode full --spp 4 --gather-rays 1 --gather-bounces 1 --k 20"
-    [traced]="--integrator photonmap --mode full --spp 4 --gather-rays 1 --gather-bounces 16 --k 20 --photons 0"
     [sppm]="--integrator sppm"
     [path]="--integrator path --spp 4"
 )
