@@ -10,9 +10,9 @@ SpectralMis startPath(const Scene& scene, Rng& rng) {
     return mis;
 }
 
-MediumStep nextEventInMedia(const Scene& scene, const Ray& ray, int& medium, Rng& rng,
-                            SpectralMis& mis, RGB& beta) {
-    MediumStep step{MediumStep::Kind::Escaped, {}, {}};
+void nextEventInMedia(const Scene& scene, const Ray& ray, int& medium, Rng& rng, SpectralMis& mis,
+                      RGB& beta, MediumStep& step) {
+    step.kind = MediumStep::Kind::Escaped;
     const WalkEnd end =
         walkMedia(scene, ray, medium, step.hit, [&](const Ray& unit, float tEnd, int inside) {
             const Medium& m = scene.media()[static_cast<size_t>(inside)];
@@ -37,7 +37,6 @@ MediumStep nextEventInMedia(const Scene& scene, const Ray& ray, int& medium, Rng
         });
     if (end == WalkEnd::Surface) step.kind = MediumStep::Kind::Surface;
     if (end == WalkEnd::Lost) step.kind = MediumStep::Kind::Absorbed;
-    return step;
 }
 
 }  // namespace pm

@@ -22,9 +22,9 @@ struct MediumStep {
     MediumEvent event;
 };
 
-/// nextEvent in a scene with media.
-MediumStep nextEventInMedia(const Scene& scene, const Ray& ray, int& medium, Rng& rng,
-                            SpectralMis& mis, RGB& beta);
+/// nextEvent in a scene with media, into `step` (default-constructed).
+void nextEventInMedia(const Scene& scene, const Ray& ray, int& medium, Rng& rng, SpectralMis& mis,
+                      RGB& beta, MediumStep& step);
 
 /// Follows `ray` (d unit), which starts in `medium`, across medium boundaries (material "none";
 /// `medium` becomes the one on their far side) to the first surface or real collision. In a
@@ -35,10 +35,13 @@ MediumStep nextEventInMedia(const Scene& scene, const Ray& ray, int& medium, Rng
 /// use hit.p. (Inline: without media a step is one intersection, at every bounce of every path.)
 inline MediumStep nextEvent(const Scene& scene, const Ray& ray, int& medium, Rng& rng,
                             SpectralMis& mis, RGB& beta) {
-    if (scene.hasMedia()) return nextEventInMedia(scene, ray, medium, rng, mis, beta);
+    // One named object on every path: built in the caller's slot (NRVO), the hit not copied.
     MediumStep step;
-    step.kind =
-        scene.intersect(ray, step.hit) ? MediumStep::Kind::Surface : MediumStep::Kind::Escaped;
+    if (scene.hasMedia())
+        nextEventInMedia(scene, ray, medium, rng, mis, beta, step);
+    else
+        step.kind =
+            scene.intersect(ray, step.hit) ? MediumStep::Kind::Surface : MediumStep::Kind::Escaped;
     return step;
 }
 
