@@ -9,6 +9,7 @@
 #include <string>
 #include <utility>
 
+#include "core/error.h"
 #include "core/sampling.h"
 #include "io/scene_file.h"
 #include "io/scene_json.h"
@@ -188,6 +189,26 @@ TEST(EmissiveMedium, SppmSeesLeInKirchhoffsCavity) {
     // noise): about 1.1% for the image mean; the radii shrink from their start, and 4% holds
     // their bias as in the photon mapper's test.
     EXPECT_NEAR(sum / static_cast<double>(image.pixels.size()), 1.0, 0.04);
+}
+
+TEST(EmissiveMedium, PowerBeyondAFloatIsAnErrorNamingTheMedium) {
+    // A box 2·10¹⁶ wide (within the coordinate limit): 4π σa Le V ≈ 10⁵¹, no float.
+    const std::string text = R"({"media": {"sun": {"sigma_a": [1, 1, 1], "emission": [1, 1, 1]},
+        "vacuum": {}},
+      "camera": {"position": [0, 0, -3e16], "look_at": [0, 0, 0], "width": 8, "height": 8},
+      "materials": {"grey": {"diffuse": [0.5, 0.5, 0.5]}},
+      "shapes": [{"type": "sphere", "center": [0, 0, 0], "radius": 1e16, "material": "grey",
+                  "interior": "sun", "exterior": "vacuum"}],
+      "lights": []})";
+    try {
+        Scene scene(parse(text));
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("medium \"sun\": the power it emits"),
+                  std::string::npos)
+            << e.what();
+        EXPECT_NE(std::string(e.what()).find("t.json"), std::string::npos) << e.what();
+    }
 }
 
 TEST(EmissiveMedium, MediumThatFillsNoShapeIsAWarning) {

@@ -1,5 +1,8 @@
 #include "scene/emissive_region.h"
 
+#include <limits>
+
+#include "core/error.h"
 #include "core/sampling.h"
 #include "scene/shape.h"
 
@@ -28,8 +31,19 @@ std::vector<EmissiveRegion> emissiveRegions(const SceneDescription& desc) {
         if (box.empty()) continue;
         const Vec3 d = box.diagonal();
         const MediumPoint at = m.at(box.lo);  // homogeneous: the same everywhere
-        // Φ = ∫∫ σa Le dω dV over the box: 4π σa Le V.
-        const RGB power = at.sigmaA * at.Le * (4.0f * kPi * d.x * d.y * d.z);
+        // Φ = ∫∫ σa Le dω dV over the box: 4π σa Le V (in double: a large box's volume
+        // overflows a float before the coefficients scale it down).
+        const double volume = 4.0 * kPi * double(d.x) * double(d.y) * double(d.z);
+        RGB power;
+        for (int c = 0; c < 3; ++c) {
+            const double p = double(at.sigmaA[c]) * double(at.Le[c]) * volume;
+            if (!(p <= double(std::numeric_limits<float>::max())))
+                throw Error(FileLoc{desc.source},
+                            "medium \"" + m.name +
+                                "\": the power it emits, 4π σa Le times the volume of the shapes "
+                                "it fills, is too large for a float");
+            power[c] = static_cast<float>(p);
+        }
         if (power.isBlack()) continue;
         regions.push_back({index, box, power});
     }
