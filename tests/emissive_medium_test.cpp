@@ -5,12 +5,11 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <utility>
 
-#include "core/error.h"
 #include "core/sampling.h"
+#include "expect_error.h"
 #include "io/scene_file.h"
 #include "io/scene_json.h"
 #include "photon/photon_tracer.h"
@@ -21,6 +20,7 @@
 #include "render/sppm.h"
 #include "scene/emissive_region.h"
 #include "scene/scene.h"
+#include "temp_dir.h"
 
 namespace pm {
 namespace {
@@ -192,7 +192,7 @@ TEST(EmissiveMedium, SppmSeesLeInKirchhoffsCavity) {
 }
 
 TEST(EmissiveMedium, PowerBeyondAFloatIsAnErrorNamingTheMedium) {
-    // A box 2·10¹⁶ wide (within the coordinate limit): 4π σa Le V ≈ 10⁵¹, no float.
+    // A sphere of radius 10¹⁶ (within the coordinate limit): 4π σa Le V ≈ 5·10⁴⁸, no float.
     const std::string text = R"({"media": {"sun": {"sigma_a": [1, 1, 1], "emission": [1, 1, 1]},
         "vacuum": {}},
       "camera": {"position": [0, 0, -3e16], "look_at": [0, 0, 0], "width": 8, "height": 8},
@@ -200,37 +200,27 @@ TEST(EmissiveMedium, PowerBeyondAFloatIsAnErrorNamingTheMedium) {
       "shapes": [{"type": "sphere", "center": [0, 0, 0], "radius": 1e16, "material": "grey",
                   "interior": "sun", "exterior": "vacuum"}],
       "lights": []})";
-    try {
-        Scene scene(parse(text));
-        FAIL() << "no error";
-    } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("medium \"sun\": the power it emits"),
-                  std::string::npos)
-            << e.what();
-        EXPECT_NE(std::string(e.what()).find("t.json"), std::string::npos) << e.what();
-    }
+    test::expectError([&] { Scene scene(parse(text)); },
+                      {"t.json", "medium \"sun\": the power it emits", "too large for a float"});
 }
 
 TEST(EmissiveMedium, MediumThatFillsNoShapeIsAWarning) {
-    const std::filesystem::path file =
-        std::filesystem::temp_directory_path() / "pm_emissive_medium_warning.json";
-    {
-        std::ofstream out(file);
-        out << R"({"media": {"air": {"sigma_a": [0.1, 0.1, 0.1], "emission": [1, 1, 1]}},
+    const std::filesystem::path dir = test::freshTestDirectory("pm-emissive-medium");
+    const std::filesystem::path file = dir / "air.json";
+    test::writeFile(file, R"({"media": {"air": {"sigma_a": [0.1, 0.1, 0.1], "emission": [1, 1, 1]}},
           "camera": {"position": [0, 0, 0], "look_at": [0, 0, 1], "medium": "air"},
           "materials": {"grey": {"diffuse": [0.5, 0.5, 0.5]}},
           "shapes": [{"type": "quad", "corner": [-1, -1, 2], "edge1": [2, 0, 0],
-                      "edge2": [0, 2, 0], "material": "grey"}], "lights": []})";
-    }
+                      "edge2": [0, 2, 0], "material": "grey"}], "lights": []})");
     std::vector<std::string> warnings;
     const SceneDescription d = loadSceneFile(file.string(), &warnings, false);
-    std::filesystem::remove(file);
+    std::filesystem::remove_all(dir);
     EXPECT_TRUE(emissiveRegions(d).empty());
     bool found = false;
     for (const std::string& w : warnings)
         found = found || (w.find("medium \"air\" emits but is the inside of no shape") !=
                               std::string::npos &&
-                          w.find("pm_emissive_medium_warning.json") != std::string::npos);
+                          w.find("air.json") != std::string::npos);
     EXPECT_TRUE(found);
 }
 
