@@ -172,10 +172,9 @@ std::vector<PhotonEmitter> planPhotonPass(const Scene& scene, const PhotonTracin
         int inside = 0;
         const Vec3 d = r.box.diagonal();
         for (int i = 0; i < kGrid * kGrid * kGrid; ++i) {
-            const float x = (static_cast<float>(i % kGrid) + 0.5f) / kGrid;
-            const float y = (static_cast<float>(i / kGrid % kGrid) + 0.5f) / kGrid;
-            const float z = (static_cast<float>(i / (kGrid * kGrid)) + 0.5f) / kGrid;
-            const Vec3 p = r.box.lo + Vec3(d.x * x, d.y * y, d.z * z);
+            const int ix = i % kGrid, iy = i / kGrid % kGrid, iz = i / (kGrid * kGrid);
+            auto at = [&](int k) { return (static_cast<float>(k) + 0.5f) / kGrid; };
+            const Vec3 p = r.box.lo + Vec3(d.x * at(ix), d.y * at(iy), d.z * at(iz));
             inside += scene.enclosingMedium(p) == r.medium ? 1 : 0;
         }
         const double average = (static_cast<double>(r.power.r) + r.power.g + r.power.b) / 3.0;
