@@ -163,22 +163,12 @@ std::vector<PhotonEmitter> planPhotonPass(const Scene& scene, const PhotonTracin
         weights.push_back(average * maps.back().powerScale());
     }
     // Emissive media after the lights: photons everywhere from their boxes, weighed by the
-    // share of the box the medium fills (on a grid of points: only the split of the budget
-    // depends on it, the photons' power does not).
+    // share of the box the medium fills.
     const std::vector<EmissiveRegion>& regions = scene.emissiveRegions();
     for (const EmissiveRegion& r : regions) {
         maps.push_back(ProjectionMap::all());
-        constexpr int kGrid = 8;
-        int inside = 0;
-        const Vec3 d = r.box.diagonal();
-        for (int i = 0; i < kGrid * kGrid * kGrid; ++i) {
-            const int ix = i % kGrid, iy = i / kGrid % kGrid, iz = i / (kGrid * kGrid);
-            auto at = [&](int k) { return (static_cast<float>(k) + 0.5f) / kGrid; };
-            const Vec3 p = r.box.lo + Vec3(d.x * at(ix), d.y * at(iy), d.z * at(iz));
-            inside += scene.enclosingMedium(p) == r.medium ? 1 : 0;
-        }
         const double average = (static_cast<double>(r.power.r) + r.power.g + r.power.b) / 3.0;
-        weights.push_back(average * inside / (kGrid * kGrid * kGrid));
+        weights.push_back(average * r.share);
     }
     if (pass == PhotonPass::Caustic && targets.empty())
         std::fill(weights.begin(), weights.end(), 0.0);

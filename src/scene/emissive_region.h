@@ -19,6 +19,9 @@ struct EmissiveRegion {
     int medium;   ///< SceneDescription::media index
     Bounds3 box;  ///< around every shape that has the medium inside
     RGB power;    ///< 4π σa Le · volume(box): the box's power, were the medium to fill it
+    /// The share of the box the medium fills, on a grid of 8³ points (Scene's constructor):
+    /// only the photon budget's split between emitters uses it, the photons' power does not.
+    double share = 1;
 };
 
 /// The region of each emissive medium (only homogeneous media emit) that is the inside of some

@@ -301,6 +301,18 @@ Scene::Scene(SceneDescription desc)
         release();
         throw;
     }
+    for (EmissiveRegion& r : emissiveRegions_) {
+        constexpr int kGrid = 8;
+        int inside = 0;
+        const Vec3 d = r.box.diagonal();
+        auto at = [](int k) { return (static_cast<float>(k) + 0.5f) / kGrid; };
+        for (int i = 0; i < kGrid * kGrid * kGrid; ++i) {
+            const int ix = i % kGrid, iy = i / kGrid % kGrid, iz = i / (kGrid * kGrid);
+            const Vec3 p = r.box.lo + Vec3(d.x * at(ix), d.y * at(iy), d.z * at(iz));
+            inside += enclosingMedium(p) == r.medium ? 1 : 0;
+        }
+        r.share = static_cast<double>(inside) / (kGrid * kGrid * kGrid);
+    }
 }
 
 void Scene::checkCoordinateLimit() const {
