@@ -175,14 +175,10 @@ TEST(EmissiveMedium, PhotonMapperSeesLeInKirchhoffsCavity) {
 TEST(EmissiveMedium, SppmSeesLeInKirchhoffsCavity) {
     SceneDescription d = parse(cavity(kScattering));
     d.render.photonsPerPass = 20000;
+    d.render.passes = 32;
     Scene scene(std::move(d));
-    SppmRenderer sppm(scene);
-    SppmState st = sppm.initialState();
-    SppmControl control;
-    control.passes = 32;
     Stats stats;
-    sppm.run(st, control, Progress::Style::Quiet, stats);
-    const Image image = sppm.image(st);
+    const Image image = renderSppm(scene, Progress::Style::Quiet, stats);
     double sum = 0;
     for (const RGB& p : image.pixels) sum += p.average();
     // 64 pixels × 32 passes of one camera ray each (σ ≈ 0.5 per ray before the photons'
