@@ -14,6 +14,7 @@
 #include "photon/emission_pilot.h"
 #include "photon/photon_tracer.h"
 #include "scene/scene.h"
+#include "test_scenes.h"
 
 namespace pm {
 namespace {
@@ -47,28 +48,6 @@ TEST(EmissionGuide, EachCellsProbabilityTimesItsWeightIsUniform) {
     EXPECT_FLOAT_EQ(last.v2, 0.75f);
 }
 
-/// A room of 4 × 4 × 3 with a window of 2 × 1.5 in its far wall, on a large ground, under a
-/// uniform sky; the camera inside looks at the floor and the window.
-const char* kRoom = R"({
-  "camera": {"position": [2, 0.5, 1.5], "look_at": [2, 3, 0.3], "up": [0, 0, 1], "fov": 70,
-             "width": 32, "height": 24},
-  "render": {"photons": 200000, "caustic_photons": 0, "k": 50, "max_radius": 0.2},
-  "materials": {"grey": {"diffuse": [0.5, 0.5, 0.5]}},
-  "shapes": [
-    {"type": "quad", "corner": [-4, -4, -0.01], "edge1": [12, 0, 0], "edge2": [0, 12, 0], "material": "grey"},
-    {"type": "quad", "corner": [0, 0, 0], "edge1": [4, 0, 0], "edge2": [0, 4, 0], "material": "grey"},
-    {"type": "quad", "corner": [0, 0, 3], "edge1": [4, 0, 0], "edge2": [0, 4, 0], "material": "grey"},
-    {"type": "quad", "corner": [0, 0, 0], "edge1": [0, 4, 0], "edge2": [0, 0, 3], "material": "grey"},
-    {"type": "quad", "corner": [4, 0, 0], "edge1": [0, 4, 0], "edge2": [0, 0, 3], "material": "grey"},
-    {"type": "quad", "corner": [0, 0, 0], "edge1": [4, 0, 0], "edge2": [0, 0, 3], "material": "grey"},
-    {"type": "quad", "corner": [0, 4, 0], "edge1": [4, 0, 0], "edge2": [0, 0, 0.75], "material": "grey"},
-    {"type": "quad", "corner": [0, 4, 2.25], "edge1": [4, 0, 0], "edge2": [0, 0, 0.75], "material": "grey"},
-    {"type": "quad", "corner": [0, 4, 0.75], "edge1": [1, 0, 0], "edge2": [0, 0, 1.5], "material": "grey"},
-    {"type": "quad", "corner": [3, 4, 0.75], "edge1": [1, 0, 0], "edge2": [0, 0, 1.5], "material": "grey"}
-  ],
-  "lights": [{"type": "environment", "radiance": [1, 1, 1]}]
-})";
-
 struct FloorPower {
     double sum = 0, sumSquares = 0;
 };
@@ -96,7 +75,7 @@ PhotonTracingOptions roomOptions(const ImportanceIndex& index) {
 }
 
 TEST(EmissionGuide, GuidedPhotonsKeepThePowerAndGoWhereTheCameraLooks) {
-    const Scene scene(parseScene(kRoom, "room.json", ".", nullptr));
+    const Scene scene(parseScene(test::kWindowRoom, "room.json", ".", nullptr));
     const ImportanceIndex index(scene, 4096, 0.2f, 1, false);
     PhotonTracingOptions opt = roomOptions(index);
     const PhotonTracingResult uniform = tracePhotons(scene, opt);
@@ -120,7 +99,7 @@ TEST(EmissionGuide, GuidedPhotonsKeepThePowerAndGoWhereTheCameraLooks) {
 TEST(EmissionGuide, APlanServesLaterCallsWithItsGuidesAndKeepsThePower) {
     // A progressive render plans (and pilots) once: the second call reuses the first call's
     // maps and guides with another seed, its photons as unbiased as a fresh plan's.
-    const Scene scene(parseScene(kRoom, "room.json", ".", nullptr));
+    const Scene scene(parseScene(test::kWindowRoom, "room.json", ".", nullptr));
     const ImportanceIndex index(scene, 4096, 0.2f, 1, false);
     PhotonTracingOptions opt = roomOptions(index);
     opt.guideEmission = true;

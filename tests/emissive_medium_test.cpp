@@ -103,7 +103,9 @@ TEST(EmissiveMedium, PhotonsCarryThePowerOfTheVolumeTheMediumFills) {
     for (int64_t i = 0; i < emitters[0].count; ++i) {
         Rng rng(1, streamId(emitters[0].stream, static_cast<uint64_t>(i)));
         const PhotonStart s = emitPhoton(scene, emitters[0], rng);
-        if (!s.power.isBlack()) EXPECT_EQ(s.medium, 0);
+        if (!s.power.isBlack()) {
+            EXPECT_EQ(s.medium, 0);
+        }
         sum += s.power;
     }
     const double volume = 4.0 / 3.0 * kPi * 0.125;

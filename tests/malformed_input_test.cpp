@@ -420,7 +420,9 @@ const std::vector<Malformed>& corpus() {
         {"CheckpointHugeImage", Format::Checkpoint,
          [] {
              std::string b = checkpointOf(2, 2);
-             const size_t stateAt = b.size() - 4 - 4 * (4 + 8 + 24 + 24) - 12;
+             // Before the CRC: the (empty) guided-emission counts, 4 pixels' arrays, the
+             // state's width, height and passes.
+             const size_t stateAt = b.size() - 4 - 8 - 4 * (4 + 8 + 24 + 24) - 12;
              b = withField(b, kWidthAt, int32_t{2147483647});
              b = withField(b, kWidthAt + 4, int32_t{2147483647});
              b = withField(b, stateAt, int32_t{2147483647});

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -142,8 +143,12 @@ SceneDescription smallCaustic() {
     return desc;
 }
 
-TEST(Sppm, DeterministicAcrossThreadCounts) {
+class SppmDeterminism : public ::testing::TestWithParam<bool> {};
+
+// Guided or not (the guide of each pass comes from the passes before it).
+TEST_P(SppmDeterminism, AcrossThreadCounts) {
     SceneDescription desc = smallCaustic();
+    desc.render.guideEmission = GetParam();
     Scene scene(desc);
     Image many = sppmImage(scene, 3);
     Image one;
@@ -160,6 +165,86 @@ TEST(Sppm, DeterministicAcrossThreadCounts) {
     desc.render.seed = 9;
     Scene reseeded(std::move(desc));
     EXPECT_NE(sppmImage(reseeded, 3).pixels, many.pixels);
+}
+
+INSTANTIATE_TEST_SUITE_P(Sppm, SppmDeterminism, ::testing::Bool(),
+                         [](const auto& info) { return info.param ? "Guided" : "Uniform"; });
+
+// ---- Guided emission (render/sppm.h) ---------------------------------------------------------
+
+/// `passes` SPPM passes of `desc`, guided or not; the final state into `state` if given.
+Image sppmOf(SceneDescription desc, bool guided, int passes, SppmState* state = nullptr) {
+    desc.render.integrator = Integrator::Sppm;
+    desc.render.guideEmission = guided;
+    Scene scene(std::move(desc));
+    SppmRenderer sppm(scene);
+    SppmState st = sppm.initialState();
+    runTo(sppm, st, passes);
+    if (state) *state = st;
+    return sppm.image(st);
+}
+
+// Guided photons carry the ratio of the uniform density to the guided one, so the furnace stays
+// at L = 1: the same tolerances as unguided (FurnaceWithinOnePercent). The camera sees part of
+// the sphere, so the cells of the photons that land there first gain credit: the guide is not
+// uniform.
+TEST(Sppm, GuidedFurnaceWithinOnePercent) {
+    SceneDescription desc = test::shippedScene("furnace.json");
+    desc.render.photonsPerPass = 20000;
+    SppmState st;
+    const Image image = sppmOf(desc, true, 64, &st);
+    EXPECT_NEAR(test::imageMean(image), 1.0, 0.01);
+    for (int by = 0; by < image.height / 16; ++by)
+        for (int bx = 0; bx < image.width / 16; ++bx)
+            EXPECT_NEAR(test::blockMean(image, bx, by), 1.0, 0.03)
+                << "block (" << bx << ", " << by << ")";
+    ASSERT_FALSE(st.emissionVisible.empty());
+    const auto [lo, hi] = std::minmax_element(st.emissionVisible.begin(), st.emissionVisible.end());
+    EXPECT_GT(*hi, 1.5 * *lo);
+}
+
+// A room lit by the sky through a window (tests/test_scenes.h): unguided, most photons land on
+// the ground outside. Against the path tracer at 4096 spp (its mean's noise ~0.1%), 16 passes of
+// 5000 photons. Seeds 0..3 measured: the guided means +2.9%, +0.5%, +0.2%, +0.2% (the uniform
+// ones +7.7%, +0.7%, −0.2%, +2.3%; SPPM's radius adds about +2% at 64 passes to both), so 5% is
+// about three of their σ plus that; guided over uniform RMSE 0.86, 0.96, 1.04, 0.93; the
+// photons reaching a visible point 4.7 and 6.2 times as many (seeds 0, 2) after the first
+// (uniform) pass.
+TEST(Sppm, GuidedEmissionKeepsTheWindowRoomsMeanWithMorePhotonsInView) {
+    const SceneDescription room = parseScene(test::kWindowRoom, "room.json", ".", nullptr);
+    SceneDescription pathDesc = room;
+    pathDesc.render.integrator = Integrator::Path;
+    pathDesc.render.spp = 4096;
+    Scene pathScene(std::move(pathDesc));
+    const Image reference = render(pathScene, Progress::Style::Quiet).image;
+    const double mean = test::imageMean(reference);
+    auto rmse = [&](const Image& image) {
+        double sum = 0;
+        for (size_t i = 0; i < image.pixels.size(); ++i) {
+            const double d = image.pixels[i].average() - reference.pixels[i].average();
+            sum += d * d;
+        }
+        return std::sqrt(sum / static_cast<double>(image.pixels.size()));
+    };
+    for (uint64_t seed : {0u, 2u}) {
+        SceneDescription desc = room;
+        desc.render.photonsPerPass = 5000;
+        desc.render.seed = seed;
+        SppmState first, last;
+        sppmOf(desc, true, 1, &first);
+        const Image guided = sppmOf(desc, true, 16, &last), uniform = sppmOf(desc, false, 16);
+        EXPECT_NEAR(test::imageMean(guided) / mean, 1.0, 0.05) << "seed " << seed;
+        EXPECT_LT(rmse(guided), 1.1 * rmse(uniform)) << "seed " << seed;
+        // The first pass is uniform; the next 15 are guided.
+        auto sum = [](const std::vector<double>& v) {
+            double t = 0;
+            for (double x : v) t += x;
+            return t;
+        };
+        const double before = sum(first.emissionVisible) / 5000;
+        const double after = (sum(last.emissionVisible) - sum(first.emissionVisible)) / (15 * 5000);
+        EXPECT_GT(after, 2.5 * before) << "seed " << seed << ": " << before << " → " << after;
+    }
 }
 
 TEST(Sppm, GridFindsEveryPointWithinACell) {
@@ -233,6 +318,7 @@ class SppmCheckpointTest : public ::testing::Test {
   protected:
     void SetUp() override { dir_ = test::freshTestDirectory("pm-sppm"); }
     void TearDown() override { fs::remove_all(dir_); }
+    void expectSplitRunEqualsUninterrupted(bool guided);
     fs::path dir_;
 };
 
@@ -249,8 +335,16 @@ SppmCheckpoint checkpointOf(const SceneDescription& desc, const SppmRenderer& sp
 }
 
 TEST_F(SppmCheckpointTest, SplitRunWithCheckpointEqualsUninterrupted) {
+    for (bool guided : {false, true}) {
+        SCOPED_TRACE(guided ? "guided" : "uniform");
+        expectSplitRunEqualsUninterrupted(guided);
+    }
+}
+
+void SppmCheckpointTest::expectSplitRunEqualsUninterrupted(bool guided) {
     // 2N passes == N passes, checkpoint written and read back in a new renderer, N more.
-    const SceneDescription desc = smallCaustic();
+    SceneDescription desc = smallCaustic();
+    desc.render.guideEmission = guided;
     Scene scene(desc);
     SppmRenderer sppm(scene);
     SppmState whole = sppm.initialState();
@@ -273,6 +367,7 @@ TEST_F(SppmCheckpointTest, SplitRunWithCheckpointEqualsUninterrupted) {
     runTo(resumed, read.state, 4);
     EXPECT_EQ(read.state, whole);
     EXPECT_EQ(resumed.image(read.state).pixels, sppm.image(whole).pixels);
+    EXPECT_EQ(whole.emissionVisible.empty(), !guided);
 }
 
 void expectRefused(const fs::path& file, const std::string& pattern) {

@@ -17,7 +17,7 @@ namespace {
 static_assert(std::endian::native == std::endian::little, "checkpoints are little-endian");
 
 constexpr char kMagic[8] = {'P', 'M', 'S', 'P', 'P', 'M', 'C', 'K'};
-constexpr uint32_t kVersion = 2;  // 2: a hash of every scene input, not the scene text's
+constexpr uint32_t kVersion = 3;  // 3: guided emission's credit; 2: every scene input's hash
 /// magic, version, total size; the CRC-32 of everything before it ends the file.
 constexpr size_t kHeaderBytes = sizeof kMagic + 4 + 8;
 
@@ -97,6 +97,7 @@ SppmCheckpointSettings SppmCheckpointSettings::of(const CameraDesc& camera, cons
     s.targetPasses = targetPasses;
     s.targetSeconds = targetSeconds;
     s.exposure = r.exposure;
+    s.guideEmission = r.guideEmission;
     return s;
 }
 
@@ -114,6 +115,7 @@ void SppmCheckpointSettings::applyTo(SceneDescription& desc) const {
     r.initialRadius = initialRadius;
     r.passes = targetPasses;
     r.exposure = exposure;
+    r.guideEmission = guideEmission;
 }
 
 uint64_t fnv1a64(std::string_view bytes) {
@@ -190,6 +192,7 @@ void writeCheckpoint(const std::filesystem::path& path, const SppmCheckpoint& ch
     w.put(s.targetPasses);
     w.put(s.targetSeconds);
     w.put(s.exposure);
+    w.put(static_cast<uint8_t>(s.guideEmission));
     w.put(st.width);
     w.put(st.height);
     w.put(st.pass);
@@ -197,6 +200,9 @@ void writeCheckpoint(const std::filesystem::path& path, const SppmCheckpoint& ch
     w.putAll(st.count);
     w.putAll(st.flux);
     w.putAll(st.direct);
+    w.put(static_cast<uint64_t>(st.emissionVisible.size()));
+    w.putAll(st.emissionVisible);
+    w.putAll(st.emissionPhotons);
     const uint64_t total = w.bytes.size() + 4;
     std::memcpy(w.bytes.data() + sizeof kMagic + 4, &total, sizeof total);
     w.put(crc32(w.bytes));
@@ -260,6 +266,7 @@ SppmCheckpoint readCheckpoint(const std::filesystem::path& path) {
     s.targetPasses = r.get<int>();
     s.targetSeconds = r.get<double>();
     s.exposure = r.get<float>();
+    s.guideEmission = r.get<uint8_t>() != 0;
     SppmState& st = ck.state;
     st.width = r.get<int>();
     st.height = r.get<int>();
@@ -272,6 +279,10 @@ SppmCheckpoint readCheckpoint(const std::filesystem::path& path) {
     r.getAll(st.count, n);
     r.getAll(st.flux, n);
     r.getAll(st.direct, n);
+    // A count beyond the bytes left fails in getAll.
+    const auto cells = static_cast<size_t>(r.get<uint64_t>());
+    r.getAll(st.emissionVisible, cells);
+    r.getAll(st.emissionPhotons, cells);
     if (!r.done()) throw Error(where, "malformed SPPM checkpoint (bytes after the state)");
     return ck;
 }

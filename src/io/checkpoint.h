@@ -28,6 +28,7 @@ struct SppmCheckpointSettings {
     int targetPasses = 0;      ///< the run's pass target (resume's default)
     double targetSeconds = 0;  ///< the run's time budget, 0 for none (resume's default)
     float exposure = 0;
+    bool guideEmission = false;
     bool operator==(const SppmCheckpointSettings&) const = default;
 
     /// A scene's camera and settings, with the initial radius SPPM resolved.

@@ -1,6 +1,7 @@
 #include "photon/emission_guide.h"
 
 #include <algorithm>
+#include <array>
 
 namespace pm {
 
@@ -11,7 +12,7 @@ EmissionGuide::EmissionGuide(const ProjectionMap& map, int vResolution)
     setImportance(std::vector<double>(n, 0.0), 1.0);
 }
 
-void EmissionGuide::setImportance(const std::vector<double>& weights, double uniformShare) {
+void EmissionGuide::setImportance(std::span<const double> weights, double uniformShare) {
     const size_t n = weights.size();
     double total = 0;
     for (double w : weights) total += w;
@@ -27,6 +28,49 @@ void EmissionGuide::setImportance(const std::vector<double>& weights, double uni
     cdf_.back() = 1;
 }
 
+double EmissionGuide::probability(size_t cell) const {
+    return cdf_[cell] - (cell > 0 ? cdf_[cell - 1] : 0.0);
+}
+
+float EmissionGuide::weight(size_t cell) const {
+    return static_cast<float>(1.0 / (static_cast<double>(cdf_.size()) * probability(cell)));
+}
+
+int EmissionGuide::neighbourhood(size_t cell, std::array<size_t, 9>& cells) const {
+    if (vResolution_ == 1) {
+        cells[0] = cell;
+        return 1;
+    }
+    const auto v = static_cast<size_t>(vResolution_);
+    const size_t base = cell - cell % (v * v), j = cell % (v * v);
+    const int column = static_cast<int>(j % v), row = static_cast<int>(j / v);
+    int n = 0;
+    for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+            const int x = column + dx, y = row + dy;
+            if (x >= 0 && y >= 0 && x < vResolution_ && y < vResolution_)
+                cells[static_cast<size_t>(n++)] =
+                    base + static_cast<size_t>(y) * v + static_cast<size_t>(x);
+        }
+    return n;
+}
+
+void EmissionGuide::addCredit(std::vector<double>& credit, size_t cell, double amount) const {
+    std::array<size_t, 9> cells{};
+    const int n = neighbourhood(cell, cells);
+    for (int i = 0; i < n; ++i) credit[cells[static_cast<size_t>(i)]] += amount / n;
+}
+
+std::vector<double> EmissionGuide::neighbourhoodSums(std::span<const double> values) const {
+    std::vector<double> sums(values.size(), 0.0);
+    std::array<size_t, 9> cells{};
+    for (size_t c = 0; c < values.size(); ++c) {
+        const int n = neighbourhood(c, cells);
+        for (int i = 0; i < n; ++i) sums[c] += values[cells[static_cast<size_t>(i)]];
+    }
+    return sums;
+}
+
 EmissionGuide::Sample EmissionGuide::sample(float u0, float u1, float u2, float v1,
                                             float v2) const {
     // The first cell whose cumulative probability exceeds u0 (cells of probability 0 are never
@@ -35,10 +79,9 @@ EmissionGuide::Sample EmissionGuide::sample(float u0, float u1, float u2, float 
         cdf_.size() - 1,
         static_cast<size_t>(std::upper_bound(cdf_.begin(), cdf_.end(), static_cast<double>(u0)) -
                             cdf_.begin()));
-    const double p = cdf_[c] - (c > 0 ? cdf_[c - 1] : 0.0);
     Sample s{};
     s.cell = c;
-    s.weight = static_cast<float>(1.0 / (static_cast<double>(cdf_.size()) * p));
+    s.weight = weight(c);
     const size_t vCells = static_cast<size_t>(vResolution_) * static_cast<size_t>(vResolution_);
     map_->sampleCell(c / vCells, u1, u2, s.s1, s.s2);
     const size_t j = c % vCells;

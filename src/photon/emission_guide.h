@@ -4,8 +4,10 @@
 // (Jensen eqs. 1 and 2 with the importance weight: an unbiased change of density).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "photon/projection_map.h"
@@ -23,7 +25,17 @@ class EmissionGuide {
     size_t cells() const { return cdf_.size(); }
     /// Sets the cells' probabilities to uniformShare / cells + (1 − uniformShare) · w_c / Σ w
     /// (uniform if Σ w = 0).
-    void setImportance(const std::vector<double>& weights, double uniformShare);
+    void setImportance(std::span<const double> weights, double uniformShare);
+    /// The probability of drawing `cell`.
+    double probability(size_t cell) const;
+    /// A photon's importance factor when drawn from `cell`: (1 / cells) / p_cell.
+    float weight(size_t cell) const;
+    /// Adds `amount` to `credit` (one entry per cell) at the cell and, evenly, at its
+    /// neighbours in the position grid: a few photons per cell find a window through some
+    /// cells only, and those beside them see it too.
+    void addCredit(std::vector<double>& credit, size_t cell, double amount) const;
+    /// Each cell's sum of `values` over it and its neighbours in the position grid.
+    std::vector<double> neighbourhoodSums(std::span<const double> values) const;
     /// A cell drawn by u0 and uniform samples within it from (u1, u2) and (v1, v2).
     struct Sample {
         size_t cell;
@@ -34,6 +46,9 @@ class EmissionGuide {
     Sample sample(float u0, float u1, float u2, float v1, float v2) const;
 
   private:
+    /// The cell and its neighbours in the position grid (up to 3 × 3) into cells; their number.
+    int neighbourhood(size_t cell, std::array<size_t, 9>& cells) const;
+
     const ProjectionMap* map_;
     int vResolution_;
     std::vector<double> cdf_;  ///< cumulative probabilities, last = 1

@@ -23,36 +23,19 @@ constexpr uint64_t kCameraStream = 0x494D'504F'5254ULL, kPilotStream = 0x5049'4C
 /// Photons per block of the pilot (the unit of parallel work, joined in order).
 constexpr int64_t kPilotBlock = 4096;
 
-/// The cells of a light's second sample v the guide distinguishes: the environment's photons
-/// start on a disc facing their direction, and where on it decides what they reach.
-int positionCells(const PhotonEmitter& em) {
-    return em.light && em.light->type() == LightType::Environment ? 16 : 1;
-}
-
-/// Adds `credit` to the cell and its neighbours in the position grid (vResolution² cells per
-/// direction cell), evenly: the pilot's few photons per cell find a window through some cells
-/// only, and those beside them see it too.
-void spreadCredit(std::vector<double>& credit, size_t cell, int vResolution, double amount) {
-    if (vResolution == 1) {
-        credit[cell] += amount;
-        return;
-    }
-    const auto v = static_cast<size_t>(vResolution);
-    const size_t base = cell - cell % (v * v), j = cell % (v * v);
-    const int column = static_cast<int>(j % v), row = static_cast<int>(j / v);
-    std::array<size_t, 9> cells{};
-    int n = 0;
-    for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-            const int x = column + dx, y = row + dy;
-            if (x >= 0 && y >= 0 && x < vResolution && y < vResolution)
-                cells[static_cast<size_t>(n++)] =
-                    base + static_cast<size_t>(y) * v + static_cast<size_t>(x);
-        }
-    for (int i = 0; i < n; ++i) credit[cells[static_cast<size_t>(i)]] += amount / n;
-}
-
 }  // namespace
+
+std::vector<EmissionGuide> uniformGuides(const std::vector<PhotonEmitter>& emitters) {
+    std::vector<EmissionGuide> guides;
+    guides.reserve(emitters.size());
+    for (const PhotonEmitter& em : emitters) {
+        // The environment's photons start on a disc facing their direction, and where on it
+        // decides what they reach: 16 × 16 cells of position per direction cell.
+        const bool environment = em.light && em.light->type() == LightType::Environment;
+        guides.emplace_back(*em.map, environment ? 16 : 1);
+    }
+    return guides;
+}
 
 ImportanceIndex::ImportanceIndex(const Scene& scene, int paths, float radius, uint64_t seed,
                                  bool nextHits)
@@ -112,13 +95,9 @@ PilotResult guideEmission(const Scene& scene, std::vector<PhotonEmitter>& emitte
                           std::vector<EmissionGuide>& guides, PhotonPass pass,
                           const ImportanceIndex& index, int64_t pilotPhotons, int maxDepth,
                           uint64_t seed) {
-    guides.clear();
-    guides.reserve(emitters.size());
+    guides = uniformGuides(emitters);
     int64_t total = 0;
-    for (const PhotonEmitter& em : emitters) {
-        guides.emplace_back(*em.map, positionCells(em));
-        total += em.count;
-    }
+    for (const PhotonEmitter& em : emitters) total += em.count;
     PilotResult result;
     if (total == 0 || pilotPhotons <= 0) return result;
     // The pilot's photon paths and the points each reaches (once per path), per block.
@@ -178,8 +157,7 @@ PilotResult guideEmission(const Scene& scene, std::vector<PhotonEmitter>& emitte
     for (size_t e = 0; e < emitters.size(); ++e) credit[e].assign(guides[e].cells(), 0.0);
     for (const Block& b : blocks) {
         for (const Reach& r : b.reached)
-            spreadCredit(credit[r.emitter], r.cell, positionCells(emitters[r.emitter]),
-                         1.0 / paths[r.point]);
+            guides[r.emitter].addCredit(credit[r.emitter], r.cell, 1.0 / paths[r.point]);
         result.near += b.counts.near;
         result.stored += b.counts.stored;
     }

@@ -48,6 +48,10 @@ class ImportanceIndex {
     float radius_;
 };
 
+/// One guide per emitter, uniform over its cells: its projection map's, times 16 × 16 cells of
+/// position on the disc for the environment.
+std::vector<EmissionGuide> uniformGuides(const std::vector<PhotonEmitter>& emitters);
+
 /// Sets every emitter's guide from a pilot of `pilotPhotons` photons (shared by power as the
 /// pass's are) emitted uniformly through their cells: each point the pilot reaches gives a
 /// credit of 1, shared among the pilot paths that reach it, to their cells.

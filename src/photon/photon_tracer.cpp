@@ -151,7 +151,7 @@ std::vector<PhotonEmitter> planPhotonPass(const Scene& scene, const PhotonTracin
             std::optional<ProjectionCells>& c = cells ? (*cells)[l] : own;
             if (!c) c.emplace(light, opt.projectionResolution);
             maps.emplace_back(*c, targets);
-        } else if (opt.guideEmission && opt.importance && light.type() == LightType::Environment)
+        } else if (opt.guideEmission && light.type() == LightType::Environment)
             // Cells of the environment's directions for the guide (kEnvironmentDirectionCells²).
             maps.push_back(ProjectionMap::all(kEnvironmentDirectionCells));
         else

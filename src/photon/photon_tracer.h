@@ -49,6 +49,8 @@ struct PhotonTracingOptions {
     /// counted; with guideEmission, a pilot of an eighth of each pass's photons guides where
     /// the pass emits. nullptr: neither.
     const ImportanceIndex* importance = nullptr;
+    /// Emission cells for a guide (planPhotonPass gives the environment direction cells; SPPM
+    /// guides from its own passes' photons), and the pilot when `importance` is set.
     bool guideEmission = false;
     /// Planned on the first call and reused after it; nullptr: planned at every call.
     EmissionPlan* plan = nullptr;

@@ -14,6 +14,7 @@
 #include "core/parallel.h"
 #include "core/rng.h"
 #include "core/sampling.h"
+#include "photon/emission_pilot.h"
 #include "photon/photon_tracer.h"
 #include "render/medium_direct.h"
 #include "render/visible_point_grid.h"
@@ -27,6 +28,14 @@ namespace {
 constexpr uint64_t kCameraStream = 4;  ///< after the photon tracer's 1, 2 and the camera's 3
 constexpr int kRadiusRays = 8;         ///< per side of the grid sppmDefaultRadius probes
 constexpr float kRadiusFootprints = 2;
+/// Guided emission (guidedImportance): the prior's photons κ and the share of each pass's photons
+/// emitted uniformly, so that a photon's weight stays below 1 / 0.25. Chosen on classroom at
+/// 60 s (one thread; clamped RMSE 0.255 unguided) and tests/sppm_test.cpp's window room at 16
+/// passes: κ = 1 kept the room's error below the uniform emission's but lost half of
+/// classroom's gain (0.150 against 0.120 at κ = 0.02); κ = 0 gained most on classroom (0.096)
+/// and lost on the room (RMSE 0.05 to 0.07 against 0.031 to 0.035 uniform); a share of 0.1
+/// gave classroom 0.117 and the room more error than 0.25. docs/rendering.md.
+constexpr double kGuidePrior = 0.02, kGuidedUniformShare = 0.25;
 
 /// Where a pass's camera path ended: on a diffuse or glossy surface (sp), or at a real
 /// collision in a medium (a volumetric visible point: p, wo and the medium's phase function).
@@ -44,6 +53,36 @@ struct VisiblePoint {
     /// here only if its own events (the shared one once) keep the path within max_depth.
     int events = 1;
 };
+
+/// A photon's emitter and the guide's cell it left through.
+struct EmissionCell {
+    uint32_t emitter, cell;
+};
+
+/// A guided pass's importance of each of an emitter's cells: the share v_c of its photons that
+/// reach a visible point, estimated from the photons of the passes before as
+/// (V_c + κ) / (m_c + κ / v̄), with V_c the photons that did and m_c those the cell emitted
+/// (both summed over the cell's neighbours in position) and v̄ = Σ V / Σ m the emitter's share:
+/// a prior of κ photons at the emitter's share keeps a cell of few photons near v̄ until its
+/// own say otherwise, so that a cell which has not yet found a visible point is not starved
+/// (its photons would carry large weights: a room's first passes through a window find few
+/// of the cells that see it), while one that has sent many photons without is. Empty while
+/// no photon has reached one (the guide stays uniform).
+std::vector<double> guidedImportance(const EmissionGuide& guide, std::span<const double> visible,
+                                     std::span<const double> photons) {
+    double reached = 0, emitted = 0;
+    for (size_t c = 0; c < visible.size(); ++c) {
+        reached += visible[c];
+        emitted += photons[c];
+    }
+    if (!(reached > 0 && emitted > 0)) return {};
+    const double prior = emitted / reached;  // photons per one that reaches a point: 1 / v̄
+    std::vector<double> v = guide.neighbourhoodSums(visible);
+    const std::vector<double> m = guide.neighbourhoodSums(photons);
+    for (size_t c = 0; c < v.size(); ++c)
+        v[c] = (v[c] + kGuidePrior) / (m[c] + kGuidePrior * prior);
+    return v;
+}
 
 double secondsSince(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -180,8 +219,14 @@ SppmRenderer::SppmRenderer(const Scene& scene, const Cluster* cluster)
     opt.projectionMaps = s.projectionMaps;
     opt.projectionResolution = s.projectionResolution;
     opt.maxDepth = s.maxDepth;
+    opt.guideEmission = s.guideEmission;
     lightStats_.assign(scene.lights().size(), LightStats{});
     emitters_ = planPhotonPass(scene, opt, PhotonPass::Global, maps_, lightStats_);
+    if (s.guideEmission) {
+        creditOffsets_.push_back(0);
+        for (const EmissionGuide& g : uniformGuides(emitters_))
+            creditOffsets_.push_back(creditOffsets_.back() + g.cells());
+    }
     // Deposits are summed as 64-bit fixed-point integers: integer addition is associative, so
     // the sums are the same whatever order the threads add in (a float atomic add would not
     // be), and one atomic per channel needs no per-thread copies of the image. A photon's
@@ -203,6 +248,8 @@ SppmState SppmRenderer::initialState() const {
     st.count.assign(n, 0.0);
     st.flux.assign(n, {0, 0, 0});
     st.direct.assign(n, {0, 0, 0});
+    st.emissionVisible.assign(creditOffsets_.empty() ? 0 : creditOffsets_.back(), 0.0);
+    st.emissionPhotons = st.emissionVisible;
     return st;
 }
 
@@ -216,6 +263,10 @@ void SppmRenderer::checkState(const SppmState& st) const {
     if (st.pass < 0 || st.radius.size() != n || st.count.size() != n || st.flux.size() != n ||
         st.direct.size() != n)
         throw Error("sppm: the state's pixel arrays do not match its size");
+    const size_t cells = creditOffsets_.empty() ? 0 : creditOffsets_.back();
+    if (st.emissionVisible.size() != cells || st.emissionPhotons.size() != cells)
+        throw Error("sppm: the state has " + std::to_string(st.emissionVisible.size()) +
+                    " emission cells, the scene's guided emission " + std::to_string(cells));
 }
 
 void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
@@ -281,19 +332,37 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
         pj[2].fetch_add(fixed(v.b), std::memory_order_relaxed);
         hits[j].fetch_add(1, std::memory_order_relaxed);
     };
+    // Guided emission: each pass's density from the credit of the passes before it.
+    std::vector<PhotonEmitter> emitters = emitters_;
+    std::vector<EmissionGuide> guides;
+    if (!creditOffsets_.empty()) {
+        guides = uniformGuides(emitters_);
+        for (size_t e = 0; e < guides.size(); ++e) {
+            const size_t first = creditOffsets_[e], n = guides[e].cells();
+            const std::vector<double> importance =
+                guidedImportance(guides[e], std::span(st.emissionVisible).subspan(first, n),
+                                 std::span(st.emissionPhotons).subspan(first, n));
+            if (!importance.empty()) guides[e].setImportance(importance, kGuidedUniformShare);
+            emitters[e].guide = &guides[e];
+        }
+    }
     // This rank's share of the photons: whole blocks, as the photon tracer shares them.
-    const std::vector<PhotonBlock> all = photonBlocks(emitters_);
+    const std::vector<PhotonBlock> all = photonBlocks(emitters);
     const Share share = shareOf(all.size(), cluster_.rank(), cluster_.size());
     const std::vector<PhotonBlock> blocks(all.begin() + static_cast<ptrdiff_t>(share.begin),
                                           all.begin() + static_cast<ptrdiff_t>(share.end));
     const uint64_t passSeed = streamId(s.seed, pass);
+    // Guided emission: the cells of the photons that reached a visible point, per block.
+    std::vector<std::vector<EmissionCell>> reached(guides.empty() ? 0 : blocks.size());
     parallelFor(blocks.size(), [&](size_t bi) {
         const PhotonBlock& b = blocks[bi];
-        const PhotonEmitter& em = emitters_[b.emitter];
+        const PhotonEmitter& em = emitters[b.emitter];
         for (int64_t p = b.begin; p < b.end; ++p) {
             Rng rng(passSeed, streamId(em.stream, static_cast<uint64_t>(p)));
-            walkPhoton(
-                scene_, em, PhotonPass::Global, s.maxDepth, rng,
+            const PhotonStart start = emitPhoton(scene_, em, rng);
+            bool visible = false;
+            walkPhotonFrom(
+                scene_, start, PhotonPass::Global, s.maxDepth, rng,
                 [&](const SurfaceHit& hit, const ShadingPoint& psp, const RGB& power, bool,
                     int depth) {
                     // Direct light is the camera pass's light sample (a light's, not an
@@ -306,6 +375,7 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
                         const float r = st.radius[vp.pixel];
                         const Vec3 d = vp.p - hit.p;
                         if (dot(d, d) > r * r) return;
+                        visible = true;
                         deposit(j, power * vp.sp->f(psp.wo));
                     });
                 },
@@ -321,11 +391,28 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
                         // The sphere's volume (4/3) π r³ is the disc's π r² times 4r/3: the
                         // 3/(4r) here lets the pixel's π r² normalise both (the update keeps
                         // τ/r², so each pass's deposits keep that pass's r).
+                        visible = true;
                         deposit(j, power * (vp.phase->p(vp.wo, wp) * 0.75f / r));
                     });
                 });
+            if (visible && !reached.empty())
+                reached[bi].push_back(
+                    {static_cast<uint32_t>(b.emitter), static_cast<uint32_t>(start.cell)});
         }
     });
+    if (!reached.empty()) {
+        // Every rank counts all ranks' photons (whole numbers: the sums are exact in any order).
+        std::vector<EmissionCell> cells;
+        for (const std::vector<EmissionCell>& r : reached)
+            cells.insert(cells.end(), r.begin(), r.end());
+        if (cluster_.size() > 1) cells = allgather(cluster_, cells);
+        for (const EmissionCell& c : cells)
+            st.emissionVisible[creditOffsets_[c.emitter] + c.cell] += 1;
+        for (size_t e = 0; e < guides.size(); ++e)
+            for (size_t c = 0; c < guides[e].cells(); ++c)
+                st.emissionPhotons[creditOffsets_[e] + c] +=
+                    static_cast<double>(emitters[e].count) * guides[e].probability(c);
+    }
 
     // Integer sums over the ranks are exact: every rank updates from the same numbers.
     const std::span<int64_t> sums(buffers.sums.data(), 4 * vps.size());

@@ -4,7 +4,10 @@
 // emission, projection maps and Russian roulette (photon/photon_walk.h), each adding to the
 // visible points within their radius; then every pixel's radius shrinks and its flux is
 // rescaled by the progressive rule. The estimate converges: the bias of classic photon mapping
-// goes as the radius does.
+// goes as the radius does. With guided emission each pass emits through the lights' cells in
+// proportion to how often the earlier passes' photons from there reached a visible point
+// (Hachisuka and Jensen 2011's photon path visibility), each photon weighted by the ratio of
+// the uniform density to that one: every pass stays unbiased, whatever its density.
 #pragma once
 
 #include <array>
@@ -33,6 +36,11 @@ struct SppmState {
     std::vector<double> count;                  ///< N_i, photons kept (α-weighted)
     std::vector<std::array<double, 3>> flux;    ///< τ_i, flux kept (already times r'²/r²)
     std::vector<std::array<double, 3>> direct;  ///< Σ over passes of emitted + direct light
+    /// Guided emission: every emitter's emission cells in turn, each the number of its photons
+    /// that reached a visible point, summed over the passes, and the number it was expected to
+    /// emit (Σ over passes of the emitter's photons times the cell's probability); empty when
+    /// unguided.
+    std::vector<double> emissionVisible, emissionPhotons;
     bool operator==(const SppmState&) const = default;
 };
 
@@ -95,6 +103,8 @@ class SppmRenderer {
     float initialRadius_;
     std::vector<ProjectionMap> maps_;
     std::vector<PhotonEmitter> emitters_;
+    /// Guided emission: each emitter's first cell in SppmState::emissionVisible, and the end.
+    std::vector<size_t> creditOffsets_;
     std::vector<LightStats> lightStats_;
     double fixedScale_;  ///< fixed-point units per watt of deposited flux
 };

@@ -81,6 +81,7 @@ struct RenderSettings {
     VolumeEstimate volumeEstimate = VolumeEstimate::Collision;
     /// Importance-driven emission (photon/emission_pilot.h): a pilot of photons finds which
     /// cells of each light's emission reach what the camera sees; the pass emits through them.
+    /// SPPM guides each pass by the photons of the passes before it (render/sppm.h).
     bool guideEmission = false;
     /// Passes to render: SPPM's (render/sppm.h) or, for the other integrators, those of the
     /// progressive renderer (render/progressive.h), averaged. Unset: passCount().
