@@ -277,6 +277,8 @@ RenderOverrides overridesFrom(const py::kwargs& kwargs, const char* function) {
             },
             spec->field);
     }
+    if (const std::string conflict = conflictingOverrides(o); !conflict.empty())
+        throw py::value_error(conflict);
     return o;
 }
 

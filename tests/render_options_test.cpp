@@ -69,6 +69,27 @@ TEST(RenderOptions, OverridesSetTheSceneAndLeaveTheRest) {
     EXPECT_EQ(desc.render.k, 77);
 }
 
+// SPPM guides its emission unless told not to; the photon mapper only when told to.
+TEST(RenderOptions, GuidedEmissionIsSppmsDefaultAndEitherFlagOverridesIt) {
+    SceneDescription desc;
+    EXPECT_FALSE(desc.render.guidesEmission());
+    desc.render.integrator = Integrator::Sppm;
+    EXPECT_TRUE(desc.render.guidesEmission());
+    RenderOverrides off;
+    off.noGuideEmission = true;
+    EXPECT_EQ(conflictingOverrides(off), "");
+    applyOverrides(off, desc);
+    EXPECT_FALSE(desc.render.guidesEmission());
+    RenderOverrides on;
+    on.guideEmission = true;
+    SceneDescription photonMapper;
+    applyOverrides(on, photonMapper);
+    EXPECT_TRUE(photonMapper.render.guidesEmission());
+    on.noGuideEmission = true;
+    EXPECT_EQ(conflictingOverrides(on),
+              "--guide-emission and --no-guide-emission contradict each other");
+}
+
 TEST(RenderOptions, PassTargetFollowsPassesThenTimeThenTheIntegrator) {
     RenderSettings sppm;
     sppm.integrator = Integrator::Sppm;

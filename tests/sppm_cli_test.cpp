@@ -229,6 +229,8 @@ TEST_F(SppmCli, BadOptionsAreMisuse) {
     }
     EXPECT_EQ(run("render " + kScene + " --checkpoint run.ck -q -o out.pfm"), 2);
     EXPECT_NE(err().find("apply to --integrator sppm only"), std::string::npos) << err();
+    EXPECT_EQ(run("render " + kSmall + " -o out.pfm --guide-emission --no-guide-emission"), 2);
+    EXPECT_NE(err().find("contradict each other"), std::string::npos) << err();
     EXPECT_EQ(run("resume run.ck --passes 3 --time 1"), 2);
     EXPECT_NE(err().find("excludes"), std::string::npos) << err();
     EXPECT_FALSE(fs::exists(dir_ / "out.pfm"));

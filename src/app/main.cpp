@@ -299,6 +299,8 @@ int runRender(const RenderOptions& o, const pm::Cluster& cluster) {
         for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     };
     const pm::RenderOverrides& values = o.values;
+    if (const std::string conflict = pm::conflictingOverrides(values); !conflict.empty())
+        throw UsageError(conflict);
     pm::SceneDescription desc;
     // All ranks stop together, with one message, if any cannot load the scene.
     pm::agreeOn(cluster, [&] {

@@ -97,7 +97,7 @@ SppmCheckpointSettings SppmCheckpointSettings::of(const CameraDesc& camera, cons
     s.targetPasses = targetPasses;
     s.targetSeconds = targetSeconds;
     s.exposure = r.exposure;
-    s.guideEmission = r.guideEmission;
+    s.guideEmission = r.guidesEmission();
     return s;
 }
 

@@ -665,7 +665,7 @@ void SceneParser::render(const JsonObject& o) {
     r.precomputeIrradiance = o.boolean("precompute_irradiance", r.precomputeIrradiance);
     r.discCoverage = o.boolean("disc_coverage", r.discCoverage);
     r.gatherImportance = o.boolean("gather_importance", r.gatherImportance);
-    r.guideEmission = o.boolean("guide_emission", r.guideEmission);
+    if (o.has("guide_emission")) r.guideEmission = o.boolean("guide_emission", false);
     if (o.has("volume_estimate"))
         r.volumeEstimate = oneOf<VolumeEstimate>(
             o["volume_estimate"], "volume estimate",

@@ -86,6 +86,10 @@ const std::array kOptions{
          "Emit photons where the camera looks: a pilot of photons finds which parts of each "
          "light's emission reach what the camera sees (interiors lit through windows)",
          &O::guideEmission),
+    flag("no-guide-emission",
+         "Emit photons uniformly over each light's emission (SPPM's default guides them: "
+         "docs/sppm.md)",
+         &O::noGuideEmission),
     choice("volume-estimate",
            "How camera rays take the volume photon map's light: beam (the beam radiance "
            "estimate along the whole ray) or collision (the 3-D estimate at one collision; "
@@ -218,6 +222,7 @@ void applyOverrides(const RenderOverrides& o, SceneDescription& desc) {
         r.volumeEstimate =
             *o.volumeEstimate == "beam" ? VolumeEstimate::Beam : VolumeEstimate::Collision;
     if (o.guideEmission) r.guideEmission = true;
+    if (o.noGuideEmission) r.guideEmission = false;
     if (o.seed) r.seed = *o.seed;
     if (o.maxMemory) r.maxMemoryBytes = *o.maxMemory;
     if (o.exposure) r.exposure = *o.exposure;
@@ -231,6 +236,12 @@ int passTarget(const RenderOverrides& o, const RenderSettings& settings) {
     return o.passes    ? *o.passes
            : o.seconds ? std::numeric_limits<int>::max()
                        : settings.passCount();
+}
+
+std::string conflictingOverrides(const RenderOverrides& o) {
+    return o.guideEmission && o.noGuideEmission
+               ? "--guide-emission and --no-guide-emission contradict each other"
+               : "";
 }
 
 bool anySppmOnlyOption(const RenderOverrides& o) { return o.photonsPerPass || o.initialRadius; }

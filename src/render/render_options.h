@@ -30,6 +30,7 @@ struct RenderOverrides {
     bool noDiscCoverage = false;
     bool gatherImportance = false;
     bool guideEmission = false;
+    bool noGuideEmission = false;
 };
 
 /// What values an option takes beyond its type.
@@ -76,6 +77,10 @@ const RenderOption* findRenderOption(std::string_view name);
 std::string checkValue(const RenderOption& option, double value);
 /// Empty if `value` is one of option.choices, else "'x' is not one of a, b, c".
 std::string checkChoice(const RenderOption& option, std::string_view value);
+
+/// Empty, or the message for flags that contradict each other (--guide-emission with
+/// --no-guide-emission).
+std::string conflictingOverrides(const RenderOverrides& overrides);
 
 /// Sets the overridden values on the scene's settings and camera size.
 void applyOverrides(const RenderOverrides& overrides, SceneDescription& desc);

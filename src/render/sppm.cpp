@@ -219,10 +219,10 @@ SppmRenderer::SppmRenderer(const Scene& scene, const Cluster* cluster)
     opt.projectionMaps = s.projectionMaps;
     opt.projectionResolution = s.projectionResolution;
     opt.maxDepth = s.maxDepth;
-    opt.guideEmission = s.guideEmission;
+    opt.guideEmission = s.guidesEmission();
     lightStats_.assign(scene.lights().size(), LightStats{});
     emitters_ = planPhotonPass(scene, opt, PhotonPass::Global, maps_, lightStats_);
-    if (s.guideEmission) {
+    if (s.guidesEmission()) {
         creditOffsets_.push_back(0);
         for (const EmissionGuide& g : uniformGuides(emitters_))
             creditOffsets_.push_back(creditOffsets_.back() + g.cells());

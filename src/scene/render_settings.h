@@ -81,8 +81,9 @@ struct RenderSettings {
     VolumeEstimate volumeEstimate = VolumeEstimate::Collision;
     /// Importance-driven emission (photon/emission_pilot.h): a pilot of photons finds which
     /// cells of each light's emission reach what the camera sees; the pass emits through them.
-    /// SPPM guides each pass by the photons of the passes before it (render/sppm.h).
-    bool guideEmission = false;
+    /// SPPM guides each pass by the photons of the passes before it (render/sppm.h). Unset:
+    /// guidesEmission()'s default.
+    std::optional<bool> guideEmission;
     /// Passes to render: SPPM's (render/sppm.h) or, for the other integrators, those of the
     /// progressive renderer (render/progressive.h), averaged. Unset: passCount().
     std::optional<int> passes;
@@ -96,6 +97,11 @@ struct RenderSettings {
     /// SPPM's passes when `passes` is unset: a pbrt file's `Integrator "sppm"` iterations, which
     /// are SPPM's alone (the file rendered with --integrator path stays one pass).
     std::optional<int> sppmPasses;
+
+    /// Whether photons are emitted where the camera looks: `guideEmission`, else on for SPPM
+    /// (measured no worse on Bitterli's scenes, and 2× better on classroom: docs/sppm.md) and
+    /// off for the photon mapper, whose one pilot per render is not yet (docs/rendering.md).
+    bool guidesEmission() const { return guideEmission.value_or(integrator == Integrator::Sppm); }
 
     /// The passes to render: `passes`, else sppmPasses (64 unset) for SPPM and one image for
     /// the others.
