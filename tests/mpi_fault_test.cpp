@@ -132,8 +132,9 @@ TEST_F(MpiFaults, SppmCheckpointSurvivesAFailedRankAndResumesOnOtherRankCounts) 
     // The reference: 8 passes, one process, uninterrupted.
     Job ref = photonmap(0, sppm + " --passes 8 -o ref.pfm", dir_);
     ASSERT_EQ(ref.exitCode, 0) << ref.err;
-    // Two ranks, a checkpoint after every pass; rank 1 fails in pass 5 (a pass is 3 collectives:
-    // the stop agreement, the visible points' count, the deposits), rank 0 waits for it there.
+    // Two ranks, a checkpoint after every pass; rank 1 fails in pass 3 (a pass is 5 collectives:
+    // the stop agreement, the visible points' count, the photons that reached them, the guided
+    // emission's cells, the deposits), rank 0 waits for it there.
     Job failed = photonmap(2,
                            sppm +
                                " --passes 8 -o out.pfm --checkpoint ck.bin --write-every 0.001 "

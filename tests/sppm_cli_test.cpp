@@ -55,8 +55,10 @@ class SppmCli : public ::testing::Test {
 };
 
 /// A small SPPM render of the caustic scene: passes of ~10 ms.
-const std::string kSmall =
-    kScene + " --integrator sppm --width 32 --height 24 --photons-per-pass 5000 -q";
+constexpr int64_t kSmallPhotonsPerPass = 5000;
+const std::string kSmall = kScene +
+                           " --integrator sppm --width 32 --height 24 --photons-per-pass " +
+                           std::to_string(kSmallPhotonsPerPass) + " -q";
 
 TEST_F(SppmCli, ResumeEqualsUninterrupted) {
     ASSERT_EQ(run("render " + kSmall + " --passes 6 -o full.pfm"), 0) << err();
@@ -244,7 +246,13 @@ TEST_F(SppmCli, TimeBudgetEndsTheRender) {
 
 TEST_F(SppmCli, StatsCountThePasses) {
     ASSERT_EQ(run("render " + kSmall + " --passes 3 --stats stats.json -o out.pfm"), 0) << err();
-    EXPECT_EQ(nlohmann::json::parse(readFile(dir_ / "stats.json")).at("passes").get<int>(), 3);
+    const nlohmann::json stats = nlohmann::json::parse(readFile(dir_ / "stats.json"));
+    EXPECT_EQ(stats.at("passes").get<int>(), 3);
+    // Every pass's photons, and those that reached a visible point (a lit floor: some do).
+    const nlohmann::json& photons = stats.at("sppm_photons");
+    EXPECT_EQ(photons.at("emitted").get<int64_t>(), 3 * kSmallPhotonsPerPass);
+    EXPECT_GT(photons.at("reached_visible_points").get<int64_t>(), 0);
+    EXPECT_LT(photons.at("reached_visible_points").get<int64_t>(), 3 * kSmallPhotonsPerPass);
 }
 
 }  // namespace

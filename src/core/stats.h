@@ -29,6 +29,9 @@ struct Stats {
     /// paths' first three non-specular hits: photon/emission_pilot.h).
     int64_t globalNearCamera = 0;
     int64_t causticMapPhotons = 0;
+    /// SPPM: the photons this run's passes emitted, and those whose deposits reached a visible
+    /// point (photon path visibility: what guided emission raises).
+    int64_t sppmPhotons = 0, sppmPhotonsInView = 0;
     int64_t photonsDepthLimited = 0;
     /// Photons whose power came out NaN or infinite: dropped, not stored (nor splatted).
     int64_t invalidPhotons = 0;

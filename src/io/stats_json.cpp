@@ -24,7 +24,7 @@ nlohmann::json statsToJson(const Stats& stats) {
         entry["caustic"] = emissionToJson(light.caustic);
         lights.push_back(std::move(entry));
     }
-    return {
+    nlohmann::json j = {
         {"lights", std::move(lights)},
         {"global_map",
          {{"photons", stats.globalMapPhotons}, {"near_camera", stats.globalNearCamera}}},
@@ -45,6 +45,10 @@ nlohmann::json statsToJson(const Stats& stats) {
          }},
         {"peak_memory_bytes", stats.peakMemoryBytes},
     };
+    if (stats.sppmPhotons > 0)
+        j["sppm_photons"] = {{"emitted", stats.sppmPhotons},
+                             {"reached_visible_points", stats.sppmPhotonsInView}};
+    return j;
 }
 
 void writeStatsJson(const std::filesystem::path& path, const Stats& stats) {

@@ -269,7 +269,7 @@ void SppmRenderer::checkState(const SppmState& st) const {
                     " emission cells, the scene's guided emission " + std::to_string(cells));
 }
 
-void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
+std::array<int64_t, 2> SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
     const RenderSettings& s = scene_.settings();
     const int w = st.width, h = st.height;
     const auto pass = static_cast<uint64_t>(st.pass);
@@ -313,7 +313,7 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
                         std::to_string(static_cast<int64_t>(range[0])) +
                         "): run all ranks on one kind of CPU");
     }
-    if (vps.empty()) return;
+    if (vps.empty()) return {0, 0};
 
     // 2. The grid, and 3. the photons of this pass deposited at the visible points.
     const VisiblePointGrid grid(positions, maxRadius);
@@ -354,7 +354,9 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
     const uint64_t passSeed = streamId(s.seed, pass);
     // Guided emission: the cells of the photons that reached a visible point, per block.
     std::vector<std::vector<EmissionCell>> reached(guides.empty() ? 0 : blocks.size());
+    std::atomic<int64_t> inView{0};
     parallelFor(blocks.size(), [&](size_t bi) {
+        int64_t blockInView = 0;
         const PhotonBlock& b = blocks[bi];
         const PhotonEmitter& em = emitters[b.emitter];
         for (int64_t p = b.begin; p < b.end; ++p) {
@@ -395,12 +397,19 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
                         deposit(j, power * (vp.phase->p(vp.wo, wp) * 0.75f / r));
                     });
                 });
+            blockInView += visible ? 1 : 0;
             if (visible && !reached.empty())
                 reached[bi].push_back(
                     {static_cast<uint32_t>(b.emitter), static_cast<uint32_t>(start.cell)});
         }
+        inView += blockInView;
     });
-    if (!reached.empty()) {
+    // This pass's photons (all ranks') and those that reached a visible point.
+    std::array<int64_t, 2> counts{0, inView.load()};
+    for (const PhotonEmitter& em : emitters) counts[0] += em.count;
+    cluster_.allreduceSum(std::span(counts).subspan(1));
+    // On every rank, also one without blocks (the gather is collective).
+    if (!guides.empty()) {
         // Every rank counts all ranks' photons (whole numbers: the sums are exact in any order).
         std::vector<EmissionCell> cells;
         for (const std::vector<EmissionCell>& r : reached)
@@ -442,6 +451,7 @@ void SppmRenderer::runPass(SppmState& st, PassBuffers& buffers) const {
         st.count[i] = nNew;
         st.radius[i] = static_cast<float>(rNew);
     });
+    return counts;
 }
 
 void SppmRenderer::run(SppmState& st, const SppmControl& control, Progress::Style progressStyle,
@@ -469,7 +479,9 @@ void SppmRenderer::run(SppmState& st, const SppmControl& control, Progress::Styl
         }
         if (stop) break;
         const auto tp = std::chrono::steady_clock::now();
-        runPass(st, buffers);
+        const std::array<int64_t, 2> emitted = runPass(st, buffers);
+        stats.sppmPhotons += emitted[0];
+        stats.sppmPhotonsInView += emitted[1];
         const double passSeconds = secondsSince(tp), elapsed = secondsSince(t0);
         stats.photonTracingSeconds += passSeconds;
 

@@ -95,7 +95,8 @@ class SppmRenderer {
 
   private:
     struct PassBuffers;
-    void runPass(SppmState& state, PassBuffers& buffers) const;
+    /// One pass; returns its photons emitted and those that reached a visible point.
+    std::array<int64_t, 2> runPass(SppmState& state, PassBuffers& buffers) const;
 
     const Scene& scene_;
     const LocalCluster local_;
