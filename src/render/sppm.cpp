@@ -332,7 +332,7 @@ std::array<int64_t, 2> SppmRenderer::runPass(SppmState& st, PassBuffers& buffers
         pj[2].fetch_add(fixed(v.b), std::memory_order_relaxed);
         hits[j].fetch_add(1, std::memory_order_relaxed);
     };
-    // Guided emission: each pass's density from the credit of the passes before it.
+    // Guided emission: each pass's density from the counts of the passes before it.
     std::vector<PhotonEmitter> emitters = emitters_;
     std::vector<EmissionGuide> guides;
     if (!creditOffsets_.empty()) {
