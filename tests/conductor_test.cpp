@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
 
 #include "lobe_checks.h"
 #include "material/fresnel.h"
@@ -40,6 +41,27 @@ TEST(Fresnel, ComplexIndexClosedForms) {
     for (float r : {0.0f, 0.04f, 0.5f, 0.95f})
         EXPECT_NEAR(fresnelComplex(1, 1, conductorKFromReflectance(r)), r, 1e-5f);
     EXPECT_NEAR(fresnelComplex(1, 1, conductorKFromReflectance(1)), 0.9999f, 1e-5f);
+}
+
+// The real-arithmetic form against the definition in complex numbers (pbrt-v4's FrComplex),
+// computed in double: r = ½ (|r_∥|² + |r_⊥|²), cos θ_t = √(1 − sin²θ_i / n²), n = η + i k. Over
+// angles, metals, dielectrics (k = 0, both sides of η = 1, beyond the critical angle too) and
+// pbrt's `reflectance` conductors. Float rounding: the largest error here is 2e-7 (the
+// std::complex<float> form it replaced: 3.2e-7).
+TEST(Fresnel, ComplexIndexMatchesItsDefinition) {
+    using C = std::complex<double>;
+    EXPECT_EQ(fresnelComplex(0, 1, 0), 0.0f);  // no interface: the definition's 0 / 0
+    for (double cosI = 0; cosI <= 1.0; cosI += 1.0 / 64)
+        for (float eta : {0.2f, 0.67f, 1.0f, 1.5f, 2.4f})
+            for (float k : {0.0f, 0.01f, 0.5f, 2.45f, 3.9f, 12.0f}) {
+                if (cosI == 0 && eta == 1 && k == 0) continue;
+                const C n(eta, k);
+                const C cosT = std::sqrt(1.0 - (1.0 - cosI * cosI) / (n * n));
+                const double expected = 0.5 * (std::norm((n * cosI - cosT) / (n * cosI + cosT)) +
+                                               std::norm((cosI - n * cosT) / (cosI + n * cosT)));
+                EXPECT_NEAR(fresnelComplex(static_cast<float>(cosI), eta, k), expected, 5e-7)
+                    << "cos " << cosI << " eta " << eta << " k " << k;
+            }
 }
 
 TEST(Conductor, SmoothIsAMirrorOfFresnelWeight) {

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <complex>
 
 namespace pm {
 
@@ -17,14 +16,24 @@ float fresnelDielectric(float cosI, float eta) {
 }
 
 float fresnelComplex(float cosI, float eta, float k) {
-    using C = std::complex<float>;
+    // The same equations in real arithmetic (pbrt-v3's FrConductor): with n² − sin²θ_i =
+    // (a + i b)², |r_⊥|² = (a² + b² + cos² − 2a cos) / (a² + b² + cos² + 2a cos) and
+    // |r_∥|² = |r_⊥|² (t3 − t4) / (t3 + t4). std::complex's division and square root (libgcc's
+    // __divsc3, csqrtf) took a sixth of an SPPM render of veach-mis's metal plates.
     cosI = std::clamp(cosI, 0.0f, 1.0f);
-    const C n(eta, k);
-    const C sin2T = (1.0f - cosI * cosI) / (n * n);
-    const C cosT = std::sqrt(1.0f - sin2T);
-    const C rParallel = (n * cosI - cosT) / (n * cosI + cosT);
-    const C rPerpendicular = (cosI - n * cosT) / (cosI + n * cosT);
-    return 0.5f * (std::norm(rParallel) + std::norm(rPerpendicular));
+    const float cos2 = cosI * cosI, sin2 = 1 - cos2;
+    const float eta2 = eta * eta, k2 = k * k;
+    const float t0 = eta2 - k2 - sin2;
+    const float a2b2 = std::sqrt(t0 * t0 + 4 * eta2 * k2);  // a² + b²
+    // a² = ½ (a² + b² + t0), without the cancellation where t0 < 0 (light from a denser
+    // medium, beyond its critical angle): there it is 2 η² k² / (a² + b² − t0).
+    const float a = std::sqrt(t0 >= 0 ? 0.5f * (a2b2 + t0) : 2 * eta2 * k2 / (a2b2 - t0));
+    const float t1 = a2b2 + cos2, t2 = 2 * cosI * a;
+    if (!(t1 + t2 > 0)) return 0.0f;  // η = 1, k = 0 at grazing incidence: no interface
+    const float rs = (t1 - t2) / (t1 + t2);
+    const float t3 = cos2 * a2b2 + sin2 * sin2, t4 = t2 * sin2;
+    const float rp = rs * (t3 - t4) / (t3 + t4);
+    return 0.5f * (rs + rp);
 }
 
 RGB fresnelConductor(float cosI, RGB eta, RGB k) {
