@@ -12,6 +12,7 @@
 #include "expect_error.h"
 #include "io/scene_file.h"
 #include "io/scene_json.h"
+#include "io/stats_json.h"
 #include "photon/photon_tracer.h"
 #include "photon/photon_walk.h"
 #include "render/path_integrator.h"
@@ -187,6 +188,17 @@ TEST(EmissiveMedium, SppmSeesLeInKirchhoffsCavity) {
     // noise): about 1.1% for the image mean; the radii shrink from their start, and 4% holds
     // their bias as in the photon mapper's test.
     EXPECT_NEAR(sum / static_cast<double>(image.pixels.size()), 1.0, 0.04);
+    // The statistics name the medium and its photons: all of each pass's, of the box's power
+    // 4π σa Le V = 4π · 0.5 · 8 over them (eq. 1).
+    EXPECT_TRUE(stats.lights.empty());
+    ASSERT_EQ(stats.emissiveMedia.size(), 1u);
+    const MediumEmissionStats& glow = stats.emissiveMedia[0];
+    EXPECT_EQ(glow.medium, "glow");
+    EXPECT_EQ(glow.emission.global.photonsEmitted, 20000);
+    EXPECT_NEAR(glow.emission.global.photonPower.g * 20000, 4 * kPi * 0.5 * 8, 1e-3);
+    const nlohmann::json j = statsToJson(stats);
+    EXPECT_EQ(j.at("emissive_media").at(0).at("medium"), "glow");
+    EXPECT_EQ(j.at("emissive_media").at(0).at("photons_emitted"), 20000);
 }
 
 TEST(EmissiveMedium, PowerBeyondAFloatIsAnErrorNamingTheMedium) {

@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "core/rgb.h"
@@ -22,8 +23,15 @@ struct LightStats {
     EmissionStats caustic;  ///< photons for the caustic map
 };
 
+/// The same for an emissive medium's photons (scene/emissive_region.h).
+struct MediumEmissionStats {
+    std::string medium;  ///< its name
+    LightStats emission;
+};
+
 struct Stats {
     std::vector<LightStats> lights;
+    std::vector<MediumEmissionStats> emissiveMedia;
     int64_t globalMapPhotons = 0;
     /// Of them, those within the estimate radius of a point where the camera looks (camera
     /// paths' first three non-specular hits: photon/emission_pilot.h).

@@ -35,6 +35,7 @@ class Writer {
     }
     template <typename T>
     void putAll(const std::vector<T>& v) {
+        if (v.empty()) return;  // data() may be null
         const char* p = reinterpret_cast<const char*>(v.data());
         bytes.append(p, v.size() * sizeof(T));
     }
@@ -59,7 +60,7 @@ class Reader {
     void getAll(std::vector<T>& v, size_t n) {
         if (n > (bytes_.size() - at_) / sizeof(T)) fail();
         v.resize(n);
-        std::memcpy(v.data(), take(n * sizeof(T)), n * sizeof(T));
+        if (n > 0) std::memcpy(v.data(), take(n * sizeof(T)), n * sizeof(T));
     }
     bool done() const { return at_ == bytes_.size(); }
 

@@ -45,6 +45,16 @@ nlohmann::json statsToJson(const Stats& stats) {
          }},
         {"peak_memory_bytes", stats.peakMemoryBytes},
     };
+    if (!stats.emissiveMedia.empty()) {
+        nlohmann::json media = nlohmann::json::array();
+        for (const MediumEmissionStats& m : stats.emissiveMedia) {
+            nlohmann::json entry = emissionToJson(m.emission.global);
+            entry["caustic"] = emissionToJson(m.emission.caustic);
+            entry["medium"] = m.medium;
+            media.push_back(std::move(entry));
+        }
+        j["emissive_media"] = std::move(media);
+    }
     if (stats.sppmPhotons > 0)
         j["sppm_photons"] = {{"emitted", stats.sppmPhotons},
                              {"reached_visible_points", stats.sppmPhotonsInView}};

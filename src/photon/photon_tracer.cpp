@@ -133,6 +133,20 @@ int64_t countNear(const std::vector<Photon>& photons, const ImportanceIndex& ind
 
 }  // namespace
 
+size_t emitterStatsSlots(const Scene& scene) {
+    return scene.lights().size() + scene.emissiveRegions().size();
+}
+
+void setEmissionStats(const Scene& scene, const std::vector<LightStats>& figures, Stats& stats) {
+    const size_t lights = scene.lights().size();
+    stats.lights.assign(figures.begin(), figures.begin() + static_cast<ptrdiff_t>(lights));
+    stats.emissiveMedia.clear();
+    for (size_t r = 0; r < scene.emissiveRegions().size(); ++r)
+        stats.emissiveMedia.push_back(
+            {scene.media()[static_cast<size_t>(scene.emissiveRegions()[r].medium)].name,
+             figures[lights + r]});
+}
+
 std::vector<PhotonEmitter> planPhotonPass(const Scene& scene, const PhotonTracingOptions& opt,
                                           PhotonPass pass, std::vector<ProjectionMap>& maps,
                                           std::vector<LightStats>& stats,
@@ -140,6 +154,7 @@ std::vector<PhotonEmitter> planPhotonPass(const Scene& scene, const PhotonTracin
     const auto& lights = scene.lights();
     std::vector<BoundingSphere> targets = projectionTargets(scene, pass == PhotonPass::Caustic);
     maps.clear();
+    if (stats.size() < emitterStatsSlots(scene)) stats.resize(emitterStatsSlots(scene));
     std::vector<double> weights;
     for (size_t l = 0; l < lights.size(); ++l) {
         const Light& light = lights[l];
@@ -191,10 +206,12 @@ std::vector<PhotonEmitter> planPhotonPass(const Scene& scene, const PhotonTracin
     }
     for (size_t r = 0; r < regions.size(); ++r) {
         const size_t e = lights.size() + r;
+        EmissionStats& es = pass == PhotonPass::Global ? stats[e].global : stats[e].caustic;
+        es.photonsEmitted = counts[e];
         if (counts[e] == 0) continue;
         const uint64_t stream = streamId(pass == PhotonPass::Global ? 1 : 2, e);
-        PhotonEmitter em{nullptr, &maps[e], counts[e],
-                         regions[r].power / static_cast<float>(counts[e]), stream};  // eq. 1
+        es.photonPower = regions[r].power / static_cast<float>(counts[e]);  // eq. 1
+        PhotonEmitter em{nullptr, &maps[e], counts[e], es.photonPower, stream};
         em.medium = regions[r].medium;
         em.region = &regions[r];
         plan.push_back(em);
@@ -207,7 +224,7 @@ PhotonTracingResult tracePhotons(const Scene& scene, const PhotonTracingOptions&
     const LocalCluster local;
     const Cluster& cluster = clusterOrNull ? *clusterOrNull : local;
     PhotonTracingResult result;
-    result.lights.resize(scene.lights().size());
+    result.lights.resize(emitterStatsSlots(scene));
     std::atomic<int64_t> depthLimited{0};
     std::vector<std::optional<ProjectionCells>> cells(scene.lights().size());
     for (PhotonPass pass : {PhotonPass::Global, PhotonPass::Caustic}) {

@@ -63,10 +63,10 @@ struct PhotonTracingResult {
     /// Scattering events in media after at least one bounce or scattering (both passes: L S+ V
     /// from the caustic pass when it runs), for the volume photon map.
     std::vector<Photon> volume;
-    std::vector<LightStats> lights;
-    int64_t depthLimited = 0;      ///< paths the depth guard ended
-    int64_t invalidPhotons = 0;    ///< hits whose power came out NaN or infinite: not stored
-    int64_t globalNearCamera = 0;  ///< global photons within the importance radius of a point
+    std::vector<LightStats> lights;  ///< per light, then per emissive region (emissionStats)
+    int64_t depthLimited = 0;        ///< paths the depth guard ended
+    int64_t invalidPhotons = 0;      ///< hits whose power came out NaN or infinite: not stored
+    int64_t globalNearCamera = 0;    ///< global photons within the importance radius of a point
 };
 
 /// Traces both passes on all cores. The result depends on the seed only, not on the number of
@@ -80,10 +80,15 @@ PhotonTracingResult tracePhotons(const Scene& scene, const PhotonTracingOptions&
 /// The per-light shares of one pass: projection maps (into `maps`, which the result points
 /// into), budget split by the power each light sends toward its targets (so that all photons
 /// carry about the same power), and the photon power of eqs. 1 and 2; fills the pass's part of
-/// `stats` (one per light). Photon i of share e draws from Rng(options.seed, streamId(e.stream,
-/// i)).
-/// `cells`, when given (one slot per light), keeps each light's ProjectionCells for the other
-/// pass: the two passes' maps differ only in their targets.
+/// `stats` (one per light, then one per emissive region: emitterStatsSlots; resized to that).
+/// Photon i of share e draws from Rng(options.seed, streamId(e.stream, i)). `cells`, when given
+/// (one slot per light), keeps each light's ProjectionCells for the other pass: the two passes'
+/// maps differ only in their targets. The entries planPhotonPass fills: the scene's lights and its
+/// emissive regions.
+size_t emitterStatsSlots(const Scene& scene);
+/// Stats::lights and Stats::emissiveMedia from planPhotonPass's figures.
+void setEmissionStats(const Scene& scene, const std::vector<LightStats>& figures, Stats& stats);
+
 std::vector<PhotonEmitter> planPhotonPass(
     const Scene& scene, const PhotonTracingOptions& options, PhotonPass pass,
     std::vector<ProjectionMap>& maps, std::vector<LightStats>& stats,

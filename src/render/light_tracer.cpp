@@ -127,10 +127,11 @@ Image traceLightImage(const Scene& scene, const RenderSettings& s, Progress::Sty
     opt.maxDepth = s.maxDepth;
     opt.seed = s.seed;
     std::vector<ProjectionMap> maps;
-    stats.lights.assign(scene.lights().size(), LightStats{});
+    std::vector<LightStats> figures(emitterStatsSlots(scene));
     // The global pass's emitters and streams: the light tracer follows the same photons.
     std::vector<PhotonEmitter> emitters =
-        planPhotonPass(scene, opt, PhotonPass::Global, maps, stats.lights);
+        planPhotonPass(scene, opt, PhotonPass::Global, maps, figures);
+    setEmissionStats(scene, figures, stats);
 
     std::vector<PhotonBlock> blocks = photonBlocks(emitters);
 

@@ -26,6 +26,7 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 /// Adds one pass's stats to the run's: times and counts summed, the maps' sizes the last pass's.
 void accumulate(Stats& run, const Stats& pass) {
     run.lights = pass.lights;
+    run.emissiveMedia = pass.emissiveMedia;
     run.globalMapPhotons = pass.globalMapPhotons;
     run.globalNearCamera = pass.globalNearCamera;
     run.causticMapPhotons = pass.causticMapPhotons;

@@ -63,7 +63,7 @@ PhotonMaps buildPhotonMaps(const Scene& scene, const RenderSettings& s, Stats& s
     auto t0 = std::chrono::steady_clock::now();
     PhotonTracingResult traced = tracePhotons(scene, opt, cluster);
     stats.photonTracingSeconds = secondsSince(t0);
-    stats.lights = traced.lights;
+    setEmissionStats(scene, traced.lights, stats);
     stats.photonsDepthLimited = traced.depthLimited;
     stats.invalidPhotons = traced.invalidPhotons;
 

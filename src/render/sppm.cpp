@@ -220,7 +220,7 @@ SppmRenderer::SppmRenderer(const Scene& scene, const Cluster* cluster)
     opt.projectionResolution = s.projectionResolution;
     opt.maxDepth = s.maxDepth;
     opt.guideEmission = s.guidesEmission();
-    lightStats_.assign(scene.lights().size(), LightStats{});
+    lightStats_.assign(emitterStatsSlots(scene), LightStats{});
     emitters_ = planPhotonPass(scene, opt, PhotonPass::Global, maps_, lightStats_);
     if (s.guidesEmission()) {
         creditOffsets_.push_back(0);
@@ -510,7 +510,7 @@ void SppmRenderer::run(SppmState& st, const SppmControl& control, Progress::Styl
         }
     }
     progress.finish();
-    stats.lights = lightStats_;
+    setEmissionStats(scene_, lightStats_, stats);
     stats.passes = st.pass;
 }
 
