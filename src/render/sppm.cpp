@@ -32,9 +32,10 @@ constexpr float kRadiusFootprints = 2;
 /// emitted uniformly, so that a photon's weight stays below 1 / 0.25. Chosen on classroom at
 /// 60 s (one thread; clamped RMSE 0.255 unguided) and tests/sppm_test.cpp's window room at 16
 /// passes: κ = 1 kept the room's error below the uniform emission's but lost half of
-/// classroom's gain (0.150 against 0.120 at κ = 0.02); κ = 0 gained most on classroom (0.096)
-/// and lost on the room (RMSE 0.05 to 0.07 against 0.031 to 0.035 uniform); a share of 0.1
-/// gave classroom 0.117 and the room more error than 0.25. docs/rendering.md.
+/// classroom's gain (0.150 against 0.120 at κ = 0.02); no prior, the weighted credit alone,
+/// gained most on classroom (0.096) and lost on the room (with a share from the credit's
+/// spread: RMSE 0.04 to 0.07 against 0.031 to 0.035 uniform); a share of 0.1 gave classroom
+/// 0.117 and the room more error than 0.25. docs/rendering.md.
 constexpr double kGuidePrior = 0.02, kGuidedUniformShare = 0.25;
 
 /// Where a pass's camera path ended: on a diffuse or glossy surface (sp), or at a real
