@@ -31,7 +31,7 @@ struct MediumEmissionStats {
 
 struct Stats {
     std::vector<LightStats> lights;
-    std::vector<MediumEmissionStats> emissiveMedia;
+    std::vector<MediumEmissionStats> emissiveMedia;  ///< one per emissive region, in scene order
     int64_t globalMapPhotons = 0;
     /// Of them, those within the estimate radius of a point where the camera looks (camera
     /// paths' first three non-specular hits: photon/emission_pilot.h).
