@@ -127,7 +127,7 @@ Image traceLightImage(const Scene& scene, const RenderSettings& s, Progress::Sty
     opt.maxDepth = s.maxDepth;
     opt.seed = s.seed;
     std::vector<ProjectionMap> maps;
-    std::vector<LightStats> figures(emitterStatsSlots(scene));
+    std::vector<LightStats> figures;  // planPhotonPass sizes it
     // The global pass's emitters and streams: the light tracer follows the same photons.
     std::vector<PhotonEmitter> emitters =
         planPhotonPass(scene, opt, PhotonPass::Global, maps, figures);

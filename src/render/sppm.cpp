@@ -221,7 +221,6 @@ SppmRenderer::SppmRenderer(const Scene& scene, const Cluster* cluster)
     opt.projectionResolution = s.projectionResolution;
     opt.maxDepth = s.maxDepth;
     opt.guideEmission = s.guidesEmission();
-    lightStats_.assign(emitterStatsSlots(scene), LightStats{});
     emitters_ = planPhotonPass(scene, opt, PhotonPass::Global, maps_, lightStats_);
     if (s.guidesEmission()) {
         creditOffsets_.push_back(0);
