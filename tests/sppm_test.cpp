@@ -247,41 +247,53 @@ TEST(Sppm, GuidedEmissionKeepsTheWindowRoomsMeanWithMorePhotonsInView) {
     }
 }
 
-TEST(Sppm, GridFindsEveryPointWithinACell) {
-    // Brute force: every point within `cell` of a query is visited exactly once.
+TEST(Sppm, GridFindsExactlyThePointsWithinTheirRadii) {
+    // Brute force: a query visits every point whose own radius reaches it, once, and no other.
+    // Radii from 0.001 to 0.1, so cells are far wider than most.
     Rng rng(3, 3);
     std::vector<Vec3> points(2000);
-    for (Vec3& p : points)
-        p = Vec3(rng.uniform(), rng.uniform(), rng.uniform()) * 2.0f - Vec3(1, 1, 1);
-    const float cell = 0.1f;
-    VisiblePointGrid grid(points, cell);
-    for (int q = 0; q < 200; ++q) {
-        Vec3 x = Vec3(rng.uniform(), rng.uniform(), rng.uniform()) * 2.0f - Vec3(1, 1, 1);
-        std::vector<int> seen(points.size(), 0);
-        grid.forEachNear(x, [&](uint32_t i) { ++seen[i]; });
-        for (size_t i = 0; i < points.size(); ++i) {
-            ASSERT_LE(seen[i], 1);
-            if (length(points[i] - x) <= cell) {
-                ASSERT_EQ(seen[i], 1) << "point " << i;
-            }
-        }
+    std::vector<float> radii(points.size());
+    for (size_t i = 0; i < points.size(); ++i) {
+        points[i] = Vec3(rng.uniform(), rng.uniform(), rng.uniform()) * 2.0f - Vec3(1, 1, 1);
+        radii[i] = 0.001f + 0.099f * rng.uniform() * rng.uniform();
     }
+    VisiblePointGrid grid(points, radii);
+    int found = 0;
+    for (int q = 0; q < 2000; ++q) {
+        // Half the queries within 0.00087 of a point, inside its radius however small.
+        Vec3 x = Vec3(rng.uniform(), rng.uniform(), rng.uniform()) * 2.0f - Vec3(1, 1, 1);
+        if (q % 2 == 0) x = points[q] + (x * 0.0005f);
+        std::vector<uint32_t> seen;
+        grid.forEachWithin(x, [&](uint32_t i) { seen.push_back(i); });
+        std::sort(seen.begin(), seen.end());
+        std::vector<uint32_t> expected;
+        for (size_t i = 0; i < points.size(); ++i) {
+            const Vec3 d = points[i] - x;
+            if (dot(d, d) <= radii[i] * radii[i]) expected.push_back(static_cast<uint32_t>(i));
+        }
+        ASSERT_EQ(seen, expected) << "query " << q;
+        found += static_cast<int>(seen.size());
+    }
+    EXPECT_GE(found, 1000);  // at least the 1000 points queried near
 }
 
 TEST(Sppm, GridCellsOfATinyRadiusFarFromTheOriginStayDefined) {
-    // A radius of 1e-30 (1/cell is infinite in float) and points at ±1e10 and 0: every cell
+    // A radius of 1e-30 (1/cell is near float's limit) and points at ±1e10 and 0: every cell
     // index would be a float beyond int64 or a NaN; clamped, the points are still found.
     const std::vector<Vec3> points{{1e10f, 0, 0}, {1e10f, 0, 0}, {-1e10f, 5, 0}, {0, 0, 0}};
-    VisiblePointGrid grid(points, 1e-30f);
+    const std::vector<float> radii(points.size(), 1e-30f);
+    VisiblePointGrid grid(points, radii);
     for (const Vec3& x : points) {
         std::vector<int> seen(points.size(), 0);
-        grid.forEachNear(x, [&](uint32_t i) { ++seen[i]; });
-        for (size_t i = 0; i < points.size(); ++i) {
-            if (points[i] == x) {
-                EXPECT_EQ(seen[i], 1) << "point " << i;
-            }
-        }
+        grid.forEachWithin(x, [&](uint32_t i) { ++seen[i]; });
+        for (size_t i = 0; i < points.size(); ++i) EXPECT_EQ(seen[i], points[i] == x ? 1 : 0);
     }
+}
+
+TEST(Sppm, GridRefusesPointsWithoutARadius) {
+    const std::vector<Vec3> points{{0, 0, 0}, {1, 0, 0}};
+    EXPECT_THROW(VisiblePointGrid(points, std::vector<float>{0, 0}), Error);
+    EXPECT_THROW(VisiblePointGrid(points, std::vector<float>{0.1f}), Error);
 }
 
 TEST(Sppm, SceneKeysSetItsSettings) {

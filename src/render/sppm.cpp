@@ -171,6 +171,8 @@ struct SppmRenderer::PassBuffers {
     std::vector<std::optional<VisiblePoint>> found;  ///< per pixel
     std::vector<const VisiblePoint*> vps;            ///< the found ones, in pixel order
     std::vector<Vec3> positions;
+    std::vector<float> radii;  ///< the found ones' current radii
+    VisiblePointGrid grid;
     /// Per visible point j: Φ as fixed point in [3j, 3j + 3), the photon count M at 3n + j.
     std::unique_ptr<std::atomic<int64_t>[]> deposits;
     /// The deposits summed over the cluster's ranks, in the same layout.
@@ -179,9 +181,11 @@ struct SppmRenderer::PassBuffers {
 
 size_t sppmBytesPerPixel() {
     // The state (radius 4 B, three doubles of flux and of direct light, one of count), the
-    // pass's visible point with its BSDF, its pointer and grid entry, and the deposits.
+    // pass's visible point with its BSDF, its pointer, position and radius, and its grid
+    // entry (a sort key, position and squared radius, index, two hash slots). The deposits
+    // are counted apart.
     return 4 + 7 * sizeof(double) + sizeof(std::optional<VisiblePoint>) + sizeof(void*) +
-           sizeof(Vec3) + 8;
+           sizeof(Vec3) + sizeof(float) + 8 + 16 + 4 + 8;
 }
 
 float sppmDefaultRadius(const Scene& scene) {
@@ -291,13 +295,14 @@ std::array<int64_t, 2> SppmRenderer::runPass(SppmState& st, PassBuffers& buffers
     });
     std::vector<const VisiblePoint*>& vps = buffers.vps;
     std::vector<Vec3>& positions = buffers.positions;
+    std::vector<float>& radii = buffers.radii;
     vps.clear();
     positions.clear();
-    float maxRadius = 0;
+    radii.clear();
     for (std::optional<VisiblePoint>& v : found)
         if (v && !v->beta.isBlack() && v->beta.isFinite()) {
-            maxRadius = std::max(maxRadius, st.radius[v->pixel]);
             positions.push_back(v->p);
+            radii.push_back(st.radius[v->pixel]);
             vps.push_back(&*v);
         }
     st.pass += 1;
@@ -316,7 +321,8 @@ std::array<int64_t, 2> SppmRenderer::runPass(SppmState& st, PassBuffers& buffers
     if (vps.empty()) return {0, 0};
 
     // 2. The grid, and 3. the photons of this pass deposited at the visible points.
-    const VisiblePointGrid grid(positions, maxRadius);
+    VisiblePointGrid& grid = buffers.grid;
+    grid.build(positions, radii);
     std::atomic<int64_t>* phi = buffers.deposits.get();
     std::atomic<int64_t>* hits = phi + 3 * vps.size();
     parallelFor(4 * vps.size(), [&](size_t k) { phi[k].store(0, std::memory_order_relaxed); });
@@ -370,13 +376,10 @@ std::array<int64_t, 2> SppmRenderer::runPass(SppmState& st, PassBuffers& buffers
                     // Direct light is the camera pass's light sample (a light's, not an
                     // emissive medium's).
                     if (depth == 0 && em.directByLightSampling()) return;
-                    grid.forEachNear(hit.p, [&](uint32_t j) {
+                    grid.forEachWithin(hit.p, [&](uint32_t j) {
                         const VisiblePoint& vp = *vps[j];
                         // The photon's depth + 1 events, this one shared with the point's.
                         if (!vp.sp || depth + vp.events > s.maxDepth) return;
-                        const float r = st.radius[vp.pixel];
-                        const Vec3 d = vp.p - hit.p;
-                        if (dot(d, d) > r * r) return;
                         visible = true;
                         deposit(j, power * vp.sp->f(psp.wo));
                     });
@@ -384,12 +387,10 @@ std::array<int64_t, 2> SppmRenderer::runPass(SppmState& st, PassBuffers& buffers
                 [&](const MediumEvent& e, Vec3 wp, int medium, const RGB& power, bool, int depth) {
                     // Single scattering is the camera pass's too.
                     if (depth == 0 && em.directByLightSampling()) return;
-                    grid.forEachNear(e.p, [&](uint32_t j) {
+                    grid.forEachWithin(e.p, [&](uint32_t j) {
                         const VisiblePoint& vp = *vps[j];
                         if (vp.sp || vp.medium != medium || depth + vp.events > s.maxDepth) return;
-                        const float r = st.radius[vp.pixel];
-                        const Vec3 d = vp.p - e.p;
-                        if (dot(d, d) > r * r) return;
+                        const float r = radii[j];
                         // The sphere's volume (4/3) π r³ is the disc's π r² times 4r/3: the
                         // 3/(4r) here lets the pixel's π r² normalise both (the update keeps
                         // τ/r², so each pass's deposits keep that pass's r).
