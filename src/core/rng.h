@@ -2,9 +2,11 @@
 // photon and pixel sample derives its random numbers from (seed, stream) and not from a thread.
 #pragma once
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <initializer_list>
+#include <span>
 
 namespace pm {
 
@@ -27,12 +29,28 @@ class Rng {
         auto rot = static_cast<uint32_t>(old >> 59u);
         return (xorshifted >> rot) | (xorshifted << ((-rot) & 31u));
     }
-    /// Uniform float in [0, 1): 24 random mantissa bits, never 1.
-    float uniform() { return static_cast<float>(nextU32() >> 8) * 0x1p-24f; }
+    /// Uniform float in [0, 1): 24 random mantissa bits, never 1. The prefix first, if set.
+    float uniform() {
+        if (next_ < count_) [[unlikely]]
+            return prefix_[next_++];
+        return static_cast<float>(nextU32() >> 8) * 0x1p-24f;
+    }
+
+    static constexpr int kMaxPrefix = 16;
+    /// The next values uniform() returns are `values` (at most kMaxPrefix, each in [0, 1)),
+    /// then the stream's own: a sample's first dimensions from a low-discrepancy set
+    /// (core/sobol.h), the rest of its path random.
+    void setPrefix(std::span<const float> values) {
+        count_ = static_cast<uint8_t>(std::min<size_t>(values.size(), kMaxPrefix));
+        std::copy_n(values.begin(), count_, prefix_);
+        next_ = 0;
+    }
 
   private:
     uint64_t state_;
     uint64_t inc_;
+    uint8_t next_ = 0, count_ = 0;
+    float prefix_[kMaxPrefix]{};
 };
 
 /// Mixes several integers into one well-spread 64-bit stream id (splitmix64 finaliser).

@@ -14,6 +14,7 @@
 #include "core/parallel.h"
 #include "core/rng.h"
 #include "core/sampling.h"
+#include "core/sobol.h"
 #include "photon/emission_pilot.h"
 #include "photon/photon_tracer.h"
 #include "render/medium_direct.h"
@@ -26,7 +27,11 @@ namespace pm {
 namespace {
 
 constexpr uint64_t kCameraStream = 4;  ///< after the photon tracer's 1, 2 and the camera's 3
-constexpr int kRadiusRays = 8;         ///< per side of the grid sppmDefaultRadius probes
+/// A camera path's dimensions drawn from the padded Sobol' sequence, the rest independent: 8
+/// cover a directly seen diffuse point's pixel, lobe choice and light sample (measured on the
+/// Cornell box: 2 or 4 gain nothing, 8 and 16 the same 10%; docs/sppm.md).
+constexpr int kSobolDimensions = 8;
+constexpr int kRadiusRays = 8;  ///< per side of the grid sppmDefaultRadius probes
 constexpr float kRadiusFootprints = 2;
 /// Guided emission (guidedImportance): the prior's photons κ and the share of each pass's photons
 /// emitted uniformly, so that a photon's weight stays below 1 / 0.25. Chosen on classroom at
@@ -280,11 +285,17 @@ std::array<int64_t, 2> SppmRenderer::runPass(SppmState& st, PassBuffers& buffers
 
     // 1. Camera paths, one per pixel, each from its own stream of (seed, pass, pixel).
     std::vector<std::optional<VisiblePoint>>& found = buffers.found;
+    const uint64_t sobolSeed = streamId(s.seed, kCameraStream);
     parallelFor(static_cast<size_t>(h), [&](size_t row) {
         const int y = static_cast<int>(row);
         for (int x = 0; x < w; ++x) {
             const size_t i = static_cast<size_t>(y) * w + x;
             Rng rng(s.seed, streamId(streamId(kCameraStream, pass), i));
+            // The path's first dimensions (the pixel and its light sample, for a diffuse
+            // point seen directly) stratified over the pixel's passes.
+            std::array<float, kSobolDimensions> u;
+            paddedSobol(streamId(sobolSeed, i), static_cast<uint32_t>(pass), u);
+            rng.setPrefix(u);
             RGB L;
             found[i] = cameraPath(scene_, x, y, rng, L);
             if (!L.isFinite()) continue;  // dropped, as the path tracer drops it
