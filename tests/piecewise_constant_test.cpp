@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "chi_square.h"
@@ -50,6 +52,45 @@ TEST(PiecewiseConstant, DiscreteChoiceLeavesAUniformRemainder) {
     EXPECT_EQ(d.sampleDiscrete(u), 1u);
     EXPECT_NEAR(u, 0.5f, 1e-6f);
     EXPECT_NEAR(d.cellProbability(1), 0.75f, 1e-7f);
+}
+
+TEST(PiecewiseConstant, GuidedSearchFindsTheCellOfTheWholeSearch) {
+    // Tables above the guide's threshold: the cell drawn for u is the last whose cumulative
+    // probability is ≤ u, as a search of the whole table (here over a cdf summed the same way)
+    // finds it; u at every cell boundary and the floats either side of it, and random u.
+    Rng rng(11, 5);
+    for (size_t n : {65u, 1000u, 4097u}) {
+        for (int pattern = 0; pattern < 4; ++pattern) {
+            std::vector<float> f(n);
+            for (size_t i = 0; i < n; ++i) {
+                const float r = rng.uniform();
+                f[i] = pattern == 0   ? r
+                       : pattern == 1 ? (r < 0.8f ? 0.0f : r)        // mostly empty cells
+                       : pattern == 2 ? (i == n / 3 ? 1e6f : 1e-3f)  // one spike
+                                      : std::pow(0.9f, static_cast<float>(i % 200));
+            }
+            const PiecewiseConstant1D d(f);
+            std::vector<double> cdf(n + 1, 0.0);
+            for (size_t i = 0; i < n; ++i) cdf[i + 1] = cdf[i] + static_cast<double>(f[i]);
+            for (double& c : cdf) c /= cdf[n];
+            cdf[n] = 1.0;
+            std::vector<float> us{0.0f, 0x1.fffffep-1f};
+            for (size_t i = 1; i < n; ++i) {
+                const auto c = static_cast<float>(cdf[i]);
+                us.insert(us.end(), {c, std::nextafter(c, 0.0f), std::nextafter(c, 1.0f)});
+            }
+            for (int k = 0; k < 2000; ++k) us.push_back(rng.uniform());
+            for (float u : us) {
+                if (!(u >= 0.0f && u < 1.0f)) continue;
+                const auto whole = static_cast<size_t>(
+                    std::upper_bound(cdf.begin(), cdf.end(), static_cast<double>(u)) - cdf.begin());
+                const size_t expected = std::clamp<size_t>(whole, 1, n) - 1;
+                float v = u;
+                ASSERT_EQ(d.sampleDiscrete(v), expected)
+                    << "n " << n << " pattern " << pattern << " u " << u;
+            }
+        }
+    }
 }
 
 TEST(PiecewiseConstant, AllZeroIsUniform) {

@@ -27,13 +27,36 @@ PiecewiseConstant1D::PiecewiseConstant1D(std::span<const float> f) {
         for (size_t i = 0; i <= n; ++i) cdf_[i] = static_cast<double>(i) / static_cast<double>(n);
     }
     cdf_[n] = 1.0;
+    if (n > kGuided && n < (size_t{1} << 31)) {
+        guide_.resize(n + 1);
+        size_t i = 0;
+        for (size_t k = 0; k <= n; ++k) {
+            while (i < cdf_.size() && bucket(cdf_[i]) < k) ++i;
+            guide_[k] = static_cast<uint32_t>(i);
+        }
+    }
+}
+
+size_t PiecewiseConstant1D::bucket(double x) const {
+    const size_t n = size();
+    const double c = x * static_cast<double>(n);
+    if (!(c >= 0)) return 0;  // and NaN
+    return c < static_cast<double>(n - 1) ? static_cast<size_t>(c) : n - 1;
 }
 
 size_t PiecewiseConstant1D::sampleDiscrete(float& u) const {
     // The last i with cdf_[i] <= u: cells of zero probability have no width and are skipped.
     const double du = u;
     const size_t n = size();
-    size_t i = static_cast<size_t>(std::upper_bound(cdf_.begin(), cdf_.end(), du) - cdf_.begin());
+    // b is monotonic: cells before guide_[b(u)] end at or below u, the one at guide_[b(u) + 1]
+    // above it.
+    auto first = cdf_.begin(), last = cdf_.end();
+    if (!guide_.empty()) {
+        const size_t k = bucket(du);
+        last = first + guide_[k + 1];
+        first += guide_[k];
+    }
+    size_t i = static_cast<size_t>(std::upper_bound(first, last, du) - cdf_.begin());
     i = std::clamp<size_t>(i, 1, n) - 1;
     const double width = cdf_[i + 1] - cdf_[i];
     u = width > 0 ? std::min(static_cast<float>((du - cdf_[i]) / width), kOneMinusEpsilon) : 0.0f;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -37,6 +38,13 @@ class PiecewiseConstant1D {
     /// (in double: the only copy of the table, exact enough for millions of cells).
     std::vector<double> cdf_{0.0, 1.0};
     double integral_ = 0;
+    /// A guide table (Chen and Asau 1974's cutpoints), for more than kGuided cells: with
+    /// b(x) = min(⌊x n⌋, n − 1), guide_[k] is the first i with b(cdf_[i]) ≥ k, so the search
+    /// for u stays within [guide_[b(u)], guide_[b(u) + 1]]: a cell or two instead of log₂ n
+    /// cache misses over an environment map's table, and the same cell as the whole search.
+    static constexpr size_t kGuided = 64;
+    std::vector<uint32_t> guide_;
+    size_t bucket(double x) const;
 };
 
 /// A density on [0, 1)² from a table of nx × ny values (row y, column x at f[y·nx + x]):
