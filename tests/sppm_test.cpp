@@ -247,6 +247,45 @@ TEST(Sppm, GuidedEmissionKeepsTheWindowRoomsMeanWithMorePhotonsInView) {
     }
 }
 
+// A near-mirror metal floor (roughness 0.002, not smooth enough to be a delta lobe) reflecting
+// a white wall under a uniform sky. A density estimate on the floor would need photons within
+// its narrow lobe: the camera path follows the glossy lobe to the wall instead. Against the path
+// tracer at 1024 spp (two seeds' means agree to 0.003%): SPPM's mean measured −0.26% and −0.15%
+// (seeds 1, 2), RMSE 0.044 and 0.044; ending the path on the floor gave +27% and +22%, RMSE 12
+// and 9 (fireflies). So 1% on the mean and 0.1 on the RMSE.
+TEST(Sppm, FollowsANearMirrorMetalInsteadOfEstimatingIt) {
+    const char* kScene = R"({
+  "camera": {"position": [0, 0, 1], "look_at": [0, 2, 0], "up": [0, 0, 1], "fov": 60,
+             "width": 48, "height": 32},
+  "render": {"max_depth": 8},
+  "materials": {"white": {"diffuse": [0.8, 0.8, 0.8]},
+                "metal": {"type": "conductor", "reflectance": [0.9, 0.9, 0.9], "roughness": 0.002,
+                          "remaproughness": false}},
+  "shapes": [
+    {"type": "quad", "corner": [-4, -2, 0], "edge1": [8, 0, 0], "edge2": [0, 5, 0], "material": "metal"},
+    {"type": "quad", "corner": [-4, 3, 0], "edge1": [8, 0, 0], "edge2": [0, 0, 4], "material": "white"}
+  ],
+  "lights": [{"type": "environment", "radiance": [1, 1, 1]}]
+})";
+    const SceneDescription desc = parseScene(kScene, "floor.json", ".", nullptr);
+    SceneDescription pathDesc = desc;
+    pathDesc.render.integrator = Integrator::Path;
+    pathDesc.render.spp = 1024;
+    Scene pathScene(std::move(pathDesc));
+    const Image reference = render(pathScene, Progress::Style::Quiet).image;
+    SceneDescription sppmDesc = desc;
+    sppmDesc.render.photonsPerPass = 20000;
+    sppmDesc.render.seed = 1;
+    const Image image = sppmOf(sppmDesc, true, 64);
+    EXPECT_NEAR(test::imageMean(image) / test::imageMean(reference), 1.0, 0.01);
+    double sum = 0;
+    for (size_t i = 0; i < image.pixels.size(); ++i) {
+        const double d = image.pixels[i].average() - reference.pixels[i].average();
+        sum += d * d;
+    }
+    EXPECT_LT(std::sqrt(sum / static_cast<double>(image.pixels.size())), 0.1);
+}
+
 TEST(Sppm, GridFindsExactlyThePointsWithinTheirRadii) {
     // Brute force: a query visits every point whose own radius reaches it, once, and no other.
     // Radii from 0.001 to 0.1, so cells are far wider than most.

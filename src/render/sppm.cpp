@@ -114,13 +114,14 @@ std::optional<VisiblePoint> cameraPath(const Scene& scene, int x, int y, Rng& rn
     RGB beta(fs.weight * filter.signedNormalization());
     const uint32_t pixel = static_cast<uint32_t>(y) * scene.camera().width() + x;
     int medium = scene.cameraMedium();
+    bool countEmission = true;  // false right after a glossy vertex: its direct light has it
     for (int depth = 0; depth < scene.settings().maxDepth; ++depth) {
         SpectralMis mis = startPath(scene, rng);
         const MediumStep step = nextEvent(scene, ray, medium, rng, mis, beta);
         if (step.kind == MediumStep::Kind::Absorbed) break;
         beta *= mis.weight();
         if (step.kind == MediumStep::Kind::Escaped) {
-            if (const Light* env = scene.environment())
+            if (const Light* env = scene.environment(); env && countEmission)
                 L += beta * env->emittedRadiance(ray.d, ray.d);
             break;
         }
@@ -143,26 +144,45 @@ std::optional<VisiblePoint> cameraPath(const Scene& scene, int x, int y, Rng& rn
         }
         const SurfaceHit& hit = step.hit;
         ShadingPoint sp(scene, hit, -ray.d, TransportMode::Radiance, medium);
-        if (hit.emitter >= 0)
+        if (hit.emitter >= 0 && countEmission)
             L += beta * scene.lights()[static_cast<size_t>(hit.emitter)].emittedRadiance(
                             sp.wo, hit.ng, hit.uv);
         const Bsdf& bsdf = sp.bsdf();
-        const float wd = bsdf.albedo(LobeFlags::NonDelta).average();
+        const float wd = bsdf.albedo(LobeFlags::Diffuse).average();
+        const float wg = bsdf.albedo(LobeFlags::Glossy).average();
         const float ws = bsdf.albedo(LobeFlags::Specular).average();
-        const float total = wd + ws;
+        const float total = wd + wg + ws;
         if (!(total > 0)) break;
         const float u = rng.uniform() * total;
         if (u < wd) {
             beta *= total / wd;
-            L += beta * sp.directLight(rng);
+            L += beta * sp.directLight(rng, LobeFlags::Diffuse);
             return VisiblePoint{sp, sp.p, sp.wo, -1, nullptr, beta, pixel, depth + 1};
         }
+        if (u < wd + wg) {
+            // Glossy lobes are followed, not estimated: a density estimate of a narrow lobe
+            // finds almost no photon within it (a near-mirror coat's reflection). Their direct
+            // light is this vertex's (both strategies), so the next hit's emission is not.
+            beta *= total / wg;
+            L += beta * sp.directLight(rng, LobeFlags::Glossy);
+            const float ul = rng.uniform(), uc = rng.uniform(), u1 = rng.uniform(),
+                        u2 = rng.uniform();
+            std::optional<LobeSample> s = bsdf.sample(LobeFlags::Glossy, ul, uc, Vec2(u1, u2));
+            if (!s || s->weight.isBlack()) break;
+            beta *= s->weight;
+            ray = sp.spawn(s->wi);
+            medium = sp.mediumToward(s->wi);
+            countEmission = false;
+            continue;
+        }
         const float uc = rng.uniform();
-        std::optional<LobeSample> s = bsdf.sample(LobeFlags::Specular, (u - wd) / ws, uc, Vec2());
+        std::optional<LobeSample> s =
+            bsdf.sample(LobeFlags::Specular, (u - wd - wg) / ws, uc, Vec2());
         if (!s || s->weight.isBlack()) break;
         beta *= s->weight * (total / ws);
         ray = sp.spawn(s->wi);
         medium = sp.mediumToward(s->wi);
+        countEmission = true;
     }
     return std::nullopt;
 }
@@ -392,7 +412,7 @@ std::array<int64_t, 2> SppmRenderer::runPass(SppmState& st, PassBuffers& buffers
                         // The photon's depth + 1 events, this one shared with the point's.
                         if (!vp.sp || depth + vp.events > s.maxDepth) return;
                         visible = true;
-                        deposit(j, power * vp.sp->f(psp.wo));
+                        deposit(j, power * vp.sp->bsdf().f(psp.wo, LobeFlags::Diffuse));
                     });
                 },
                 [&](const MediumEvent& e, Vec3 wp, int medium, const RGB& power, bool, int depth) {

@@ -85,24 +85,25 @@ float ShadingPoint::sampleVisibleLight(const Light& light, Rng& rng, LightSample
     return cosTheta;
 }
 
-RGB ShadingPoint::directLight(Rng& rng) const {
+RGB ShadingPoint::directLight(Rng& rng, LobeFlags kinds) const {
     RGB L;
     // The light strategy: the lights the scene's light sampler picks, one sample each.
     scene_->lightSampler().forEachSample(rng.uniform(), [&](int index, float pmf) {
         const Light& light = scene_->lights()[static_cast<size_t>(index)];
         LightSample ls;
         const float cosTheta = sampleVisibleLight(light, rng, ls);
-        const RGB f = cosTheta > 0 ? bsdf_.f(ls.wi) : RGB(0.0f);
+        const RGB f = cosTheta > 0 ? bsdf_.f(ls.wi, kinds) : RGB(0.0f);
         if (f.isBlack()) return;
         // A BSDF-sampled ray can find a light that is not a delta light.
-        const float w = light.isDelta() ? 1.0f : powerHeuristic(pmf * ls.pdf, bsdf_.pdf(ls.wi));
+        const float w =
+            light.isDelta() ? 1.0f : powerHeuristic(pmf * ls.pdf, bsdf_.pdf(ls.wi, kinds));
         L += ls.radiance * f * (cosTheta * w / pmf);
     });
     if (!scene_->hasFindableLights()) return L;
     // The BSDF strategy: one sample of the non-delta lobes; the light it finds, if any, with
     // the power heuristic against that light's own sampling.
     const float ul = rng.uniform(), uc = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
-    std::optional<LobeSample> s = bsdf_.sample(LobeFlags::NonDelta, ul, uc, Vec2(u1, u2));
+    std::optional<LobeSample> s = bsdf_.sample(kinds, ul, uc, Vec2(u1, u2));
     if (!s || s->weight.isBlack() || !(s->pdf > 0)) return L;
     const LightSampler& sampler = scene_->lightSampler();
     SurfaceHit hit;

@@ -55,8 +55,9 @@ class ShadingPoint {
     /// chosen by the scene's light sampler (probability pmf ∝ power), L f |cos θ| / (p pmf),
     /// combined by multiple importance sampling (Veach's power heuristic) with one
     /// BSDF-sampled ray that finds the area and environment lights. The path tracer uses its
-    /// own continuation ray as that sample instead (render/path_integrator.cpp).
-    RGB directLight(Rng& rng) const;
+    /// own continuation ray as that sample instead (render/path_integrator.cpp). `kinds`
+    /// restricts both strategies to those lobes (SPPM splits a hit's diffuse and glossy lobes).
+    RGB directLight(Rng& rng, LobeFlags kinds = LobeFlags::NonDelta) const;
 
     Vec3 p;
     Vec3 wo;
