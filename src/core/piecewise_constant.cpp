@@ -10,7 +10,11 @@ constexpr float kOneMinusEpsilon = 0x1.fffffep-1f;
 
 }  // namespace
 
-PiecewiseConstant1D::PiecewiseConstant1D(std::span<const float> f) {
+PiecewiseConstant1D::PiecewiseConstant1D(std::span<const float> f) { build(f); }
+PiecewiseConstant1D::PiecewiseConstant1D(std::span<const double> f) { build(f); }
+
+template <class T>
+void PiecewiseConstant1D::build(std::span<const T> f) {
     const size_t n = std::max<size_t>(f.size(), 1);
     cdf_.assign(n + 1, 0.0);
     // Sums in double: a 4k × 2k image has 8M texels, beyond a float's exact integers.

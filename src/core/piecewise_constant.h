@@ -19,6 +19,8 @@ class PiecewiseConstant1D {
     /// n = f.size() ≥ 1 cells of width 1/n; the density of cell i is |f_i| / mean |f|. Where
     /// every value is 0 (or the sum is not finite) the density is uniform.
     explicit PiecewiseConstant1D(std::span<const float> f);
+    /// The same from doubles (the sums are in double either way).
+    explicit PiecewiseConstant1D(std::span<const double> f);
 
     size_t size() const { return cdf_.size() - 1; }
     /// ∫₀¹ |f|: the mean of the tabulated magnitudes (before a uniform fallback: 0 then).
@@ -45,6 +47,8 @@ class PiecewiseConstant1D {
     static constexpr size_t kGuided = 64;
     std::vector<uint32_t> guide_;
     size_t bucket(double x) const;
+    template <class T>
+    void build(std::span<const T> f);
 };
 
 /// A density on [0, 1)² from a table of nx × ny values (row y, column x at f[y·nx + x]):

@@ -17,23 +17,18 @@ void EmissionGuide::setImportance(std::span<const double> weights, double unifor
     double total = 0;
     for (double w : weights) total += w;
     if (!(total > 0)) uniformShare = 1;
-    cdf_.resize(n);
-    double sum = 0;
-    for (size_t c = 0; c < n; ++c) {
-        sum += uniformShare / static_cast<double>(n) +
+    std::vector<double> p(n);
+    for (size_t c = 0; c < n; ++c)
+        p[c] = uniformShare / static_cast<double>(n) +
                (uniformShare < 1 ? (1 - uniformShare) * weights[c] / total : 0.0);
-        cdf_[c] = sum;
-    }
-    for (double& c : cdf_) c /= sum;
-    cdf_.back() = 1;
+    count_ = n;
+    cells_ = PiecewiseConstant1D(p);
 }
 
-double EmissionGuide::probability(size_t cell) const {
-    return cdf_[cell] - (cell > 0 ? cdf_[cell - 1] : 0.0);
-}
+double EmissionGuide::probability(size_t cell) const { return cells_.cellProbability(cell); }
 
 float EmissionGuide::weight(size_t cell) const {
-    return static_cast<float>(1.0 / (static_cast<double>(cdf_.size()) * probability(cell)));
+    return static_cast<float>(1.0 / (static_cast<double>(cells()) * probability(cell)));
 }
 
 int EmissionGuide::neighbourhood(size_t cell, std::array<size_t, 9>& cells) const {
@@ -73,12 +68,8 @@ std::vector<double> EmissionGuide::neighbourhoodSums(std::span<const double> val
 
 EmissionGuide::Sample EmissionGuide::sample(float u0, float u1, float u2, float v1,
                                             float v2) const {
-    // The first cell whose cumulative probability exceeds u0 (cells of probability 0 are never
-    // chosen: their interval is empty).
-    const size_t c = std::min(
-        cdf_.size() - 1,
-        static_cast<size_t>(std::upper_bound(cdf_.begin(), cdf_.end(), static_cast<double>(u0)) -
-                            cdf_.begin()));
+    // Cells of probability 0 are never chosen (PiecewiseConstant1D: their interval is empty).
+    const size_t c = cells_.sampleDiscrete(u0);
     Sample s{};
     s.cell = c;
     s.weight = weight(c);

@@ -10,6 +10,7 @@
 #include <span>
 #include <vector>
 
+#include "core/piecewise_constant.h"
 #include "photon/projection_map.h"
 
 namespace pm {
@@ -22,7 +23,7 @@ class EmissionGuide {
     /// Uniform over the cells: what the pilot samples.
     EmissionGuide(const ProjectionMap& map, int vResolution);
     /// Number of cells.
-    size_t cells() const { return cdf_.size(); }
+    size_t cells() const { return count_; }
     /// Sets the cells' probabilities to uniformShare / cells + (1 − uniformShare) · w_c / Σ w
     /// (uniform if Σ w = 0).
     void setImportance(std::span<const double> weights, double uniformShare);
@@ -51,7 +52,8 @@ class EmissionGuide {
 
     const ProjectionMap* map_;
     int vResolution_;
-    std::vector<double> cdf_;  ///< cumulative probabilities, last = 1
+    size_t count_ = 0;
+    PiecewiseConstant1D cells_;  ///< the cells' probabilities (one uniform cell when count_ = 0)
 };
 
 }  // namespace pm
