@@ -29,7 +29,7 @@ namespace {
 constexpr uint64_t kCameraStream = 4;  ///< after the photon tracer's 1, 2 and the camera's 3
 /// A camera path's dimensions drawn from the padded Sobol' sequence, the rest independent: 8
 /// cover a directly seen diffuse point's pixel, lobe choice and light sample (measured on the
-/// Cornell box: 2 or 4 gain nothing, 8 and 16 the same 10%; docs/sppm.md).
+/// Cornell box: 2 or 4 gain nothing, 8 and 16 the same 10%; docs/performance.md).
 constexpr int kSobolDimensions = 8;
 constexpr int kRadiusRays = 8;  ///< per side of the grid sppmDefaultRadius probes
 constexpr float kRadiusFootprints = 2;
@@ -95,14 +95,14 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 }
 
 /// One camera path of pixel (x, y): emitted light seen directly or through mirrors and glass,
-/// and direct light at the visible point (light and BSDF sampling, MIS), into L; the visible
-/// point, if the path reaches a diffuse or glossy surface or collides in a medium (delta
-/// tracking, as the photon mapper's camera rays: there L takes the medium's emission and
-/// single scattering, and the point is volumetric). Lobes are chosen by their mean albedo as
-/// the path tracer does (render/path_integrator.cpp), so a surface both diffuse and specular
-/// is handled without branching. The path starts at an offset from the pixel's centre drawn
-/// from the pixel filter, with the filter's sign (and its normalisation, for filters with
-/// negative lobes) in the throughput: a pass's pixel is one sample of ∫ f L / ∫ f.
+/// and direct light at its glossy vertices and the visible point (light and BSDF sampling,
+/// MIS), into L; the visible point, if the path reaches a diffuse surface or collides in a
+/// medium (delta tracking, as the photon mapper's camera rays: there L takes the medium's
+/// emission and single scattering, and the point is volumetric). At each hit the diffuse,
+/// glossy or specular lobes are chosen by their mean albedo (docs/sppm.md, step 1), so a
+/// surface of several kinds is handled without branching. The path starts at an offset from the
+/// pixel's centre drawn from the pixel filter, with the filter's sign (and its normalisation, for
+/// filters with negative lobes) in the throughput: a pass's pixel is one sample of ∫ f L / ∫ f.
 std::optional<VisiblePoint> cameraPath(const Scene& scene, int x, int y, Rng& rng, RGB& L) {
     float jx = rng.uniform(), jy = rng.uniform();
     float lu = 0.5f, lv = 0.5f;  // a thin lens draws its point (a pinhole draws nothing more)
