@@ -67,8 +67,8 @@ class VisiblePointGrid {
 
     /// The cell index along one axis, clamped to ±2^60: a radius tiny against the scene's
     /// coordinates (or a cell so small that 1/cell is infinite) would otherwise cast a float
-    /// beyond int64 or a NaN, which is undefined. Clamping is monotonic, so a point's box
-    /// still covers the cells of every position within its radius.
+    /// beyond int64 or a NaN, which is undefined. Clamping is monotonic, so a point within
+    /// reach of p still lies in p's cell or a neighbour of it.
     int64_t cellOf(float x) const {
         constexpr float kLimit = 0x1p60f;
         const float c = std::floor(x * invCell_);
