@@ -28,8 +28,13 @@
 namespace pm {
 namespace {
 
+/// The default scene as the photon mapper renders it (SPPM, the default integrator, would
+/// guide the emission).
 SceneDescription defaultDescription() {
-    return parseScene(kDefaultSceneJson, "<built-in>", std::filesystem::current_path(), nullptr);
+    SceneDescription desc =
+        parseScene(kDefaultSceneJson, "<built-in>", std::filesystem::current_path(), nullptr);
+    desc.render.integrator = Integrator::PhotonMap;
+    return desc;
 }
 
 const Scene& defaultScene() {

@@ -30,6 +30,7 @@ struct Fixture {
     }
     static SceneDescription description() {
         SceneDescription d = parseScene(kDefaultSceneJson, "default", ".", nullptr);
+        d.render.integrator = Integrator::PhotonMap;
         d.render.photons = 1'000'000;
         d.render.causticPhotons = 0;
         d.render.seed = 1;

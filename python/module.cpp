@@ -144,9 +144,11 @@ RenderOutput render(const SceneHandle& scene, const py::object& progress,
     const RenderOverrides o = overridesFrom(kwargs, "render");
     SceneDescription desc = withOverrides(scene, o);
     const bool sppm = desc.render.integrator == Integrator::Sppm;
-    if (!sppm && anySppmOnlyOption(o))
-        throw py::value_error(
-            "photons_per_pass and initial_radius apply to integrator='sppm' only");
+    for (const RenderOption* unread : optionsNotReadBy(o, desc.render.integrator))
+        py::module_::import("warnings")
+            .attr("warn")(unread->keyword() + " is not read by integrator='" +
+                              std::string(integratorName(desc.render.integrator)) + "': ignored",
+                          py::arg("stacklevel") = 2);
     const bool callback = !progress.is_none() && !py::isinstance<py::bool_>(progress);
     if (callback && !PyCallable_Check(progress.ptr()))
         throw py::type_error("progress must be None, a bool or a callable, not " +

@@ -419,6 +419,38 @@ TEST_F(Cli, HelpMentionsEveryOption) {
 
 // ---- 7. Overrides ------------------------------------------------------------------------
 
+// SPPM renders by default; an option only the photon mapper reads selects the photon mapper;
+// an option the chosen integrator does not read is a warning (an error under --strict).
+TEST_F(Cli, DefaultIntegratorIsSppmAndPhotonMapperOptionsSelectThePhotonMapper) {
+    const std::string sized = "render -o out.pfm --width 16 --height 16 --stats stats.json ";
+    auto stats = [&] { return nlohmann::json::parse(readFile(work() / "stats.json")); };
+    CliRun r = run(sized + "--photons-per-pass 2000 --passes 2 -q");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    EXPECT_EQ(stats()["passes"], 2);
+    EXPECT_EQ(stats()["sppm_photons"]["emitted"], 4000);
+    EXPECT_EQ(stats()["global_map"]["photons"], 0);
+
+    r = run(sized + "--mode photons --photons 2000 --caustic-photons 0 -q");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    EXPECT_FALSE(stats().contains("sppm_photons"));
+    EXPECT_GT(stats()["global_map"]["photons"], 0);
+
+    r = run(sized + "--integrator sppm --photons-per-pass 2000 --passes 1 --k 50 --spp 2 -q");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(r.err,
+              "warning: --spp is not read by --integrator sppm: ignored\n"
+              "warning: --k is not read by --integrator sppm: ignored\n");
+    EXPECT_TRUE(stats().contains("sppm_photons"));
+
+    fs::remove(work() / "out.pfm");
+    r = run(sized + "--integrator path --spp 1 --photons 2000 --strict -q");
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_EQ(r.err, "photonmap: --photons is not read by --integrator path\n");
+    EXPECT_FALSE(fs::exists(work() / "out.pfm"));
+}
+
 TEST_F(Cli, WidthAndHeightOverrideTheScene) {
     CliRun r = run("render -o out.pfm --width 24 --height 8 " + kTinyRender);
     ASSERT_EQ(r.exitCode, 0) << r.err;

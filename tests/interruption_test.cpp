@@ -15,6 +15,7 @@ namespace {
 
 SceneDescription smallCornell() {
     SceneDescription desc = test::shippedScene("cornell-box.json");
+    desc.render.integrator = Integrator::PhotonMap;
     desc.camera.width = desc.camera.height = 96;
     desc.render.photons = 20000;
     desc.render.causticPhotons = 10000;

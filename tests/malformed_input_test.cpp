@@ -538,10 +538,10 @@ INSTANTIATE_TEST_SUITE_P(
         // The two mutations of the shipped scene that aborted in Embree (exit 134).
         CliCase{"JsonCornellBoxShape1e22", "render", Format::Json,
                 [] { return mutatedCornellBox("[-1, 0, -1]", "[1e22, 0, -1]"); },
-                ":14:33: shapes[0].corner[0]: 1e+22 is beyond ±1e17"},
+                ":12:33: shapes[0].corner[0]: 1e+22 is beyond ±1e17"},
         CliCase{"JsonCornellBoxLight1e30", "render", Format::Json,
                 [] { return mutatedCornellBox("[-0.25, 1.98, -0.25]", "[-0.25, 1e30, -0.25]"); },
-                ":23:40: lights[0].corner[1]: 1e+30 is beyond ±1e17"},
+                ":21:40: lights[0].corner[1]: 1e+30 is beyond ±1e17"},
         CliCase{
             "PbrtScaleBeyondTheLimit", "render", Format::Pbrt,
             [] { return kPbrtHead + "LightSource \"point\"\nScale 1e20 1 1 Shape \"sphere\"\n"; },

@@ -22,6 +22,7 @@ TEST(MemoryEstimate, FormatsBytesInDecimalUnits) {
 
 TEST(MemoryEstimate, GrowsWithThePhotonsAndCoversWhatTheyTake) {
     SceneDescription desc = test::shippedScene("cornell-box.json");
+    desc.render.integrator = Integrator::PhotonMap;
     desc.camera.width = desc.camera.height = 32;
     desc.render.photons = 100000;
     desc.render.causticPhotons = 50000;
@@ -40,7 +41,6 @@ TEST(MemoryEstimate, GrowsWithThePhotonsAndCoversWhatTheyTake) {
 TEST(MemoryEstimate, SppmCountsItsPixelStateAndDeposits) {
     SceneDescription desc = test::shippedScene("cornell-box.json");
     desc.camera.width = desc.camera.height = 2048;
-    desc.render.integrator = Integrator::Sppm;
     MemoryEstimate e = estimateMemory(Scene(desc));
     // Per pixel, what SppmRenderer keeps: 128 B of state and visible point, then the pass's
     // deposits (4 int64) and their sum over the cluster (4 more): 192 B.
@@ -50,6 +50,7 @@ TEST(MemoryEstimate, SppmCountsItsPixelStateAndDeposits) {
 
 TEST(MemoryEstimate, RefusedBeforeAnyAllocation) {
     SceneDescription desc = test::shippedScene("cornell-box.json");
+    desc.render.integrator = Integrator::PhotonMap;
     desc.render.photons = int64_t{1} << 31;
     Scene scene(std::move(desc));
     const size_t before = peakMemoryBytes();

@@ -23,6 +23,7 @@ namespace {
 /// 30000 global photons are 8 blocks of 4096: 3 ranks get 3, 3 and 2.
 SceneDescription smallCornell() {
     SceneDescription desc = test::shippedScene("cornell-box.json");
+    desc.render.integrator = Integrator::PhotonMap;
     desc.camera.width = 48;
     desc.camera.height = 40;
     desc.render.photons = 30000;

@@ -223,8 +223,28 @@ TEST(PathIntegrator, SceneFileChoosesIntegrator) {
     };
     EXPECT_EQ(parse("path"), Integrator::Path);
     EXPECT_EQ(parse("photonmap"), Integrator::PhotonMap);
-    EXPECT_EQ(RenderSettings().integrator, Integrator::PhotonMap);
+    EXPECT_EQ(RenderSettings().integrator, Integrator::Sppm);
     EXPECT_THROW(parse("bidir"), Error);
+}
+
+// Without "integrator", a setting that only the photon mapper reads selects it; SPPM's own
+// settings and the shared ones leave the default.
+TEST(PathIntegrator, PhotonMapperSettingsWithoutAnIntegratorSelectThePhotonMapper) {
+    auto parse = [](const std::string& render) {
+        std::string text = R"({"camera": {"position": [0, 0, 1], "look_at": [0, 0, 0]},
+            "render": )" + render +
+                           R"(, "materials": {"grey": {"diffuse": [0.5, 0.5, 0.5]}},
+            "shapes": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "grey"}],
+            "lights": [{"type": "point", "position": [0, 0, 2], "power": [1, 1, 1]}]})";
+        return parseScene(text, "s.json", ".", nullptr).render.integrator;
+    };
+    EXPECT_EQ(parse("{}"), Integrator::Sppm);
+    EXPECT_EQ(parse(R"({"photons_per_pass": 1000, "alpha": 0.5, "seed": 3})"), Integrator::Sppm);
+    EXPECT_EQ(parse(R"({"mode": "photons"})"), Integrator::PhotonMap);
+    EXPECT_EQ(parse(R"({"gather_rays": 8})"), Integrator::PhotonMap);
+    EXPECT_EQ(parse(R"({"photons": 1000})"), Integrator::PhotonMap);
+    EXPECT_EQ(parse(R"({"integrator": "sppm", "k": 50})"), Integrator::Sppm);
+    EXPECT_EQ(parse(R"({"integrator": "path", "mode": "photons"})"), Integrator::Path);
 }
 
 }  // namespace

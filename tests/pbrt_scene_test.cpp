@@ -112,11 +112,11 @@ TEST(PbrtScene, OtherIntegratorsAreNotReadAndTheWarningNamesNone) {
         LightSource "point" "rgb I" [1 1 1]
         Shape "sphere" "float radius" 1)",
                                      &w);
-    EXPECT_EQ(d.render.integrator, Integrator::PhotonMap);
+    EXPECT_EQ(d.render.integrator, Integrator::Sppm);
     ASSERT_EQ(w.size(), 1u);
     EXPECT_EQ(w[0],
               "t.pbrt:1:1: Integrator \"volpath\": only maxdepth is read; --integrator chooses "
-              "(default photonmap)");
+              "(default sppm)");
     EXPECT_EQ(d.render.maxDepth, 5);
 }
 

@@ -72,19 +72,18 @@ TEST(RenderOptions, OverridesSetTheSceneAndLeaveTheRest) {
 // SPPM guides its emission unless told not to; the photon mapper only when told to.
 TEST(RenderOptions, GuidedEmissionIsSppmsDefaultAndEitherFlagOverridesIt) {
     SceneDescription desc;
-    EXPECT_FALSE(desc.render.guidesEmission());
-    desc.render.integrator = Integrator::Sppm;
-    EXPECT_TRUE(desc.render.guidesEmission());
+    EXPECT_TRUE(desc.render.guidesEmission(Integrator::Sppm));
+    EXPECT_FALSE(desc.render.guidesEmission(Integrator::PhotonMap));
     RenderOverrides off;
     off.noGuideEmission = true;
     EXPECT_EQ(conflictingOverrides(off), "");
     applyOverrides(off, desc);
-    EXPECT_FALSE(desc.render.guidesEmission());
+    EXPECT_FALSE(desc.render.guidesEmission(Integrator::Sppm));
     RenderOverrides on;
     on.guideEmission = true;
     SceneDescription photonMapper;
     applyOverrides(on, photonMapper);
-    EXPECT_TRUE(photonMapper.render.guidesEmission());
+    EXPECT_TRUE(photonMapper.render.guidesEmission(Integrator::PhotonMap));
     on.noGuideEmission = true;
     EXPECT_EQ(conflictingOverrides(on),
               "--guide-emission and --no-guide-emission contradict each other");
@@ -92,14 +91,66 @@ TEST(RenderOptions, GuidedEmissionIsSppmsDefaultAndEitherFlagOverridesIt) {
 
 TEST(RenderOptions, PassTargetFollowsPassesThenTimeThenTheIntegrator) {
     RenderSettings sppm;
-    sppm.integrator = Integrator::Sppm;
+    RenderSettings photonMapper;
+    photonMapper.integrator = Integrator::PhotonMap;
     RenderOverrides o;
     EXPECT_EQ(passTarget(o, sppm), 64);
-    EXPECT_EQ(passTarget(o, RenderSettings{}), 1);
+    EXPECT_EQ(passTarget(o, photonMapper), 1);
     o.seconds = 2.0;
     EXPECT_EQ(passTarget(o, sppm), std::numeric_limits<int>::max());
     o.passes = 5;
     EXPECT_EQ(passTarget(o, sppm), 5);
+}
+
+// SPPM is the default; an option only the photon mapper reads, without --integrator, selects
+// the photon mapper instead; --integrator always wins.
+TEST(RenderOptions, PhotonMapperOptionsWithoutAnIntegratorSelectThePhotonMapper) {
+    auto integratorAfter = [](const RenderOverrides& o, Integrator scene = Integrator::Sppm) {
+        SceneDescription desc;
+        desc.render.integrator = scene;
+        applyOverrides(o, desc);
+        return desc.render.integrator;
+    };
+    RenderOverrides shared;
+    shared.seed = 3;
+    shared.alpha = 0.5f;
+    shared.photonsPerPass = 1000;
+    EXPECT_EQ(integratorAfter(shared), Integrator::Sppm);
+    for (auto set :
+         {+[](RenderOverrides& o) { o.mode = "photons"; }, +[](RenderOverrides& o) { o.k = 50; },
+          +[](RenderOverrides& o) { o.spp = 4; }, +[](RenderOverrides& o) { o.photons = 1000; },
+          +[](RenderOverrides& o) { o.noPrecompute = true; }}) {
+        RenderOverrides o = shared;
+        set(o);
+        EXPECT_EQ(integratorAfter(o), Integrator::PhotonMap);
+        // A scene that names another integrator keeps it.
+        EXPECT_EQ(integratorAfter(o, Integrator::Path), Integrator::Path);
+        o.integrator = "sppm";
+        EXPECT_EQ(integratorAfter(o), Integrator::Sppm);
+    }
+    EXPECT_EQ(integratorName(Integrator::Sppm), "sppm");
+    EXPECT_EQ(integratorName(Integrator::Light), "light");
+}
+
+TEST(RenderOptions, OptionsAnIntegratorDoesNotReadAreListed) {
+    RenderOverrides o;
+    o.k = 50;
+    o.spp = 2;
+    o.photons = 1000;
+    o.seed = 1;
+    o.initialRadius = 0.1f;
+    o.noProjectionMaps = true;
+    auto names = [&](Integrator i) {
+        std::string n;
+        for (const RenderOption* option : optionsNotReadBy(o, i))
+            n += std::string(option->name) + " ";
+        return n;
+    };
+    EXPECT_EQ(names(Integrator::Sppm), "spp photons k ");
+    EXPECT_EQ(names(Integrator::PhotonMap), "initial-radius ");
+    EXPECT_EQ(names(Integrator::Path), "photons k no-projection-maps initial-radius ");
+    EXPECT_EQ(names(Integrator::Light), "spp k initial-radius ");
+    EXPECT_TRUE(optionsNotReadBy(RenderOverrides{}, Integrator::Path).empty());
 }
 
 }  // namespace

@@ -230,7 +230,8 @@ TEST_F(SppmCli, BadOptionsAreMisuse) {
         EXPECT_NE(err().find(split(args)[0]), std::string::npos) << err();
     }
     EXPECT_EQ(run("render " + kScene + " --checkpoint run.ck -q -o out.pfm"), 2);
-    EXPECT_NE(err().find("apply to --integrator sppm only"), std::string::npos) << err();
+    EXPECT_NE(err().find("--checkpoint applies to --integrator sppm only"), std::string::npos)
+        << err();
     EXPECT_EQ(run("render " + kSmall + " -o out.pfm --guide-emission --no-guide-emission"), 2);
     EXPECT_NE(err().find("contradict each other"), std::string::npos) << err();
     EXPECT_EQ(run("resume run.ck --passes 3 --time 1"), 2);

@@ -80,13 +80,21 @@ def test_load_errors():
     (dict(mode=1), TypeError, r"^mode must be a str, not int$"),
     (dict(no_precompute=1), TypeError, r"^no_precompute must be a bool, not int$"),
     (dict(bogus=1), TypeError, r"unexpected keyword argument 'bogus'"),
-    (dict(photons_per_pass=10), ValueError, r"apply to integrator='sppm' only"),
     (dict(progress=3), TypeError, r"^progress must be None, a bool or a callable, not int$"),
     (dict(max_memory=1000), photonmap.Error, r"needs an estimated"),
 ])
 def test_option_errors_name_the_option(options, error, message):
     with pytest.raises(error, match=message):
         photonmap.render(photonmap.load(), **dict(TINY, **options))
+
+
+def test_an_option_the_integrator_does_not_read_is_a_warning():
+    with pytest.warns(UserWarning, match=r"^photons_per_pass is not read by "
+                                         r"integrator='photonmap': ignored$"):
+        photonmap.render(photonmap.load(), **dict(TINY, photons_per_pass=10))
+    with pytest.warns(UserWarning, match=r"^k is not read by integrator='sppm': ignored$"):
+        photonmap.render(photonmap.load(), width=8, height=8, integrator="sppm", passes=1,
+                         photons_per_pass=100, k=10)
 
 
 def test_numpy_scalars_are_numbers():

@@ -192,8 +192,9 @@ void addRenderOptions(CLI::App& cmd, RenderOptions& o) {
     cmd.add_option("--stats", o.stats, "Write statistics as JSON to this file");
     cmd.add_flag("-q,--quiet", o.quiet, "No progress output");
     cmd.add_flag("--strict", o.strict,
-                 "pbrt files: whatever is ignored (unsupported directives, shapes, parameters) is "
-                 "an error instead of a warning");
+                 "Whatever is ignored (a pbrt file's unsupported directives, shapes and "
+                 "parameters; options the integrator does not read) is an error instead of a "
+                 "warning");
     cmd.add_option("--write-every", o.writeEvery,
                    "Rewrite the image (and the sppm checkpoint) every this many seconds")
         ->check(kFinitePositive);
@@ -321,6 +322,19 @@ int runRender(const RenderOptions& o, const pm::Cluster& cluster) {
         const bool sppm = desc.render.integrator == pm::Integrator::Sppm;
         if (sppm && cluster.isRoot() && !o.checkpoint.empty()) pm::checkWritable(o.checkpoint);
     });
+    // Every rank reads the same options and scene: no agreement is needed.
+    const pm::Integrator integrator = desc.render.integrator;
+    if (!o.checkpoint.empty() && integrator != pm::Integrator::Sppm)
+        throw UsageError("--checkpoint applies to --integrator sppm only");
+    // A warning, not an error (unless --strict): one set of options may serve several
+    // integrators in a script.
+    for (const pm::RenderOption* unread : pm::optionsNotReadBy(values, integrator)) {
+        const std::string message = "--" + std::string(unread->name) +
+                                    " is not read by --integrator " +
+                                    std::string(pm::integratorName(integrator));
+        if (o.strict) throw UsageError(message);
+        if (cluster.isRoot()) std::fprintf(stderr, "warning: %s: ignored\n", message.c_str());
+    }
 
     std::optional<tbb::global_control> threads;
     if (values.threads)
@@ -334,11 +348,6 @@ int runRender(const RenderOptions& o, const pm::Cluster& cluster) {
         job.checkpointPath = o.checkpoint;
         return runSppm(std::move(job), o.stats, o.quiet, o.fault, cluster);
     }
-    if (pm::anySppmOnlyOption(values) || !o.checkpoint.empty())
-        throw UsageError(
-            "--photons-per-pass, --initial-radius and --checkpoint apply to --integrator sppm "
-            "only");
-
     std::optional<pm::Scene> scenePlace;
     pm::agreeOn(cluster, [&] {
         scenePlace.emplace(std::move(desc));

@@ -98,7 +98,7 @@ SppmCheckpointSettings SppmCheckpointSettings::of(const CameraDesc& camera, cons
     s.targetPasses = targetPasses;
     s.targetSeconds = targetSeconds;
     s.exposure = r.exposure;
-    s.guideEmission = r.guidesEmission();
+    s.guideEmission = r.guidesEmission(Integrator::Sppm);
     return s;
 }
 

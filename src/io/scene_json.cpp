@@ -646,12 +646,33 @@ void SceneParser::render(const JsonObject& o) {
     if (o.has("gather_rays"))
         r.gatherRays = static_cast<int>(o.integer("gather_rays", 0, 0, 1 << 20));
     r.gatherBounces = static_cast<int>(o.integer("gather_bounces", r.gatherBounces, 0, 16));
-    if (o.has("integrator"))
+    if (o.has("integrator")) {
         r.integrator = oneOf<Integrator>(o["integrator"], "integrator",
                                          {{"photonmap", Integrator::PhotonMap},
                                           {"path", Integrator::Path},
                                           {"light", Integrator::Light},
                                           {"sppm", Integrator::Sppm}});
+    } else {
+        // Settings that the photon mapper reads and SPPM, the default, does not ask for the
+        // photon mapper, as the same command-line options do (render/render_options.h).
+        constexpr std::array kPhotonMapperKeys{"photons",
+                                               "caustic_photons",
+                                               "k",
+                                               "max_radius",
+                                               "caustic_k",
+                                               "caustic_max_radius",
+                                               "caustic_filter",
+                                               "spp",
+                                               "gather_rays",
+                                               "gather_bounces",
+                                               "mode",
+                                               "precompute_irradiance",
+                                               "disc_coverage",
+                                               "gather_importance",
+                                               "volume_estimate"};
+        for (const char* key : kPhotonMapperKeys)
+            if (o.has(key)) r.integrator = Integrator::PhotonMap;
+    }
     if (o.has("mode"))
         r.mode = oneOf<RenderMode>(o["mode"], "mode",
                                    {{"full", RenderMode::Full}, {"photons", RenderMode::Photons}});

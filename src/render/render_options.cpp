@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <type_traits>
 
 namespace pm {
 namespace {
@@ -12,6 +13,7 @@ namespace {
 using O = RenderOverrides;
 using B = OptionBound;
 
+// In the order of enum Integrator.
 constexpr std::array<std::string_view, 4> kIntegrators{"photonmap", "path", "light", "sppm"};
 constexpr std::array<std::string_view, 2> kModes{"full", "photons"};
 constexpr std::array<std::string_view, 3> kEstimateFilters{"box", "cone", "gaussian"};
@@ -35,66 +37,99 @@ RenderOption flag(std::string_view name, std::string_view help, bool O::*field) 
     return {name, help, field, B::None, 0, 0, {}};
 }
 
+// Which integrators read an option (render/render_options.h: optionNotReadBy).
+constexpr unsigned kPhotonMap = integratorBit(Integrator::PhotonMap);
+constexpr unsigned kPath = integratorBit(Integrator::Path);
+constexpr unsigned kLight = integratorBit(Integrator::Light);
+constexpr unsigned kSppm = integratorBit(Integrator::Sppm);
+
+RenderOption readBy(unsigned readers, RenderOption o) {
+    o.readers = readers;
+    return o;
+}
+
 const std::array kOptions{
     range("width", "Image width in pixels", &O::width, 1, 16384),
     range("height", "Image height in pixels", &O::height, 1, 16384),
-    range("spp", "Jittered camera samples per pixel", &O::spp, 1, 1 << 16),
-    range("photons", "Photons emitted for the global map", &O::photons, 0, kMaxPhotons),
-    range("caustic-photons", "Photons emitted toward specular objects for the caustic map",
-          &O::causticPhotons, 0, kMaxPhotons),
-    range("k", "Photons per radiance estimate", &O::k, 1, 10000),
-    bounded("max-radius", "Largest radius of a radiance estimate", &O::maxRadius, B::Positive),
-    range("gather-rays", "Final-gathering rays per diffuse hit", &O::gatherRays, 0, 1 << 16),
-    range("gather-bounces",
-          "Diffuse or glossy hits a gather ray path-traces before it looks the global map up "
-          "(default 0: at its first hit, as Jensen)",
-          &O::gatherBounces, 0, 16),
+    readBy(kPhotonMap | kPath, range("spp", "Jittered camera samples per pixel (photonmap, path)",
+                                     &O::spp, 1, 1 << 16)),
+    readBy(kPhotonMap | kLight,
+           range("photons", "Photons emitted for the global map (photonmap), or traced (light)",
+                 &O::photons, 0, kMaxPhotons)),
+    readBy(kPhotonMap,
+           range("caustic-photons", "Photons emitted toward specular objects for the caustic map",
+                 &O::causticPhotons, 0, kMaxPhotons)),
+    readBy(kPhotonMap, range("k", "Photons per radiance estimate", &O::k, 1, 10000)),
+    readBy(kPhotonMap, bounded("max-radius", "Largest radius of a radiance estimate", &O::maxRadius,
+                               B::Positive)),
+    readBy(kPhotonMap, range("gather-rays", "Final-gathering rays per diffuse hit", &O::gatherRays,
+                             0, 1 << 16)),
+    readBy(kPhotonMap,
+           range("gather-bounces",
+                 "Diffuse or glossy hits a gather ray path-traces before it looks the global "
+                 "map up (default 0: at its first hit, as Jensen)",
+                 &O::gatherBounces, 0, 16)),
     range("max-depth",
           "Most scattering events on a path (default: the scene's; 64 for JSON, the pbrt file's "
           "maxdepth or 5)",
           &O::maxDepth, 1, 1 << 16),
     choice("integrator",
-           "photonmap: Jensen's photon mapper (default); path: unbiased reference path tracer (no "
-           "photons); light: light tracer, photons splatted into the camera (reference for "
-           "caustics); sppm: stochastic progressive photon mapping",
+           "sppm: stochastic progressive photon mapping (default); photonmap: Jensen's photon "
+           "mapper (the default where an option only it reads is given: --mode, --k, "
+           "--gather-rays, ...); path: unbiased reference path tracer (no photons); light: light "
+           "tracer, photons splatted into the camera (reference for caustics)",
            &O::integrator, kIntegrators),
-    choice("mode", "full: direct + caustics + final gathering; photons: global map seen directly",
-           &O::mode, kModes),
-    flag("no-projection-maps", "Emit photons in every direction instead of only toward geometry",
-         &O::noProjectionMaps),
-    range("caustic-k", "Photons per caustic estimate (default k / 2)", &O::causticK, 1, 100000),
-    bounded("caustic-max-radius", "Largest radius of a caustic estimate (default max-radius / 4)",
-            &O::causticMaxRadius, B::Positive),
-    choice("caustic-filter", "Caustic estimate filter (default cone)", &O::causticFilter,
-           kEstimateFilters),
+    readBy(kPhotonMap, choice("mode",
+                              "full: direct + caustics + final gathering; photons: global map "
+                              "seen directly",
+                              &O::mode, kModes)),
+    readBy(kPhotonMap | kLight | kSppm,
+           flag("no-projection-maps",
+                "Emit photons in every direction instead of only toward "
+                "geometry",
+                &O::noProjectionMaps)),
+    readBy(kPhotonMap, range("caustic-k", "Photons per caustic estimate (default k / 2)",
+                             &O::causticK, 1, 100000)),
+    readBy(kPhotonMap, bounded("caustic-max-radius",
+                               "Largest radius of a caustic estimate (default max-radius / 4)",
+                               &O::causticMaxRadius, B::Positive)),
+    readBy(kPhotonMap, choice("caustic-filter", "Caustic estimate filter (default cone)",
+                              &O::causticFilter, kEstimateFilters)),
     choice("filter",
            "Pixel filter, with pbrt-v4's default radius (default: the scene's; box for JSON, "
            "gaussian for pbrt)",
            &O::filter, kPixelFilters),
-    flag("no-disc-coverage",
-         "Radius-limited estimates divide by their whole disc (Jensen eq. 7), not by the part the "
-         "surface covers (dark at edges and thin objects)",
-         &O::noDiscCoverage),
-    flag("no-precompute",
-         "Final gathering estimates from the photons at every gather ray instead of looking up "
-         "irradiance precomputed at every 4th photon (Christensen)",
-         &O::noPrecompute),
-    flag("gather-importance",
-         "Importance-sample final-gather rays from the photons' directions (Jensen 1995)",
-         &O::gatherImportance),
-    flag("guide-emission",
-         "Emit photons where the camera looks: a pilot of photons finds which parts of each "
-         "light's emission reach what the camera sees (interiors lit through windows)",
-         &O::guideEmission),
-    flag("no-guide-emission",
-         "Emit photons uniformly over each light's emission (SPPM's default guides them: "
-         "docs/sppm.md)",
-         &O::noGuideEmission),
-    choice("volume-estimate",
-           "How camera rays take the volume photon map's light: beam (the beam radiance "
-           "estimate along the whole ray) or collision (the 3-D estimate at one collision; "
-           "default collision)",
-           &O::volumeEstimate, kVolumeEstimates),
+    readBy(kPhotonMap,
+           flag("no-disc-coverage",
+                "Radius-limited estimates divide by their whole disc (Jensen eq. 7), not by the "
+                "part the surface covers (dark at edges and thin objects)",
+                &O::noDiscCoverage)),
+    readBy(kPhotonMap,
+           flag("no-precompute",
+                "Final gathering estimates from the photons at every gather ray instead of "
+                "looking up irradiance precomputed at every 4th photon (Christensen)",
+                &O::noPrecompute)),
+    readBy(kPhotonMap,
+           flag("gather-importance",
+                "Importance-sample final-gather rays from the photons' directions (Jensen 1995)",
+                &O::gatherImportance)),
+    readBy(kPhotonMap | kSppm,
+           flag("guide-emission",
+                "Emit photons where the camera looks: a pilot of photons finds which parts of "
+                "each light's emission reach what the camera sees (interiors lit through "
+                "windows)",
+                &O::guideEmission)),
+    readBy(kPhotonMap | kSppm,
+           flag("no-guide-emission",
+                "Emit photons uniformly over each light's emission (SPPM's default guides them: "
+                "docs/sppm.md)",
+                &O::noGuideEmission)),
+    readBy(kPhotonMap,
+           choice("volume-estimate",
+                  "How camera rays take the volume photon map's light: beam (the beam radiance "
+                  "estimate along the whole ray) or collision (the 3-D estimate at one "
+                  "collision; default collision)",
+                  &O::volumeEstimate, kVolumeEstimates)),
     range("threads", "Worker threads (default: all cores)", &O::threads, 1, 4096),
     bounded("seed", "Random seed", &O::seed, B::NonNegative),
     bounded("exposure", "Exposure in stops for .png output", &O::exposure, B::Finite),
@@ -108,15 +143,18 @@ const std::array kOptions{
           &O::passes, 1, 1 << 30),
     bounded("time", "Wall-clock budget in seconds; no pass starts after it (one always runs)",
             &O::seconds, B::Positive),
-    range("photons-per-pass", "SPPM: photons emitted per pass", &O::photonsPerPass, 1, kMaxPhotons),
-    bounded("initial-radius",
-            "SPPM: first search radius (default: 2 pixel footprints at the scene's median camera "
-            "distance)",
-            &O::initialRadius, B::Positive),
-    bounded("alpha",
-            "Fraction of new photons kept per pass (sppm) or the radii's shrinking from pass to "
-            "pass (photonmap, Knaus and Zwicker); default 2/3",
-            &O::alpha, B::OpenUnit),
+    readBy(kSppm, range("photons-per-pass", "SPPM: photons emitted per pass", &O::photonsPerPass, 1,
+                        kMaxPhotons)),
+    readBy(kSppm,
+           bounded("initial-radius",
+                   "SPPM: first search radius (default: 2 pixel footprints at the scene's median "
+                   "camera distance)",
+                   &O::initialRadius, B::Positive)),
+    readBy(kPhotonMap | kSppm,
+           bounded("alpha",
+                   "Fraction of new photons kept per pass (sppm) or the radii's shrinking from "
+                   "pass to pass (photonmap, Knaus and Zwicker); default 2/3",
+                   &O::alpha, B::OpenUnit)),
 };
 
 /// "'x' " and then `problem`: built by snprintf, which GCC 12's -Wrestrict does not misread
@@ -140,7 +178,22 @@ std::string RenderOption::keyword() const {
     return k;
 }
 
+bool RenderOption::isGiven(const RenderOverrides& o) const {
+    return std::visit(
+        [&](auto member) {
+            if constexpr (std::is_same_v<decltype(member), bool O::*>)
+                return o.*member;
+            else
+                return (o.*member).has_value();
+        },
+        field);
+}
+
 std::span<const RenderOption> renderOptions() { return kOptions; }
+
+std::string_view integratorName(Integrator integrator) {
+    return kIntegrators[static_cast<size_t>(integrator)];
+}
 
 const RenderOption* findRenderOption(std::string_view name) {
     std::string dashed(name);
@@ -201,11 +254,17 @@ void applyOverrides(const RenderOverrides& o, SceneDescription& desc) {
     if (o.gatherRays) r.gatherRays = *o.gatherRays;
     if (o.gatherBounces) r.gatherBounces = *o.gatherBounces;
     if (o.maxDepth) r.maxDepth = *o.maxDepth;
-    if (o.integrator)
-        r.integrator = *o.integrator == "path"    ? Integrator::Path
-                       : *o.integrator == "light" ? Integrator::Light
-                       : *o.integrator == "sppm"  ? Integrator::Sppm
-                                                  : Integrator::PhotonMap;
+    if (o.integrator) {
+        r.integrator = static_cast<Integrator>(
+            std::find(kIntegrators.begin(), kIntegrators.end(), *o.integrator) -
+            kIntegrators.begin());
+    } else if (r.integrator == Integrator::Sppm) {
+        // An option SPPM would ignore asks for the photon mapper (scene-format.md, "render").
+        for (const RenderOption& option : kOptions)
+            if (option.isGiven(o) && !option.readBy(Integrator::Sppm) &&
+                option.readBy(Integrator::PhotonMap))
+                r.integrator = Integrator::PhotonMap;
+    }
     if (o.mode) r.mode = *o.mode == "photons" ? RenderMode::Photons : RenderMode::Full;
     if (o.noProjectionMaps) r.projectionMaps = false;
     if (o.causticK) r.causticK = *o.causticK;
@@ -244,6 +303,11 @@ std::string conflictingOverrides(const RenderOverrides& o) {
                : "";
 }
 
-bool anySppmOnlyOption(const RenderOverrides& o) { return o.photonsPerPass || o.initialRadius; }
+std::vector<const RenderOption*> optionsNotReadBy(const RenderOverrides& o, Integrator integrator) {
+    std::vector<const RenderOption*> unread;
+    for (const RenderOption& option : kOptions)
+        if (option.isGiven(o) && !option.readBy(integrator)) unread.push_back(&option);
+    return unread;
+}
 
 }  // namespace pm

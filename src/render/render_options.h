@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 #include <variant>
+#include <vector>
 
 #include "scene/scene_description.h"
 
@@ -53,6 +54,12 @@ using OptionField =
                  std::optional<float> RenderOverrides::*, std::optional<double> RenderOverrides::*,
                  std::optional<std::string> RenderOverrides::*>;
 
+/// The bit of `integrator` in RenderOption::readers.
+constexpr unsigned integratorBit(Integrator integrator) {
+    return 1u << static_cast<unsigned>(integrator);
+}
+constexpr unsigned kEveryIntegrator = 0xfu;
+
 struct RenderOption {
     std::string_view name;  ///< the command line's --name; Python's keyword with _ for -
     std::string_view help;
@@ -60,8 +67,12 @@ struct RenderOption {
     OptionBound bound = OptionBound::None;
     int64_t min = 0, max = 0;                   ///< OptionBound::Range
     std::span<const std::string_view> choices;  ///< OptionBound::Choice
+    unsigned readers = kEveryIntegrator;        ///< integratorBit of each integrator reading it
 
     bool isFlag() const { return std::holds_alternative<bool RenderOverrides::*>(field); }
+    bool readBy(Integrator integrator) const { return readers & integratorBit(integrator); }
+    /// Whether `overrides` gives this option (a flag: sets it).
+    bool isGiven(const RenderOverrides& overrides) const;
     /// `name` with underscores: a Python identifier.
     std::string keyword() const;
 };
@@ -82,14 +93,21 @@ std::string checkChoice(const RenderOption& option, std::string_view value);
 /// --no-guide-emission).
 std::string conflictingOverrides(const RenderOverrides& overrides);
 
-/// Sets the overridden values on the scene's settings and camera size.
+/// The integrator's name for --integrator and JSON: "photonmap", "path", "light", "sppm".
+std::string_view integratorName(Integrator integrator);
+
+/// Sets the overridden values on the scene's settings and camera size. Without --integrator,
+/// options that the photon mapper reads and SPPM does not (--mode, --k, --gather-rays, ...)
+/// move a scene that SPPM would render, the default, to the photon mapper.
 void applyOverrides(const RenderOverrides& overrides, SceneDescription& desc);
+
+/// The options `overrides` gives that `integrator` does not read (--initial-radius for the
+/// photon mapper, --k for SPPM), in table order.
+std::vector<const RenderOption*> optionsNotReadBy(const RenderOverrides& overrides,
+                                                  Integrator integrator);
 
 /// The passes a render of `settings` runs: --passes, else unbounded with --time alone (the
 /// budget decides), else settings.passCount().
 int passTarget(const RenderOverrides& overrides, const RenderSettings& settings);
-
-/// Whether an option only SPPM reads is given (--photons-per-pass, --initial-radius).
-bool anySppmOnlyOption(const RenderOverrides& overrides);
 
 }  // namespace pm

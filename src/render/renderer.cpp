@@ -57,7 +57,7 @@ PhotonMaps buildPhotonMaps(const Scene& scene, const RenderSettings& s, Stats& s
     const ImportanceIndex importance(scene, kImportancePaths, s.maxRadius, s.seed,
                                      s.mode == RenderMode::Full && s.gatherRaysPerHit() > 0);
     opt.importance = &importance;
-    opt.guideEmission = s.guidesEmission();
+    opt.guideEmission = s.guidesEmission(Integrator::PhotonMap);
     opt.plan = plan;
 
     auto t0 = std::chrono::steady_clock::now();

@@ -249,9 +249,9 @@ SppmRenderer::SppmRenderer(const Scene& scene, const Cluster* cluster)
     opt.projectionMaps = s.projectionMaps;
     opt.projectionResolution = s.projectionResolution;
     opt.maxDepth = s.maxDepth;
-    opt.guideEmission = s.guidesEmission();
+    opt.guideEmission = s.guidesEmission(Integrator::Sppm);
     emitters_ = planPhotonPass(scene, opt, PhotonPass::Global, maps_, lightStats_);
-    if (s.guidesEmission()) {
+    if (s.guidesEmission(Integrator::Sppm)) {
         creditOffsets_.push_back(0);
         for (const EmissionGuide& g : uniformGuides(emitters_))
             creditOffsets_.push_back(creditOffsets_.back() + g.cells());

@@ -51,7 +51,8 @@ struct RenderSettings {
     /// Diffuse or glossy vertices a final-gather ray path-traces before it looks the global
     /// map up (render/final_gather.h); 0: at its first hit, as Jensen.
     int gatherBounces = 0;
-    Integrator integrator = Integrator::PhotonMap;
+    /// SPPM by default: the lowest error at equal time on Bitterli's scenes (docs/performance.md).
+    Integrator integrator = Integrator::Sppm;
     RenderMode mode = RenderMode::Full;
     bool projectionMaps = true;
     int projectionResolution = 64;  ///< cells per side of each projection map
@@ -98,10 +99,13 @@ struct RenderSettings {
     /// are SPPM's alone (the file rendered with --integrator path stays one pass).
     std::optional<int> sppmPasses;
 
-    /// Whether photons are emitted where the camera looks: `guideEmission`, else on for SPPM
-    /// (measured no worse on Bitterli's scenes, and 2× better on classroom: docs/sppm.md) and
-    /// off for the photon mapper, whose one pilot per render is not yet (docs/rendering.md).
-    bool guidesEmission() const { return guideEmission.value_or(integrator == Integrator::Sppm); }
+    /// Whether `by` (SPPM, or the photon mapper's maps) emits photons where the camera looks:
+    /// `guideEmission`, else on for SPPM (measured no worse on Bitterli's scenes, and 2× better
+    /// on classroom: docs/sppm.md) and off for the photon mapper, whose one pilot per render is
+    /// not yet (docs/rendering.md).
+    bool guidesEmission(Integrator by) const {
+        return guideEmission.value_or(by == Integrator::Sppm);
+    }
 
     /// The passes to render: `passes`, else sppmPasses (64 unset) for SPPM and one image for
     /// the others.

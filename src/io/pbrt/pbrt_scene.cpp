@@ -595,11 +595,11 @@ void PbrtParser::integrator(const Token& d) {
         r.maxDepth = std::max(1, v);
     }
     if (type != "sppm") {
-        // The scene renders with photonmap's --integrator (the photon mapper unless given):
-        // the warning must not name one, since the command line may choose another.
+        // The scene renders with photonmap's --integrator (SPPM unless given): the warning
+        // must not name one, since the command line may choose another.
         diag_.approximated(d.loc, "Integrator \"" + type +
                                       "\": only maxdepth is read; --integrator chooses "
-                                      "(default photonmap)");
+                                      "(default sppm)");
         p.markAllUsed();
         return;
     }
