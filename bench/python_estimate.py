@@ -39,10 +39,12 @@ for k in (50, 100):
     print(f"estimate, {len(g)} photons, 1M points at photons, k={k}: "
           f"{len(points) / s / 1e6:.3f} M points/s")
 
-options = ["--width", "256", "--height", "256", "--seed", "1", "-q"]
+# The photon mapper, as in the figures of docs/performance.md.
+options = ["--integrator", "photonmap", "--width", "256", "--height", "256", "--seed", "1", "-q"]
 with tempfile.TemporaryDirectory() as d:
     cli_s = median_seconds(lambda: subprocess.run([cli, "render", "-o", d + "/x.pfm", *options],
                                                    check=True))
-py_s = median_seconds(lambda: photonmap.render(scene, width=256, height=256, seed=1))
+py_s = median_seconds(lambda: photonmap.render(scene, integrator="photonmap", width=256,
+                                                  height=256, seed=1))
 print(f"render of the default scene at 256x256: CLI {cli_s:.2f} s (process included), "
       f"render() {py_s:.2f} s, ratio {py_s / cli_s:.3f}")

@@ -15,9 +15,10 @@ import photonmap
 scene = photonmap.load()  # the built-in Cornell box (scenes/cornell-box.json)
 settings = dict(width=256, height=256, seed=1)
 
-# 1. Render it twice: in full (the image the command line makes by default) and with the global
-#    map seen directly (mode "photons"), whose pixels on the floor are ρ/π times the estimate.
-full = photonmap.render(scene, **settings).image
+# 1. Render it twice with the photon mapper ("mode" selects it over SPPM, the default): in full
+#    and with the global map seen directly (mode "photons"), whose pixels on the floor are ρ/π
+#    times the estimate.
+full = photonmap.render(scene, mode="full", **settings).image
 photons_mode = photonmap.render(scene, mode="photons", spp=16, **settings).image
 
 # 2. The same photons (same seed and counts as the renders' maps), as numpy arrays.
