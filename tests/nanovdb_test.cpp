@@ -7,15 +7,20 @@
 #include <nanovdb/util/GridBuilder.h>
 #include <nanovdb/util/IO.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <variant>
+#include <vector>
 
 #include "core/error.h"
+#include "core/rng.h"
 #include "expect_error.h"
 #include "io/nanovdb_grid.h"
 #include "io/pbrt/pbrt_scene.h"
+#include "medium/medium.h"
 #include "temp_dir.h"
 
 namespace pm {
@@ -62,12 +67,23 @@ class NanoVdb : public ::testing::Test {
     fs::path dir_;
 };
 
-TEST_F(NanoVdb, ReadsTheValuesAtTheVoxelsAndTrilinearBetween) {
-    const DenseGrid g = readNanoVdbGrid(dir_ / "grid.nvdb", "density");
+/// The value of a read grid (dense or sparse) at u in its unit cube.
+float lookupAt(const NanoVdbDensity& g, Vec3 u) {
+    return std::visit([&](const auto& values) { return values.lookup(u); }, g.values);
+}
+
+/// Dense (the default for a grid this small) and sparse (no dense voxels allowed) read the same.
+class NanoVdbBothLayouts : public NanoVdb, public ::testing::WithParamInterface<bool> {};
+
+TEST_P(NanoVdbBothLayouts, ReadsTheValuesAtTheVoxelsAndTrilinearBetween) {
+    const bool sparse = GetParam();
+    const NanoVdbDensity g =
+        readNanoVdbGrid(dir_ / "grid.nvdb", "density", sparse ? 0 : kMaxDenseVoxels);
+    ASSERT_EQ(std::holds_alternative<SparseGrid>(g.values), sparse);
     auto lookup = [&](Vec3 p) {
         Vec3 u;
         for (int a = 0; a < 3; ++a) u[a] = (p[a] - g.box.lo[a]) / (g.box.hi[a] - g.box.lo[a]);
-        return g.values.lookup(u);
+        return lookupAt(g, u);
     };
     for (int i = -1; i <= 2; ++i)
         for (int j = 0; j <= 2; ++j)
@@ -83,19 +99,82 @@ TEST_F(NanoVdb, ReadsTheValuesAtTheVoxelsAndTrilinearBetween) {
     EXPECT_EQ(lookup(voxelPosition(3, 1, 3) + Vec3(0.01f, 0, 0)), 0.0f);
 }
 
+INSTANTIATE_TEST_SUITE_P(Layouts, NanoVdbBothLayouts, ::testing::Bool(),
+                         [](const auto& info) { return info.param ? "Sparse" : "Dense"; });
+
+TEST_F(NanoVdb, SparseLookupsEqualTheDenseCopyAndItsMajorantsBoundThem) {
+    const NanoVdbDensity dense = readNanoVdbGrid(dir_ / "grid.nvdb", "density");
+    const NanoVdbDensity sparse = readNanoVdbGrid(dir_ / "grid.nvdb", "density", 0);
+    EXPECT_EQ(sparse.box.lo, dense.box.lo);
+    EXPECT_EQ(sparse.box.hi, dense.box.hi);
+    const SparseGrid& s = std::get<SparseGrid>(sparse.values);
+    constexpr int kCells = 4;
+    const std::vector<float> maxima = s.cellMaxima(kCells);
+    float largest = 0;
+    Rng rng(5, 0);
+    for (int i = 0; i < 20000; ++i) {
+        const Vec3 u(rng.uniform(), rng.uniform(), rng.uniform());
+        const float v = lookupAt(sparse, u);
+        // The same arithmetic on the same values, up to the index offset's rounding.
+        EXPECT_NEAR(v, lookupAt(dense, u), 1e-5f * (1 + v)) << u.x << " " << u.y << " " << u.z;
+        auto cell = [&](float x) { return std::min(int(x * kCells), kCells - 1); };
+        EXPECT_LE(v, maxima[size_t((cell(u.z) * kCells + cell(u.y)) * kCells + cell(u.x))] + 1e-5f);
+        largest = std::max(largest, v);
+    }
+    // The bound is the block's maximum, not far above what lookups reach.
+    EXPECT_NEAR(*std::max_element(maxima.begin(), maxima.end()), density(2, 2, 3), 1e-6f);
+    EXPECT_GT(largest, 0.5f * density(2, 2, 3));
+}
+
+// Two voxels 1500 apart on each axis: an active box of 1502³ ≈ 3.4e9 voxels, 13 GB as a dense
+// copy, is read as the sparse tree; a medium over it attenuates by its density where it is
+// dense and not elsewhere.
+TEST_F(NanoVdb, GridsBeyondADenseCopyStaySparse) {
+    nanovdb::GridBuilder<float> builder(0.0f, nanovdb::GridClass::FogVolume);
+    auto acc = builder.getAccessor();
+    // A 16³ block of density 2 at the origin, and one voxel far away.
+    for (int i = 0; i < 16; ++i)
+        for (int j = 0; j < 16; ++j)
+            for (int k = 0; k < 16; ++k) acc.setValue(nanovdb::Coord(i, j, k), 2.0f);
+    acc.setValue(nanovdb::Coord(1500, 1500, 1500), 1.0f);
+    constexpr double kSize = 1.0 / 16;
+    nanovdb::io::writeGrid((dir_ / "far.nvdb").string(),
+                           builder.getHandle<>(kSize, nanovdb::Vec3d(0, 0, 0), "density"));
+    const NanoVdbDensity g = readNanoVdbGrid(dir_ / "far.nvdb", "density");
+    ASSERT_TRUE(std::holds_alternative<SparseGrid>(g.values));
+    const Medium m = Medium::densityGrid(std::get<SparseGrid>(g.values), RGB(0.5f), RGB(0.25f),
+                                         0.0f, g.box, Affine3());
+    auto sigmaT = [&](Vec3 p) { return (m.at(p).sigmaA + m.at(p).sigmaS).g; };
+    EXPECT_NEAR(sigmaT(Vec3(0.5f, 0.5f, 0.5f)), 0.75f * 2, 1e-5f);
+    EXPECT_NEAR(sigmaT(Vec3(1500 * kSize, 1500 * kSize, 1500 * kSize)), 0.75f, 1e-5f);
+    EXPECT_EQ(sigmaT(Vec3(50, 50, 50)), 0.0f);
+    // Along x through the block's middle (voxel centre 8 in y and z), the trilinear density
+    // rises from 0 to 2 over a voxel, holds and falls: it integrates to 2 · 16 voxels of 1/16,
+    // so τ = 0.75 · 2 = 1.5. Ratio
+    // tracking's estimates lie in [0, 1]; their mean over 20000 rays has σ ≤ 0.5 / √20000 =
+    // 0.0035, and 0.012 is 3.4σ.
+    const Ray ray{Vec3(-1, 0.5f, 0.5f), Vec3(1, 0, 0)};
+    Rng rng(3, 0);
+    double sum = 0;
+    constexpr int kRays = 20000;
+    for (int i = 0; i < kRays; ++i) sum += m.transmittance(ray, 3, rng).g;
+    EXPECT_NEAR(sum / kRays, std::exp(-1.5), 0.012);
+    // A ray that misses the block and the far voxel crosses nothing.
+    EXPECT_EQ(m.transmittance(Ray{Vec3(-1, 40, 40), Vec3(1, 0, 0)}, 200, rng).g, 1.0f);
+}
+
 TEST_F(NanoVdb, UncompressedAndBloscFilesReadTheSame) {
     // grid.nvdb is ZIP-compressed; the same grid uncompressed and in Blosc reads the same.
-    const DenseGrid zip = readNanoVdbGrid(dir_ / "grid.nvdb", "density");
+    const NanoVdbDensity zip = readNanoVdbGrid(dir_ / "grid.nvdb", "density");
     for (auto [codec, file] : {std::pair{nanovdb::io::Codec::NONE, "none.nvdb"},
                                std::pair{nanovdb::io::Codec::BLOSC, "blosc.nvdb"}}) {
         write(
             "density", nanovdb::GridClass::FogVolume,
             [](int i, int j, int k) { return density(i, j, k); }, file, codec);
-        const DenseGrid g = readNanoVdbGrid(dir_ / file, "density");
+        const NanoVdbDensity g = readNanoVdbGrid(dir_ / file, "density");
         EXPECT_EQ(g.box.lo, zip.box.lo) << file;
         EXPECT_EQ(g.box.hi, zip.box.hi) << file;
-        EXPECT_EQ(g.values.lookup(Vec3(0.4f, 0.5f, 0.6f)),
-                  zip.values.lookup(Vec3(0.4f, 0.5f, 0.6f)))
+        EXPECT_EQ(lookupAt(g, Vec3(0.4f, 0.5f, 0.6f)), lookupAt(zip, Vec3(0.4f, 0.5f, 0.6f)))
             << file;
     }
 }
@@ -132,6 +211,11 @@ TEST_F(NanoVdb, BadFilesAndGridsAreErrorsNamingTheFile) {
     EXPECT_EQ(test::errorMessage([&] { readNanoVdbGrid(dir_ / "negative.nvdb", "density"); }),
               (dir_ / "negative.nvdb").string() +
                   ": the grid \"density\" has a negative or non-finite value at voxel (-1, 0, 2)");
+    // The sparse layout checks every stored value too (the first in the tree's order).
+    EXPECT_NE(test::errorMessage([&] {
+                  readNanoVdbGrid(dir_ / "negative.nvdb", "density", 0);
+              }).find("has a negative or non-finite value at voxel"),
+              std::string::npos);
     write(
         "density", nanovdb::GridClass::LevelSet, [](int, int, int) { return 1.0f; },
         "levelset.nvdb");

@@ -21,6 +21,15 @@ Medium Medium::densityGrid(VoxelGrid<float> density, RGB sigmaA, RGB sigmaS, flo
     return m;
 }
 
+Medium Medium::densityGrid(SparseGrid density, RGB sigmaA, RGB sigmaS, float g, Bounds3 box,
+                           Affine3 toMedium) {
+    Medium m;
+    m.phase_ = HenyeyGreenstein(g);
+    m.data_ = SparseDensityGrid{std::move(density), sigmaA, sigmaS};
+    m.placeGrid(box, toMedium);
+    return m;
+}
+
 Medium Medium::rgbGrid(VoxelGrid<RGB> sigmaA, VoxelGrid<RGB> sigmaS, float g, Bounds3 box,
                        Affine3 toMedium) {
     Medium m;
@@ -33,9 +42,22 @@ Medium Medium::rgbGrid(VoxelGrid<RGB> sigmaA, VoxelGrid<RGB> sigmaS, float g, Bo
 void Medium::placeGrid(Bounds3 box, Affine3 toMedium) {
     box_ = box;
     toMedium_ = toMedium;
+    // A sparse grid's cells bound σt by its blocks' maxima, and below by 0 (residual ratio
+    // tracking then is ratio tracking there).
+    std::vector<float> sparseMaxima;
+    if (const auto* s = std::get_if<SparseDensityGrid>(&data_))
+        sparseMaxima = s->density.cellMaxima(MajorantGrid::kResolution);
     // Each majorant cell bounds σt over every voxel sample a lookup inside it blends (and 0
     // where it blends in the outside of the grid).
-    auto cellRange = [this](Vec3 lo, Vec3 hi, RGB& sigmaMin, RGB& sigmaMax) {
+    auto cellRange = [&](Vec3 lo, Vec3 hi, RGB& sigmaMin, RGB& sigmaMax) {
+        if (const auto* s = std::get_if<SparseDensityGrid>(&data_)) {
+            constexpr int n = MajorantGrid::kResolution;
+            const auto cell = [&](int a) { return std::clamp(int(lo[a] * n + 0.5f), 0, n - 1); };
+            const float dmax = sparseMaxima[size_t((cell(2) * n + cell(1)) * n + cell(0))];
+            sigmaMin = RGB(0.0f);
+            sigmaMax = (s->sigmaA + s->sigmaS) * dmax;
+            return;
+        }
         if (const auto* d = std::get_if<DensityGrid>(&data_)) {
             float dmin = std::numeric_limits<float>::infinity(), dmax = 0;
             const bool outside = d->density.forEachSampleIn(lo, hi, [&](float v) {
@@ -81,6 +103,10 @@ MediumPoint Medium::at(Vec3 p) const {
         const float density = std::max(0.0f, d->density.lookup(u));
         return {d->sigmaA * density, d->sigmaS * density, RGB(0.0f)};
     }
+    if (const auto* s = std::get_if<SparseDensityGrid>(&data_)) {
+        const float density = std::max(0.0f, s->density.lookup(u));
+        return {s->sigmaA * density, s->sigmaS * density, RGB(0.0f)};
+    }
     const auto& g = std::get<RgbGrid>(data_);
     return {g.sigmaA.lookup(u), g.sigmaS.lookup(u), RGB(0.0f)};
 }
@@ -88,6 +114,7 @@ MediumPoint Medium::at(Vec3 p) const {
 bool Medium::scatters() const {
     if (const auto* u = std::get_if<Uniform>(&data_)) return !u->sigmaS.isBlack();
     if (const auto* d = std::get_if<DensityGrid>(&data_)) return !d->sigmaS.isBlack();
+    if (const auto* s = std::get_if<SparseDensityGrid>(&data_)) return !s->sigmaS.isBlack();
     return true;  // an RGB grid: assume some voxel scatters
 }
 

@@ -18,6 +18,7 @@
 #include "core/rng.h"
 #include "medium/majorant_grid.h"
 #include "medium/phase_function.h"
+#include "medium/sparse_grid.h"
 #include "medium/voxel_grid.h"
 
 namespace pm {
@@ -80,6 +81,9 @@ class Medium {
     /// space, which `toMedium` maps world points into; 0 outside the box.
     static Medium densityGrid(VoxelGrid<float> density, RGB sigmaA, RGB sigmaS, float g,
                               Bounds3 box, Affine3 toMedium);
+    /// The same over a sparse density grid (pbrt-v4 "nanovdb" beyond a dense copy's size).
+    static Medium densityGrid(SparseGrid density, RGB sigmaA, RGB sigmaS, float g, Bounds3 box,
+                              Affine3 toMedium);
     /// pbrt-v4 "rgbgrid": σa and σs from two RGB grids of the same size.
     static Medium rgbGrid(VoxelGrid<RGB> sigmaA, VoxelGrid<RGB> sigmaS, float g, Bounds3 box,
                           Affine3 toMedium);
@@ -136,6 +140,10 @@ class Medium {
         VoxelGrid<float> density;
         RGB sigmaA, sigmaS;
     };
+    struct SparseDensityGrid {
+        SparseGrid density;
+        RGB sigmaA, sigmaS;
+    };
     struct RgbGrid {
         VoxelGrid<RGB> sigmaA, sigmaS;
     };
@@ -162,7 +170,7 @@ class Medium {
 
     HenyeyGreenstein phase_;
     RGB Le_;
-    std::variant<Uniform, DensityGrid, RgbGrid> data_;
+    std::variant<Uniform, DensityGrid, SparseDensityGrid, RgbGrid> data_;
     Bounds3 box_;
     Affine3 toMedium_;
     MajorantGrid majorants_;

@@ -194,7 +194,7 @@ Medium convertMedium(const std::string& name, const ParameterDictionary& d, cons
             const std::string file = d.getString("filename", "");
             const FileLoc& at = d.find("filename")->loc;
             const std::filesystem::path path = resolve(file);
-            DenseGrid grid;
+            NanoVdbDensity grid;
             try {
                 grid = readNanoVdbGrid(path, d.getString("gridname", "density"));
             } catch (const Error& e) {
@@ -209,8 +209,12 @@ Medium convertMedium(const std::string& name, const ParameterDictionary& d, cons
                                                      "\" grid is ignored (grid media do not emit)");
             const RGB sigmaA = coefficient(d, "sigma_a", RGB(1.0f)) * scale;
             const RGB sigmaS = coefficient(d, "sigma_s", RGB(1.0f)) * scale;
-            return Medium::densityGrid(std::move(grid.values), sigmaA, sigmaS, g, grid.box,
-                                       toMedium);
+            return std::visit(
+                [&](auto& values) {
+                    return Medium::densityGrid(std::move(values), sigmaA, sigmaS, g, grid.box,
+                                               toMedium);
+                },
+                grid.values);
         }
         throw Error(d.find("type")->loc, "medium type \"" + type +
                                              "\" is not supported (known: "
