@@ -254,6 +254,12 @@ TEST_F(SppmCli, StatsCountThePasses) {
     EXPECT_EQ(photons.at("emitted").get<int64_t>(), 3 * kSmallPhotonsPerPass);
     EXPECT_GT(photons.at("reached_visible_points").get<int64_t>(), 0);
     EXPECT_LT(photons.at("reached_visible_points").get<int64_t>(), 3 * kSmallPhotonsPerPass);
+    // The passes' time split into their camera paths and their photons, within the total.
+    const nlohmann::json& t = stats.at("times_s");
+    const double camera = t.at("camera"), photonTime = t.at("photon_tracing");
+    EXPECT_GT(camera, 0);
+    EXPECT_GT(photonTime, 0);
+    EXPECT_LE(camera + photonTime, t.at("total").get<double>());
 }
 
 }  // namespace

@@ -198,6 +198,7 @@ struct SppmRenderer::PassBuffers {
     std::vector<Vec3> positions;
     std::vector<float> radii;  ///< the found ones' current radii
     VisiblePointGrid grid;
+    double cameraSeconds = 0;  ///< the last pass's camera paths (the rest is its photons)
     /// Per visible point j: Φ as fixed point in [3j, 3j + 3), the photon count M at 3n + j.
     std::unique_ptr<std::atomic<int64_t>[]> deposits;
     /// The deposits summed over the cluster's ranks, in the same layout.
@@ -304,6 +305,7 @@ std::array<int64_t, 2> SppmRenderer::runPass(SppmState& st, PassBuffers& buffers
     const auto pass = static_cast<uint64_t>(st.pass);
 
     // 1. Camera paths, one per pixel, each from its own stream of (seed, pass, pixel).
+    const auto cameraStart = std::chrono::steady_clock::now();
     std::vector<std::optional<VisiblePoint>>& found = buffers.found;
     const uint64_t sobolSeed = streamId(s.seed, kCameraStream);
     parallelFor(static_cast<size_t>(h), [&](size_t row) {
@@ -336,6 +338,7 @@ std::array<int64_t, 2> SppmRenderer::runPass(SppmState& st, PassBuffers& buffers
             radii.push_back(st.radius[v->pixel]);
             vps.push_back(&*v);
         }
+    buffers.cameraSeconds = secondsSince(cameraStart);
     st.pass += 1;
     if (cluster_.size() > 1) {
         // The deposits are summed point by point: the ranks must have found the same points
@@ -515,7 +518,8 @@ void SppmRenderer::run(SppmState& st, const SppmControl& control, Progress::Styl
         stats.sppmPhotons += emitted[0];
         stats.sppmPhotonsInView += emitted[1];
         const double passSeconds = secondsSince(tp), elapsed = secondsSince(t0);
-        stats.photonTracingSeconds += passSeconds;
+        stats.cameraSeconds += buffers.cameraSeconds;
+        stats.photonTracingSeconds += passSeconds - buffers.cameraSeconds;
 
         double fraction =
             static_cast<double>(st.pass - firstPass) / std::max(1, control.passes - firstPass);
