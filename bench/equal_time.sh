@@ -19,9 +19,10 @@ OUT=$(mkdir -p "$3" && cd "$3" && pwd)
 SECONDS_BUDGET=${4:-30}
 SCENES=${SCENES:-classroom coffee veach-bidir veach-mis water-caustic}
 
-# The integrators compared, by name. "default" is what a user gets with no options (the scene
-# file's samples per pixel in one pass, repeated until the budget); the others take passes of a
-# few samples per pixel so that the budget is kept. "jensen": Jensen's full mode as he
+# The integrators compared, by name. "default" is what a user gets with no options (SPPM since
+# 2026-12-25; before, Jensen's photon mapper with the scene file's samples per pixel in one
+# pass, repeated until the budget); the others take passes of a few samples per pixel so that
+# the budget is kept. "jensen": Jensen's full mode as he
 # describes it (64 gather rays looking the map up at their first hit, k = 100); "paths":
 # photon-guided camera paths (one gather ray per sample that path-traces one more vertex
 # before the map, k = 20).

@@ -48,7 +48,7 @@ TEST(Accuracy, CornellBoxFullModeMatchesThePathTracer) {
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(sumA[c] / sumB[c], 1.0, 0.02) << "channel " << c;
 }
 
-TEST(Accuracy, ThinObjectsPhotonMapperMatchesThePathTracer) {
+TEST(Accuracy, ThinObjectsPhotonMappersMatchThePathTracer) {
     // Stools with 3 cm legs and slatted seats, a grille of slats: a k-nearest disc reaches past
     // their edges. One gather ray per sample that path-traces one more vertex before the map
     // (gather_bounces 1, k = 20) keeps the mean within the 2%; Jensen's gather at
@@ -94,6 +94,24 @@ TEST(Accuracy, ThinObjectsPhotonMapperMatchesThePathTracer) {
     const ImageComparison d = compareImages(jensen, reference);
     for (int i = 0; i < 3; ++i)
         EXPECT_NEAR(d.meanA[i] / d.meanB[i], 1.0, 0.02) << "default settings, channel " << i;
+
+    // SPPM, the default integrator, at its defaults (64 passes of 100k photons): each visible
+    // point's photons are divided by the part of its disc that its surface covers. Measured
+    // over seeds 1 to 4: means within ±0.12%, the worst of the 20 blocks 0.32% to 0.65% (a
+    // block's σ about 0.3% with the reference's); 1.5% is 5σ, 0.5% for the means 5σ too.
+    // Dividing by the whole disc instead gave −2.3% in red and −5% in the worst block.
+    SceneDescription sppmDesc = test::shippedScene("thin-objects.json");
+    sppmDesc.camera.width = 80;
+    sppmDesc.camera.height = 64;
+    sppmDesc.render.integrator = Integrator::Sppm;
+    sppmDesc.render.seed = 1;
+    Scene sppmScene(std::move(sppmDesc));
+    const Image sppm = render(sppmScene, Progress::Style::Quiet).image;
+    for (const BlockError& b : blockErrors(sppm, reference))
+        EXPECT_LT(b.relative, 0.015) << "SPPM, block at (" << b.x << ", " << b.y << ")";
+    const ImageComparison e = compareImages(sppm, reference);
+    for (int i = 0; i < 3; ++i)
+        EXPECT_NEAR(e.meanA[i] / e.meanB[i], 1.0, 0.005) << "SPPM, channel " << i;
 }
 
 }  // namespace

@@ -209,7 +209,10 @@ TEST(Sppm, GuidedFurnaceWithinOnePercent) {
 // ones +7.7%, +0.7%, −0.2%, +2.3%; SPPM's radius adds about +2% at 64 passes to both), so 5% is
 // about three of their σ plus that; guided over uniform RMSE 0.86, 0.96, 1.04, 0.93; the
 // photons reaching a visible point 4.7 and 6.2 times as many (seeds 0, 2) after the first
-// (uniform) pass.
+// (uniform) pass. Both without disc coverage, which this compares apart from: with it the
+// uniform emission's dark edges go and its RMSE falls 8% on average over seeds 0..7, the
+// guided one's (more photons in view, smaller radii sooner) rises 3%, and the ratio is 1.04 on
+// average (0.87 to 1.17) against 0.93 (0.80 to 0.98) without.
 TEST(Sppm, GuidedEmissionKeepsTheWindowRoomsMeanWithMorePhotonsInView) {
     const SceneDescription room = parseScene(test::kWindowRoom, "room.json", ".", nullptr);
     SceneDescription pathDesc = room;
@@ -230,6 +233,7 @@ TEST(Sppm, GuidedEmissionKeepsTheWindowRoomsMeanWithMorePhotonsInView) {
         SceneDescription desc = room;
         desc.render.photonsPerPass = 5000;
         desc.render.seed = seed;
+        desc.render.discCoverage = false;
         SppmState first, last;
         sppmOf(desc, true, 1, &first);
         const Image guided = sppmOf(desc, true, 16, &last), uniform = sppmOf(desc, false, 16);

@@ -667,7 +667,6 @@ void SceneParser::render(const JsonObject& o) {
                                                "gather_bounces",
                                                "mode",
                                                "precompute_irradiance",
-                                               "disc_coverage",
                                                "gather_importance",
                                                "volume_estimate"};
         for (const char* key : kPhotonMapperKeys)

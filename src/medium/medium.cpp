@@ -12,31 +12,27 @@ Medium Medium::homogeneous(RGB sigmaA, RGB sigmaS, float g, RGB Le) {
     return m;
 }
 
-Medium Medium::densityGrid(VoxelGrid<float> density, RGB sigmaA, RGB sigmaS, float g, Bounds3 box,
-                           Affine3 toMedium) {
+Medium Medium::gridMedium(Data data, float g, Bounds3 box, Affine3 toMedium) {
     Medium m;
     m.phase_ = HenyeyGreenstein(g);
-    m.data_ = DensityGrid{std::move(density), sigmaA, sigmaS};
+    m.data_ = std::move(data);
     m.placeGrid(box, toMedium);
     return m;
+}
+
+Medium Medium::densityGrid(VoxelGrid<float> density, RGB sigmaA, RGB sigmaS, float g, Bounds3 box,
+                           Affine3 toMedium) {
+    return gridMedium(DensityGrid{std::move(density), sigmaA, sigmaS}, g, box, toMedium);
 }
 
 Medium Medium::densityGrid(SparseGrid density, RGB sigmaA, RGB sigmaS, float g, Bounds3 box,
                            Affine3 toMedium) {
-    Medium m;
-    m.phase_ = HenyeyGreenstein(g);
-    m.data_ = SparseDensityGrid{std::move(density), sigmaA, sigmaS};
-    m.placeGrid(box, toMedium);
-    return m;
+    return gridMedium(SparseDensityGrid{std::move(density), sigmaA, sigmaS}, g, box, toMedium);
 }
 
 Medium Medium::rgbGrid(VoxelGrid<RGB> sigmaA, VoxelGrid<RGB> sigmaS, float g, Bounds3 box,
                        Affine3 toMedium) {
-    Medium m;
-    m.phase_ = HenyeyGreenstein(g);
-    m.data_ = RgbGrid{std::move(sigmaA), std::move(sigmaS)};
-    m.placeGrid(box, toMedium);
-    return m;
+    return gridMedium(RgbGrid{std::move(sigmaA), std::move(sigmaS)}, g, box, toMedium);
 }
 
 void Medium::placeGrid(Bounds3 box, Affine3 toMedium) {

@@ -147,7 +147,10 @@ class Medium {
     struct RgbGrid {
         VoxelGrid<RGB> sigmaA, sigmaS;
     };
+    using Data = std::variant<Uniform, DensityGrid, SparseDensityGrid, RgbGrid>;
     Medium() = default;
+    /// A grid medium of `data` (the grid factories' common part).
+    static Medium gridMedium(Data data, float g, Bounds3 box, Affine3 toMedium);
     /// A grid medium's box and majorants.
     void placeGrid(Bounds3 box, Affine3 toMedium);
     /// Calls f(MajorantSegment) for the stretches of [0, tmax) in order (one for a homogeneous
@@ -170,7 +173,7 @@ class Medium {
 
     HenyeyGreenstein phase_;
     RGB Le_;
-    std::variant<Uniform, DensityGrid, SparseDensityGrid, RgbGrid> data_;
+    Data data_;
     Bounds3 box_;
     Affine3 toMedium_;
     MajorantGrid majorants_;

@@ -15,6 +15,17 @@ constexpr int kProbes = kProbeSide * kProbeSide;
 /// A surface whose normal makes a cosine below this with n would not give the estimate
 /// photons (EstimateOptions::minNormalCosine's default).
 constexpr float kMinNormalCosine = 0.5f;
+/// The rim test: probes evenly around a circle of this share of the radius.
+constexpr int kRimProbes = 4;
+constexpr float kRimFraction = 0.9f;
+
+/// Whether a surface lies within h of the plane through y with normal n, facing within 60°.
+bool probeCovered(const Scene& scene, Vec3 y, Vec3 n, float h) {
+    Ray probe{y + n * h, -n, 0.0f};
+    probe.tfar = 2.0f * h;
+    SurfaceHit hit;
+    return scene.intersect(probe, hit) && std::abs(dot(hit.ng, n)) >= kMinNormalCosine;
+}
 
 }  // namespace
 
@@ -31,13 +42,27 @@ float discCoverage(const Scene& scene, Vec3 x, Vec3 n, float radius, float thick
         float a, b;
         sampleConcentricDisk((static_cast<float>(column) + u1) * kStratum,
                              (static_cast<float>(row) + u2) * kStratum, a, b);
-        const Vec3 y = x + (frame.s * a + frame.t * b) * radius;
-        Ray probe{y + n * h, -n, 0.0f};
-        probe.tfar = 2.0f * h;
-        SurfaceHit hit;
-        if (scene.intersect(probe, hit) && std::abs(dot(hit.ng, n)) >= kMinNormalCosine) ++covered;
+        covered += probeCovered(scene, x + (frame.s * a + frame.t * b) * radius, n, h) ? 1 : 0;
     }
     return static_cast<float>(std::max(covered, 1)) / kProbes;
+}
+
+float rimCheckedDiscCoverage(const Scene& scene, Vec3 x, Vec3 n, float radius, float thickness,
+                             Rng& rng) {
+    const Frame frame(n);
+    const float phi = 2 * kPi * rng.uniform(), h = std::isfinite(thickness) ? thickness : radius;
+    for (int k = 0; k < kRimProbes; ++k) {
+        const float a = phi + 2 * kPi * static_cast<float>(k) / kRimProbes;
+        const Vec3 y =
+            x + (frame.s * std::cos(a) + frame.t * std::sin(a)) * (kRimFraction * radius);
+        // Whether anything is there, by Embree's cheaper occlusion query: a face that crosses
+        // the probe at a slant passes for the surface here (and the count is skipped, as
+        // without coverage).
+        Ray probe{y + n * h, -n, 0.0f};
+        probe.tfar = 2.0f * h;
+        if (!scene.occluded(probe)) return discCoverage(scene, x, n, radius, thickness, rng);
+    }
+    return 1.0f;
 }
 
 }  // namespace pm

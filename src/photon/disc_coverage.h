@@ -21,6 +21,13 @@ class Scene;
 /// least 1/36 (x itself lies on the surface).
 float discCoverage(const Scene& scene, Vec3 x, Vec3 n, float radius, float thickness, Rng& rng);
 
+/// discCoverage(), or 1 without its probes where 4 probes evenly around 0.9 of the radius (at a
+/// random rotation) all find a surface there: a point away from edges costs 4 rays, not 36
+/// (SPPM asks at every visible point of every pass). A gap inside the disc that all four
+/// straddle goes uncounted, as it would with no coverage at all.
+float rimCheckedDiscCoverage(const Scene& scene, Vec3 x, Vec3 n, float radius, float thickness,
+                             Rng& rng);
+
 /// estimateRadiance() at a point of `scene`; with options.discCoverage, an estimate limited by
 /// maxRadius (fewer than photonCount photons found) is divided by its disc's coverage c:
 /// Σ f ΔΦ / (c π r²). The probes are drawn from rng only when they are cast.

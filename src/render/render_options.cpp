@@ -99,10 +99,10 @@ const std::array kOptions{
            "Pixel filter, with pbrt-v4's default radius (default: the scene's; box for JSON, "
            "gaussian for pbrt)",
            &O::filter, kPixelFilters),
-    readBy(kPhotonMap,
+    readBy(kPhotonMap | kSppm,
            flag("no-disc-coverage",
-                "Radius-limited estimates divide by their whole disc (Jensen eq. 7), not by the "
-                "part the surface covers (dark at edges and thin objects)",
+                "Radius-limited estimates (and SPPM's) divide by their whole disc (Jensen eq. "
+                "7), not by the part the surface covers (dark at edges and thin objects)",
                 &O::noDiscCoverage)),
     readBy(kPhotonMap,
            flag("no-precompute",

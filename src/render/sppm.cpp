@@ -15,6 +15,7 @@
 #include "core/rng.h"
 #include "core/sampling.h"
 #include "core/sobol.h"
+#include "photon/disc_coverage.h"
 #include "photon/emission_pilot.h"
 #include "photon/photon_tracer.h"
 #include "render/medium_direct.h"
@@ -26,7 +27,13 @@
 namespace pm {
 namespace {
 
-constexpr uint64_t kCameraStream = 4;  ///< after the photon tracer's 1, 2 and the camera's 3
+constexpr uint64_t kCameraStream = 4;    ///< after the photon tracer's 1, 2 and the camera's 3
+constexpr uint64_t kCoverageStream = 5;  ///< the visible points' disc-coverage probes
+/// With disc coverage (RenderSettings::discCoverage), a visible point takes the photons within
+/// this share of its radius of its tangent plane, on surfaces facing within 60° of it: those of
+/// its own surface (the photon mapper's estimate: render/photon_integrator.cpp).
+constexpr float kPlaneDistanceFraction = 0.2f;
+constexpr float kMinNormalCosine = 0.5f;
 /// A camera path's dimensions drawn from the padded Sobol' sequence, the rest independent: 8
 /// cover a directly seen diffuse point's pixel, lobe choice and light sample (measured on the
 /// Cornell box: 2 or 4 gain nothing, 8 and 16 the same 10%; docs/performance.md).
@@ -198,7 +205,8 @@ struct SppmRenderer::PassBuffers {
     std::vector<Vec3> positions;
     std::vector<float> radii;  ///< the found ones' current radii
     VisiblePointGrid grid;
-    double cameraSeconds = 0;  ///< the last pass's camera paths (the rest is its photons)
+    double cameraSeconds = 0;     ///< the last pass's camera paths (the rest is its photons)
+    std::vector<float> coverage;  ///< per found point: its disc's share on its surface
     /// Per visible point j: Φ as fixed point in [3j, 3j + 3), the photon count M at 3n + j.
     std::unique_ptr<std::atomic<int64_t>[]> deposits;
     /// The deposits summed over the cluster's ranks, in the same layout.
@@ -338,6 +346,19 @@ std::array<int64_t, 2> SppmRenderer::runPass(SppmState& st, PassBuffers& buffers
             radii.push_back(st.radius[v->pixel]);
             vps.push_back(&*v);
         }
+    // The part of each surface point's disc that its surface covers (photon/disc_coverage.h):
+    // its photons are divided by that area, not the whole disc, so thin objects and edges are
+    // not dark. From its own stream of (seed, pass, pixel), as the camera path.
+    std::vector<float>& coverage = buffers.coverage;
+    coverage.assign(vps.size(), 1.0f);
+    if (s.discCoverage)
+        parallelFor(vps.size(), [&](size_t j) {
+            const VisiblePoint& vp = *vps[j];
+            if (!vp.sp) return;
+            Rng rng(s.seed, streamId(streamId(kCoverageStream, pass), vp.pixel));
+            coverage[j] = rimCheckedDiscCoverage(scene_, vp.p, vp.sp->ng, radii[j],
+                                                 kPlaneDistanceFraction * radii[j], rng);
+        });
     buffers.cameraSeconds = secondsSince(cameraStart);
     st.pass += 1;
     if (cluster_.size() > 1) {
@@ -414,6 +435,11 @@ std::array<int64_t, 2> SppmRenderer::runPass(SppmState& st, PassBuffers& buffers
                         const VisiblePoint& vp = *vps[j];
                         // The photon's depth + 1 events, this one shared with the point's.
                         if (!vp.sp || depth + vp.events > s.maxDepth) return;
+                        // With disc coverage only its own surface's photons (the coverage's).
+                        if (s.discCoverage && (dot(psp.ng, vp.sp->ng) < kMinNormalCosine ||
+                                               std::abs(dot(hit.p - vp.p, vp.sp->ng)) >
+                                                   kPlaneDistanceFraction * radii[j]))
+                            return;
                         visible = true;
                         deposit(j, power * vp.sp->bsdf().f(psp.wo, LobeFlags::Diffuse));
                     });
@@ -478,7 +504,8 @@ std::array<int64_t, 2> SppmRenderer::runPass(SppmState& st, PassBuffers& buffers
         const double r = st.radius[i];
         const double rNew = r * std::sqrt(nNew / (n + static_cast<double>(m)));
         const double shrink = (rNew * rNew) / (r * r);
-        const float beta[3] = {vp.beta.r, vp.beta.g, vp.beta.b};
+        const float beta[3] = {vp.beta.r / buffers.coverage[j], vp.beta.g / buffers.coverage[j],
+                               vp.beta.b / buffers.coverage[j]};
         for (int c = 0; c < 3; ++c) {
             const double flux = static_cast<double>(phiSum[3 * j + c]) / scale;
             st.flux[i][c] = (st.flux[i][c] + beta[c] * flux) * shrink;
