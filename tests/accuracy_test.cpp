@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <optional>
 
 #include "core/image_compare.h"
 #include "default_scene.h"
@@ -83,35 +84,32 @@ TEST(Accuracy, ThinObjectsPhotonMappersMatchThePathTracer) {
     // removes the −4% the disc's reach past the edges gave. Measured over seeds 1 to 4: means
     // within +0.5%, the blocks' spread σ ≈ 1% (the worst block 3.5%); the tolerances are the
     // issue's 2% for the mean and 4σ for a block.
-    SceneDescription desc = test::shippedScene("thin-objects.json");
-    desc.camera.width = 80;
-    desc.camera.height = 64;
-    desc.render.seed = 1;
-    Scene defaults(std::move(desc));
-    const Image jensen = render(defaults, Progress::Style::Quiet).image;
-    for (const BlockError& b : blockErrors(jensen, reference))
-        EXPECT_LT(b.relative, 0.04) << "default settings, block at (" << b.x << ", " << b.y << ")";
-    const ImageComparison d = compareImages(jensen, reference);
-    for (int i = 0; i < 3; ++i)
-        EXPECT_NEAR(d.meanA[i] / d.meanB[i], 1.0, 0.02) << "default settings, channel " << i;
+    // Each at the scene's own settings but for the size and seed, against the reference:
+    // every block within blockTolerance, the means within meanTolerance.
+    auto expectMatches = [&](const char* label, std::optional<Integrator> integrator,
+                             double blockTolerance, double meanTolerance) {
+        SceneDescription desc = test::shippedScene("thin-objects.json");
+        desc.camera.width = 80;
+        desc.camera.height = 64;
+        desc.render.seed = 1;
+        if (integrator) desc.render.integrator = *integrator;
+        Scene scene(std::move(desc));
+        const Image image = render(scene, Progress::Style::Quiet).image;
+        for (const BlockError& b : blockErrors(image, reference))
+            EXPECT_LT(b.relative, blockTolerance)
+                << label << ", block at (" << b.x << ", " << b.y << ")";
+        const ImageComparison c = compareImages(image, reference);
+        for (int i = 0; i < 3; ++i)
+            EXPECT_NEAR(c.meanA[i] / c.meanB[i], 1.0, meanTolerance) << label << ", channel " << i;
+    };
+    expectMatches("default settings", std::nullopt, 0.04, 0.02);
 
     // SPPM, the default integrator, at its defaults (64 passes of 100k photons): each visible
     // point's photons are divided by the part of its disc that its surface covers. Measured
     // over seeds 1 to 4: means within ±0.12%, the worst of the 20 blocks 0.32% to 0.65% (a
     // block's σ about 0.3% with the reference's); 1.5% is 5σ, 0.5% for the means 5σ too.
     // Dividing by the whole disc instead gave −2.3% in red and −5% in the worst block.
-    SceneDescription sppmDesc = test::shippedScene("thin-objects.json");
-    sppmDesc.camera.width = 80;
-    sppmDesc.camera.height = 64;
-    sppmDesc.render.integrator = Integrator::Sppm;
-    sppmDesc.render.seed = 1;
-    Scene sppmScene(std::move(sppmDesc));
-    const Image sppm = render(sppmScene, Progress::Style::Quiet).image;
-    for (const BlockError& b : blockErrors(sppm, reference))
-        EXPECT_LT(b.relative, 0.015) << "SPPM, block at (" << b.x << ", " << b.y << ")";
-    const ImageComparison e = compareImages(sppm, reference);
-    for (int i = 0; i < 3; ++i)
-        EXPECT_NEAR(e.meanA[i] / e.meanB[i], 1.0, 0.005) << "SPPM, channel " << i;
+    expectMatches("SPPM", Integrator::Sppm, 0.015, 0.005);
 }
 
 }  // namespace
