@@ -1,6 +1,10 @@
 #include "medium/medium.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <vector>
 
 namespace pm {
 
@@ -48,8 +52,11 @@ void Medium::placeGrid(Bounds3 box, Affine3 toMedium) {
     auto cellRange = [&](Vec3 lo, Vec3 hi, RGB& sigmaMin, RGB& sigmaMax) {
         if (const auto* s = std::get_if<SparseDensityGrid>(&data_)) {
             constexpr int n = MajorantGrid::kResolution;
-            const auto cell = [&](int a) { return std::clamp(int(lo[a] * n + 0.5f), 0, n - 1); };
-            const float dmax = sparseMaxima[size_t((cell(2) * n + cell(1)) * n + cell(0))];
+            // lo is the cell's corner, (x, y, z) / n: round it back to the cell's index.
+            const auto cell = [&](int a) {
+                return static_cast<size_t>(std::clamp(int(std::lround(lo[a] * n)), 0, n - 1));
+            };
+            const float dmax = sparseMaxima[(cell(2) * n + cell(1)) * n + cell(0)];
             sigmaMin = RGB(0.0f);
             sigmaMax = (s->sigmaA + s->sigmaS) * dmax;
             return;
