@@ -12,19 +12,22 @@ namespace {
 
 constexpr int kProbeSide = 6;  ///< a 6 × 6 grid of strata over the disc
 constexpr int kProbes = kProbeSide * kProbeSide;
-/// A surface whose normal makes a cosine below this with n would not give the estimate
-/// photons (EstimateOptions::minNormalCosine's default).
-constexpr float kMinNormalCosine = 0.5f;
 /// The rim test: probes evenly around a circle of this share of the radius.
 constexpr int kRimProbes = 4;
 constexpr float kRimFraction = 0.9f;
 
-/// Whether a surface lies within h of the plane through y with normal n, facing within 60°.
-bool probeCovered(const Scene& scene, Vec3 y, Vec3 n, float h) {
+/// The probe through y: along −n across the slab within h of the plane through y.
+Ray probeRay(Vec3 y, Vec3 n, float h) {
     Ray probe{y + n * h, -n, 0.0f};
     probe.tfar = 2.0f * h;
+    return probe;
+}
+
+/// Whether a surface lies within h of the plane through y with normal n, facing within 60°
+/// (the photons an estimate there may use).
+bool probeCovered(const Scene& scene, Vec3 y, Vec3 n, float h) {
     SurfaceHit hit;
-    return scene.intersect(probe, hit) && std::abs(dot(hit.ng, n)) >= kMinNormalCosine;
+    return scene.intersect(probeRay(y, n, h), hit) && std::abs(dot(hit.ng, n)) >= kMinNormalCosine;
 }
 
 }  // namespace
@@ -58,9 +61,8 @@ float rimCheckedDiscCoverage(const Scene& scene, Vec3 x, Vec3 n, float radius, f
         // Whether anything is there, by Embree's cheaper occlusion query: a face that crosses
         // the probe at a slant passes for the surface here (and the count is skipped, as
         // without coverage).
-        Ray probe{y + n * h, -n, 0.0f};
-        probe.tfar = 2.0f * h;
-        if (!scene.occluded(probe)) return discCoverage(scene, x, n, radius, thickness, rng);
+        if (!scene.occluded(probeRay(y, n, h)))
+            return discCoverage(scene, x, n, radius, thickness, rng);
     }
     return 1.0f;
 }

@@ -10,7 +10,7 @@ namespace pm {
 namespace {
 
 /// Sites whose normals differ more than this (cos 25°) are not interchangeable.
-constexpr float kMinNormalCosine = 0.9f;
+constexpr float kMinSiteNormalCosine = 0.9f;
 
 }  // namespace
 
@@ -49,7 +49,7 @@ bool IrradianceMap::lookup(Vec3 x, Vec3 n, float maxRadius, RGB& irradiance) con
     if (points_.empty()) return false;
     PhotonNeighbor nearest[1];
     KNearestResult found = points_.kNearest(x, 1, maxRadius, nearest, [n](const Photon& p) {
-        return dot(p.normal(), n) > kMinNormalCosine;
+        return dot(p.normal(), n) > kMinSiteNormalCosine;
     });
     if (found.empty()) return false;
     irradiance = points_[found.neighbors[0].index].power;

@@ -15,6 +15,14 @@
 
 namespace pm {
 
+/// A photon farther from the tangent plane than this share of the search radius belongs to
+/// another surface (a wall meeting the floor, an object resting on it): the estimates' and
+/// SPPM's maxPlaneDistance.
+inline constexpr float kPlaneDistanceFraction = 0.2f;
+/// A photon whose surface normal makes a cosine below this with n lies on another surface:
+/// EstimateOptions::minNormalCosine's default, and the disc coverage's probes'.
+inline constexpr float kMinNormalCosine = 0.5f;
+
 struct EstimateOptions {
     uint32_t photonCount = 50;                                 ///< n: the nearest photons gathered
     float maxRadius = std::numeric_limits<float>::infinity();  ///< search limit, scene units
@@ -25,7 +33,7 @@ struct EstimateOptions {
     /// (the floor beside a wall passes the plane test within maxPlaneDistance of the wall, but
     /// not this one). cos 60°: a curved surface turns that far only over a disc as wide as its
     /// radius of curvature, where the estimate is meaningless anyway.
-    float minNormalCosine = 0.5f;
+    float minNormalCosine = kMinNormalCosine;
     EstimateFilter filter = EstimateFilter::Box;
     float coneK = 1.0f;  ///< k >= 1; 1 gives zero weight at the boundary
     /// Photons whose paths have more scattering events than this (Photon::depth) are not used:

@@ -19,10 +19,6 @@ namespace {
 /// deeper, one branch is chosen at random (keeps glass from branching exponentially).
 constexpr int kSplitDepth = 3;
 
-/// Photons farther from the tangent plane than this fraction of the search radius belong to
-/// another surface (a wall meeting the floor, an object resting on it): not used.
-constexpr float kPlaneDistanceFraction = 0.2f;
-
 /// Glossy indirect light is Monte Carlo ray traced (Jensen's choice for glossy: a density
 /// estimate would blur the lobe) up to this depth of the camera path; deeper, the glossy rays
 /// look up the global map at their next hit, as final-gather rays do.

@@ -18,6 +18,7 @@
 #include "photon/disc_coverage.h"
 #include "photon/emission_pilot.h"
 #include "photon/photon_tracer.h"
+#include "photon/radiance_estimate.h"
 #include "render/medium_direct.h"
 #include "render/visible_point_grid.h"
 #include "scene/medium_walk.h"
@@ -29,11 +30,6 @@ namespace {
 
 constexpr uint64_t kCameraStream = 4;    ///< after the photon tracer's 1, 2 and the camera's 3
 constexpr uint64_t kCoverageStream = 5;  ///< the visible points' disc-coverage probes
-/// With disc coverage (RenderSettings::discCoverage), a visible point takes the photons within
-/// this share of its radius of its tangent plane, on surfaces facing within 60° of it: those of
-/// its own surface (the photon mapper's estimate: render/photon_integrator.cpp).
-constexpr float kPlaneDistanceFraction = 0.2f;
-constexpr float kMinNormalCosine = 0.5f;
 /// A camera path's dimensions drawn from the padded Sobol' sequence, the rest independent: 8
 /// cover a directly seen diffuse point's pixel, lobe choice and light sample (measured on the
 /// Cornell box: 2 or 4 gain nothing, 8 and 16 the same 10%; docs/performance.md).
@@ -435,7 +431,8 @@ std::array<int64_t, 2> SppmRenderer::runPass(SppmState& st, PassBuffers& buffers
                         const VisiblePoint& vp = *vps[j];
                         // The photon's depth + 1 events, this one shared with the point's.
                         if (!vp.sp || depth + vp.events > s.maxDepth) return;
-                        // With disc coverage only its own surface's photons (the coverage's).
+                        // With disc coverage only its own surface's photons, as the photon
+                        // mapper's estimates take (photon/radiance_estimate.h).
                         if (s.discCoverage && (dot(psp.ng, vp.sp->ng) < kMinNormalCosine ||
                                                std::abs(dot(hit.p - vp.p, vp.sp->ng)) >
                                                    kPlaneDistanceFraction * radii[j]))
@@ -504,8 +501,7 @@ std::array<int64_t, 2> SppmRenderer::runPass(SppmState& st, PassBuffers& buffers
         const double r = st.radius[i];
         const double rNew = r * std::sqrt(nNew / (n + static_cast<double>(m)));
         const double shrink = (rNew * rNew) / (r * r);
-        const float beta[3] = {vp.beta.r / buffers.coverage[j], vp.beta.g / buffers.coverage[j],
-                               vp.beta.b / buffers.coverage[j]};
+        const RGB beta = vp.beta / buffers.coverage[j];
         for (int c = 0; c < 3; ++c) {
             const double flux = static_cast<double>(phiSum[3 * j + c]) / scale;
             st.flux[i][c] = (st.flux[i][c] + beta[c] * flux) * shrink;
